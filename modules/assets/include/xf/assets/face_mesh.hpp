@@ -1,0 +1,119 @@
+#pragma once
+// FaceMesh: the immutable runtime face built from an asset (see loader.hpp), shared by every
+// character that wears it. Face space: metres, +Y up, the face looking down +Z; "left" is the
+// character's own left (+X).
+#include <array>
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <components/face.hpp>
+
+namespace xf {
+
+enum class MaterialClass : std::uint8_t { skin, eye, teeth, lacrimal_fluid, lashes, other };
+std::string_view material_class_name(MaterialClass m);
+
+struct FacePrimitive {
+  std::string name;           // glTF mesh/primitive or material name it came from
+  std::string material_name;
+  MaterialClass material = MaterialClass::other;
+  std::uint32_t first_vertex = 0, vertex_count = 0;
+  std::uint32_t first_triangle = 0, triangle_count = 0;
+};
+
+// Sparse morph target: only the vertices it moves.
+struct MorphTarget {
+  std::string name;
+  std::vector<std::uint32_t> vertices;        // ascending
+  std::vector<glm::vec3> position_deltas;     // one per entry of `vertices`, face space metres
+  std::vector<glm::vec3> normal_deltas;       // empty when the asset has none
+  std::vector<glm::vec3> tangent_deltas;      // empty when the asset has none
+  float default_weight = 0.0f;
+};
+
+enum class RegionSource : std::uint8_t { sidecar, landmarks, automatic };
+std::string_view region_source_name(RegionSource s);
+
+// A named part of the face with smooth membership weights (1 inside, falling to 0 at the border).
+struct FaceRegion {
+  std::string name;                           // see region_names below
+  std::vector<std::uint32_t> vertices;        // ascending
+  std::vector<float> weights;                 // one per entry of `vertices`, in (0, 1]
+  std::vector<std::uint32_t> triangles;       // ascending; triangles whose vertices are all in the region
+  RegionSource source = RegionSource::automatic;
+};
+
+namespace region_names {
+inline constexpr std::string_view forehead_left = "forehead_left";
+inline constexpr std::string_view forehead_middle = "forehead_middle";
+inline constexpr std::string_view forehead_right = "forehead_right";
+inline constexpr std::string_view brow_left = "brow_left";
+inline constexpr std::string_view brow_right = "brow_right";
+inline constexpr std::string_view upper_lid_left = "upper_lid_left";
+inline constexpr std::string_view upper_lid_right = "upper_lid_right";
+inline constexpr std::string_view lower_lid_left = "lower_lid_left";
+inline constexpr std::string_view lower_lid_right = "lower_lid_right";
+inline constexpr std::string_view inner_eye_corner_left = "inner_eye_corner_left";
+inline constexpr std::string_view inner_eye_corner_right = "inner_eye_corner_right";
+inline constexpr std::string_view lower_lid_margin_left = "lower_lid_margin_left";
+inline constexpr std::string_view lower_lid_margin_right = "lower_lid_margin_right";
+inline constexpr std::string_view cheek_left = "cheek_left";
+inline constexpr std::string_view cheek_right = "cheek_right";
+inline constexpr std::string_view nose = "nose";
+inline constexpr std::string_view upper_lip = "upper_lip";
+inline constexpr std::string_view chin = "chin";
+inline constexpr std::string_view jaw_line = "jaw_line";
+}  // namespace region_names
+
+inline constexpr std::uint32_t no_neighbour = 0xffffffffu;
+
+struct FaceTopology {
+  // For triangle t with corners (a, b, c): the triangles across edges ab, bc, ca, or no_neighbour
+  // on a boundary. Computed on welded vertices, so seams where the exporter split vertices (UV
+  // seams) are crossed.
+  std::vector<std::array<std::uint32_t, 3>> triangle_neighbours;
+  std::vector<std::uint32_t> weld;            // vertex -> representative vertex of its welded group
+  std::vector<std::uint32_t> vertex_triangle_offsets;  // CSR: triangles around each vertex
+  std::vector<std::uint32_t> vertex_triangles;
+};
+
+struct FaceMesh {
+  std::string name;
+  std::string source_path;
+  std::vector<glm::vec3> rest_positions;
+  std::vector<glm::vec3> rest_normals;
+  std::vector<glm::vec2> uvs;                 // empty when the asset has none
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<MaterialClass> triangle_materials;  // one per triangle (from its primitive)
+  std::vector<FacePrimitive> primitives;
+  std::vector<MorphTarget> morph_targets;
+  FaceTopology topology;
+  std::vector<FaceRegion> regions;
+  std::vector<std::uint32_t> landmarks;       // vertex indices (68 multi-PIE points where the asset has them)
+  glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};
+
+  [[nodiscard]] const FaceRegion* find_region(std::string_view region_name) const;
+  [[nodiscard]] std::optional<std::uint32_t> find_morph_target(std::string_view target_name) const;
+};
+
+// World resource holding every loaded face mesh; Face::mesh indexes it. Transient (assets are
+// loaded again, not snapshotted): restore a snapshot into a world that has the same library.
+struct FaceLibrary {
+  std::vector<std::shared_ptr<const FaceMesh>> meshes;
+
+  FaceMeshId add(std::shared_ptr<const FaceMesh> mesh) {
+    meshes.push_back(std::move(mesh));
+    return static_cast<FaceMeshId>(meshes.size() - 1);
+  }
+  [[nodiscard]] const FaceMesh& get(FaceMeshId id) const { return *meshes.at(id); }
+};
+
+// A Face component at rest for `mesh` (positions/normals copied from the rest pose, weights zero).
+Face make_face(const FaceMesh& mesh, FaceMeshId id);
+
+}  // namespace xf

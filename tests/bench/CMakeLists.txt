@@ -1,0 +1,6 @@
+# Google Benchmark executables. Not part of ctest; see README.md here for figures and commands.
+foreach(area ecs assets facs fluid skin render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
