@@ -70,7 +70,7 @@ function(xf_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    XF_TEST_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/assets"
+    XF_TEST_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/data/assets"
     XF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     XF_BINARY_DIR="${PROJECT_BINARY_DIR}")
   xf_configure_target(${name})
@@ -92,7 +92,7 @@ function(xf_add_benchmark name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
-    XF_TEST_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/assets")
+    XF_TEST_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/data/assets")
   xf_configure_target(${name})
 endfunction()
 
