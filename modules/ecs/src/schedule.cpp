@@ -40,30 +40,28 @@ void Schedule::check_new_system(const std::string& name, const void* identity) c
   }
 }
 
-void Schedule::add_system(std::string_view stage_name, std::string system_name, SystemFn fn) {
+void Schedule::add_system_impl(std::string_view stage_name, std::string system_name, SystemFn fn,
+                               const void* identity) {
   Stage& s = find_stage(stage_name);
-  check_new_system(system_name, nullptr);
+  check_new_system(system_name, identity);
   if (!fn) throw std::invalid_argument("xf::Schedule: system '" + system_name + "' has no function");
-  s.systems.push_back(System{std::move(system_name), std::move(fn), nullptr});
+  s.systems.push_back(System{std::move(system_name), std::move(fn), identity});
+}
+
+void Schedule::add_render_system_impl(std::string system_name, RenderSystemFn fn, const void* identity) {
+  check_new_system(system_name, identity);
+  if (!fn) throw std::invalid_argument("xf::Schedule: render system '" + system_name + "' has no function");
+  render_systems_.push_back(RenderSystem{std::move(system_name), std::move(fn), identity});
 }
 
 void Schedule::add_system(std::string_view stage_name, std::string system_name, void (*fn)(World&)) {
-  Stage& s = find_stage(stage_name);
-  check_new_system(system_name, reinterpret_cast<const void*>(fn));
-  if (fn == nullptr) throw std::invalid_argument("xf::Schedule: system '" + system_name + "' has no function");
-  s.systems.push_back(System{std::move(system_name), SystemFn(fn), reinterpret_cast<const void*>(fn)});
-}
-
-void Schedule::add_render_system(std::string system_name, RenderSystemFn fn) {
-  check_new_system(system_name, nullptr);
-  if (!fn) throw std::invalid_argument("xf::Schedule: render system '" + system_name + "' has no function");
-  render_systems_.push_back(RenderSystem{std::move(system_name), std::move(fn), nullptr});
+  add_system_impl(stage_name, std::move(system_name), fn ? SystemFn(fn) : SystemFn(),
+                  reinterpret_cast<const void*>(fn));
 }
 
 void Schedule::add_render_system(std::string system_name, void (*fn)(const World&)) {
-  check_new_system(system_name, reinterpret_cast<const void*>(fn));
-  if (fn == nullptr) throw std::invalid_argument("xf::Schedule: render system '" + system_name + "' has no function");
-  render_systems_.push_back(RenderSystem{std::move(system_name), RenderSystemFn(fn), reinterpret_cast<const void*>(fn)});
+  add_render_system_impl(std::move(system_name), fn ? RenderSystemFn(fn) : RenderSystemFn(),
+                         reinterpret_cast<const void*>(fn));
 }
 
 void Schedule::insert_stage(std::string_view existing, std::string name, int offset) {

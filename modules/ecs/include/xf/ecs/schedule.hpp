@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace xf {
@@ -35,10 +36,20 @@ class Schedule {
 
   // Errors (std::invalid_argument / std::logic_error): unknown stage, a system name or function
   // already registered, a simulation system in `render` or a render system elsewhere.
-  void add_system(std::string_view stage_name, std::string system_name, SystemFn fn);
+  // Plain functions are identified by address, so the same function cannot be added twice under
+  // two names; callables (lambdas, std::function) by name only.
   void add_system(std::string_view stage_name, std::string system_name, void (*fn)(World&));
-  void add_render_system(std::string system_name, RenderSystemFn fn);
+  template <class F>
+    requires(!std::is_pointer_v<std::decay_t<F>> && std::is_invocable_v<F&, World&>)
+  void add_system(std::string_view stage_name, std::string system_name, F&& fn) {
+    add_system_impl(stage_name, std::move(system_name), SystemFn(std::forward<F>(fn)), nullptr);
+  }
   void add_render_system(std::string system_name, void (*fn)(const World&));
+  template <class F>
+    requires(!std::is_pointer_v<std::decay_t<F>> && std::is_invocable_v<F&, const World&>)
+  void add_render_system(std::string system_name, F&& fn) {
+    add_render_system_impl(std::move(system_name), RenderSystemFn(std::forward<F>(fn)), nullptr);
+  }
   void add_stage_before(std::string_view existing, std::string name);
   void add_stage_after(std::string_view existing, std::string name);
 
@@ -60,6 +71,8 @@ class Schedule {
     std::string name;
     std::vector<System> systems;
   };
+  void add_system_impl(std::string_view stage_name, std::string system_name, SystemFn fn, const void* identity);
+  void add_render_system_impl(std::string system_name, RenderSystemFn fn, const void* identity);
   Stage& find_stage(std::string_view name);
   void check_new_system(const std::string& name, const void* identity) const;
   void insert_stage(std::string_view existing, std::string name, int offset);

@@ -65,9 +65,11 @@ class World {
   template <class T>
   Storage<T>& register_component(std::string name, Persistence persistence = Persistence::state) {
     static_assert(std::is_move_constructible_v<T>, "components must be movable");
-    if (persistence == Persistence::state) {
-      static_assert(Reflected<T> || !std::is_class_v<T>,
-                    "a state component lists its fields: constexpr auto xf_fields(const T*)");
+    if constexpr (!Reflected<T> && std::is_class_v<T>) {
+      if (persistence == Persistence::state)
+        throw std::logic_error("xf::World: state component '" + name +
+                               "' has no field listing (constexpr auto xf_fields(const T*)); list its fields or "
+                               "register it as Persistence::transient");
     }
     const std::uint32_t id = detail::type_id<T>();
     if (id < storages_.size() && storages_[id]) throw std::logic_error("xf::World: component '" + name + "' registered twice");
@@ -172,7 +174,8 @@ class World {
       return holder.value;
     }
     if (persistence == Persistence::state) {
-      static_assert(Reflected<T> || !std::is_class_v<T> || true);
+      if constexpr (!Reflected<T> && std::is_class_v<T>)
+        throw std::logic_error("xf::World: state resource '" + name + "' has no field listing (xf_fields)");
       check_unique_name(name);
     }
     auto holder = std::make_unique<ResourceHolder<T>>(std::move(name), std::move(value), persistence == Persistence::state);
