@@ -49,8 +49,11 @@ class WriteArchive {
   static constexpr bool reading = false;
   explicit WriteArchive(std::vector<std::byte>& out) : out_(out) {}
   void raw(const void* p, std::size_t n) {
-    const auto* b = static_cast<const std::byte*>(p);
-    out_.insert(out_.end(), b, b + n);
+    if (n == 0) return;
+    // resize + memcpy rather than insert(): GCC 12 reports a false -Wstringop-overflow on the latter.
+    const std::size_t at = out_.size();
+    out_.resize(at + n);
+    std::memcpy(out_.data() + at, p, n);
   }
 
  private:

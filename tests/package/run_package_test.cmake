@@ -1,0 +1,15 @@
+# Script mode: install, configure the consumer against the install prefix, build, run.
+file(REMOVE_RECURSE ${XF_WORK_DIR})
+set(prefix ${XF_WORK_DIR}/prefix)
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "package test step failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+endfunction()
+step(${CMAKE_COMMAND} --install ${XF_BINARY_DIR} --prefix ${prefix})
+step(${CMAKE_COMMAND} -S ${XF_CONSUMER_SOURCE} -B ${XF_WORK_DIR}/consumer-build -DCMAKE_PREFIX_PATH=${prefix}
+     -DCMAKE_BUILD_TYPE=Release)
+step(${CMAKE_COMMAND} --build ${XF_WORK_DIR}/consumer-build -j2)
+step(${XF_WORK_DIR}/consumer-build/consumer)
+message(STATUS "package test: consumer built against the installed ExtremeFace and ran")
