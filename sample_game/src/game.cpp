@@ -1,0 +1,109 @@
+#include "game.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <components/emotion.hpp>
+#include <xf/assets/loader.hpp>
+
+namespace game {
+
+namespace {
+
+struct RosterEntry {
+  const char* name;
+  Temperament temperament;  // fearfulness, humour, sensitivity, temper
+};
+// The regulars at the inn: each one's temperament makes them the one who sweats, laughs till they
+// cry, flushes with anger, or weeps.
+constexpr RosterEntry roster[] = {
+    {"Ada", {0.95f, 0.40f, 0.50f, 0.30f}},  {"Bram", {0.30f, 0.95f, 0.40f, 0.30f}},
+    {"Cleo", {0.40f, 0.30f, 0.40f, 0.95f}}, {"Dario", {0.50f, 0.50f, 0.95f, 0.20f}},
+    {"Edda", {0.70f, 0.70f, 0.50f, 0.50f}}, {"Finn", {0.20f, 0.60f, 0.80f, 0.60f}},
+    {"Greta", {0.60f, 0.20f, 0.70f, 0.80f}}, {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}},
+};
+constexpr float seat_spacing_m = 0.4f;
+
+}  // namespace
+
+std::unique_ptr<GameSession> create_session(const GameOptions& options, std::string& error) {
+  if (options.npc_count == 0 || options.npc_count > std::size(roster)) {
+    error = "npc count must be 1.." + std::to_string(std::size(roster));
+    return nullptr;
+  }
+  if (options.ticks_per_second < 10 || options.ticks_per_second > 1000) {
+    error = "ticks per second must be 10..1000";
+    return nullptr;
+  }
+  std::vector<ScriptedAction> script;
+  ScriptError script_error;
+  if (!parse_script(options.script, script, script_error)) {
+    error = "script line " + std::to_string(script_error.line) + ": " + script_error.message;
+    return nullptr;
+  }
+  for (const ScriptedAction& a : script)
+    if (a.seat >= options.npc_count) {
+      error = "script names seat " + std::to_string(a.seat) + " but only " + std::to_string(options.npc_count) +
+              " NPCs are seated";
+      return nullptr;
+    }
+
+  auto session = std::make_unique<GameSession>();
+  xf::ExtremeFaceConfig config;
+  config.seed = options.seed;
+  config.clock = xf::FixedClock::with_rate(options.ticks_per_second);
+  xf::install_extreme_face(session->world, session->schedule, config);
+  install_game(session->world, session->schedule);
+
+  xf::LoadResult head = xf::load_face(options.head);
+  if (!head.face) {
+    error = "cannot load the head " + options.head.string() + ": " + head.error->code + ": " + head.error->message +
+            (head.error->json_pointer.empty() ? "" : " at " + head.error->json_pointer);
+    return nullptr;
+  }
+  session->warnings = head.warnings;
+  session->mesh = xf::add_face_mesh(session->world, head.face);
+
+  for (std::uint32_t seat = 0; seat < options.npc_count; ++seat) {
+    xf::CharacterOptions character;
+    const float x = (static_cast<float>(seat) - 0.5f * static_cast<float>(options.npc_count - 1)) * seat_spacing_m;
+    character.face_to_world = glm::mat4(1.0f);
+    character.face_to_world[3] = glm::vec4(x, 0.0f, 0.0f, 1.0f);
+    const xf::Entity npc = xf::spawn_character(session->world, session->mesh, character);
+    session->world.add<Npc>(npc, Npc{roster[seat].name, seat, roster[seat].temperament});
+    session->npcs.push_back(npc);
+  }
+  queue_script(session->world, script, xf::clock(session->world).tick_ns);
+  return session;
+}
+
+void advance(GameSession& session, double seconds) {
+  const auto& clk = xf::clock(session.world);
+  const auto ticks = static_cast<std::int64_t>(std::llround(seconds * 1e9 / static_cast<double>(clk.tick_ns)));
+  for (std::int64_t i = 0; i < ticks; ++i) xf::run_frame(session.world, session.schedule, clk.tick_ns);
+}
+
+std::string report_json(const GameSession& session) {
+  const xf::World& w = session.world;
+  const auto& clk = xf::clock(w);
+  std::ostringstream out;
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(w.hash_state()));
+  out << "{\n  \"tick\": " << clk.tick << ",\n  \"seconds\": " << clk.seconds() << ",\n  \"state_hash\": \"" << hash
+      << "\",\n  \"npcs\": [";
+  for (std::size_t i = 0; i < session.npcs.size(); ++i) {
+    const xf::Entity e = session.npcs[i];
+    const Npc& npc = w.get<Npc>(e);
+    const xf::Emotion& emotion = w.get<xf::Emotion>(e);
+    out << (i ? "," : "") << "\n    {\"name\": \"" << npc.name << "\", \"seat\": " << npc.seat << ", \"emotion\": {";
+    for (std::size_t k = 0; k < xf::emotion_count; ++k)
+      out << (k ? ", " : "") << "\"" << xf::emotion_name(static_cast<xf::EmotionKind>(k))
+          << "\": " << std::round(emotion.intensity[k] * 1000.0f) / 1000.0f;
+    out << "}}";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+}  // namespace game

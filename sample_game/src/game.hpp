@@ -1,0 +1,43 @@
+#pragma once
+// A game session: the world, its schedule, the NPCs at the inn, and the conversation being played.
+// Used by the game executable (headless and windowed) and by the integration tests.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <xf/plugin/extreme_face.hpp>
+
+#include "conversation.hpp"
+#include "npc.hpp"
+
+namespace game {
+
+struct GameOptions {
+  std::uint64_t seed = 1;
+  std::uint32_t ticks_per_second = 60;
+  std::uint32_t npc_count = 4;                 // 1..8; seats 0.. get the roster below in order
+  std::filesystem::path head = std::filesystem::path(XF_GAME_ASSETS_DIR) / "ict-facekit" / "ICTFaceModel_57targets_sparse.glb";
+  std::string script = std::string(default_script());
+};
+
+struct GameSession {
+  xf::World world;
+  xf::Schedule schedule;
+  std::vector<xf::Entity> npcs;                // by seat
+  xf::FaceMeshId mesh = xf::invalid_face_mesh;
+  std::vector<std::string> warnings;
+};
+
+// Builds the session; on failure returns null and says why in `error` (bad script line, head that
+// will not load, ...).
+std::unique_ptr<GameSession> create_session(const GameOptions& options, std::string& error);
+
+// Runs whole fixed ticks for `seconds` of game time (frames of one tick each).
+void advance(GameSession& session, double seconds);
+
+// One JSON document: tick, time, state hash, and per NPC what they feel and what their body does.
+std::string report_json(const GameSession& session);
+
+}  // namespace game

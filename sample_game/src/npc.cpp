@@ -1,0 +1,124 @@
+#include "npc.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <xf/ecs/clock.hpp>
+#include <xf/ecs/schedule.hpp>
+
+namespace game {
+
+const char* action_name(PlayerAction a) {
+  switch (a) {
+    case PlayerAction::talk: return "talk";
+    case PlayerAction::scare: return "scare";
+    case PlayerAction::amuse: return "amuse";
+    case PlayerAction::insult: return "insult";
+    case PlayerAction::bad_news: return "bad_news";
+    case PlayerAction::comfort: return "comfort";
+  }
+  return "?";
+}
+
+bool parse_action(const std::string& text, PlayerAction& out) {
+  for (auto a : {PlayerAction::talk, PlayerAction::scare, PlayerAction::amuse, PlayerAction::insult,
+                 PlayerAction::bad_news, PlayerAction::comfort})
+    if (text == action_name(a)) {
+      out = a;
+      return true;
+    }
+  return false;
+}
+
+void queue_action(xf::World& world, PlayerEvent event) {
+  auto& events = world.resource<PlayerEvents>();
+  if (!std::isfinite(event.strength)) event.strength = 0.0f;
+  event.strength = std::clamp(event.strength, 0.0f, 2.0f);
+  const auto at = std::upper_bound(events.pending.begin(), events.pending.end(), event,
+                                   [](const PlayerEvent& a, const PlayerEvent& b) { return a.tick < b.tick; });
+  events.pending.insert(at, event);
+}
+
+std::array<float, xf::emotion_count> appraise(PlayerAction action, float strength, const Temperament& t) {
+  using xf::EmotionKind;
+  std::array<float, xf::emotion_count> d{};
+  auto at = [&](EmotionKind k) -> float& { return d[static_cast<std::size_t>(k)]; };
+  switch (action) {
+    case PlayerAction::talk:  // small talk: a little pleasure, takes the edge off fear and anger
+      at(EmotionKind::happiness) = 0.10f * (0.5f + t.humour);
+      at(EmotionKind::fear) = -0.10f;
+      at(EmotionKind::anger) = -0.10f;
+      break;
+    case PlayerAction::scare:
+      at(EmotionKind::fear) = 0.35f + 0.45f * t.fearfulness;
+      at(EmotionKind::surprise) = 0.6f;
+      at(EmotionKind::happiness) = -0.3f;
+      break;
+    case PlayerAction::amuse:  // repeated jokes build up to laughing until crying
+      at(EmotionKind::happiness) = 0.20f + 0.35f * t.humour;
+      at(EmotionKind::sadness) = -0.1f;
+      at(EmotionKind::anger) = -0.15f;
+      break;
+    case PlayerAction::insult:
+      at(EmotionKind::anger) = 0.30f + 0.50f * t.temper;
+      at(EmotionKind::embarrassment) = 0.25f * t.sensitivity;
+      at(EmotionKind::sadness) = 0.15f * t.sensitivity;
+      at(EmotionKind::happiness) = -0.4f;
+      break;
+    case PlayerAction::bad_news:
+      at(EmotionKind::sadness) = 0.35f + 0.50f * t.sensitivity;
+      at(EmotionKind::happiness) = -0.5f;
+      break;
+    case PlayerAction::comfort:
+      at(EmotionKind::sadness) = -0.25f;
+      at(EmotionKind::fear) = -0.25f;
+      at(EmotionKind::anger) = -0.2f;
+      at(EmotionKind::happiness) = 0.05f;
+      break;
+  }
+  for (float& x : d) x *= strength;
+  return d;
+}
+
+void npc_appraisal_system(xf::World& world) {
+  const auto& clk = xf::clock(world);
+  auto& events = world.resource<PlayerEvents>();
+  const auto& decay = world.resource<EmotionDecay>();
+
+  // Events due this tick, in queue order; NPCs are found by seat in the view's (stable) order.
+  std::size_t due = 0;
+  while (due < events.pending.size() && events.pending[due].tick <= clk.tick) ++due;
+  if (due > 0) {
+    world.view<const Npc, xf::Emotion>().each([&](const Npc& npc, xf::Emotion& emotion) {
+      for (std::size_t i = 0; i < due; ++i) {
+        const PlayerEvent& ev = events.pending[i];
+        if (ev.npc_seat != npc.seat) continue;
+        const auto impulse = appraise(ev.action, ev.strength, npc.temperament);
+        for (std::size_t k = 0; k < xf::emotion_count; ++k)
+          emotion.intensity[k] = std::clamp(emotion.intensity[k] + impulse[k], 0.0f, 1.0f);
+      }
+    });
+    events.pending.erase(events.pending.begin(), events.pending.begin() + static_cast<std::ptrdiff_t>(due));
+    events.handled += due;
+  }
+
+  // Fade: exact exponential decay per tick, so the curve does not depend on the tick length.
+  const float dt = clk.dt();
+  std::array<float, xf::emotion_count> keep{};
+  for (std::size_t k = 0; k < xf::emotion_count; ++k) keep[k] = std::exp(-dt / decay.time_constant_s[k]);
+  world.view<const Npc, xf::Emotion>().each([&](const Npc&, xf::Emotion& emotion) {
+    for (std::size_t k = 0; k < xf::emotion_count; ++k) {
+      emotion.intensity[k] *= keep[k];
+      if (emotion.intensity[k] < 1e-4f) emotion.intensity[k] = 0.0f;  // settle to exact calm
+    }
+  });
+}
+
+void install_game(xf::World& world, xf::Schedule& schedule) {
+  world.register_component<Npc>("game.Npc");
+  world.set_resource<PlayerEvents>("game.player_events", {}, xf::Persistence::state);
+  world.set_resource<EmotionDecay>("game.emotion_decay", {}, xf::Persistence::state);
+  schedule.add_system(xf::stage::gameplay, "game.npc_appraisal", &npc_appraisal_system);
+}
+
+}  // namespace game
