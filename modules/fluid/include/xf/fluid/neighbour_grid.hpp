@@ -1,0 +1,61 @@
+#pragma once
+// Uniform neighbour grid built by a counting sort (no hash-map iteration order anywhere).
+//
+// Cells are cubes of side `cell` (= the SPH support radius h), addressed by integer coordinates
+// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= 2n buckets as
+//     bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B,
+// so the three cells cx−1, cx, cx+1 of one row are three *consecutive* buckets: after the counting
+// sort the candidates of a whole row are one contiguous range of the sorted arrays, and a particle's
+// 27-cell neighbourhood is at most 9 ranges (a few more where a row wraps around the table). Rows of
+// different (cy, cz) may share buckets (it is a hash); overlapping ranges are merged, so a candidate
+// is never visited twice, and candidates from far cells fail the distance test. Unlike a dense
+// bounding-box grid, memory is O(n) however far the particles spread (drops falling off a face).
+//
+// The sort is stable (particles keep their input order inside a bucket), so the sorted order and
+// every range are functions of the positions alone.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace xf::fluid {
+
+struct IndexRange {
+  std::uint32_t begin = 0, end = 0;  // [begin, end) in sorted order
+};
+
+class NeighbourGrid {
+ public:
+  static constexpr std::size_t max_ranges = 18;
+
+  // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
+  void build(const float* x, const float* y, const float* z, std::size_t n, float cell);
+
+  [[nodiscard]] std::size_t size() const { return order_.size(); }
+  // order()[k] = input index of the particle in sorted slot k.
+  [[nodiscard]] const std::vector<std::uint32_t>& order() const { return order_; }
+  // Integer cell coordinates of sorted slot k.
+  [[nodiscard]] std::array<std::int32_t, 3> cell_of(std::size_t k) const { return {cx_[k], cy_[k], cz_[k]}; }
+
+  // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many.
+  std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                               std::array<IndexRange, max_ranges>& out) const;
+
+  [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
+
+ private:
+  [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const {
+    // Teschner et al. 2003 spatial-hash primes on the row coordinates only.
+    const std::uint32_t a = static_cast<std::uint32_t>(cy) * 19349663u;
+    const std::uint32_t b = static_cast<std::uint32_t>(cz) * 83492791u;
+    return (a ^ b) & mask_;
+  }
+
+  std::uint32_t mask_ = 0;
+  std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
+  std::vector<std::uint32_t> order_;
+  std::vector<std::int32_t> cx_, cy_, cz_;
+  std::vector<std::uint32_t> bucket_;  // scratch: bucket per input particle
+};
+
+}  // namespace xf::fluid

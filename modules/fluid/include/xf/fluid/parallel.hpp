@@ -1,0 +1,58 @@
+#pragma once
+// A small deterministic parallel-for. Work is cut into fixed blocks (a function of the item count
+// only, never of the thread count), every block writes only its own items' slots, and each item's
+// result is computed in a fixed order inside the item. So the results are bit-identical for any
+// number of threads and any scheduling of blocks — the property the determinism tests check.
+//
+// Threads are kept alive between calls (the SPH step calls this several times per substep, and a
+// thread start costs tens of microseconds); idle workers spin briefly, then sleep.
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace xf::fluid {
+
+class WorkerPool {
+ public:
+  // threads = total threads including the caller's; 0 or 1 runs everything on the caller.
+  explicit WorkerPool(unsigned threads = 1);
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  ~WorkerPool();
+
+  [[nodiscard]] unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1u; }
+
+  // Calls fn(begin, end) over [0, count) in blocks of `block` items. Returns when all are done.
+  void for_blocks(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
+
+ private:
+  void worker_loop();
+  void drain();
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::atomic<std::uint64_t> epoch_{0};
+  std::atomic<std::size_t> next_block_{0};
+  std::atomic<unsigned> busy_{0};
+  std::atomic<bool> stop_{false};
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  std::size_t count_ = 0, block_ = 1, blocks_ = 0;
+};
+
+// Serial fallback when no pool is given.
+inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
+                       const std::function<void(std::size_t, std::size_t)>& fn) {
+  if (pool != nullptr && pool->threads() > 1) {
+    pool->for_blocks(count, block, fn);
+    return;
+  }
+  for (std::size_t b = 0; b < count; b += block) fn(b, b + block < count ? b + block : count);
+}
+
+}  // namespace xf::fluid

@@ -1,0 +1,135 @@
+#pragma once
+// The SPH step of Müller, Charypar & Gross 2003 as seed 000 writes it (its eqs. 2, 10, 11, 13 with
+// the typos fixed: ρ_j where P_j is printed, rest density ρ0), plus Akinci 2013 cohesion, on float
+// structure-of-arrays. Readable top to bottom, one pass per stage of the method:
+//
+//   1. neighbours  — counting-sort the particles into the grid (NeighbourGrid), copy them into
+//                    sorted order, and build each particle's compact neighbour list (r < h) ...
+//   2. density     — ... in the same pass: ρ_i = Σ_j m W_poly6(r_ij) (self included), then the
+//                    equation of state p_i = k (ρ_i − ρ0) (eq. 11), negative pressure clamped to 0
+//                    (a free surface is density-deficient; letting it pull produces the tensile
+//                    instability and clumping; cohesion provides the attraction instead);
+//   3. non-pressure forces — viscosity (eq. 13 in Müller's symmetric form μ Σ m (v_j − v_i)/ρ_j ∇²W)
+//                    and cohesion (Akinci 2013: −γ m_i m_j K_ij C(r) r̂, K_ij = 2ρ0/(ρ_i+ρ_j));
+//   4. pressure    — f_i = −Σ_j m (p_i + p_j)/(2ρ_j) ∇W_spiky (eq. 10), a_i = f_i / ρ_i;
+//   5. integrate   — left to the caller (a dam-break box, or the face's surface constraint), which
+//                    gets the accelerations back in its own particle order. integrate_in_box() is
+//                    the plain symplectic-Euler version for free fluid in a box.
+//
+// Momentum: divided by ρ_i, the pressure and viscosity terms become m²(p_i+p_j)/(2ρ_iρ_j)∇W and
+// μm²(v_j−v_i)/(ρ_iρ_j)∇²W — symmetric in i and j — so pairwise forces cancel exactly in exact
+// arithmetic (the tests check the sum to float round-off).
+//
+// Determinism: each particle's sums run over its neighbour list in a fixed order (grid order) and
+// are written only to its own slot, so 1 and 2 threads give bit-identical results.
+//
+// Stability (what stable_substep() returns): the explicit step meets
+//   Δt ≤ 0.4 h / (c + v_max)   (CFL, c = sqrt(k) the speed of sound of p = k(ρ − ρ0)),
+//   Δt ≤ 0.125 h² ρ0 / μ       (explicit viscosity),
+//   Δt ≤ 0.25 sqrt(h / a_max)  (force criterion, Monaghan 1992) when an acceleration cap is set.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "xf/fluid/kernels.hpp"
+#include "xf/fluid/neighbour_grid.hpp"
+#include "xf/fluid/parallel.hpp"
+
+namespace xf::fluid {
+
+struct SphParams {
+  float support_radius = 0.02f;    // h, metres
+  float rest_density = 1000.0f;    // ρ0, kg/m³ (water)
+  float stiffness = 100.0f;        // k in p = k(ρ − ρ0), m²/s² (= c², c the speed of sound)
+  float viscosity = 0.1f;          // μ of Müller's force density, Pa·s-like
+  float cohesion = 0.0f;           // γ of Akinci 2013 (0 = off), 1/s²-like
+  float particle_mass = 0.001f;    // kg
+  std::array<float, 3> gravity{0.0f, -9.81f, 0.0f};
+  float max_acceleration = 0.0f;   // cap on |a_SPH| (m/s²) before gravity; 0 = no cap
+  bool clamp_negative_pressure = true;
+};
+
+// Rest spacing s for which a cube lattice has density ρ0: m = ρ0 s³ (the continuum value).
+[[nodiscard]] float mass_for_spacing(float rest_density, float spacing);
+// The mass for which the poly6 density summed over an infinite cube lattice of spacing s equals ρ0
+// exactly (at h = 2s the discrete sum differs from the continuum integral by a few per cent; this
+// makes a particle block start at rest instead of popping).
+[[nodiscard]] float mass_for_lattice(float rest_density, float spacing, float support_radius);
+// Largest substep meeting the stability conditions above for speeds up to max_speed.
+[[nodiscard]] float stable_substep(const SphParams& params, float max_speed);
+
+// Input (caller's order, unchanged) and output arrays; all of length n.
+struct SphParticles {
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const float* z = nullptr;
+  const float* vx = nullptr;
+  const float* vy = nullptr;
+  const float* vz = nullptr;
+  std::size_t n = 0;
+};
+struct SphForces {
+  float* ax = nullptr;  // total acceleration: SPH (capped) + gravity
+  float* ay = nullptr;
+  float* az = nullptr;
+  float* density = nullptr;
+  float* pressure = nullptr;
+};
+
+class SphSolver {
+ public:
+  explicit SphSolver(const SphParams& params = {});
+  void set_params(const SphParams& params);
+  [[nodiscard]] const SphParams& params() const { return params_; }
+  [[nodiscard]] const Kernels& kernels() const { return kernels_; }
+
+  // Stages 1–4: neighbours, density, pressure, forces -> accelerations in the caller's order.
+  void compute(const SphParticles& in, const SphForces& out, WorkerPool* pool = nullptr);
+
+  // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
+  [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
+  [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
+
+ private:
+  static constexpr std::size_t block_size = 256;
+  struct NeighbourBlock {
+    std::vector<std::uint32_t> data;  // capacity; `used` entries are valid
+    std::size_t used = 0;
+  };
+  void neighbours_and_density(std::size_t begin, std::size_t end);
+  template <bool kCohesion>
+  void forces(std::size_t begin, std::size_t end, const SphForces& out);
+
+  SphParams params_;
+  Kernels kernels_;
+  NeighbourGrid grid_;
+  // Sorted-order scratch (structure of arrays).
+  std::vector<float> x_, y_, z_, vx_, vy_, vz_, rho_, inv_rho_, p_, p_over_rho_;
+  std::vector<std::uint32_t> nb_offset_, nb_count_;
+  std::vector<NeighbourBlock> blocks_;
+  std::uint64_t pairs_ = 0;
+};
+
+// Owning structure-of-arrays for free fluid (the benchmarks, tests and `dropping` sweat use it).
+struct ParticleArrays {
+  std::vector<float> x, y, z, vx, vy, vz, ax, ay, az, density, pressure;
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  void push(float px, float py, float pz);  // at rest
+  [[nodiscard]] SphParticles particles() const { return {x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), x.size()}; }
+  [[nodiscard]] SphForces forces() { return {ax.data(), ay.data(), az.data(), density.data(), pressure.data()}; }
+};
+// Fills the box [lo, hi) with a cube lattice of the given spacing (the dam-break block).
+void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> hi, float spacing);
+
+// Symplectic Euler in an axis-aligned box [lo, hi] with damped reflection at the walls (the dam
+// break's container). Non-finite values never appear: the box clamps every coordinate.
+struct Box {
+  std::array<float, 3> lo{0.0f, 0.0f, 0.0f}, hi{1.0f, 1.0f, 1.0f};
+  float restitution = 0.3f;
+};
+void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
+                      float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool = nullptr);
+
+}  // namespace xf::fluid

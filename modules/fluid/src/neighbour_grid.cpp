@@ -1,0 +1,94 @@
+#include "xf/fluid/neighbour_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xf::fluid {
+
+namespace {
+// Cell coordinate, clamped so that far-away particles (a drop that fell a long way) cannot overflow
+// the integer arithmetic; clamped particles share an edge cell and still pass the distance test.
+std::int32_t cell_coord(float v, float inv_cell) {
+  const float c = std::floor(v * inv_cell);
+  constexpr float limit = 1.0e8f;
+  return static_cast<std::int32_t>(std::clamp(c, -limit, limit));
+}
+}  // namespace
+
+void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell) {
+  std::size_t buckets = 64;
+  while (buckets < 2 * n) buckets *= 2;
+  mask_ = static_cast<std::uint32_t>(buckets - 1);
+  start_.assign(buckets + 1, 0);
+  bucket_.resize(n);
+  order_.resize(n);
+  cx_.resize(n);
+  cy_.resize(n);
+  cz_.resize(n);
+
+  const float inv_cell = 1.0f / cell;
+  // Pass 1: bucket per particle, counted.
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t ix = cell_coord(x[i], inv_cell);
+    const std::int32_t iy = cell_coord(y[i], inv_cell);
+    const std::int32_t iz = cell_coord(z[i], inv_cell);
+    const std::uint32_t b = (row(iy, iz) + static_cast<std::uint32_t>(ix)) & mask_;
+    bucket_[i] = b;
+    ++start_[b + 1];
+  }
+  // Pass 2: prefix sum -> first slot of each bucket.
+  for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
+  // Pass 3: stable placement (input order inside a bucket).
+  std::vector<std::uint32_t> cursor(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[cursor[bucket_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order_[k];
+    cx_[k] = cell_coord(x[i], inv_cell);
+    cy_[k] = cell_coord(y[i], inv_cell);
+    cz_[k] = cell_coord(z[i], inv_cell);
+  }
+}
+
+std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                                            std::array<IndexRange, max_ranges>& out) const {
+  std::size_t count = 0;
+  const std::uint32_t buckets = mask_ + 1;
+  auto add = [&](std::uint32_t first_bucket, std::uint32_t end_bucket) {  // [first, end) buckets, no wrap
+    const std::uint32_t b = start_[first_bucket], e = start_[end_bucket];
+    if (b != e) out[count++] = IndexRange{b, e};
+  };
+  for (std::int32_t dz = -1; dz <= 1; ++dz) {
+    for (std::int32_t dy = -1; dy <= 1; ++dy) {
+      const std::uint32_t first = (row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_;
+      if (first + 3u <= buckets) {
+        add(first, first + 3u);
+      } else {  // the row's three buckets wrap around the end of the table
+        add(first, buckets);
+        add(0, (first + 3u) & mask_);
+      }
+    }
+  }
+  if (count <= 1) return count;
+  // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
+  // sort: at most 18 entries, usually 9, already nearly ordered for a dense block.
+  for (std::size_t i = 1; i < count; ++i) {
+    const IndexRange r = out[i];
+    std::size_t j = i;
+    while (j > 0 && out[j - 1].begin > r.begin) {
+      out[j] = out[j - 1];
+      --j;
+    }
+    out[j] = r;
+  }
+  std::size_t merged = 0;
+  for (std::size_t i = 1; i < count; ++i) {
+    if (out[i].begin <= out[merged].end) {
+      out[merged].end = std::max(out[merged].end, out[i].end);
+    } else {
+      out[++merged] = out[i];
+    }
+  }
+  return merged + 1;
+}
+
+}  // namespace xf::fluid

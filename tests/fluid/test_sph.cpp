@@ -1,0 +1,226 @@
+// SPH step tests: the grid finds exactly the brute-force neighbours, pairwise forces conserve
+// momentum, a still puddle settles near rest density, and 1 and 2 threads agree bit for bit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "xf/fluid/sph.hpp"
+#include "xf/math/hash.hpp"
+#include "xf/math/rng.hpp"
+
+namespace {
+
+using namespace xf::fluid;
+
+ParticleArrays random_cloud(std::size_t n, float extent, std::uint64_t seed) {
+  ParticleArrays p;
+  xf::Pcg32 rng = xf::Pcg32::seeded(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.push(rng.uniform(0.0f, extent), rng.uniform(0.0f, extent), rng.uniform(0.0f, extent));
+    p.vx.back() = rng.uniform(-1.0f, 1.0f);
+    p.vy.back() = rng.uniform(-1.0f, 1.0f);
+    p.vz.back() = rng.uniform(-1.0f, 1.0f);
+  }
+  return p;
+}
+
+SphParams test_params() {
+  SphParams params;
+  params.support_radius = 0.02f;
+  params.particle_mass = mass_for_lattice(1000.0f, 0.01f, 0.02f);
+  params.stiffness = 50.0f;
+  params.viscosity = 0.2f;
+  params.gravity = {0.0f, 0.0f, 0.0f};
+  return params;
+}
+
+// Density by brute force over all pairs, in double.
+std::vector<double> brute_density(const ParticleArrays& p, const SphParams& params, std::uint64_t& pairs) {
+  const Kernels k = Kernels::make(params.support_radius);
+  std::vector<double> rho(p.size(), 0.0);
+  pairs = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      const float dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      rho[i] += params.particle_mass * double(k.poly6_w(r2));
+      if (i != j && r2 < k.h2) ++pairs;
+    }
+  return rho;
+}
+
+class GridTest : public ::testing::TestWithParam<float> {};
+
+TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
+  // Extent 0.1 m: dense; 5 m: sparse, so many rows share hash buckets and ranges must be merged.
+  ParticleArrays p = random_cloud(1500, GetParam(), 7);
+  const SphParams params = test_params();
+  SphSolver solver(params);
+  solver.compute(p.particles(), p.forces());
+  std::uint64_t pairs = 0;
+  const auto rho = brute_density(p, params, pairs);
+  EXPECT_EQ(solver.last_pair_count(), pairs);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.density[i], rho[i], 1e-4 * rho[i]) << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Extents, GridTest, ::testing::Values(0.1f, 0.4f, 5.0f));
+
+TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
+  ParticleArrays p = random_cloud(3000, 0.3f, 11);
+  NeighbourGrid grid;
+  grid.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);
+  std::vector<std::uint32_t> order = grid.order();
+  std::sort(order.begin(), order.end());
+  for (std::uint32_t i = 0; i < order.size(); ++i) ASSERT_EQ(order[i], i);
+  // Every particle's own cell is inside one of its neighbour ranges.
+  std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    const auto c = grid.cell_of(k);
+    const std::size_t n = grid.neighbour_ranges(c[0], c[1], c[2], ranges);
+    bool found = false;
+    for (std::size_t r = 0; r < n; ++r) found |= (k >= ranges[r].begin && k < ranges[r].end);
+    ASSERT_TRUE(found);
+    for (std::size_t r = 1; r < n; ++r) ASSERT_GT(ranges[r].begin, ranges[r - 1].end - 1);  // disjoint
+  }
+}
+
+void expect_momentum_conserved(const SphParams& params) {
+  ParticleArrays p = random_cloud(2000, 0.12f, 3);
+  SphSolver solver(params);
+  solver.compute(p.particles(), p.forces());
+  double sum[3] = {0, 0, 0}, mag = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sum[0] += double(p.ax[i]);
+    sum[1] += double(p.ay[i]);
+    sum[2] += double(p.az[i]);
+    mag += std::sqrt(double(p.ax[i]) * p.ax[i] + double(p.ay[i]) * p.ay[i] + double(p.az[i]) * p.az[i]);
+  }
+  ASSERT_GT(mag, 0.0);
+  for (double s : sum) EXPECT_LT(std::abs(s), 1e-5 * mag);
+}
+
+TEST(Sph, PressureForcesConserveMomentum) {
+  SphParams params = test_params();
+  params.viscosity = 0.0f;
+  params.clamp_negative_pressure = false;  // both signs of pressure
+  expect_momentum_conserved(params);
+}
+
+TEST(Sph, ViscosityForcesConserveMomentum) {
+  SphParams params = test_params();
+  params.stiffness = 0.0f;
+  params.viscosity = 1.0f;
+  expect_momentum_conserved(params);
+}
+
+TEST(Sph, CohesionForcesConserveMomentum) {
+  SphParams params = test_params();
+  params.stiffness = 0.0f;
+  params.viscosity = 0.0f;
+  params.cohesion = 5.0f;
+  expect_momentum_conserved(params);
+}
+
+TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.01f);
+  SphSolver solver(test_params());
+  solver.compute(p.particles(), p.forces());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool interior = p.x[i] > 0.03f && p.x[i] < 0.17f && p.y[i] > 0.03f && p.y[i] < 0.17f && p.z[i] > 0.03f &&
+                          p.z[i] < 0.17f;
+    if (interior) {
+      EXPECT_NEAR(p.density[i], 1000.0f, 0.5f);
+    }
+  }
+}
+
+TEST(Sph, NegativePressureIsClamped) {
+  ParticleArrays p = random_cloud(200, 0.5f, 5);  // sparse: density far below ρ0
+  SphSolver solver(test_params());
+  solver.compute(p.particles(), p.forces());
+  for (float v : p.pressure) EXPECT_EQ(v, 0.0f);
+}
+
+TEST(Sph, StillPuddleSettlesNearRestDensity) {
+  // 12×6×12 particles (spacing 1 cm) in a 12×20×12 cm box under gravity, 2 s of simulated time.
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  const float depth = 0.06f;
+  params.stiffness = 200.0f * 9.81f * depth;  // c = 10 sqrt(2 g H): hydrostatic compression ~0.5 %
+  params.viscosity = 5.0f;  // strongly damped: the test is about the settled state, not the sloshing
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.12f, depth, 0.12f}, 0.01f);
+  const Box box{{0, 0, 0}, {0.12f, 0.2f, 0.12f}, 0.0f};
+  SphSolver solver(params);
+  const float dt = stable_substep(params, 0.5f);
+  const int steps = static_cast<int>(2.0f / dt);
+  for (int s = 0; s < steps; ++s) {
+    solver.compute(p.particles(), p.forces());
+    integrate_in_box(dt, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data());
+  }
+  solver.compute(p.particles(), p.forces());
+  // Particles at least h away from the free surface and the side walls: the bulk of the puddle.
+  float top = 0.0f;
+  for (float y : p.y) top = std::max(top, y);
+  double sum = 0.0, max_speed = 0.0;
+  int count = 0;
+  float lo = 1e9f, hi = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    max_speed = std::max(max_speed, std::sqrt(double(p.vx[i]) * p.vx[i] + double(p.vy[i]) * p.vy[i] + double(p.vz[i]) * p.vz[i]));
+    const bool bulk = p.y[i] < top - 0.02f && p.x[i] > 0.02f && p.x[i] < 0.10f && p.z[i] > 0.02f && p.z[i] < 0.10f;
+    if (!bulk) continue;
+    sum += p.density[i];
+    lo = std::min(lo, p.density[i]);
+    hi = std::max(hi, p.density[i]);
+    ++count;
+  }
+  ASSERT_GT(count, 50);
+  const double mean = sum / count;
+  // Stated band: bulk density within 0.99–1.02 ρ0 (mean) and every bulk particle within ±3 %.
+  EXPECT_GT(mean, 990.0);
+  EXPECT_LT(mean, 1020.0);
+  EXPECT_GT(lo, 970.0f);
+  EXPECT_LT(hi, 1030.0f);
+  EXPECT_LT(max_speed, 0.05);  // settled
+}
+
+std::uint64_t hash_arrays(const ParticleArrays& p) {
+  xf::Hasher64 h;
+  for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.density})
+    h.bytes(v->data(), v->size() * sizeof(float));
+  return h.finish();
+}
+
+TEST(Sph, TwoThreadsAreBitIdenticalToOne) {
+  auto run = [](unsigned threads) {
+    SphParams params = test_params();
+    params.gravity = {0.0f, -9.81f, 0.0f};
+    params.cohesion = 1.0f;
+    ParticleArrays p;
+    add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+    const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+    SphSolver solver(params);
+    WorkerPool pool(threads);
+    for (int s = 0; s < 60; ++s) {
+      solver.compute(p.particles(), p.forces(), &pool);
+      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(),
+                       p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(), &pool);
+    }
+    return hash_arrays(p);
+  };
+  EXPECT_EQ(run(1), run(2));
+}
+
+TEST(Sph, StableSubstepMeetsTheCflCondition) {
+  SphParams params = test_params();
+  params.stiffness = 100.0f;  // c = 10 m/s
+  params.viscosity = 0.0f;
+  EXPECT_FLOAT_EQ(stable_substep(params, 0.0f), 0.4f * 0.02f / 10.0f);
+  EXPECT_LT(stable_substep(params, 5.0f), stable_substep(params, 0.0f));
+}
+
+}  // namespace
