@@ -1,0 +1,21 @@
+# xf::render — the OpenGL 3.3 core renderer: GLFW window/context (visible or invisible under Xvfb),
+# libepoxy for GL entry points, face/eye/teeth/lash/tear-film materials, droplet impostors, texture
+# sweat, camera presets, three-point lights, MSAA, gamma-correct output, PNG readback (stb).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XF_EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(XF_GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(XF_STB REQUIRED IMPORTED_TARGET stb)
+
+xf_add_library(render
+  SOURCES src/context.cpp src/renderer.cpp src/shaders.cpp src/gl_util.cpp src/image.cpp src/camera.cpp
+          src/face_frame.cpp src/sweat_texture.cpp src/materials.cpp src/lights.cpp
+  DEPS xf::components xf::math glm::glm PkgConfig::XF_GLFW PkgConfig::XF_EPOXY)
+# stb is header-only for us: image.cpp compiles stb_image(_write) with *_STATIC, so its symbols never
+# clash with the copy xf::assets compiles for tinygltf.
+target_include_directories(xf_render PRIVATE ${XF_STB_INCLUDE_DIRS})
+# FaceMesh (xf/assets/face_mesh.hpp) is the input; link xf::assets when it exists, else its headers.
+if(TARGET xf::assets)
+  target_link_libraries(xf_render PUBLIC xf::assets)
+else()
+  target_include_directories(xf_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/modules/assets/include>)
+endif()

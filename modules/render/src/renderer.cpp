@@ -1,0 +1,595 @@
+#include "xf/render/renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "gl_util.hpp"
+#include "shaders.hpp"
+#include "xf/render/error.hpp"
+#include "xf/render/materials.hpp"
+
+namespace xf::render {
+namespace {
+
+enum Attribute : GLuint { a_position = 0, a_normal, a_base_albedo, a_skin_albedo, a_wetness, a_sweat_uv, a_sweat_zone };
+
+glm::vec3 srgb_to_linear(glm::vec3 c) {
+  const auto f = [](float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); };
+  return {f(c.r), f(c.g), f(c.b)};
+}
+
+struct DrawGroup {
+  SurfaceKind kind = SurfaceKind::skin;
+  GLsizei first_index = 0;  // in indices
+  GLsizei index_count = 0;
+};
+
+// One mesh on the GPU: static attributes (material albedo, sweat coordinates and zone) uploaded
+// once, dynamic ones (positions, normals, skin colour, wetness) streamed each frame.
+struct GpuMesh {
+  GLuint vao = 0;
+  GLuint ebo = 0;
+  std::array<GLuint, 7> vbo{};
+  std::size_t vertex_count = 0;
+  std::size_t triangle_count = 0;
+  std::vector<DrawGroup> groups;
+  FaceFrame frame;
+};
+
+void upload(GLuint buffer, const void* data, std::size_t bytes, GLenum usage) {
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), data, usage);
+}
+
+void attribute(GLuint location, GLuint buffer, GLint components) {
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  glEnableVertexAttribArray(location);
+  glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+}
+
+// Which surface each triangle is: from its primitive (name + class) where the mesh lists
+// primitives, else from triangle_materials alone.
+std::vector<SurfaceKind> triangle_kinds(const FaceMesh& mesh) {
+  std::vector<SurfaceKind> kinds(mesh.triangles.size(), SurfaceKind::skin);
+  for (std::size_t t = 0; t < kinds.size(); ++t)
+    if (t < mesh.triangle_materials.size()) kinds[t] = surface_kind_for(mesh.triangle_materials[t], "");
+  for (const FacePrimitive& p : mesh.primitives) {
+    const SurfaceKind kind = surface_kind_for(p.material, p.material_name);
+    const std::size_t end = std::min<std::size_t>(kinds.size(), std::size_t{p.first_triangle} + p.triangle_count);
+    for (std::size_t t = p.first_triangle; t < end; ++t) kinds[t] = kind;
+  }
+  return kinds;
+}
+
+// Per-vertex material albedo: the material's colour, with the pupil and a limbal ring painted on
+// each iris from its own geometry (the iris meshes carry no texture here).
+std::vector<glm::vec3> base_albedo(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds) {
+  const std::size_t nv = mesh.rest_positions.size();
+  std::vector<glm::vec3> albedo(nv, default_material(SurfaceKind::skin).albedo);
+  std::vector<SurfaceKind> vertex_kind(nv, SurfaceKind::skin);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t v : mesh.triangles[t])
+      if (v < nv) vertex_kind[v] = kinds[t];
+  for (std::size_t v = 0; v < nv; ++v) albedo[v] = default_material(vertex_kind[v]).albedo;
+  // Iris: one disc per side of the midline.
+  for (int side = 0; side < 2; ++side) {
+    glm::vec2 centre{0.0f};
+    int count = 0;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_kind[v] == SurfaceKind::iris && ((mesh.rest_positions[v].x >= 0.0f) == (side == 0)))
+        centre += glm::vec2(mesh.rest_positions[v]), ++count;
+    if (count == 0) continue;
+    centre /= static_cast<float>(count);
+    float radius = 0.0f;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_kind[v] == SurfaceKind::iris && ((mesh.rest_positions[v].x >= 0.0f) == (side == 0)))
+        radius = std::max(radius, glm::length(glm::vec2(mesh.rest_positions[v]) - centre));
+    if (radius <= 0.0f) continue;
+    const glm::vec3 iris = default_material(SurfaceKind::iris).albedo;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (vertex_kind[v] != SurfaceKind::iris || ((mesh.rest_positions[v].x >= 0.0f) != (side == 0))) continue;
+      const glm::vec2 d = glm::vec2(mesh.rest_positions[v]) - centre;
+      const float r = glm::length(d) / radius;
+      const float fibres = 0.85f + 0.15f * std::sin(std::atan2(d.y, d.x) * 23.0f);
+      glm::vec3 c = iris * fibres * (1.0f + 0.6f * (1.0f - r));
+      if (r > 0.85f) c *= 0.45f;                        // limbal ring
+      if (r < 0.38f) c = glm::vec3(0.008f, 0.008f, 0.01f);  // pupil
+      albedo[v] = c;
+    }
+  }
+  return albedo;
+}
+
+// The forehead sweat zone, 0..1 per vertex: the forehead regions where the asset names them,
+// else the skin between the brows and the hairline that faces forward.
+std::vector<float> sweat_zone(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds, const FaceFrame& frame) {
+  const std::size_t nv = mesh.rest_positions.size();
+  std::vector<float> zone(nv, 0.0f);
+  std::vector<char> skin(nv, 0);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (kinds[t] == SurfaceKind::skin)
+      for (std::uint32_t v : mesh.triangles[t])
+        if (v < nv) skin[v] = 1;
+  bool from_regions = false;
+  for (const FaceRegion& r : mesh.regions) {
+    if (r.name != region_names::forehead_left && r.name != region_names::forehead_middle && r.name != region_names::forehead_right)
+      continue;
+    for (std::size_t i = 0; i < r.vertices.size(); ++i) {
+      if (r.vertices[i] >= nv) continue;
+      zone[r.vertices[i]] = std::min(1.0f, zone[r.vertices[i]] + (i < r.weights.size() ? r.weights[i] : 1.0f));
+      from_regions = true;
+    }
+  }
+  if (from_regions) return zone;
+  const auto smooth = [](float e0, float e1, float x) {
+    const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+  };
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!skin[v]) continue;
+    const glm::vec3 p = mesh.rest_positions[v];
+    const glm::vec3 n = v < mesh.rest_normals.size() ? mesh.rest_normals[v] : glm::vec3(0, 0, 1);
+    const float hw = frame.forehead_half_width;
+    zone[v] = smooth(frame.brow_y + 0.002f, frame.brow_y + 0.008f, p.y) *
+              (1.0f - smooth(frame.hairline_y - 0.012f, frame.hairline_y + 0.004f, p.y)) *
+              (1.0f - smooth(hw * 0.95f, hw * 1.25f, std::abs(p.x - frame.centre.x))) * smooth(0.1f, 0.4f, n.z);
+  }
+  return zone;
+}
+
+GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
+  const std::size_t nv = mesh.rest_positions.size();
+  if (nv == 0 || mesh.triangles.empty()) throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has no vertices or triangles");
+  if (mesh.rest_normals.size() != nv)
+    throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has " + std::to_string(mesh.rest_normals.size()) +
+                                      " normals for " + std::to_string(nv) + " vertices");
+  for (const auto& tri : mesh.triangles)
+    for (std::uint32_t v : tri)
+      if (v >= nv) throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has a triangle index past its vertices");
+
+  GpuMesh gpu;
+  gpu.vertex_count = nv;
+  gpu.triangle_count = mesh.triangles.size();
+  gpu.frame = compute_face_frame(mesh);
+  const std::vector<SurfaceKind> kinds = triangle_kinds(mesh);
+
+  // Index buffer sorted by surface kind, so each material is one draw call; hidden shells dropped.
+  std::vector<std::uint32_t> indices;
+  indices.reserve(mesh.triangles.size() * 3);
+  for (int k = 0; k <= static_cast<int>(SurfaceKind::mouth); ++k) {
+    const auto kind = static_cast<SurfaceKind>(k);
+    DrawGroup group{kind, static_cast<GLsizei>(indices.size()), 0};
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      if (kinds[t] == kind) indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+    group.index_count = static_cast<GLsizei>(indices.size()) - group.first_index;
+    if (group.index_count > 0) gpu.groups.push_back(group);
+  }
+
+  std::vector<glm::vec2> sweat_uv(nv);
+  for (std::size_t v = 0; v < nv; ++v) sweat_uv[v] = glm::vec2(mesh.rest_positions[v]);
+  const std::vector<glm::vec3> albedo = base_albedo(mesh, kinds);
+  const std::vector<float> zone = sweat_zone(mesh, kinds, gpu.frame);
+
+  glGenVertexArrays(1, &gpu.vao);
+  glBindVertexArray(gpu.vao);
+  glGenBuffers(static_cast<GLsizei>(gpu.vbo.size()), gpu.vbo.data());
+  upload(gpu.vbo[a_position], mesh.rest_positions.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
+  attribute(a_position, gpu.vbo[a_position], 3);
+  upload(gpu.vbo[a_normal], mesh.rest_normals.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
+  attribute(a_normal, gpu.vbo[a_normal], 3);
+  upload(gpu.vbo[a_base_albedo], albedo.data(), nv * sizeof(glm::vec3), GL_STATIC_DRAW);
+  attribute(a_base_albedo, gpu.vbo[a_base_albedo], 3);
+  upload(gpu.vbo[a_skin_albedo], albedo.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
+  attribute(a_skin_albedo, gpu.vbo[a_skin_albedo], 3);
+  const std::vector<float> dry(nv, 0.0f);
+  upload(gpu.vbo[a_wetness], dry.data(), nv * sizeof(float), GL_STREAM_DRAW);
+  attribute(a_wetness, gpu.vbo[a_wetness], 1);
+  upload(gpu.vbo[a_sweat_uv], sweat_uv.data(), nv * sizeof(glm::vec2), GL_STATIC_DRAW);
+  attribute(a_sweat_uv, gpu.vbo[a_sweat_uv], 2);
+  upload(gpu.vbo[a_sweat_zone], zone.data(), nv * sizeof(float), GL_STATIC_DRAW);
+  attribute(a_sweat_zone, gpu.vbo[a_sweat_zone], 1);
+  glGenBuffers(1, &gpu.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  gl::check("uploading face mesh");
+  return gpu;
+}
+
+void destroy(GpuMesh& gpu) {
+  glDeleteBuffers(static_cast<GLsizei>(gpu.vbo.size()), gpu.vbo.data());
+  glDeleteBuffers(1, &gpu.ebo);
+  glDeleteVertexArrays(1, &gpu.vao);
+}
+
+void stream(GLuint buffer, const void* data, std::size_t bytes) {
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  // Orphan then fill: the driver need not wait for the previous frame's draw.
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+}
+
+struct Target {
+  GLuint fbo = 0, colour = 0, depth = 0;  // colour: texture or renderbuffer
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  int width = 0, height = 0, samples = 0, requested_samples = 4;
+  GLuint face_program = 0, droplet_program = 0, post_program = 0;
+  GLuint sweat_texture = 0;
+  GLuint quad_vao = 0, quad_vbo = 0, instance_vbo = 0, empty_vao = 0;
+  Target msaa, resolved, scene_copy, output;
+  std::map<const FaceMesh*, GpuMesh> meshes;
+  FrameStats stats;
+
+  void create_targets();
+  void destroy_targets();
+  GpuMesh& gpu_mesh(const FaceMesh& mesh) {
+    auto it = meshes.find(&mesh);
+    if (it == meshes.end()) it = meshes.emplace(&mesh, make_gpu_mesh(mesh)).first;
+    return it->second;
+  }
+  void set_lights(GLuint program, const LightRig& rig) const;
+  void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig, bool transparent_pass);
+  void draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj);
+};
+
+void Renderer::Impl::create_targets() {
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples = std::clamp(requested_samples, 0, max_samples);
+  if (samples == 1) samples = 0;
+  // MSAA target: linear half-float colour + depth, as renderbuffers.
+  glGenFramebuffers(1, &msaa.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo);
+  glGenRenderbuffers(1, &msaa.colour);
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa.colour);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA16F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa.colour);
+  glGenRenderbuffers(1, &msaa.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa.depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa.depth);
+  gl::check_framebuffer("MSAA target");
+  const auto texture_target = [&](Target& t, GLenum internal, GLenum type) {
+    glGenFramebuffers(1, &t.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    glGenTextures(1, &t.colour);
+    glBindTexture(GL_TEXTURE_2D, t.colour);
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal), width, height, 0, GL_RGBA, type, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.colour, 0);
+    gl::check_framebuffer("resolve target");
+  };
+  texture_target(resolved, GL_RGBA16F, GL_HALF_FLOAT);
+  texture_target(scene_copy, GL_RGBA16F, GL_HALF_FLOAT);
+  texture_target(output, GL_RGBA8, GL_UNSIGNED_BYTE);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::check("creating framebuffers");
+}
+
+void Renderer::Impl::destroy_targets() {
+  glDeleteFramebuffers(1, &msaa.fbo);
+  glDeleteRenderbuffers(1, &msaa.colour);
+  glDeleteRenderbuffers(1, &msaa.depth);
+  for (Target* t : {&resolved, &scene_copy, &output}) {
+    glDeleteFramebuffers(1, &t->fbo);
+    glDeleteTextures(1, &t->colour);
+  }
+  msaa = resolved = scene_copy = output = Target{};
+}
+
+void Renderer::Impl::set_lights(GLuint program, const LightRig& rig) const {
+  std::array<glm::vec3, 3> dirs{}, radiance{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const float len = glm::length(rig.lights[i].direction);
+    dirs[i] = len > 0.0f ? rig.lights[i].direction / len : glm::vec3(0, 0, 1);
+    radiance[i] = rig.lights[i].radiance;
+  }
+  glUniform3fv(gl::uniform(program, "u_light_dir"), 3, glm::value_ptr(dirs[0]));
+  glUniform3fv(gl::uniform(program, "u_light_radiance"), 3, glm::value_ptr(radiance[0]));
+  glUniform3fv(gl::uniform(program, "u_sky"), 1, glm::value_ptr(rig.sky));
+  glUniform3fv(gl::uniform(program, "u_ground"), 1, glm::value_ptr(rig.ground));
+}
+
+void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig,
+                               bool transparent_pass) {
+  const FaceMesh& mesh = *face.mesh;
+  GpuMesh& gpu = gpu_mesh(mesh);
+  const GLuint p = face_program;
+  glBindVertexArray(gpu.vao);
+  if (!transparent_pass) {
+    // Stream this frame's geometry and per-vertex inputs (rest pose where a span is empty).
+    const auto& positions = face.positions.empty() ? std::span<const glm::vec3>(mesh.rest_positions) : face.positions;
+    const auto& normals = face.normals.empty() ? std::span<const glm::vec3>(mesh.rest_normals) : face.normals;
+    stream(gpu.vbo[a_position], positions.data(), gpu.vertex_count * sizeof(glm::vec3));
+    stream(gpu.vbo[a_normal], normals.data(), gpu.vertex_count * sizeof(glm::vec3));
+    if (!face.skin_albedo.empty()) stream(gpu.vbo[a_skin_albedo], face.skin_albedo.data(), gpu.vertex_count * sizeof(glm::vec3));
+    if (face.wetness.empty()) {
+      glDisableVertexAttribArray(a_wetness);
+      glVertexAttrib1f(a_wetness, 0.0f);
+    } else {
+      glEnableVertexAttribArray(a_wetness);
+      stream(gpu.vbo[a_wetness], face.wetness.data(), gpu.vertex_count * sizeof(float));
+    }
+    stats.triangles += gpu.triangle_count;
+  }
+  glUniformMatrix4fv(gl::uniform(p, "u_model"), 1, GL_FALSE, glm::value_ptr(face.face_to_world));
+  const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(face.face_to_world)));
+  glUniformMatrix3fv(gl::uniform(p, "u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
+  glUniformMatrix4fv(gl::uniform(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
+  glUniform3fv(gl::uniform(p, "u_eye"), 1, glm::value_ptr(eye));
+  const glm::vec3 face_x = glm::normalize(glm::mat3(face.face_to_world) * glm::vec3(1, 0, 0));
+  glUniform3fv(gl::uniform(p, "u_face_x"), 1, glm::value_ptr(face_x));
+  glUniform1i(gl::uniform(p, "u_has_skin_albedo"), face.skin_albedo.empty() ? 0 : 1);
+
+  // Texture sweat: bead map coverage and the sliding decals at this time.
+  const TextureSweat& sweat = face.texture_sweat;
+  const float intensity = std::isfinite(sweat.intensity) ? std::clamp(sweat.intensity, 0.0f, 1.0f) : 0.0f;
+  const std::vector<SweatDecal> decals = sweat_decals(sweat, gpu.frame);
+  std::array<glm::vec4, shaders::max_decals> decal_data{};
+  std::array<float, shaders::max_decals> decal_fade{};
+  const std::size_t decal_count = std::min<std::size_t>(decals.size(), shaders::max_decals);
+  for (std::size_t i = 0; i < decal_count; ++i) {
+    decal_data[i] = {decals[i].head, decals[i].tail.y, decals[i].radius};
+    decal_fade[i] = decals[i].fade;
+  }
+  if (!transparent_pass) stats.sweat_decals += decal_count;
+  glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
+  glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
+  glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
+  glUniform1f(gl::uniform(p, "u_sweat_tile"), 0.03f);
+  glUniform1i(gl::uniform(p, "u_decal_count"), static_cast<GLint>(decal_count));
+  glUniform4fv(gl::uniform(p, "u_decals"), shaders::max_decals, glm::value_ptr(decal_data[0]));
+  glUniform1fv(gl::uniform(p, "u_decal_fade"), shaders::max_decals, decal_fade.data());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, sweat_texture);
+  glUniform1i(gl::uniform(p, "u_sweat_map"), 0);
+  set_lights(p, rig);
+
+  const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
+  const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
+  for (const DrawGroup& g : gpu.groups) {
+    const bool transparent = g.kind == SurfaceKind::tear_film;
+    if (transparent != transparent_pass) continue;
+    SurfaceMaterial m = default_material(g.kind);
+    float inflate = 0.0f;
+    if (g.kind == SurfaceKind::skin) {
+      const SkinSpecular s = skin_specular(oil);
+      m.roughness = s.roughness;
+      m.specular = s.scale;
+    } else if (g.kind == SurfaceKind::tear_film) {
+      // A brimming eye: the film swells (up to ~0.6 mm proud of the lid margin) and turns glassy.
+      m.opacity = m.opacity + 0.45f * tear;
+      m.reflection = m.reflection + 0.5f * tear;
+      inflate = 0.0006f * tear;
+    }
+    glUniform1i(gl::uniform(p, "u_kind"), static_cast<GLint>(g.kind));
+    glUniform3fv(gl::uniform(p, "u_wrap"), 1, glm::value_ptr(m.wrap));
+    glUniform1f(gl::uniform(p, "u_roughness"), m.roughness);
+    glUniform1f(gl::uniform(p, "u_specular"), m.specular);
+    glUniform1f(gl::uniform(p, "u_f0"), m.f0);
+    glUniform1f(gl::uniform(p, "u_reflection"), m.reflection);
+    glUniform1f(gl::uniform(p, "u_opacity"), m.opacity);
+    glUniform1f(gl::uniform(p, "u_inflate"), inflate);
+    glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(static_cast<std::uintptr_t>(g.first_index) * sizeof(std::uint32_t)));
+  }
+  glBindVertexArray(0);
+}
+
+void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj) {
+  std::vector<glm::vec4> spheres;
+  spheres.reserve(frame.droplets.size());
+  for (const Droplet& d : frame.droplets) {
+    if (!std::isfinite(d.position.x) || !std::isfinite(d.position.y) || !std::isfinite(d.position.z)) continue;
+    if (!(d.radius > 0.0f) || !std::isfinite(d.radius)) continue;
+    spheres.emplace_back(d.position, d.radius);
+  }
+  stats.droplets = spheres.size();
+  if (spheres.empty()) return;
+  // The droplets refract what is behind them: resolve the frame so far into the scene copy.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scene_copy.fbo);
+  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo);
+
+  const GLuint p = droplet_program;
+  glUseProgram(p);
+  glUniformMatrix4fv(gl::uniform(p, "u_view"), 1, GL_FALSE, glm::value_ptr(view));
+  glUniformMatrix4fv(gl::uniform(p, "u_proj"), 1, GL_FALSE, glm::value_ptr(proj));
+  const glm::mat3 view_to_world = glm::transpose(glm::mat3(view));
+  glUniformMatrix3fv(gl::uniform(p, "u_view_to_world"), 1, GL_FALSE, glm::value_ptr(view_to_world));
+  glUniform2f(gl::uniform(p, "u_viewport"), static_cast<float>(width), static_cast<float>(height));
+  const glm::vec3 top = srgb_to_linear(frame.background_top), bottom = srgb_to_linear(frame.background_bottom);
+  glUniform3fv(gl::uniform(p, "u_bg_top"), 1, glm::value_ptr(top));
+  glUniform3fv(gl::uniform(p, "u_bg_bottom"), 1, glm::value_ptr(bottom));
+  set_lights(p, frame.lights);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, scene_copy.colour);
+  glUniform1i(gl::uniform(p, "u_scene"), 0);
+  glBindVertexArray(quad_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.size() * sizeof(glm::vec4)), spheres.data(), GL_STREAM_DRAW);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(spheres.size()));
+  glBindVertexArray(0);
+}
+
+Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (epoxy_gl_version() < 33) throw RenderError("no_gl33", "xf::render::Renderer needs a current OpenGL 3.3 core context (create a GlContext first)");
+  if (options.width <= 0 || options.height <= 0 || options.width > 16384 || options.height > 16384)
+    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " + std::to_string(options.width) + "x" +
+                                      std::to_string(options.height));
+  Impl& s = *impl_;
+  s.width = options.width;
+  s.height = options.height;
+  s.requested_samples = options.msaa_samples;
+  s.face_program = gl::make_program("face", shaders::face_vertex, shaders::face_fragment);
+  s.droplet_program = gl::make_program("droplet", shaders::droplet_vertex, shaders::droplet_fragment);
+  s.post_program = gl::make_program("post", shaders::post_vertex, shaders::post_fragment);
+
+  const SweatNormalMap map = make_sweat_normal_map();
+  glGenTextures(1, &s.sweat_texture);
+  glBindTexture(GL_TEXTURE_2D, s.sweat_texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, map.size, map.size, 0, GL_RGBA, GL_UNSIGNED_BYTE, map.rgba.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+
+  const std::array<glm::vec2, 4> corners{glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)};
+  glGenVertexArrays(1, &s.quad_vao);
+  glBindVertexArray(s.quad_vao);
+  glGenBuffers(1, &s.quad_vbo);
+  upload(s.quad_vbo, corners.data(), sizeof corners, GL_STATIC_DRAW);
+  attribute(0, s.quad_vbo, 2);
+  glGenBuffers(1, &s.instance_vbo);
+  attribute(1, s.instance_vbo, 4);
+  glVertexAttribDivisor(1, 1);
+  glBindVertexArray(0);
+  glGenVertexArrays(1, &s.empty_vao);
+  s.create_targets();
+  gl::check("creating the renderer");
+}
+
+Renderer::~Renderer() {
+  if (!impl_) return;
+  Impl& s = *impl_;
+  for (auto& [mesh, gpu] : s.meshes) destroy(gpu);
+  s.destroy_targets();
+  glDeleteProgram(s.face_program);
+  glDeleteProgram(s.droplet_program);
+  glDeleteProgram(s.post_program);
+  glDeleteTextures(1, &s.sweat_texture);
+  glDeleteBuffers(1, &s.quad_vbo);
+  glDeleteBuffers(1, &s.instance_vbo);
+  glDeleteVertexArrays(1, &s.quad_vao);
+  glDeleteVertexArrays(1, &s.empty_vao);
+}
+
+void Renderer::resize(int width, int height) {
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" + std::to_string(height));
+  if (width == impl_->width && height == impl_->height) return;
+  impl_->destroy_targets();
+  impl_->width = width;
+  impl_->height = height;
+  impl_->create_targets();
+}
+
+int Renderer::width() const { return impl_->width; }
+int Renderer::height() const { return impl_->height; }
+const FrameStats& Renderer::stats() const { return impl_->stats; }
+const FaceFrame& Renderer::face_frame(const FaceMesh& mesh) { return impl_->gpu_mesh(mesh).frame; }
+
+void Renderer::render(const FrameDesc& frame) {
+  Impl& s = *impl_;
+  for (const FaceInstance& f : frame.faces) {
+    if (f.mesh == nullptr) throw RenderError("bad_face", "a face to render has no mesh");
+    const std::size_t nv = f.mesh->rest_positions.size();
+    const auto check_span = [&](std::size_t size, const char* what) {
+      if (size != 0 && size != nv)
+        throw RenderError("bad_face", std::string("face '") + f.mesh->name + "' has " + std::to_string(size) + " " + what + " for " +
+                                          std::to_string(nv) + " vertices");
+    };
+    check_span(f.positions.size(), "positions");
+    check_span(f.normals.size(), "normals");
+    check_span(f.skin_albedo.size(), "skin colours");
+    check_span(f.wetness.size(), "wetness values");
+  }
+  s.stats = FrameStats{};
+  s.stats.msaa_samples = s.samples;
+  const float aspect = static_cast<float>(s.width) / static_cast<float>(s.height);
+  const glm::mat4 view = frame.camera.view();
+  const glm::mat4 proj = frame.camera.projection(aspect);
+  const glm::mat4 view_proj = proj * view;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, s.msaa.fbo);
+  glViewport(0, 0, s.width, s.height);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);  // the heads' windings are not all consistent; shading is two-sided
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);  // alpha 0 = background; the post pass draws it
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (s.samples > 0) glEnable(GL_MULTISAMPLE);
+
+  glUseProgram(s.face_program);
+  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, false);
+  // The tear film, blended (premultiplied) over the opaque surfaces, depth-tested but not written.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, true);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+
+  s.draw_droplets(frame, view, proj);
+
+  // Resolve the samples, then encode to sRGB over the background into the 8-bit output.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, s.msaa.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, s.resolved.fbo);
+  glBlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, s.output.fbo);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(s.post_program);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, s.resolved.colour);
+  glUniform1i(gl::uniform(s.post_program, "u_frame"), 0);
+  glUniform1f(gl::uniform(s.post_program, "u_exposure"), std::isfinite(frame.exposure) ? std::max(frame.exposure, 0.0f) : 1.0f);
+  const glm::vec3 top = srgb_to_linear(frame.background_top), bottom = srgb_to_linear(frame.background_bottom);
+  glUniform3fv(gl::uniform(s.post_program, "u_bg_top"), 1, glm::value_ptr(top));
+  glUniform3fv(gl::uniform(s.post_program, "u_bg_bottom"), 1, glm::value_ptr(bottom));
+  glBindVertexArray(s.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::check("rendering a frame");
+}
+
+Image Renderer::read_pixels() const {
+  const Impl& s = *impl_;
+  Image image(s.width, s.height);
+  std::vector<std::uint8_t> rows(image.rgba.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, s.output.fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  gl::check("reading the frame back");
+  // GL's rows run bottom-up; images (and PNG) top-down.
+  const std::size_t stride = static_cast<std::size_t>(s.width) * 4u;
+  for (int y = 0; y < s.height; ++y)
+    std::copy_n(rows.data() + static_cast<std::size_t>(s.height - 1 - y) * stride, stride, image.rgba.data() + static_cast<std::size_t>(y) * stride);
+  return image;
+}
+
+void Renderer::present(int framebuffer_width, int framebuffer_height) const {
+  const Impl& s = *impl_;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, s.output.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glViewport(0, 0, framebuffer_width, framebuffer_height);
+  // Letterbox: keep the frame's aspect inside the window.
+  const float sx = static_cast<float>(framebuffer_width) / static_cast<float>(s.width);
+  const float sy = static_cast<float>(framebuffer_height) / static_cast<float>(s.height);
+  const float scale = std::min(sx, sy);
+  const int w = static_cast<int>(static_cast<float>(s.width) * scale), h = static_cast<int>(static_cast<float>(s.height) * scale);
+  const int x0 = (framebuffer_width - w) / 2, y0 = (framebuffer_height - h) / 2;
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glBlitFramebuffer(0, 0, s.width, s.height, x0, y0, x0 + w, y0 + h, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+}  // namespace xf::render
