@@ -78,7 +78,9 @@ struct FaceTopology {
   // seams) are crossed.
   std::vector<std::array<std::uint32_t, 3>> triangle_neighbours;
   std::vector<std::uint32_t> weld;            // vertex -> representative vertex of its welded group
-  std::vector<std::uint32_t> vertex_triangle_offsets;  // CSR: triangles around each vertex
+  // CSR: triangles around each vertex's welded group (vertex v: vertex_triangles[offsets[v] ..
+  // offsets[v + 1]), so a split seam vertex sees the triangles on both sides). Size vertices + 1.
+  std::vector<std::uint32_t> vertex_triangle_offsets;
   std::vector<std::uint32_t> vertex_triangles;
 };
 
@@ -115,5 +117,15 @@ struct FaceLibrary {
 
 // A Face component at rest for `mesh` (positions/normals copied from the rest pose, weights zero).
 Face make_face(const FaceMesh& mesh, FaceMeshId id);
+
+// rest_positions + sum of weight * position_deltas, into `positions` (resized). A zero weight adds
+// nothing, so all-zero weights give the rest positions bit for bit. `weights` may be shorter than
+// morph_targets (missing weights count as zero); non-finite weights are treated as zero.
+void apply_morph_targets(const FaceMesh& mesh, const std::vector<float>& weights, std::vector<glm::vec3>& positions);
+
+// Area-weighted vertex normals of `positions` over mesh.triangles, shared across welded vertices
+// (topology.weld) so UV seams do not show. Needed after morphing: the ICT targets carry no normal
+// deltas. Degenerate neighbourhoods fall back to the rest normal.
+void compute_normals(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals);
 
 }  // namespace xf

@@ -1,0 +1,59 @@
+#pragma once
+// Internal pieces of the loader shared between its source files (not installed).
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <xf/assets/loader.hpp>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace xf::detail {
+
+// Thrown inside the loader and turned into LoadResult::error at its top; never escapes load_face.
+struct LoadFailure : std::runtime_error {
+  LoadError error;
+  explicit LoadFailure(LoadError e) : std::runtime_error(e.message), error(std::move(e)) {}
+};
+[[noreturn]] void fail(std::string code, std::string message, std::string json_pointer = {});
+
+// A KHR_draco_mesh_compression primitive, taken out of the JSON that tinygltf sees and decoded by
+// us (see document.cpp for why).
+struct DracoPrimitive {
+  std::uint32_t mesh = 0, primitive = 0;
+  std::uint32_t buffer_view = 0;
+  std::map<std::string, int> attributes;  // glTF attribute name -> Draco unique id
+};
+
+// The file after our own validation, with every byte tinygltf may ask for already read (it reads
+// nothing from disk itself: its file callbacks serve only `files`).
+struct Document {
+  std::filesystem::path path, folder;
+  std::string base_dir;                        // folder as the string handed to tinygltf
+  bool glb = false;
+  std::vector<std::uint8_t> bytes;             // the whole file
+  std::size_t json_offset = 0, json_size = 0;  // JSON text inside bytes
+  std::size_t bin_offset = 0, bin_size = 0;    // GLB BIN chunk inside bytes (size 0: none)
+  nlohmann::json json;
+  std::map<std::string, std::vector<std::uint8_t>> files;  // tinygltf path -> contents
+  std::vector<DracoPrimitive> draco;
+  bool meshopt = false;                        // EXT_meshopt_compression decoded into fallback buffers
+  bool rewritten = false;                      // tinygltf gets `json` re-serialised (draco / meshopt)
+  std::vector<std::string> warnings;
+};
+
+Document read_document(const std::filesystem::path& file, const LoadOptions& options);
+void parse_with_tinygltf(Document& doc, tinygltf::Model& model);
+
+// JSON pointer helpers: "/meshes/0/primitives/1".
+std::string pointer(std::initializer_list<std::string_view> parts);
+std::string pointer_join(const std::string& base, std::string_view part);
+std::string pointer_join(const std::string& base, std::size_t index);
+
+}  // namespace xf::detail

@@ -1,0 +1,92 @@
+#include <algorithm>
+#include <cmath>
+#include <xf/assets/face_mesh.hpp>
+#include <xf/assets/loader.hpp>
+
+namespace xf {
+
+std::string_view material_class_name(MaterialClass m) {
+  switch (m) {
+    case MaterialClass::skin: return "skin";
+    case MaterialClass::eye: return "eye";
+    case MaterialClass::teeth: return "teeth";
+    case MaterialClass::lacrimal_fluid: return "lacrimal_fluid";
+    case MaterialClass::lashes: return "lashes";
+    case MaterialClass::other: return "other";
+  }
+  return "other";
+}
+
+std::string_view region_source_name(RegionSource s) {
+  switch (s) {
+    case RegionSource::sidecar: return "sidecar";
+    case RegionSource::landmarks: return "landmarks";
+    case RegionSource::automatic: return "automatic";
+  }
+  return "automatic";
+}
+
+std::string_view units_name(Units u) {
+  switch (u) {
+    case Units::metres: return "m";
+    case Units::centimetres: return "cm";
+    case Units::millimetres: return "mm";
+  }
+  return "m";
+}
+
+std::string_view up_axis_name(UpAxis u) { return u == UpAxis::z ? "z" : "y"; }
+
+const FaceRegion* FaceMesh::find_region(std::string_view region_name) const {
+  for (const FaceRegion& r : regions)
+    if (r.name == region_name) return &r;
+  return nullptr;
+}
+
+std::optional<std::uint32_t> FaceMesh::find_morph_target(std::string_view target_name) const {
+  for (std::size_t i = 0; i < morph_targets.size(); ++i)
+    if (morph_targets[i].name == target_name) return static_cast<std::uint32_t>(i);
+  return std::nullopt;
+}
+
+Face make_face(const FaceMesh& mesh, FaceMeshId id) {
+  Face face;
+  face.mesh = id;
+  face.positions = mesh.rest_positions;
+  face.previous_positions = mesh.rest_positions;
+  face.normals = mesh.rest_normals;
+  face.morph_weights.assign(mesh.morph_targets.size(), 0.0f);
+  return face;
+}
+
+void apply_morph_targets(const FaceMesh& mesh, const std::vector<float>& weights, std::vector<glm::vec3>& positions) {
+  positions = mesh.rest_positions;
+  const std::size_t n = std::min(weights.size(), mesh.morph_targets.size());
+  for (std::size_t t = 0; t < n; ++t) {
+    const float w = weights[t];
+    if (w == 0.0f || !std::isfinite(w)) continue;
+    const MorphTarget& target = mesh.morph_targets[t];
+    for (std::size_t k = 0; k < target.vertices.size(); ++k) positions[target.vertices[k]] += w * target.position_deltas[k];
+  }
+}
+
+void compute_normals(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  const std::size_t n = positions.size();
+  std::vector<glm::vec3> sum(n, glm::vec3(0.0f));
+  const bool welded = mesh.topology.weld.size() == n;
+  for (const auto& t : mesh.triangles) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    // Unnormalised cross product: its length is twice the area, so big triangles count more.
+    const glm::vec3 c = glm::cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]);
+    for (std::uint32_t v : t) sum[welded ? mesh.topology.weld[v] : v] += c;
+  }
+  normals.resize(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 s = sum[welded ? mesh.topology.weld[v] : v];
+    const float len = glm::length(s);
+    if (len > 1e-20f && std::isfinite(len)) normals[v] = s / len;
+    else normals[v] = v < mesh.rest_normals.size() ? mesh.rest_normals[v] : glm::vec3(0.0f, 0.0f, 1.0f);
+  }
+}
+
+}  // namespace xf

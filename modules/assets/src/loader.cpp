@@ -1,0 +1,558 @@
+// load_face: validated document -> tinygltf model -> FaceMesh in face space (metres, +Y up).
+#include "detail.hpp"  // before tiny_gltf.h (see tinygltf_impl.cpp)
+#include <algorithm>
+#include <cmath>
+#include <draco/compression/decode.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+#include <tiny_gltf.h>
+#include <xf/assets/rig.hpp>
+
+#include "accessor.hpp"
+#include "build.hpp"
+#include "detail.hpp"
+
+namespace xf {
+namespace detail {
+namespace {
+
+using nlohmann::json;
+
+std::string prim_ptr(std::size_t m, std::size_t p) {
+  return pointer_join(pointer_join(pointer_join("/meshes", m), "primitives"), p);
+}
+
+std::uint64_t triangles_for(int mode, std::uint64_t n) {
+  switch (mode) {
+    case TINYGLTF_MODE_TRIANGLES: return n / 3;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+    case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
+    default: return 0;
+  }
+}
+
+// ---- Draco ---------------------------------------------------------------------------------
+// tinygltf 2.7's own Draco path (ParseDracoExtension) dereferences attribute ids without checking
+// them, truncates indices to the accessor's width and ignores decode failures, so the extension
+// is taken out of what tinygltf parses (document.cpp) and decoded here with libdraco directly.
+struct DracoDecoded {
+  std::map<std::string, FloatArray> attributes;
+  std::vector<std::uint32_t> indices;
+};
+
+DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d) {
+  const std::string ptr = pointer_join(pointer_join(prim_ptr(d.mesh, d.primitive), "extensions"), "KHR_draco_mesh_compression");
+  const tinygltf::BufferView& view = model.bufferViews.at(d.buffer_view);
+  const auto& data = model.buffers.at(static_cast<std::size_t>(view.buffer)).data;
+  if (view.byteOffset + view.byteLength > data.size()) fail(error_codes::out_of_bounds, "Draco bufferView past its buffer", ptr);
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(data.data() + view.byteOffset), view.byteLength);
+  auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
+  if (!type.ok() || type.value() != draco::TRIANGULAR_MESH)
+    fail(error_codes::draco_error, "Draco data is not a triangle mesh" + (type.ok() ? std::string() : ": " + type.status().error_msg_string()), ptr);
+  draco::Decoder decoder;
+  auto result = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!result.ok()) fail(error_codes::draco_error, "Draco decoding failed: " + result.status().error_msg_string(), ptr);
+  const draco::Mesh& mesh = *result.value();
+  if (mesh.num_points() > limits::max_face_vertices || mesh.num_faces() > limits::max_face_triangles)
+    fail(error_codes::too_large, "Draco mesh has " + std::to_string(mesh.num_points()) + " points and " +
+                                     std::to_string(mesh.num_faces()) + " faces, over the caps", ptr);
+  DracoDecoded out;
+  out.indices.resize(static_cast<std::size_t>(mesh.num_faces()) * 3);
+  for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) out.indices[f.value() * 3 + static_cast<std::size_t>(c)] = mesh.face(f)[c].value();
+  for (const auto& [name, id] : d.attributes) {
+    const std::string ap = pointer_join(pointer_join(ptr, "attributes"), name);
+    const draco::PointAttribute* att = mesh.GetAttributeByUniqueId(static_cast<std::uint32_t>(id));
+    if (!att) fail(error_codes::draco_error, "Draco data has no attribute with id " + std::to_string(id), ap);
+    const int comps = att->num_components();
+    if (comps < 1 || comps > 4) fail(error_codes::draco_error, "Draco attribute has " + std::to_string(comps) + " components", ap);
+    FloatArray arr;
+    arr.components = static_cast<std::size_t>(comps);
+    arr.count = mesh.num_points();
+    arr.values.resize(arr.count * arr.components);
+    std::array<float, 4> v{};
+    for (draco::PointIndex i(0); i < mesh.num_points(); ++i) {
+      if (!att->ConvertValue<float>(att->mapped_index(i), static_cast<std::int8_t>(comps), v.data()))
+        fail(error_codes::draco_error, "Draco attribute value cannot be read as float", ap);
+      std::copy_n(v.begin(), comps, arr.values.begin() + static_cast<std::ptrdiff_t>(i.value() * arr.components));
+    }
+    out.attributes.emplace(name, std::move(arr));
+  }
+  return out;
+}
+
+// ---- scene info ------------------------------------------------------------------------------
+
+std::vector<std::string> target_names_of(const json& doc_json, const tinygltf::Model& model, std::size_t m) {
+  const tinygltf::Mesh& mesh = model.meshes[m];
+  const std::size_t n = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+  std::vector<std::string> names;
+  const json& jm = doc_json["meshes"][m];
+  auto from = [&](const json* holder, const char* key) {
+    if (!names.empty() || !holder || !holder->is_object() || !holder->contains(key)) return;
+    const json& arr = (*holder)[key];
+    if (!arr.is_array() || arr.size() != n) return;
+    std::vector<std::string> out;
+    for (const json& s : arr) {
+      if (!s.is_string()) return;
+      out.push_back(s.get<std::string>());
+    }
+    names = std::move(out);
+  };
+  // Where exporters put the names: mesh.extras.targetNames (Blender, three.js, the ICT file),
+  // the first primitive's extras, or non-standard spellings.
+  const json* extras = jm.contains("extras") ? &jm["extras"] : nullptr;
+  from(extras, "targetNames");
+  from(extras, "target_names");
+  if (jm.contains("primitives") && !jm["primitives"].empty() && jm["primitives"][0].contains("extras"))
+    from(&jm["primitives"][0]["extras"], "targetNames");
+  from(&jm, "targetNames");
+  if (names.empty() && n > 0) {
+    // Some exporters name the POSITION accessor of each target instead.
+    for (std::size_t t = 0; t < n; ++t) {
+      std::string name;
+      const auto& tm = mesh.primitives[0].targets[t];
+      if (auto it = tm.find("POSITION"); it != tm.end() && it->second >= 0 &&
+                                          static_cast<std::size_t>(it->second) < model.accessors.size())
+        name = model.accessors[static_cast<std::size_t>(it->second)].name;
+      names.push_back(name.empty() ? "target_" + std::to_string(t) : name);
+    }
+  }
+  return names;
+}
+
+MaterialClass classify_material(std::string name) {
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  auto has = [&](const char* w) { return name.find(w) != std::string::npos; };
+  if (has("lacrimal") || has("tear") || has("caruncle")) return MaterialClass::lacrimal_fluid;
+  if (has("lash")) return MaterialClass::lashes;
+  if (has("teeth") || has("tooth")) return MaterialClass::teeth;
+  // Transparent overlays around the eye (ICT's eye blend / occlusion shells) are not the eyeball.
+  if (has("occlusion") || has("blend") || has("shadow") || has("gum") || has("tongue") || has("mouth")) return MaterialClass::other;
+  if (has("sclera") || has("iris") || has("cornea") || has("pupil") || has("eyeball") || has("eye")) return MaterialClass::eye;
+  if (has("skin") || has("face") || has("head") || has("body") || has("neck") || has("ear")) return MaterialClass::skin;
+  return MaterialClass::other;
+}
+
+glm::dmat4 node_local(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());
+  glm::dmat4 m(1.0);
+  if (n.translation.size() == 3) m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4) {
+    glm::dquat q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+    const double len = glm::length(q);
+    if (len > 0.0) m = m * glm::mat4_cast(q / len);
+  }
+  if (n.scale.size() == 3) m = glm::scale(m, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
+  return m;
+}
+
+// World matrix of the first node (depth first, default scene first) that instances mesh m.
+std::optional<glm::dmat4> mesh_transform(const tinygltf::Model& model, int m) {
+  std::vector<int> roots;
+  const int scene = model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
+  if (scene >= 0 && static_cast<std::size_t>(scene) < model.scenes.size()) roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
+  // Then every other root, so a mesh outside the default scene still gets its transform.
+  std::vector<bool> is_child(model.nodes.size(), false);
+  for (const auto& n : model.nodes)
+    for (int c : n.children)
+      if (c >= 0 && static_cast<std::size_t>(c) < model.nodes.size()) is_child[static_cast<std::size_t>(c)] = true;
+  for (std::size_t i = 0; i < model.nodes.size(); ++i)
+    if (!is_child[i]) roots.push_back(static_cast<int>(i));
+  std::vector<std::pair<int, glm::dmat4>> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, glm::dmat4(1.0));
+  std::size_t visits = 0;
+  while (!stack.empty()) {
+    auto [ni, parent] = stack.back();
+    stack.pop_back();
+    if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || ++visits > 4 * model.nodes.size() + 16) continue;
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
+    const glm::dmat4 world = parent * node_local(node);
+    if (node.mesh == m) return world;
+    for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, world);
+  }
+  return std::nullopt;
+}
+
+void check_finite(const std::vector<float>& v, const std::string& ptr, const char* what) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      fail(error_codes::non_finite, std::string(what) + " element " + std::to_string(i / 3) + " is not finite", ptr);
+}
+
+std::vector<std::uint32_t> triangulate(int mode, const std::vector<std::uint32_t>& idx) {
+  std::vector<std::uint32_t> out;
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    out.assign(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(idx.size() / 3 * 3));
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (std::size_t i = 2; i < idx.size(); ++i) {
+      // Every other triangle of a strip is flipped to keep one winding.
+      if (i % 2 == 0) out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
+      else out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});
+    }
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    for (std::size_t i = 2; i < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i - 1], idx[i]});
+  }
+  return out;
+}
+
+struct Built {
+  std::shared_ptr<FaceMesh> face;
+  std::vector<std::int64_t> original_index;
+  std::vector<std::string> names;
+};
+
+Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t m, const std::vector<DracoDecoded*>& draco_of,
+                 const glm::dmat4& transform, std::vector<std::string>& warnings) {
+  const tinygltf::Mesh& mesh = model.meshes[m];
+  Built b;
+  b.face = std::make_shared<FaceMesh>();
+  FaceMesh& f = *b.face;
+  f.name = mesh.name.empty() ? "mesh_" + std::to_string(m) : mesh.name;
+  f.source_path = doc.path.string();
+  b.names = target_names_of(doc.json, model, m);
+  const std::size_t ntargets = b.names.size();
+  f.morph_targets.resize(ntargets);
+  for (std::size_t t = 0; t < ntargets; ++t) {
+    f.morph_targets[t].name = b.names[t];
+    if (t < mesh.weights.size() && std::isfinite(mesh.weights[t])) f.morph_targets[t].default_weight = static_cast<float>(mesh.weights[t]);
+  }
+  const glm::dmat3 lin(transform);
+  const glm::dmat3 nrm = glm::transpose(glm::inverse(lin));
+  const bool has_ict = std::all_of(mesh.primitives.begin(), mesh.primitives.end(),
+                                   [](const tinygltf::Primitive& p) { return p.attributes.count("_ICT_VERTEX_INDEX") != 0; });
+  bool all_normals = true, any_uv = false;
+  std::vector<glm::vec3> file_normals;
+  std::vector<glm::vec2> uvs;
+
+  for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+    const tinygltf::Primitive& prim = mesh.primitives[p];
+    const std::string pp = prim_ptr(m, p);
+    if (triangles_for(prim.mode, 3) == 0) {
+      warnings.push_back("primitive " + pp + " is not triangles (mode " + std::to_string(prim.mode) + "); skipped");
+      continue;
+    }
+    DracoDecoded* dr = draco_of[p];
+    auto attribute = [&](const std::string& name) -> std::optional<FloatArray> {
+      const std::string ap = pointer_join(pointer_join(pp, "attributes"), name);
+      if (dr) {
+        if (auto it = dr->attributes.find(name); it != dr->attributes.end()) return it->second;
+      }
+      auto it = prim.attributes.find(name);
+      if (it == prim.attributes.end()) return std::nullopt;
+      return read_floats(model, it->second, ap);
+    };
+    const std::string pos_ptr = pointer_join(pointer_join(pp, "attributes"), "POSITION");
+    std::optional<FloatArray> pos = attribute("POSITION");
+    if (!pos) fail(error_codes::invalid_gltf, "primitive has no POSITION", pointer_join(pp, "attributes"));
+    if (pos->components != 3) fail(error_codes::invalid_gltf, "POSITION must be VEC3", pos_ptr);
+    check_finite(pos->values, pos_ptr, "POSITION");
+    const std::size_t nv = pos->count;
+    const std::size_t first = f.rest_positions.size();
+    if (first + nv > limits::max_face_vertices) fail(error_codes::too_large, "face mesh has more than " + std::to_string(limits::max_face_vertices) + " vertices", pos_ptr);
+    std::vector<std::uint32_t> idx;
+    std::string idx_ptr = pointer_join(pp, "indices");
+    if (dr && prim.indices >= 0) idx = dr->indices;
+    else if (prim.indices >= 0) idx = read_indices(model, prim.indices, idx_ptr);
+    else {
+      idx.resize(nv);
+      for (std::size_t i = 0; i < nv; ++i) idx[i] = static_cast<std::uint32_t>(i);
+    }
+    for (std::size_t i = 0; i < idx.size(); ++i)
+      if (idx[i] >= nv)
+        fail(error_codes::index_out_of_range, "index " + std::to_string(idx[i]) + " at position " + std::to_string(i) +
+                                                  " is past the vertex count " + std::to_string(nv), idx_ptr);
+    if (prim.mode == TINYGLTF_MODE_TRIANGLES && idx.size() % 3 != 0)
+      warnings.push_back(idx_ptr + ": " + std::to_string(idx.size() % 3) + " trailing indices ignored");
+    const std::vector<std::uint32_t> tris = triangulate(prim.mode, idx);
+    if (f.triangles.size() + tris.size() / 3 > limits::max_face_triangles) fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
+
+    FacePrimitive fp;
+    fp.name = f.name + "/" + std::to_string(p);
+    if (prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size())
+      fp.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
+    fp.material = classify_material(fp.material_name.empty() ? fp.name : fp.material_name);
+    fp.first_vertex = static_cast<std::uint32_t>(first);
+    fp.vertex_count = static_cast<std::uint32_t>(nv);
+    fp.first_triangle = static_cast<std::uint32_t>(f.triangles.size());
+    fp.triangle_count = static_cast<std::uint32_t>(tris.size() / 3);
+    f.primitives.push_back(fp);
+
+    for (std::size_t i = 0; i < nv; ++i) {
+      const glm::dvec4 q = transform * glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0);
+      f.rest_positions.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
+    }
+    for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
+      f.triangles.push_back({static_cast<std::uint32_t>(first + tris[i]), static_cast<std::uint32_t>(first + tris[i + 1]),
+                             static_cast<std::uint32_t>(first + tris[i + 2])});
+    f.triangle_materials.insert(f.triangle_materials.end(), tris.size() / 3, fp.material);
+
+    auto same_count = [&](const FloatArray& a, const std::string& name, std::size_t comps) {
+      const std::string ap = pointer_join(pointer_join(pp, "attributes"), name);
+      if (a.count != nv) fail(error_codes::invalid_gltf, name + " has " + std::to_string(a.count) + " elements, POSITION " + std::to_string(nv), ap);
+      if (a.components != comps) fail(error_codes::invalid_gltf, name + " has the wrong type", ap);
+      check_finite(a.values, ap, name.c_str());
+    };
+    if (std::optional<FloatArray> n = attribute("NORMAL")) {
+      same_count(*n, "NORMAL", 3);
+      for (std::size_t i = 0; i < nv; ++i) {
+        const glm::dvec3 q = nrm * glm::dvec3(n->values[3 * i], n->values[3 * i + 1], n->values[3 * i + 2]);
+        const double len = glm::length(q);
+        file_normals.push_back(len > 0.0 ? glm::vec3(q / len) : glm::vec3(0.0f));
+      }
+    } else {
+      all_normals = false;
+      file_normals.resize(f.rest_positions.size(), glm::vec3(0.0f));
+    }
+    if (std::optional<FloatArray> uv = attribute("TEXCOORD_0")) {
+      same_count(*uv, "TEXCOORD_0", 2);
+      any_uv = true;
+      uvs.resize(first, glm::vec2(0.0f));
+      for (std::size_t i = 0; i < nv; ++i) uvs.emplace_back(uv->values[2 * i], uv->values[2 * i + 1]);
+    }
+    uvs.resize(f.rest_positions.size(), glm::vec2(0.0f));
+    if (has_ict) {
+      std::optional<FloatArray> oi = attribute("_ICT_VERTEX_INDEX");
+      same_count(*oi, "_ICT_VERTEX_INDEX", 1);
+      for (float v : oi->values) b.original_index.push_back(v >= 0.0f && v < 1e9f ? static_cast<std::int64_t>(v) : -1);
+    }
+
+    // Morph targets: kept sparse (only vertices with a non-zero delta), in face space.
+    for (std::size_t t = 0; t < prim.targets.size() && t < ntargets; ++t) {
+      const std::string tp = pointer_join(pointer_join(pp, "targets"), t);
+      MorphTarget& target = f.morph_targets[t];
+      const std::array<std::pair<const char*, std::vector<glm::vec3>*>, 3> kinds{
+          {{"POSITION", &target.position_deltas}, {"NORMAL", &target.normal_deltas}, {"TANGENT", &target.tangent_deltas}}};
+      // Collect the union of touched vertices across POSITION/NORMAL/TANGENT, then fill per kind.
+      std::map<std::uint32_t, std::array<glm::vec3, 3>> touched;
+      std::array<bool, 3> present{false, false, false};
+      for (std::size_t k = 0; k < kinds.size(); ++k) {
+        auto it = prim.targets[t].find(kinds[k].first);
+        if (it == prim.targets[t].end()) continue;
+        present[k] = true;
+        const std::string ap = pointer_join(tp, kinds[k].first);
+        std::vector<std::uint32_t> which;
+        FloatArray vals;
+        read_sparse_or_dense(model, it->second, ap, which, vals);
+        if (vals.components < 3) fail(error_codes::invalid_gltf, "morph target deltas must be VEC3 (or VEC4 tangents)", ap);
+        if (model.accessors[static_cast<std::size_t>(it->second)].count != nv)
+          fail(error_codes::invalid_gltf, "morph target has a different element count than POSITION", ap);
+        for (std::size_t e = 0; e < which.size(); ++e) {
+          const float* d = &vals.values[e * vals.components];
+          if (!std::isfinite(d[0]) || !std::isfinite(d[1]) || !std::isfinite(d[2]))
+            fail(error_codes::non_finite, "morph delta " + std::to_string(which[e]) + " is not finite", ap);
+          if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
+          const glm::dmat3& mtx = k == 1 ? nrm : lin;
+          const glm::dvec3 q = mtx * glm::dvec3(d[0], d[1], d[2]);
+          auto& slot = touched[static_cast<std::uint32_t>(first + which[e])];
+          slot[k] = glm::vec3(q);
+        }
+      }
+      for (auto& [v, d] : touched) {
+        target.vertices.push_back(v);
+        for (std::size_t k = 0; k < kinds.size(); ++k)
+          if (present[k]) kinds[k].second->push_back(d[k]);
+      }
+      // Kinds absent from this primitive but present in an earlier one keep alignment with zeros.
+      for (std::size_t k = 0; k < kinds.size(); ++k)
+        if (!kinds[k].second->empty()) kinds[k].second->resize(target.vertices.size(), glm::vec3(0.0f));
+    }
+  }
+  if (f.triangles.empty()) fail(error_codes::no_mesh, "mesh " + f.name + " has no triangles", pointer_join("/meshes", m));
+  if (any_uv) f.uvs = std::move(uvs);
+  f.rest_normals = std::move(file_normals);
+  if (!all_normals) {
+    // Some primitives had no normals: fill those from the geometry after topology (see load_face).
+    f.rest_normals.resize(f.rest_positions.size(), glm::vec3(0.0f));
+  }
+  if (!has_ict) b.original_index.clear();
+  return b;
+}
+
+// Face space is metres with +Y up: scale and rotate positions, deltas and normals in place.
+void to_face_space(FaceMesh& f, double scale, UpAxis up) {
+  auto conv = [&](glm::vec3 v, double s) {
+    glm::dvec3 d(v);
+    d *= s;
+    if (up == UpAxis::z) d = glm::dvec3(d.x, d.z, -d.y);  // Z-up faces look down -Y: that becomes +Z
+    return glm::vec3(d);
+  };
+  for (auto& p : f.rest_positions) p = conv(p, scale);
+  for (auto& n : f.rest_normals) n = conv(n, 1.0);
+  for (auto& t : f.morph_targets) {
+    for (auto& d : t.position_deltas) d = conv(d, scale);
+    for (auto& d : t.normal_deltas) d = conv(d, 1.0);
+    for (auto& d : t.tangent_deltas) d = conv(d, 1.0);
+  }
+}
+
+}  // namespace
+
+LoadResult load_impl(const std::filesystem::path& file, const LoadOptions& options) {
+  LoadResult result;
+  result.scene.file = file.string();
+  Document doc = read_document(file, options);
+  tinygltf::Model model;
+  parse_with_tinygltf(doc, model);
+  SceneInfo& scene = result.scene;
+  scene.generator = model.asset.generator;
+  scene.extensions_used = model.extensionsUsed;
+  scene.extensions_required = model.extensionsRequired;
+
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    MeshInfo info;
+    info.name = model.meshes[m].name;
+    info.morph_target_names = target_names_of(doc.json, model, m);
+    for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = model.meshes[m].primitives[p];
+      PrimitiveInfo pi;
+      pi.mesh = static_cast<std::uint32_t>(m);
+      pi.primitive = static_cast<std::uint32_t>(p);
+      pi.mode = prim.mode;
+      if (prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size())
+        pi.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
+      pi.material = classify_material(pi.material_name.empty() ? info.name : pi.material_name);
+      pi.morph_target_count = static_cast<std::uint32_t>(prim.targets.size());
+      pi.draco = std::any_of(doc.draco.begin(), doc.draco.end(), [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
+      if (auto it = prim.attributes.find("POSITION"); it != prim.attributes.end())
+        pi.vertex_count = model.accessors[static_cast<std::size_t>(it->second)].count;
+      const std::uint64_t nidx = prim.indices >= 0 ? model.accessors[static_cast<std::size_t>(prim.indices)].count : pi.vertex_count;
+      pi.triangle_count = triangles_for(prim.mode, nidx);
+      info.vertex_count += pi.vertex_count;
+      info.triangle_count += pi.triangle_count;
+      info.primitives.push_back(pi);
+    }
+    scene.meshes.push_back(std::move(info));
+  }
+  if (model.meshes.empty()) fail(error_codes::no_mesh, "the file has no meshes", "/meshes");
+
+  // The face: by name, else the mesh with the most morph targets (then the most vertices).
+  std::size_t chosen = 0;
+  if (!options.mesh_name.empty()) {
+    auto it = std::find_if(model.meshes.begin(), model.meshes.end(), [&](const tinygltf::Mesh& m) { return m.name == options.mesh_name; });
+    if (it == model.meshes.end()) fail(error_codes::mesh_not_found, "no mesh named \"" + options.mesh_name + "\"", "/meshes");
+    chosen = static_cast<std::size_t>(it - model.meshes.begin());
+  } else {
+    for (std::size_t m = 1; m < scene.meshes.size(); ++m) {
+      const auto& a = scene.meshes[m];
+      const auto& c = scene.meshes[chosen];
+      if (a.morph_target_names.size() > c.morph_target_names.size() ||
+          (a.morph_target_names.size() == c.morph_target_names.size() && a.vertex_count > c.vertex_count))
+        chosen = m;
+    }
+  }
+  scene.face_mesh = static_cast<std::int64_t>(chosen);
+
+  std::vector<DracoDecoded> decoded;
+  decoded.reserve(doc.draco.size());
+  std::vector<DracoDecoded*> draco_of(model.meshes[chosen].primitives.size(), nullptr);
+  for (const DracoPrimitive& d : doc.draco) {
+    if (d.mesh != chosen) continue;
+    decoded.push_back(decode_draco(model, d));
+    draco_of[d.primitive] = &decoded.back();
+  }
+  const std::optional<glm::dmat4> placed = mesh_transform(model, static_cast<int>(chosen));
+  if (!placed) result.warnings.push_back("mesh " + model.meshes[chosen].name + " is not in any node; used without a transform");
+  Built built = build_face(doc, model, chosen, draco_of, placed.value_or(glm::dmat4(1.0)), result.warnings);
+  FaceMesh& face = *built.face;
+
+  // Up axis: the caller's, else evidence from jawOpen (the jaw drops along -up), else glTF's +Y.
+  scene.up = UpAxis::y;
+  if (options.up) {
+    scene.up = *options.up;
+  } else if (auto jaw = find_target(built.names, "jawOpen", Side::none)) {
+    glm::dvec3 sum(0.0);
+    for (const glm::vec3& d : face.morph_targets[*jaw].position_deltas) sum += glm::dvec3(d);
+    if (std::abs(sum.z) > 2.0 * std::abs(sum.y) && sum.z < 0.0) scene.up = UpAxis::z;
+    scene.up_detected = glm::length(sum) > 0.0;
+  }
+  // Units: the caller's, else the head's height: 20-35 cm is a head (with some neck allowed).
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : face.rest_positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const double height = scene.up == UpAxis::z ? hi.z - lo.z : hi.y - lo.y;
+  scene.units = Units::metres;
+  if (options.units) {
+    scene.units = *options.units;
+  } else if (height >= 0.15 && height <= 0.6) {
+    scene.units_detected = true;
+  } else if (height >= 15.0 && height <= 60.0) {
+    scene.units = Units::centimetres;
+    scene.units_detected = true;
+  } else if (height >= 150.0 && height <= 600.0) {
+    scene.units = Units::millimetres;
+    scene.units_detected = true;
+  } else {
+    result.warnings.push_back("the face is " + std::to_string(height) +
+                              " units tall, not a head's height in m, cm or mm: kept as metres (glTF's unit); pass units to override");
+  }
+  const double scale = scene.units == Units::centimetres ? 0.01 : scene.units == Units::millimetres ? 0.001 : 1.0;
+  if (scale != 1.0 || scene.up != UpAxis::y) to_face_space(face, scale, scene.up);
+
+  // Which primitive is skin: named so, else the one with the most triangles (a single-material scan).
+  if (std::none_of(face.primitives.begin(), face.primitives.end(), [](const FacePrimitive& p) { return p.material == MaterialClass::skin; })) {
+    auto biggest = std::max_element(face.primitives.begin(), face.primitives.end(),
+                                    [](const FacePrimitive& a, const FacePrimitive& b) { return a.triangle_count < b.triangle_count; });
+    biggest->material = MaterialClass::skin;
+    std::fill_n(face.triangle_materials.begin() + biggest->first_triangle, biggest->triangle_count, MaterialClass::skin);
+  }
+  build_topology(face, built.original_index);
+  {
+    // Normals the file lacked (or zero-length ones) from the geometry, on welded vertices.
+    std::vector<glm::vec3> computed;
+    compute_normals(face, face.rest_positions, computed);
+    for (std::size_t v = 0; v < face.rest_normals.size(); ++v)
+      if (glm::length(face.rest_normals[v]) < 0.5f) face.rest_normals[v] = computed[v];
+  }
+  face.bounds_min = glm::vec3(std::numeric_limits<float>::max());
+  face.bounds_max = glm::vec3(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : face.rest_positions) {
+    face.bounds_min = glm::min(face.bounds_min, p);
+    face.bounds_max = glm::max(face.bounds_max, p);
+  }
+
+  RegionInputs rin;
+  rin.asset_path = file;
+  const json& jm = doc.json["meshes"][chosen];
+  rin.mesh_extras = jm.contains("extras") ? &jm["extras"] : nullptr;
+  rin.original_index = built.original_index;
+  rin.use_sidecar = options.use_sidecar;
+  rin.use_landmarks = options.use_landmarks;
+  build_regions(face, rin, result.warnings);
+
+  const RigInfo rig = recognise_rig(built.names);
+  scene.rig_convention = rig.convention;
+  scene.expressible_aus = rig.aus;
+  result.warnings.insert(result.warnings.begin(), doc.warnings.begin(), doc.warnings.end());
+  result.face = std::move(built.face);
+  return result;
+}
+
+}  // namespace detail
+
+LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options) {
+  LoadResult result;
+  try {
+    result = detail::load_impl(file, options);
+  } catch (const detail::LoadFailure& f) {
+    result.face.reset();
+    result.error = f.error;
+  } catch (const std::bad_alloc&) {
+    result.face.reset();
+    result.error = LoadError{error_codes::too_large, "out of memory while loading", ""};
+  } catch (const std::exception& e) {
+    // nlohmann type errors on JSON we did not anticipate, std::out_of_range from .at(): still a
+    // clear refusal, never a crash.
+    result.face.reset();
+    result.error = LoadError{error_codes::invalid_gltf, std::string("malformed glTF: ") + e.what(), ""};
+  }
+  if (result.error) result.scene.file = file.string();
+  return result;
+}
+
+}  // namespace xf

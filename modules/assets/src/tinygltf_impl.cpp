@@ -1,0 +1,79 @@
+// The one translation unit that compiles tinygltf (with Draco) and stb. Debian's prebuilt
+// libtinygltf is built without Draco, so it is not linked; this file is its only implementation.
+// detail.hpp first: tinygltf includes nlohmann/json under "visibility hidden", and the first
+// inclusion decides the visibility of the json type our Document holds.
+#include "detail.hpp"
+
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_ENABLE_DRACO
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <tiny_gltf.h>
+
+namespace xf::detail {
+namespace {
+
+// tinygltf reads no file itself: it may only have what read_document already checked and read.
+bool file_exists(const std::string& path, void* user) {
+  return static_cast<const Document*>(user)->files.count(path) != 0;
+}
+std::string expand_path(const std::string& path, void*) { return path; }
+bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto& files = static_cast<const Document*>(user)->files;
+  auto it = files.find(path);
+  if (it == files.end()) {
+    if (err) *err = "not a file this asset may read";
+    return false;
+  }
+  *out = it->second;
+  return true;
+}
+bool write_file(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err = "the loader never writes";
+  return false;
+}
+
+// Textures are not part of the face geometry: images are checked (size, dimensions) and kept
+// undecoded, so a hostile PNG cannot cost a decode and unsupported formats need not be understood.
+bool check_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int, const unsigned char* bytes,
+                 int size, void*) {
+  if (size <= 0) {
+    if (err) *err += "empty image\n";
+    return false;
+  }
+  int w = 0, h = 0, comp = 0;
+  if (stbi_info_from_memory(bytes, size, &w, &h, &comp) != 0) {
+    image->width = w;
+    image->height = h;
+    image->component = comp;
+  }
+  return true;
+}
+
+}  // namespace
+
+void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
+  tinygltf::TinyGLTF gltf;
+  gltf.SetFsCallbacks(tinygltf::FsCallbacks{&file_exists, &expand_path, &read_file, &write_file, &doc});
+  gltf.SetImageLoader(&check_image, nullptr);
+  std::string err, warn;
+  bool ok = false;
+  if (doc.rewritten) {
+    const std::string text = doc.json.dump();
+    ok = gltf.LoadASCIIFromString(&model, &err, &warn, text.c_str(), static_cast<unsigned int>(text.size()), doc.base_dir,
+                                  tinygltf::REQUIRE_VERSION);
+  } else if (doc.glb) {
+    ok = gltf.LoadBinaryFromMemory(&model, &err, &warn, doc.bytes.data(), static_cast<unsigned int>(doc.bytes.size()),
+                                   doc.base_dir, tinygltf::REQUIRE_VERSION);
+  } else {
+    ok = gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(doc.bytes.data()),
+                                  static_cast<unsigned int>(doc.bytes.size()), doc.base_dir, tinygltf::REQUIRE_VERSION);
+  }
+  if (!warn.empty()) doc.warnings.push_back("tinygltf: " + warn);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    fail(error_codes::tinygltf_error, "tinygltf refused the file: " + err, "");
+  }
+}
+
+}  // namespace xf::detail
