@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/skin_color.hpp>
@@ -326,6 +327,8 @@ TEST(BlushSystem, IctHeadAngerFloodsMoreThanHappiness) {
   const auto [rest_h, happy] = colour_after(EmotionKind::happiness);
   ASSERT_EQ(anger.linear_rgb.size(), loaded.face->rest_positions.size());
   const std::size_t anger_area = reddened(anger, rest_a), happy_area = reddened(happy, rest_h);
+  std::printf("ICT head: %zu of %zu vertices redden in anger, %zu in happiness (%zu regions)\n", anger_area,
+              anger.linear_rgb.size(), happy_area, loaded.face->regions.size());
   EXPECT_GT(happy_area, 100u);
   EXPECT_GT(anger_area, 2 * happy_area);
 }
