@@ -1,0 +1,119 @@
+#include "systems/expression/expression_system.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <components/au_pose.hpp>
+#include <components/emotion.hpp>
+#include <components/face.hpp>
+#include <xf/ecs/clock.hpp>
+#include <xf/math/rng.hpp>
+
+namespace xf {
+
+namespace {
+
+// Transient per-world cache: per mesh, the compiled rig; per entity, the deformation working state
+// (triangle normals) and which Face revision previous_positions was last synced to. Never state:
+// after a snapshot restore it is rebuilt by a full deform, which gives the same bits as the
+// incremental path (see xf/facs/deform.hpp).
+struct ExpressionRuntime {
+  struct MeshEntry {
+    const FaceMesh* mesh = nullptr;
+    std::uint64_t rig_revision = 0;
+    std::unique_ptr<facs::FaceRig> rig;
+  };
+  struct EntityEntry {
+    bool used = false;
+    std::uint32_t generation = 0;
+    FaceMeshId mesh = invalid_face_mesh;
+    std::uint64_t synced_revision = 0;   // previous_positions == positions as of this revision
+    std::uint64_t written_revision = 0;  // revision this system last wrote (state matches `deform`)
+    std::vector<float> written_weights;  // and the weights (a restored snapshot may differ at the same revision)
+    facs::DeformState deform;
+  };
+  std::vector<MeshEntry> meshes;
+  std::vector<EntityEntry> entities;
+};
+
+const facs::FaceRig& rig_for(ExpressionRuntime& rt, const facs::FacsLibrary& lib, const FaceMesh& mesh, FaceMeshId id) {
+  if (rt.meshes.size() <= id) rt.meshes.resize(id + 1);
+  auto& m = rt.meshes[id];
+  if (!m.rig || m.mesh != &mesh || m.rig_revision != lib.rig_revision) {
+    m.rig = std::make_unique<facs::FaceRig>(facs::FaceRig::build(mesh, lib));
+    m.mesh = &mesh;
+    m.rig_revision = lib.rig_revision;
+  }
+  return *m.rig;
+}
+
+void deform_face(ExpressionRuntime& rt, const facs::FacsLibrary& lib, const FaceLibrary& faces, Entity e, const AuPose& pose,
+                 Face& face) {
+  if (face.mesh >= faces.meshes.size() || !faces.meshes[face.mesh]) return;  // no mesh: AUs only
+  const FaceMesh& mesh = *faces.meshes[face.mesh];
+  const facs::FaceRig& rig = rig_for(rt, lib, mesh, face.mesh);
+
+  if (rt.entities.size() <= e.index) rt.entities.resize(e.index + 1);
+  auto& rec = rt.entities[e.index];
+  const bool fresh = !rec.used || rec.generation != e.generation || rec.mesh != face.mesh ||
+                     rec.written_revision != face.revision || rec.written_weights != face.morph_weights ||
+                     !rec.deform.valid_for(rig.deform);
+  if (fresh) {
+    rec = {};
+    rec.used = true;
+    rec.generation = e.generation;
+    rec.mesh = face.mesh;
+    rec.synced_revision = face.revision + 1;  // unknown: force a sync below
+  }
+  // previous_positions = positions at the start of this tick. Copied only when positions changed
+  // since the last copy (or when we cannot know), so a face at rest costs nothing.
+  if (rec.synced_revision != face.revision || face.previous_positions.size() != face.positions.size()) {
+    face.previous_positions = face.positions;
+    rec.synced_revision = face.revision;
+  }
+  const bool moved = facs::pose_face(mesh, rig, rec.deform, pose.intensity, face, fresh);
+  if (moved) {
+    ++face.revision;
+    if (face.previous_positions.size() != face.positions.size()) face.previous_positions = face.positions;
+  }
+  rec.written_revision = face.revision;
+  rec.written_weights = face.morph_weights;
+}
+
+}  // namespace
+
+void expression_system(World& world) {
+  const FixedClock& clk = clock(world);
+  const std::int64_t t0 = static_cast<std::int64_t>(clk.tick) * clk.tick_ns;
+  const std::int64_t t1 = t0 + clk.tick_ns;
+  auto& lib = world.resource<facs::FacsLibrary>();
+  auto& rt = world.resource<ExpressionRuntime>();
+  auto& rng = world.resource<Pcg32>();
+  const FaceLibrary* faces = world.try_resource<FaceLibrary>();
+
+  world.view<AuPose>().each([&](Entity e, AuPose& pose) {
+    const Emotion* emotion = world.try_get<Emotion>(e);
+    facs::step_pose(lib, pose, emotion, t0, t1, rng);
+    if (!faces) return;
+    if (Face* face = world.try_get<Face>(e)) deform_face(rt, lib, *faces, e, pose, *face);
+  });
+}
+
+void install_expression(World& world, Schedule& schedule) {
+  if (!world.has_resource<FixedClock>() || !world.has_resource<Pcg32>())
+    throw std::logic_error("xf::install_expression: call install_core() first (the clock and the RNG)");
+  if (!world.is_registered<Emotion>()) world.register_component<Emotion>("Emotion");
+  if (!world.is_registered<Face>()) world.register_component<Face>("Face");
+  if (!world.is_registered<AuPose>()) world.register_component<AuPose>("AuPose");
+  if (!world.has_resource<facs::FacsLibrary>()) world.set_resource<facs::FacsLibrary>("facs_library", facs::FacsLibrary{});
+  world.set_resource<ExpressionRuntime>("expression_runtime", ExpressionRuntime{});
+  schedule.add_system(stage::expression, "expression", &expression_system);
+}
+
+AuPose& ensure_au_pose(World& world, Entity e) {
+  if (AuPose* p = world.try_get<AuPose>(e)) return *p;
+  return world.add<AuPose>(e);
+}
+
+}  // namespace xf
