@@ -110,6 +110,42 @@ FaceFrame compute_face_frame(const FaceMesh& mesh) {
     return f;
   }
 
+  // No landmarks: the eyeballs, where the mesh has them, fix the scale and position of the face
+  // through the usual proportions, in units of the distance between the eyes (IOD, ~63 mm): brows
+  // ~0.3 IOD above the pupils, hairline ~1 IOD above, mouth ~1.15 and chin ~1.95 IOD below.
+  glm::vec3 eye_sum[2] = {glm::vec3(0.0f), glm::vec3(0.0f)};
+  int eye_count[2] = {0, 0};
+  for (std::size_t t = 0; t < mesh.triangles.size() && t < mesh.triangle_materials.size(); ++t) {
+    if (mesh.triangle_materials[t] != MaterialClass::eye) continue;
+    for (std::uint32_t v : mesh.triangles[t]) {
+      if (v >= mesh.rest_positions.size()) continue;
+      const int side = mesh.rest_positions[v].x >= 0.0f ? 0 : 1;
+      eye_sum[side] += mesh.rest_positions[v];
+      ++eye_count[side];
+    }
+  }
+  if (eye_count[0] > 0 && eye_count[1] > 0 && mesh.landmarks.size() != 68) {
+    f.left_eye = eye_sum[0] / static_cast<float>(eye_count[0]);
+    f.right_eye = eye_sum[1] / static_cast<float>(eye_count[1]);
+    const float iod = glm::length(f.left_eye - f.right_eye);
+    const glm::vec3 mid = 0.5f * (f.left_eye + f.right_eye);
+    // Eyeball centres sit behind the lids; bring the points onto the skin in front.
+    f.left_eye = surface_point(mesh, skin, f.left_eye.x, f.left_eye.y, f.left_eye.z);
+    f.right_eye = surface_point(mesh, skin, f.right_eye.x, f.right_eye.y, f.right_eye.z);
+    f.brow_y = mid.y + 0.3f * iod;
+    f.hairline_y = mid.y + 1.0f * iod;
+    f.chin = surface_point(mesh, skin, mid.x, mid.y - 1.95f * iod, mid.z);
+    f.mouth = surface_point(mesh, skin, mid.x, mid.y - 1.15f * iod, mid.z);
+    f.nose_tip = surface_point(mesh, skin, mid.x, mid.y - 0.72f * iod, mid.z);
+    f.width = 2.3f * iod;
+    f.forehead_half_width = 0.9f * iod;
+    f.centre = {mid.x, 0.0f, mid.z};
+    f.left_cheek = {f.left_eye.x, mid.y - 0.45f * iod, mid.z};
+    f.right_cheek = {f.right_eye.x, mid.y - 0.45f * iod, mid.z};
+    finish(f, mesh, skin);
+    return f;
+  }
+
   // Bounds of the skin, used directly when nothing better is known and to fill gaps.
   glm::vec3 lo{std::numeric_limits<float>::infinity()}, hi{-std::numeric_limits<float>::infinity()};
   for (std::size_t i = 0; i < mesh.rest_positions.size(); ++i)

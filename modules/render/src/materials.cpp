@@ -57,13 +57,14 @@ SurfaceMaterial default_material(SurfaceKind kind) {
       m.roughness = 0.06f;
       m.f0 = 0.02f;
       m.reflection = 0.7f;
-      m.opacity = 0.25f;
+      m.opacity = 0.05f;  // clear: it should gloss the lid margin, not darken it
       break;
     case SurfaceKind::lashes:
       m.albedo = {0.025f, 0.02f, 0.018f};
       m.roughness = 0.5f;
       m.specular = 0.3f;
       m.f0 = 0.046f;
+      m.opacity = 0.45f;
       break;
     case SurfaceKind::mouth:
       m.albedo = {0.40f, 0.07f, 0.08f};

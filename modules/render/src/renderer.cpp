@@ -141,6 +141,37 @@ std::vector<float> sweat_zone(const FaceMesh& mesh, const std::vector<SurfaceKin
   return zone;
 }
 
+// The eyeball meshes (ICT's sclera) are whole spheres whose front is the clear cornea over the
+// iris. Sclera vertices in front of an iris, within its radius, are marked (1) so the shader
+// leaves them undrawn and the iris shows through. Stored in the sweat-zone attribute, which only
+// skin uses.
+void mark_corneas(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds, std::vector<float>& zone) {
+  const std::size_t nv = mesh.rest_positions.size();
+  std::vector<SurfaceKind> vertex_kind(nv, SurfaceKind::skin);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t v : mesh.triangles[t])
+      if (v < nv) vertex_kind[v] = kinds[t];
+  for (int side = 0; side < 2; ++side) {
+    const auto on_side = [&](std::size_t v) { return (mesh.rest_positions[v].x >= 0.0f) == (side == 0); };
+    glm::vec3 centre{0.0f};
+    int count = 0;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_kind[v] == SurfaceKind::iris && on_side(v)) centre += mesh.rest_positions[v], ++count;
+    if (count == 0) continue;
+    centre /= static_cast<float>(count);
+    float radius = 0.0f, back = centre.z;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_kind[v] == SurfaceKind::iris && on_side(v)) {
+        radius = std::max(radius, glm::length(glm::vec2(mesh.rest_positions[v]) - glm::vec2(centre)));
+        back = std::min(back, mesh.rest_positions[v].z);
+      }
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_kind[v] == SurfaceKind::sclera && on_side(v) && mesh.rest_positions[v].z > back &&
+          glm::length(glm::vec2(mesh.rest_positions[v]) - glm::vec2(centre)) < radius * 1.05f)
+        zone[v] = 1.0f;
+  }
+}
+
 GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   const std::size_t nv = mesh.rest_positions.size();
   if (nv == 0 || mesh.triangles.empty()) throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has no vertices or triangles");
@@ -158,6 +189,7 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   const std::vector<SurfaceKind> kinds = triangle_kinds(mesh);
 
   // Index buffer sorted by surface kind, so each material is one draw call; hidden shells dropped.
+  // (Blended kinds, lashes and the tear film, come after the opaque ones in SurfaceKind order.)
   std::vector<std::uint32_t> indices;
   indices.reserve(mesh.triangles.size() * 3);
   for (int k = 0; k <= static_cast<int>(SurfaceKind::mouth); ++k) {
@@ -172,7 +204,8 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   std::vector<glm::vec2> sweat_uv(nv);
   for (std::size_t v = 0; v < nv; ++v) sweat_uv[v] = glm::vec2(mesh.rest_positions[v]);
   const std::vector<glm::vec3> albedo = base_albedo(mesh, kinds);
-  const std::vector<float> zone = sweat_zone(mesh, kinds, gpu.frame);
+  std::vector<float> zone = sweat_zone(mesh, kinds, gpu.frame);
+  mark_corneas(mesh, kinds, zone);
 
   glGenVertexArrays(1, &gpu.vao);
   glBindVertexArray(gpu.vao);
@@ -359,7 +392,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
   const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
   for (const DrawGroup& g : gpu.groups) {
-    const bool transparent = g.kind == SurfaceKind::tear_film;
+    const bool transparent = default_material(g.kind).opacity < 1.0f;
     if (transparent != transparent_pass) continue;
     SurfaceMaterial m = default_material(g.kind);
     float inflate = 0.0f;
@@ -369,7 +402,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
       m.specular = s.scale;
     } else if (g.kind == SurfaceKind::tear_film) {
       // A brimming eye: the film swells (up to ~0.6 mm proud of the lid margin) and turns glassy.
-      m.opacity = m.opacity + 0.45f * tear;
+      m.opacity = m.opacity + 0.1f * tear;
       m.reflection = m.reflection + 0.5f * tear;
       inflate = 0.0006f * tear;
     }

@@ -94,6 +94,7 @@ const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
 
 void main() {
+  if (u_kind == 1 && v_sweat_zone > 0.5) discard;  // the clear cornea in front of the iris
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(u_eye - v_world);
@@ -160,7 +161,8 @@ void main() {
     float alpha = clamp(u_opacity + (1.0 - u_opacity) * schlick(WATER_F0, nv), 0.0, 1.0);
     o_colour = vec4(colour, alpha);
   } else {
-    o_colour = vec4(colour, 1.0);
+    // Lashes are cards without a strand texture here: drawn see-through, they read as a fringe.
+    o_colour = vec4(colour * u_opacity, u_opacity);
   }
 }
 )";
