@@ -13,6 +13,7 @@
 #include <xf/render/error.hpp>
 #include <xf/render/materials.hpp>
 
+#include "procedural_face.hpp"
 #include "render_helpers.hpp"
 
 namespace xf::render::testing {
@@ -114,11 +115,13 @@ TEST(RenderDeterminism, SameInputsGiveBitIdenticalFrames) {
 }
 
 TEST(RenderGolden, EachCameraMatchesItsGoldenImage) {
-  const FaceMesh& mesh = test_face();
+  // The procedural head, not the ICT one: the goldens then change only when the renderer does,
+  // not when the asset loader learns something new about the head (landmarks, regions).
+  static const FaceMesh mesh = make_procedural_face();
   const bool update = std::getenv("XF_RENDER_UPDATE_GOLDEN") != nullptr;
   for (CameraPreset preset : all_camera_presets) {
     const Image img = render(frame_for(mesh, preset));
-    const auto path = golden_dir / ("golden_" + test_face_name() + "_" + std::string(camera_preset_name(preset)) + ".png");
+    const auto path = golden_dir / ("golden_procedural_" + std::string(camera_preset_name(preset)) + ".png");
     if (update) {
       std::filesystem::create_directories(golden_dir);
       write_png(path, img);
