@@ -1,11 +1,7 @@
 # Render tests: need a display, so ctest runs them under xvfb-run (Mesa llvmpipe).
-set(XF_RENDER_TEST_DEPS xf::render)
-if(TARGET xf::system_render)
-  list(APPEND XF_RENDER_TEST_DEPS xf::system_render)
-endif()
 xf_add_test(xf_render_tests
-  SOURCES render_test.cpp image_test.cpp sweat_test.cpp procedural_face.cpp render_helpers.cpp
-  DEPS ${XF_RENDER_TEST_DEPS}
+  SOURCES render_test.cpp image_test.cpp sweat_test.cpp system_test.cpp procedural_face.cpp render_helpers.cpp
+  DEPS xf::render xf::system_render
   LABELS render
   XVFB)
 if(TARGET xf::assets)
