@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace xf::fluid {
@@ -46,6 +47,8 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   //        below walks memory that is grouped by cell.
   grid_.build(in.x, in.y, in.z, n, kernels_.h);
   for (auto* v : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &rho_, &inv_rho_, &p_, &p_over_rho_}) v->resize(n);
+  // Eight readable floats past the end: the candidate loop reads whole groups of eight.
+  for (auto* v : {&x_, &y_, &z_}) v->resize(n + 8, 0.0f);
   nb_offset_.resize(n);
   nb_count_.resize(n);
   blocks_.resize((n + block_size - 1) / block_size);
@@ -66,13 +69,142 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
 
   // --- 3+4. non-pressure forces and pressure, accelerations scattered back to caller order.
-  if (params_.cohesion != 0.0f)
-    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces<true>(b, e, out); });
-  else
-    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces<false>(b, e, out); });
+  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e, out); });
 
-  for (const auto& blk : blocks_) pairs_ += blk.used;
+  for (std::size_t k = 0; k < n; ++k) pairs_ += nb_count_[k];
 }
+
+// --- The two hot loops ---------------------------------------------------------------------------
+// Written as fixed 8-lane loops over small arrays so that GCC vectorises them (SSE2 on any x86-64,
+// AVX2 where the CPU has it, picked at load time by target_clones) without -ffast-math: every lane
+// accumulates its own sum in a fixed order and the lanes are added in a fixed order at the end, so
+// the result is the same bit pattern whichever instruction set runs it. The clones never use FMA
+// (-ffp-contract=off), and sqrt and division are correctly rounded in every one of them.
+namespace {
+
+constexpr std::size_t lanes = 8;
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define XF_FLUID_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define XF_FLUID_CLONES
+#endif
+
+// Eight floats / ints as one value (GCC/Clang vector extension: lowered to AVX2, SSE2 pairs or
+// scalar code, with the same per-lane IEEE results in every case).
+typedef float f8 __attribute__((vector_size(32)));
+typedef std::int32_t i8 __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline f8 load8(const float* p) {
+  f8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store8(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline f8 splat(float v) { return f8{v, v, v, v, v, v, v, v}; }
+[[gnu::always_inline]] inline float lane_sum(f8 a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); }
+[[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
+
+// Squared distances from (xi, yi, zi) to candidates [b, e) into r2[0..), eight at a time (writes up
+// to 7 entries past e − b: the buffers and coordinate arrays have room), and appends the candidates
+// within h, except `self`, to list. Returns how many it appended.
+XF_FLUID_CLONES
+std::uint32_t candidate_distances(const float* xs, const float* ys, const float* zs, std::uint32_t b, std::uint32_t e,
+                                  float xi, float yi, float zi, float h2, std::uint32_t self, float* r2,
+                                  std::uint32_t* list) {
+  const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
+  const i8 bit = i8{1, 2, 4, 8, 16, 32, 64, 128};
+  std::uint32_t count = 0;
+  const std::uint32_t n = e - b;
+  for (std::uint32_t t = 0; t < n; t += lanes) {
+    const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
+    const f8 d2 = dx * dx + dy * dy + dz * dz;
+    store8(r2 + t, d2);
+    const i8 in = (d2 < lim) & bit;
+    auto mask = static_cast<std::uint32_t>((in[0] | in[1]) | (in[2] | in[3]) | (in[4] | in[5]) | (in[6] | in[7]));
+    if (n - t < lanes) mask &= (1u << (n - t)) - 1u;  // lanes past the range belong to other cells
+    while (mask != 0) {
+      const std::uint32_t j = b + t + static_cast<std::uint32_t>(__builtin_ctz(mask));
+      list[count] = j;
+      count += static_cast<std::uint32_t>(j != self);
+      mask &= mask - 1u;
+    }
+  }
+  return count;
+}
+
+// Σ max(h² − r², 0)³ over n (a multiple of 8, padded with r² = h²) squared distances.
+XF_FLUID_CLONES
+float poly6_sum(const float* r2, std::size_t n, float h2) {
+  f8 acc = splat(0.0f);
+  const f8 lim = splat(h2), zero = splat(0.0f);
+  for (std::size_t t = 0; t < n; t += lanes) {
+    f8 d = lim - load8(r2 + t);
+    d = select(d > zero, d, zero);
+    acc += d * d * d;
+  }
+  return lane_sum(acc);
+}
+
+struct ForceInputs {
+  const float *x, *y, *z, *vx, *vy, *vz, *inv_rho, *p_over_rho, *rho;
+  float h, h2, coh_tail;
+  bool cohesion;
+};
+struct ForceSums {
+  float p[3], v[3], c[3];
+};
+
+[[gnu::always_inline]] inline f8 gather8(const float* base, const std::uint32_t* idx) {
+  return f8{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]],
+            base[idx[4]], base[idx[5]], base[idx[6]], base[idx[7]]};
+}
+
+// Sums over one particle's neighbour list (padded to a multiple of 8 with the particle itself,
+// which contributes exactly zero: r = 0 gives 1/r := 0 and v_j − v_i = 0).
+XF_FLUID_CLONES
+ForceSums neighbour_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n) {
+  const f8 xi = splat(in.x[i]), yi = splat(in.y[i]), zi = splat(in.z[i]);
+  const f8 vxi = splat(in.vx[i]), vyi = splat(in.vy[i]), vzi = splat(in.vz[i]);
+  const f8 pi_ = splat(in.p_over_rho[i] * in.rho[i]), rhoi = splat(in.rho[i]);
+  const f8 h = splat(in.h), zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f), tail = splat(in.coh_tail);
+  f8 pax = zero, pay = zero, paz = zero, vax = zero, vay = zero, vaz = zero, cax = zero, cay = zero, caz = zero;
+  for (std::size_t t = 0; t < n; t += lanes) {
+    const std::uint32_t* j = list + t;
+    const f8 dx = xi - gather8(in.x, j), dy = yi - gather8(in.y, j), dz = zi - gather8(in.z, j);
+    const f8 r2 = dx * dx + dy * dy + dz * dz;
+    f8 r;
+    for (std::size_t l = 0; l < lanes; ++l) r[l] = std::sqrt(r2[l]);
+    const i8 positive = r > zero;
+    const f8 inv_r = select(positive, one / select(positive, r, one), zero);
+    const f8 hr = h - r;
+    const f8 inv_rho_j = gather8(in.inv_rho, j);
+    // pressure  (p_i/ρ_j + p_j/ρ_j)(h − r)²/r · (x_i − x_j)
+    const f8 sp = (pi_ * inv_rho_j + gather8(in.p_over_rho, j)) * hr * hr * inv_r;
+    pax += sp * dx;
+    pay += sp * dy;
+    paz += sp * dz;
+    // viscosity (v_j − v_i)/ρ_j (h − r)
+    const f8 sv = inv_rho_j * hr;
+    vax += sv * (gather8(in.vx, j) - vxi);
+    vay += sv * (gather8(in.vy, j) - vyi);
+    vaz += sv * (gather8(in.vz, j) - vzi);
+    if (in.cohesion) {
+      // Akinci 2013 cohesion: K_ij C(r) r̂ without constants, K_ij ∝ 1/(ρ_i + ρ_j)
+      const f8 hr3 = hr * hr * hr, r3 = r2 * r;
+      const f8 c = select(two * r > h, hr3 * r3, two * hr3 * r3 - tail);
+      const f8 sc = c * inv_r / (rhoi + gather8(in.rho, j));
+      cax += sc * dx;
+      cay += sc * dy;
+      caz += sc * dz;
+    }
+  }
+  return ForceSums{{lane_sum(pax), lane_sum(pay), lane_sum(paz)},
+                   {lane_sum(vax), lane_sum(vay), lane_sum(vaz)},
+                   {lane_sum(cax), lane_sum(cay), lane_sum(caz)}};
+}
+
+}  // namespace
 
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   const float h2 = kernels_.h2;
@@ -83,11 +215,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   blk.used = 0;
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
-  std::size_t range_count = 0;
+  std::size_t range_count = 0, candidates = 0;
   std::array<std::int32_t, 3> cached{std::numeric_limits<std::int32_t>::min(), 0, 0};
-  const float* xs = x_.data();
-  const float* ys = y_.data();
-  const float* zs = z_.data();
 
   for (std::size_t k = begin; k < end; ++k) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
@@ -95,33 +224,38 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     if (cell != cached) {
       range_count = grid_.neighbour_ranges(cell[0], cell[1], cell[2], ranges);
       cached = cell;
-    }
-    std::size_t candidates = 0;
-    for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
-    if (blk.used + candidates > blk.data.size()) blk.data.resize(std::max(blk.data.size() * 2, blk.used + candidates));
-
-    const float xi = xs[k], yi = ys[k], zi = zs[k];
-    std::uint32_t* list = blk.data.data() + blk.used;
-    std::uint32_t count = 0;
-    float sum = 0.0f;
-    const auto self = static_cast<std::uint32_t>(k);
-    for (std::size_t r = 0; r < range_count; ++r) {
-      for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
-        const float dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        // Branch-free: W_poly6 via max(h² − r², 0) (self included at r = 0), and the list append
-        // by writing always and advancing only on a hit.
-        const float d = std::max(h2 - r2, 0.0f);
-        sum += d * d * d;
-        list[count] = j;
-        count += static_cast<std::uint32_t>((r2 < h2) & (j != self));
+      candidates = 0;
+      for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
+      if (blk.r2.size() < candidates + 2 * lanes) {
+        blk.r2.resize(candidates + 2 * lanes);
       }
     }
+    // List capacity: every candidate plus the padding to a multiple of 8.
+    if (blk.used + candidates + lanes > blk.data.size())
+      blk.data.resize(std::max(blk.data.size() * 2, blk.used + candidates + lanes));
+
+    // Distances to every candidate, range by range, into one buffer; the neighbour list (r < h,
+    // self excluded) in candidate order.
+    const float xi = x_[k], yi = y_[k], zi = z_[k];
+    const auto self = static_cast<std::uint32_t>(k);
+    std::uint32_t* list = blk.data.data() + blk.used;
+    std::uint32_t count = 0;
+    std::size_t t = 0;
+    for (std::size_t r = 0; r < range_count; ++r) {
+      count += candidate_distances(x_.data(), y_.data(), z_.data(), ranges[r].begin, ranges[r].end, xi, yi, zi, h2,
+                                   self, blk.r2.data() + t, list + count);
+      t += ranges[r].end - ranges[r].begin;
+    }
+    // Density: ρ_i = m Σ_j W_poly6 (self included, r = 0).
+    const std::size_t padded = (t + lanes - 1) / lanes * lanes;
+    for (std::size_t q = t; q < padded; ++q) blk.r2[q] = h2;
+    const float rho = mass_poly6 * poly6_sum(blk.r2.data(), padded, h2);
+
+    for (std::uint32_t q = count; q < (count + 7u) / 8u * 8u; ++q) list[q] = self;
     nb_offset_[k] = static_cast<std::uint32_t>(blk.used);
     nb_count_[k] = count;
-    blk.used += count;
+    blk.used += (count + 7u) / 8u * 8u;
 
-    const float rho = mass_poly6 * sum;
     float p = k_stiff * (rho - rho0);
     if (clamp) p = std::max(p, 0.0f);
     rho_[k] = rho;
@@ -131,91 +265,41 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   }
 }
 
-template <bool kCohesion>
 void SphSolver::forces(std::size_t begin, std::size_t end, const SphForces& out) {
-  const float h = kernels_.h;
   const float m = params_.particle_mass;
-  const float mu = params_.viscosity;
   const float a_max = params_.max_acceleration;
-  const float coh_scale = -params_.cohesion * m * 2.0f * params_.rest_density;  // −γ m_j · 2ρ0, /(ρi+ρj) per pair
-  const float coh_tail = kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f;
+  const ForceInputs in{x_.data(),       y_.data(),          z_.data(),    vx_.data(),
+                       vy_.data(),      vz_.data(),         inv_rho_.data(), p_over_rho_.data(),
+                       rho_.data(),     kernels_.h,         kernels_.h2,  kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
+                       params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
   const std::uint32_t* order = grid_.order().data();
-  const float* xs = x_.data();
-  const float* ys = y_.data();
-  const float* zs = z_.data();
-  const float* vxs = vx_.data();
-  const float* vys = vy_.data();
-  const float* vzs = vz_.data();
-  const float* inv_rho = inv_rho_.data();
-  const float* p_over_rho = p_over_rho_.data();
-  const float* rho = rho_.data();
-
   for (std::size_t k = begin; k < end; ++k) {
-    const float xi = xs[k], yi = ys[k], zi = zs[k];
-    const float vxi = vxs[k], vyi = vys[k], vzi = vzs[k];
-    const float pi_ = p_[k], rhoi = rho[k];
-    // Accumulators, kernel constants folded out of the loop:
-    //   pressure  Σ (p_i/ρ_j + p_j/ρ_j) (h − r)²/r · (x_i − x_j)
-    //   viscosity Σ (v_j − v_i)/ρ_j (h − r)
-    //   cohesion  Σ K_ij C(r)/r · (x_i − x_j)  (without the constant)
-    float pax = 0.0f, pay = 0.0f, paz = 0.0f;
-    float vax = 0.0f, vay = 0.0f, vaz = 0.0f;
-    float cax = 0.0f, cay = 0.0f, caz = 0.0f;
-    const std::uint32_t* list = blk.data.data() + nb_offset_[k];
-    const std::uint32_t count = nb_count_[k];
-    for (std::uint32_t t = 0; t < count; ++t) {
-      const std::uint32_t j = list[t];
-      const float dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
-      const float r2 = dx * dx + dy * dy + dz * dz;
-      // Coincident particles (r = 0) exert no force along an undefined direction.
-      const float r = std::sqrt(r2);
-      const float inv_r = r > 0.0f ? 1.0f / r : 0.0f;
-      const float hr = h - r;
-      const float sp = (pi_ * inv_rho[j] + p_over_rho[j]) * hr * hr * inv_r;
-      pax += sp * dx;
-      pay += sp * dy;
-      paz += sp * dz;
-      const float sv = inv_rho[j] * hr;
-      vax += sv * (vxs[j] - vxi);
-      vay += sv * (vys[j] - vyi);
-      vaz += sv * (vzs[j] - vzi);
-      if constexpr (kCohesion) {
-        const float hr3 = hr * hr * hr, r3 = r2 * r;
-        const float c = 2.0f * r > h ? hr3 * r3 : 2.0f * hr3 * r3 - coh_tail;
-        const float sc = c * inv_r / (rhoi + rho[j]);
-        cax += sc * dx;
-        cay += sc * dy;
-        caz += sc * dz;
-      }
-    }
-    // a_i = f_i / ρ_i:  pressure −m/2 Σ(...)·(−spiky_grad) = +m spiky_grad/2 Σ ..., viscosity μ m visc_lap Σ ...
+    const std::uint32_t padded = (nb_count_[k] + 7u) / 8u * 8u;
+    const ForceSums s = neighbour_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
+    const float rhoi = rho_[k];
+    // a_i = f_i / ρ_i with the kernel constants folded back in:
+    //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
+    //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
+    //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
     const float ps = 0.5f * m * kernels_.spiky_grad / rhoi;
-    const float vs = mu * m * kernels_.visc_lap / rhoi;
-    float ax = ps * pax + vs * vax;
-    float ay = ps * pay + vs * vay;
-    float az = ps * paz + vs * vaz;
-    if constexpr (kCohesion) {
-      const float cs = coh_scale * kernels_.cohesion;
-      ax += cs * cax;
-      ay += cs * cay;
-      az += cs * caz;
-    }
+    const float vs = params_.viscosity * m * kernels_.visc_lap / rhoi;
+    const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
+    float a[3];
+    for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
     if (a_max > 0.0f) {
-      const float a2 = ax * ax + ay * ay + az * az;
+      const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
       if (a2 > a_max * a_max) {
-        const float s = a_max / std::sqrt(a2);
-        ax *= s;
-        ay *= s;
-        az *= s;
+        const float scale = a_max / std::sqrt(a2);
+        for (float& v : a) v *= scale;
       }
     }
     const std::uint32_t i = order[k];
-    out.ax[i] = ax + params_.gravity[0];
-    out.ay[i] = ay + params_.gravity[1];
-    out.az[i] = az + params_.gravity[2];
+    out.ax[i] = a[0] + params_.gravity[0];
+    out.ay[i] = a[1] + params_.gravity[1];
+    out.az[i] = a[2] + params_.gravity[2];
     if (out.density != nullptr) out.density[i] = rhoi;
-    if (out.pressure != nullptr) out.pressure[i] = pi_;
+    if (out.pressure != nullptr) out.pressure[i] = p_[k];
   }
 }
 

@@ -96,9 +96,9 @@ class SphSolver {
   struct NeighbourBlock {
     std::vector<std::uint32_t> data;  // capacity; `used` entries are valid
     std::size_t used = 0;
+    std::vector<float> r2;            // scratch: squared distances of one particle's candidates
   };
   void neighbours_and_density(std::size_t begin, std::size_t end);
-  template <bool kCohesion>
   void forces(std::size_t begin, std::size_t end, const SphForces& out);
 
   SphParams params_;

@@ -1,0 +1,68 @@
+// S1: 3D dam break, 25,200 particles (30 × 30 × 28 at 1 cm, h = 2 cm) in a 1.0 × 0.6 × 0.28 m box.
+// One iteration = one SPH step of every particle: neighbour grid (counting sort), density and
+// pressure, viscosity and pressure forces, symplectic-Euler integration. The scene is warmed up for
+// 0.15 s of simulated time first so the column is already collapsing (neighbour counts of a real
+// flow, not of a perfect lattice), and keeps evolving while it is timed.
+//
+// Counters: ns_per_particle_step (the metric), ns_per_pair (per ordered neighbour pair
+// i != j), neighbours (mean per particle).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "xf/fluid/sph.hpp"
+
+namespace {
+
+using namespace xf::fluid;
+
+struct DamBreak {
+  ParticleArrays p;
+  SphParams params;
+  Box box{{0.0f, 0.0f, 0.0f}, {1.0f, 0.6f, 0.28f}, 0.3f};
+  SphSolver solver;
+  float dt = 0.0f;
+
+  DamBreak() {
+    const float spacing = 0.01f, height = 0.3f;
+    params.support_radius = 2.0f * spacing;
+    params.particle_mass = mass_for_lattice(1000.0f, spacing, params.support_radius);
+    params.stiffness = 200.0f * 9.81f * height;  // c = 10 sqrt(2 g H)
+    params.viscosity = 0.5f;
+    solver.set_params(params);
+    add_block(p, {0.0f, 0.0f, 0.0f}, {0.3f, height, 0.28f}, spacing);
+    dt = stable_substep(params, 3.0f);
+  }
+  void step(WorkerPool* pool) {
+    solver.compute(p.particles(), p.forces(), pool);
+    integrate_in_box(dt, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data(), pool);
+  }
+};
+
+void BM_S1_DamBreak(benchmark::State& state) {
+  const auto threads = static_cast<unsigned>(state.range(0));
+  WorkerPool pool(threads);
+  auto scene = std::make_unique<DamBreak>();
+  const int warmup = static_cast<int>(0.15f / scene->dt);
+  for (int i = 0; i < warmup; ++i) scene->step(&pool);
+  std::uint64_t pairs = 0;
+  for (auto _ : state) {
+    scene->step(&pool);
+    pairs += scene->solver.last_pair_count();
+  }
+  const double n = static_cast<double>(scene->p.size());
+  const double iters = static_cast<double>(state.iterations());
+  state.counters["particles"] = n;
+  state.counters["neighbours"] = static_cast<double>(pairs) / (iters * n);
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_pair"] = benchmark::Counter(static_cast<double>(pairs) * 1e-9 / iters,
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
