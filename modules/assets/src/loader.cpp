@@ -7,6 +7,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
+#include <numeric>
 #include <tiny_gltf.h>
 #include <xf/assets/rig.hpp>
 
@@ -321,13 +322,16 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     }
 
     // Morph targets: kept sparse (only vertices with a non-zero delta), in face space.
+    std::vector<std::uint32_t> slot_of(nv, no_neighbour);
     for (std::size_t t = 0; t < prim.targets.size() && t < ntargets; ++t) {
       const std::string tp = pointer_join(pointer_join(pp, "targets"), t);
       MorphTarget& target = f.morph_targets[t];
       const std::array<std::pair<const char*, std::vector<glm::vec3>*>, 3> kinds{
           {{"POSITION", &target.position_deltas}, {"NORMAL", &target.normal_deltas}, {"TANGENT", &target.tangent_deltas}}};
-      // Collect the union of touched vertices across POSITION/NORMAL/TANGENT, then fill per kind.
-      std::map<std::uint32_t, std::array<glm::vec3, 3>> touched;
+      // Union of the vertices touched by POSITION/NORMAL/TANGENT: slot_of maps a primitive vertex to
+      // its entry (reset after each target, so the scratch is allocated once per primitive).
+      std::vector<std::uint32_t> local;            // primitive-local vertex per entry
+      std::array<std::vector<glm::vec3>, 3> deltas;  // per kind, per entry
       std::array<bool, 3> present{false, false, false};
       for (std::size_t k = 0; k < kinds.size(); ++k) {
         auto it = prim.targets[t].find(kinds[k].first);
@@ -340,21 +344,33 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
         if (vals.components < 3) fail(error_codes::invalid_gltf, "morph target deltas must be VEC3 (or VEC4 tangents)", ap);
         if (model.accessors[static_cast<std::size_t>(it->second)].count != nv)
           fail(error_codes::invalid_gltf, "morph target has a different element count than POSITION", ap);
+        const glm::dmat3& mtx = k == 1 ? nrm : lin;
         for (std::size_t e = 0; e < which.size(); ++e) {
           const float* d = &vals.values[e * vals.components];
           if (!std::isfinite(d[0]) || !std::isfinite(d[1]) || !std::isfinite(d[2]))
             fail(error_codes::non_finite, "morph delta " + std::to_string(which[e]) + " is not finite", ap);
           if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
-          const glm::dmat3& mtx = k == 1 ? nrm : lin;
-          const glm::dvec3 q = mtx * glm::dvec3(d[0], d[1], d[2]);
-          auto& slot = touched[static_cast<std::uint32_t>(first + which[e])];
-          slot[k] = glm::vec3(q);
+          std::uint32_t& slot = slot_of[which[e]];
+          if (slot == no_neighbour) {
+            slot = static_cast<std::uint32_t>(local.size());
+            local.push_back(which[e]);
+            for (auto& dk : deltas) dk.emplace_back(0.0f);
+          }
+          deltas[k][slot] = glm::vec3(mtx * glm::dvec3(d[0], d[1], d[2]));
         }
       }
-      for (auto& [v, d] : touched) {
-        target.vertices.push_back(v);
+      // A kind this primitive has but an earlier one lacked: zeros for the earlier entries.
+      for (std::size_t k = 0; k < kinds.size(); ++k)
+        if (present[k]) kinds[k].second->resize(target.vertices.size(), glm::vec3(0.0f));
+      std::vector<std::uint32_t> order(local.size());
+      std::iota(order.begin(), order.end(), 0u);
+      if (!std::is_sorted(local.begin(), local.end()))
+        std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return local[x] < local[y]; });
+      for (std::uint32_t e : order) {
+        target.vertices.push_back(static_cast<std::uint32_t>(first + local[e]));
         for (std::size_t k = 0; k < kinds.size(); ++k)
-          if (present[k]) kinds[k].second->push_back(d[k]);
+          if (present[k]) kinds[k].second->push_back(deltas[k][e]);
+        slot_of[local[e]] = no_neighbour;
       }
       // Kinds absent from this primitive but present in an earlier one keep alignment with zeros.
       for (std::size_t k = 0; k < kinds.size(); ++k)

@@ -41,18 +41,21 @@ float polyline_distance(const glm::vec3& p, const std::vector<glm::vec3>& line) 
   return d;
 }
 
-// y of a polyline (ordered by x in either direction) at x, clamped to its ends.
+// y of a polyline running along x (either direction) at x, clamped to its ends. Lid contours and
+// brow lines run from the inner end outwards, so they are monotonic in x.
 float polyline_y_at(const std::vector<glm::vec3>& line, float x) {
-  std::vector<glm::vec3> s = line;
-  std::sort(s.begin(), s.end(), [](const glm::vec3& a, const glm::vec3& b) { return a.x < b.x; });
-  if (x <= s.front().x) return s.front().y;
-  if (x >= s.back().x) return s.back().y;
-  for (std::size_t i = 0; i + 1 < s.size(); ++i)
-    if (x <= s[i + 1].x) {
-      const float t = (s[i + 1].x - s[i].x) > 0.0f ? (x - s[i].x) / (s[i + 1].x - s[i].x) : 0.0f;
-      return s[i].y + t * (s[i + 1].y - s[i].y);
+  const bool rising = line.front().x <= line.back().x;
+  const std::size_t n = line.size();
+  auto at = [&](std::size_t i) -> const glm::vec3& { return rising ? line[i] : line[n - 1 - i]; };
+  if (x <= at(0).x) return at(0).y;
+  if (x >= at(n - 1).x) return at(n - 1).y;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (x <= at(i + 1).x) {
+      const float dx = at(i + 1).x - at(i).x;
+      const float t = dx > 0.0f ? (x - at(i).x) / dx : 0.0f;
+      return at(i).y + t * (at(i + 1).y - at(i).y);
     }
-  return s.back().y;
+  return at(n - 1).y;
 }
 
 struct Eye {
@@ -153,24 +156,24 @@ void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::v
     out.push_back(make_region(upper[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.0f * W) return 0.0f;
       const float y0 = polyline_y_at(e.upper, P[v].x);
-      const float ytop = std::min(y0 + 0.5f * W, polyline_y_at(bl, P[v].x) - 0.2f * W);
+      const float ytop = std::min(y0 + 0.35f * W, polyline_y_at(bl, P[v].x) - 0.2f * W);
       return inside(lateral(a, P[v]), xin, xout, 0.08f * W) * inside(P[v].y, y0, ytop, 0.05f * W);
     }));
     out.push_back(make_region(lower[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.0f * W) return 0.0f;
       const float y0 = polyline_y_at(e.lower, P[v].x);
-      return inside(lateral(a, P[v]), xin, xout, 0.08f * W) * inside(P[v].y, y0 - 0.4f * W, y0, 0.05f * W);
+      return inside(lateral(a, P[v]), xin, xout, 0.1f * W) * inside(P[v].y, y0 - 0.4f * W, y0, 0.05f * W);
     }));
     out.push_back(make_region(brow[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd) return 0.0f;
-      return near(polyline_distance(P[v], bl), 0.35f * W);
+      return near(polyline_distance(P[v], bl), 0.45f * W);
     }));
     out.push_back(make_region(cheek[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd || N[v].z < 0.2f) return 0.0f;
       const float x = lateral(a, P[v]);
       const float ytop = polyline_y_at(e.lower, P[v].x) - 0.35f * W;
-      const float ybot = a.mouth_corner[static_cast<std::size_t>(sd)].y - 0.3f * W;
-      return inside(x, a.nostril_half_width + 0.2f * W, xout + 0.3f * W, 0.1f * W) * inside(P[v].y, ybot, ytop, 0.1f * W);
+      const float ybot = a.mouth_corner[static_cast<std::size_t>(sd)].y - 0.6f * W;
+      return inside(x, a.nostril_half_width + 0.2f * W, xout + 0.5f * W, 0.1f * W) * inside(P[v].y, ybot, ytop, 0.1f * W);
     }));
   }
   // Forehead: the skin above the brow band, up to the top of the front of the head.
@@ -211,7 +214,7 @@ void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::v
            (1.0f - smoothstep(0.8f * mouth_hw - 0.1f * W, 0.8f * mouth_hw + 0.1f * W, lateral(a, P[v])));
   }));
   if (lids_and_brows)
-    out.push_back(make_region(region_names::jaw_line, src, s, [&](std::uint32_t v) { return near(polyline_distance(P[v], a.jaw), 0.35f * W); }));
+    out.push_back(make_region(region_names::jaw_line, src, s, [&](std::uint32_t v) { return near(polyline_distance(P[v], a.jaw), 0.4f * W); }));
 }
 
 // ---- landmarks -------------------------------------------------------------------------------
@@ -250,7 +253,7 @@ std::optional<Anchors> anchors_from_landmarks(const FaceMesh& mesh) {
   a.stomion_y = (p(61).y + p(62).y + p(63).y + p(65).y + p(66).y + p(67).y) / 6.0f;
   a.lower_lip_y = p(57).y;
   a.chin = p(8);
-  a.jaw = pts({3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13});
+  a.jaw = pts({4, 5, 6, 7, 8, 9, 10, 11, 12});  // the lower jaw, from below one ear-ward corner to the other
   if (!(a.scale > 0.0f)) return std::nullopt;
   return a;
 }
@@ -303,7 +306,7 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
     // The upper-lid margin moves furthest when the eye closes; where it lands is the lower lid.
     std::vector<std::uint32_t> lid;
     for (std::uint32_t v : s.verts)
-      if (blink.magnitude[v] >= 0.25f * blink.max && side_of(a, P[v]) == sd) lid.push_back(v);
+      if (blink.magnitude[v] >= 0.3f * blink.max && side_of(a, P[v]) == sd) lid.push_back(v);
     if (lid.empty() || !(blink.max > 0.0f)) return std::nullopt;
     const auto t = *find_target(names, "eyeBlink", side);
     const MorphTarget& mt = mesh.morph_targets[t];
@@ -322,7 +325,8 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
     auto by_lateral = [&](std::uint32_t x, std::uint32_t y) { return lateral(a, P[x]) < lateral(a, P[y]); };
     const glm::vec3 in_pt = P[*std::min_element(lid.begin(), lid.end(), by_lateral)];
     const glm::vec3 out_pt = P[*std::max_element(lid.begin(), lid.end(), by_lateral)];
-    const float corner_y = 0.5f * (margin.y + closed.y);
+    // The corners sit near where the lids meet, a little above the closed line.
+    const float corner_y = closed.y + 0.25f * (margin.y - closed.y);
     Eye& e = a.eye[static_cast<std::size_t>(sd)];
     e.inner = glm::vec3(in_pt.x, corner_y, in_pt.z);
     e.outer = glm::vec3(out_pt.x, corner_y, out_pt.z);
@@ -363,15 +367,26 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
   const float W = a.scale;
   if (!(W > 0.0f)) return std::nullopt;
 
-  // Midline profile, front-facing, between the mouth corners' height and the eyes.
+  // Midline profile: front-facing vertices near x = mid. The nose tip is the most forward of them
+  // between mouth and eyes; only vertices within reach of the tip's depth count as the front of the
+  // face (the mouth and nostrils continue inwards).
   const Moved jaw = moved_by(mesh, s, names, {{"jawOpen", Side::none}});
+  const float eye_y = 0.5f * (a.eye[0].centre.y + a.eye[1].centre.y);
+  const float mouth_y = 0.5f * (a.mouth_corner[0].y + a.mouth_corner[1].y);
   std::vector<std::uint32_t> mid;
   for (std::uint32_t v : s.verts)
     if (lateral(a, P[v]) < 0.08f * W && N[v].z > 0.0f) mid.push_back(v);
-  if (mid.empty()) return std::nullopt;
+  std::uint32_t tip = 0;
+  bool found_tip = false;
+  for (std::uint32_t v : mid)
+    if (P[v].y < eye_y && P[v].y > mouth_y && (!found_tip || P[v].z > P[tip].z)) {
+      tip = v;
+      found_tip = true;
+    }
+  if (!found_tip) return std::nullopt;
+  a.tip = P[tip];
+  std::erase_if(mid, [&](std::uint32_t v) { return P[v].z < a.tip.z - 1.3f * W; });
   std::sort(mid.begin(), mid.end(), [&](std::uint32_t x, std::uint32_t y) { return P[x].y > P[y].y; });
-  const float eye_y = 0.5f * (a.eye[0].centre.y + a.eye[1].centre.y);
-  const float mouth_y = 0.5f * (a.mouth_corner[0].y + a.mouth_corner[1].y);
   // Stomion: on the midline, where jawOpen goes from barely moving (upper lip) to moving (lower lip).
   float stomion = mouth_y;
   for (std::size_t i = 0; i + 1 < mid.size(); ++i) {
@@ -382,46 +397,61 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
     }
   }
   a.stomion_y = stomion;
-  // Nose tip: the most forward midline point between mouth and eyes; subnasale: the deepest point
-  // below it before the upper lip.
-  std::uint32_t tip = mid.front();
-  bool found_tip = false;
-  for (std::uint32_t v : mid)
-    if (P[v].y < eye_y && P[v].y > stomion && (!found_tip || P[v].z > P[tip].z)) {
-      tip = v;
-      found_tip = true;
-    }
-  if (!found_tip) return std::nullopt;
-  a.tip = P[tip];
+  // Subnasale: below the tip the midline first faces down (the columella), then forward again at
+  // the top of the upper lip; only the outermost surface counts (not the nostrils behind it).
   std::uint32_t sub = tip;
-  for (std::uint32_t v : mid)
-    if (P[v].y < a.tip.y && P[v].y > stomion + 0.2f * (a.tip.y - stomion) && P[v].z < P[sub].z) sub = v;
+  bool under = false;
+  for (std::uint32_t v : mid) {
+    if (P[v].y >= a.tip.y || P[v].y <= stomion || P[v].z < a.tip.z - 0.7f * W) continue;
+    if (N[v].y < -0.5f) under = true;
+    else if (under && N[v].y > -0.25f) {
+      sub = v;
+      break;
+    }
+  }
   a.subnasale = P[sub];
   a.bridge = glm::vec3(a.mid_x, 0.5f * (a.eye[0].upper[1].y + a.eye[1].upper[1].y) - 0.1f * W, a.tip.z);
   a.nostril_half_width = 0.48f * W;
-  // Chin: below the lower lip, where the midline turns to face down (drops fall off there).
-  std::uint32_t chin = mid.back();
+  // Lower lip: its underside is the first midline surface below the stomion that faces down.
+  a.lower_lip_y = stomion - 0.3f * W;
   for (std::uint32_t v : mid)
-    if (P[v].y < stomion - 0.3f * W && N[v].y < -0.6f && N[v].z > 0.3f) {
-      chin = v;
+    if (P[v].y < stomion && N[v].y < -0.5f) {
+      a.lower_lip_y = P[v].y;
+      break;
+    }
+  // Chin: the lowest midline point still facing forward (below it the skin turns under the jaw,
+  // where drops fall off).
+  std::uint32_t chin = mid.back();
+  for (auto it = mid.rbegin(); it != mid.rend(); ++it)
+    if (N[*it].z >= 0.55f && P[*it].y < a.lower_lip_y) {
+      chin = *it;
       break;
     }
   a.chin = P[chin];
-  a.lower_lip_y = stomion - 0.4f * (stomion - a.chin.y);
-  // Jaw line: jawOpen-moved skin facing sideways-down, in columns from right to left.
-  std::array<glm::vec3, 11> jsum{};
-  std::array<float, 11> jw{};
-  const float span = std::max(lateral(a, a.eye[0].outer), lateral(a, a.eye[1].outer)) + 0.5f * W;
+  // Jaw line: in columns from right to left, the lowest jawOpen-moved skin that still faces partly
+  // forward while turning down: the edge of the jaw seen from ahead, where drops fall off.
+  const float mouth_hw = 0.5f * (lateral(a, a.mouth_corner[0]) + lateral(a, a.mouth_corner[1]));
+  constexpr std::size_t columns = 11;
+  std::array<std::optional<std::uint32_t>, columns> best{};
+  std::array<float, columns> front{};
+  front.fill(-std::numeric_limits<float>::max());
+  const float span = std::max(lateral(a, a.eye[0].outer), lateral(a, a.eye[1].outer)) + 0.8f * W;
+  std::vector<std::pair<std::size_t, std::uint32_t>> candidates;
   for (std::uint32_t v : s.verts) {
-    if (jaw.magnitude[v] < 0.1f * jaw.max || P[v].y > mouth_y || N[v].y > -0.2f || N[v].z < -0.1f || N[v].z > 0.7f) continue;
+    if (jaw.magnitude[v] < 0.04f * jaw.max || P[v].y > mouth_y || (lateral(a, P[v]) < 1.5f * mouth_hw && P[v].y > a.lower_lip_y - 0.5f * W) ||
+        N[v].y > -0.15f || N[v].z < 0.2f || N[v].z > 0.7f)
+      continue;
     const float u = (P[v].x - a.mid_x) / span;
     if (std::abs(u) > 1.0f) continue;
-    const auto bin = static_cast<std::size_t>(std::clamp((u + 1.0f) * 5.5f, 0.0f, 10.0f));
-    jsum[bin] += P[v];
-    jw[bin] += 1.0f;
+    const auto bin = static_cast<std::size_t>(std::clamp((u + 1.0f) * 0.5f * static_cast<float>(columns), 0.0f, static_cast<float>(columns - 1)));
+    candidates.emplace_back(bin, v);
+    front[bin] = std::max(front[bin], P[v].z);
   }
-  for (std::size_t b = 0; b < jsum.size(); ++b)
-    if (jw[b] > 0.0f) a.jaw.push_back(jsum[b] / jw[b]);
+  // The lowest of those near the front of each column (further back is the neck).
+  for (auto [bin, v] : candidates)
+    if (P[v].z >= front[bin] - 0.6f * W && (!best[bin] || P[v].y < P[*best[bin]].y)) best[bin] = v;
+  for (const auto& b : best)
+    if (b) a.jaw.push_back(P[*b]);
   if (a.jaw.empty()) a.jaw.push_back(a.chin);
   return a;
 }
@@ -440,24 +470,24 @@ void moved_regions(const FaceMesh& mesh, const Surface& s, const std::vector<std
     const Moved brow = moved_by(mesh, s, names, {{"browInnerUp", side}, {"browOuterUp", side}});
     const Moved cheek = moved_by(mesh, s, names, {{"cheekSquint", side}});
     auto rel = [](const Moved& m, std::uint32_t v, float lo, float hi) { return m.max > 0.0f ? smoothstep(lo, hi, m.magnitude[v] / m.max) : 0.0f; };
-    const float brow_band = 0.5f;
+    const float brow_band = 0.55f;
     out.push_back(make_region(sd == L ? region_names::brow_left : region_names::brow_right, RegionSource::automatic, s, [&](std::uint32_t v) {
       return side_of(a, P[v]) == sd ? rel(brow, v, brow_band - 0.15f, brow_band + 0.1f) : 0.0f;
     }));
     out.push_back(make_region(sd == L ? region_names::upper_lid_left : region_names::upper_lid_right, RegionSource::automatic, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd || P[v].y < e.inner.y) return 0.0f;
-      return rel(blink, v, 0.05f, 0.15f) * (1.0f - rel(brow, v, brow_band - 0.15f, brow_band + 0.1f));
+      return rel(blink, v, 0.03f, 0.12f) * (1.0f - rel(brow, v, brow_band - 0.15f, brow_band + 0.1f));
     }));
     out.push_back(make_region(sd == L ? region_names::lower_lid_left : region_names::lower_lid_right, RegionSource::automatic, s, [&](std::uint32_t v) {
-      if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.0f * W) return 0.0f;
+      if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.1f * W) return 0.0f;
       const float y0 = polyline_y_at(e.lower, P[v].x);
-      return std::max(rel(squint, v, 0.15f, 0.3f), rel(blink, v, 0.05f, 0.15f)) * inside(P[v].y, y0 - 0.45f * W, y0, 0.05f * W);
+      return std::max(rel(squint, v, 0.05f, 0.2f), rel(blink, v, 0.05f, 0.15f)) * inside(P[v].y, y0 - 0.45f * W, y0, 0.05f * W);
     }));
     if (cheek.max > 0.0f)
       out.push_back(make_region(sd == L ? region_names::cheek_left : region_names::cheek_right, RegionSource::automatic, s, [&](std::uint32_t v) {
         if (side_of(a, P[v]) != sd || N[v].z < 0.2f) return 0.0f;
         const float ytop = polyline_y_at(e.lower, P[v].x) - 0.35f * W;
-        return rel(cheek, v, 0.2f, 0.35f) * (1.0f - smoothstep(ytop - 0.1f * W, ytop + 0.1f * W, P[v].y)) *
+        return rel(cheek, v, 0.15f, 0.3f) * (1.0f - smoothstep(ytop - 0.1f * W, ytop + 0.1f * W, P[v].y)) *
                smoothstep(a.nostril_half_width + 0.1f * W, a.nostril_half_width + 0.3f * W, lateral(a, P[v]));
       }));
   }
@@ -465,7 +495,7 @@ void moved_regions(const FaceMesh& mesh, const Surface& s, const std::vector<std
   const float mouth_y = 0.5f * (a.mouth_corner[0].y + a.mouth_corner[1].y);
   out.push_back(make_region(region_names::jaw_line, RegionSource::automatic, s, [&](std::uint32_t v) {
     if (P[v].y > mouth_y) return 0.0f;
-    return smoothstep(0.05f, 0.15f, jaw.magnitude[v] / jaw.max) * near(polyline_distance(P[v], a.jaw), 0.4f * W);
+    return smoothstep(0.02f, 0.06f, jaw.magnitude[v] / jaw.max) * near(polyline_distance(P[v], a.jaw), 0.4f * W);
   }));
 }
 
