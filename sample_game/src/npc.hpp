@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <components/emotion.hpp>
+#include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
 
 namespace game {

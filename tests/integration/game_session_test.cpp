@@ -1,0 +1,104 @@
+// The sample game, headless: scripted conversations drive NPC emotions, and ExtremeFace turns them
+// into faces, sweat, tears and blush — deterministically.
+#include <gtest/gtest.h>
+
+#include <components/emotion.hpp>
+
+#include "game.hpp"
+
+namespace {
+
+std::unique_ptr<game::GameSession> make(const std::string& script, std::uint32_t npcs = 4, std::uint64_t seed = 1) {
+  game::GameOptions o;
+  o.script = script;
+  o.npc_count = npcs;
+  o.seed = seed;
+  std::string error;
+  auto s = game::create_session(o, error);
+  EXPECT_NE(s, nullptr) << error;
+  return s;
+}
+
+float felt(const game::GameSession& s, std::uint32_t seat, xf::EmotionKind k) {
+  return s.world.get<xf::Emotion>(s.npcs.at(seat))[k];
+}
+
+}  // namespace
+
+TEST(GameAppraisal, EachProvocationRaisesItsEmotionScaledByTemperament) {
+  const game::Temperament jumpy{1.0f, 0.0f, 0.0f, 0.0f}, calm{0.0f, 0.0f, 0.0f, 0.0f};
+  const auto scared = game::appraise(game::PlayerAction::scare, 1.0f, jumpy);
+  const auto barely = game::appraise(game::PlayerAction::scare, 1.0f, calm);
+  const auto fear = static_cast<std::size_t>(xf::EmotionKind::fear);
+  EXPECT_GT(scared[fear], barely[fear]);
+  EXPECT_GT(barely[fear], 0.0f);
+  const auto news = game::appraise(game::PlayerAction::bad_news, 1.0f, {0, 0, 1, 0});
+  EXPECT_GT(news[static_cast<std::size_t>(xf::EmotionKind::sadness)], 0.5f);
+  EXPECT_LT(news[static_cast<std::size_t>(xf::EmotionKind::happiness)], 0.0f);
+}
+
+TEST(GameScript, BadLinesAreRefusedWithTheLineNumber) {
+  std::vector<game::ScriptedAction> out;
+  game::ScriptError err;
+  EXPECT_FALSE(game::parse_script("0.5 0 talk\n1.0 0 dance\n", out, err));
+  EXPECT_EQ(err.line, 2u);
+  EXPECT_NE(err.message.find("dance"), std::string::npos);
+  out.clear();
+  EXPECT_FALSE(game::parse_script("nan 0 talk\n", out, err));
+  EXPECT_FALSE(game::parse_script("1 0 scare 9\n", out, err));
+  EXPECT_FALSE(game::parse_script("1 0 scare 1 extra\n", out, err));
+  out.clear();
+  EXPECT_TRUE(game::parse_script("# comment only\n\n2 1 amuse 1.5  # trailing comment\n", out, err));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].seat, 1u);
+  EXPECT_FLOAT_EQ(out[0].strength, 1.5f);
+}
+
+TEST(GameSession, ScriptNamingAMissingSeatIsAClearError) {
+  game::GameOptions o;
+  o.npc_count = 2;
+  o.script = "1 3 scare\n";
+  std::string error;
+  EXPECT_EQ(game::create_session(o, error), nullptr);
+  EXPECT_NE(error.find("seat 3"), std::string::npos) << error;
+}
+
+TEST(GameSession, ScaredNpcFeelsFearThatFadesAfterwards) {
+  auto s = make("0.1 0 scare 1.5\n", 1);
+  game::advance(*s, 0.5);
+  const float peak = felt(*s, 0, xf::EmotionKind::fear);
+  EXPECT_GT(peak, 0.9f);
+  game::advance(*s, 10.0);
+  EXPECT_LT(felt(*s, 0, xf::EmotionKind::fear), 0.5f * peak);
+}
+
+TEST(GameSession, DefaultEveningGivesEachNpcTheirEmotion) {
+  auto s = make(std::string(game::default_script()));
+  game::advance(*s, 10.0);
+  EXPECT_GT(felt(*s, 0, xf::EmotionKind::fear), 0.6f) << "Ada is scared";
+  EXPECT_GT(felt(*s, 1, xf::EmotionKind::happiness), 0.8f) << "Bram laughs";
+  EXPECT_GT(felt(*s, 2, xf::EmotionKind::anger), 0.6f) << "Cleo is furious";
+  EXPECT_GT(felt(*s, 3, xf::EmotionKind::sadness), 0.7f) << "Dario weeps";
+}
+
+TEST(GameSession, SameSeedAndScriptGiveTheSameStateHash) {
+  auto a = make(std::string(game::default_script()));
+  auto b = make(std::string(game::default_script()));
+  for (int second = 0; second < 6; ++second) {
+    game::advance(*a, 1.0);
+    game::advance(*b, 1.0);
+    ASSERT_EQ(a->world.hash_state(), b->world.hash_state()) << "diverged in second " << second;
+  }
+}
+
+TEST(GameSession, SnapshotMidConversationReplaysIdentically) {
+  auto full = make(std::string(game::default_script()));
+  game::advance(*full, 6.0);
+  auto first = make(std::string(game::default_script()));
+  game::advance(*first, 2.5);
+  const auto bytes = first->world.snapshot();
+  auto resumed = make(std::string(game::default_script()));
+  resumed->world.restore(bytes);
+  game::advance(*resumed, 3.5);
+  EXPECT_EQ(resumed->world.hash_state(), full->world.hash_state());
+}
