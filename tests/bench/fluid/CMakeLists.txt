@@ -1,6 +1,6 @@
 # Fluid benchmarks (not run by ctest): S1 dam break, S2 face scene (when the fluid systems exist).
 xf_add_benchmark(xf_bench_fluid_s1 SOURCES bench_s1_dam_break.cpp DEPS xf::fluid)
-if(TARGET xf::system_fluid)
+if(TARGET xf::system_fluid AND TARGET xf::assets AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_s2_face_scene.cpp)
   xf_add_benchmark(xf_bench_fluid_s2 SOURCES bench_s2_face_scene.cpp DEPS xf::system_fluid xf::fluid)
   target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid)
   target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid/test_face_fixture.cpp)

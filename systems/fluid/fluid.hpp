@@ -1,0 +1,117 @@
+#pragma once
+// Sweat and tears: the fluid stages of the fixed tick and the resources they share.
+//
+//   emit                emit_system                 emitters spawn particles (world RNG, command buffer)
+//   sph_step            sph_step_system             SPH (xf::fluid) on each face's particles, substepped;
+//                                                   on the skin: tangential motion with pinning and drag
+//   surface_constraint  surface_constraint_system   the skin carries attached drops, they walk across
+//                                                   triangles, detach, drip, dry; wetness; removal
+//
+//   xf::install_fluid(world, schedule);             // after install_core(); needs a FaceLibrary
+//   auto e = world.create();
+//   world.add<xf::FluidEmitter>(e, xf::make_sweat_emitter(face_entity));
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
+#include <components/wetness.hpp>
+#include <xf/ecs/schedule.hpp>
+#include <xf/ecs/world.hpp>
+#include <xf/fluid/sph.hpp>
+
+namespace xf {
+
+// Fluid parameters (a state resource, "fluid_settings"). Face scale: a particle is a 1 mm cube of
+// water, 1 µL, 1 mg; h = 2 mm.
+//
+// Stability: each tick runs `substeps` explicit SPH substeps of Δt = tick / substeps. The defaults
+// (1/60 s, 3 substeps: Δt = 5.6 ms) meet Δt ≤ 0.4 h / c with c = sqrt(stiffness) = 0.1 m/s
+// (0.4 · 2 mm / 0.1 m/s = 8 ms), the viscous limit 0.125 h² ρ0 / μ = 25 ms, and the force limit
+// 0.25 sqrt(h / a_max) = 6.3 ms with the SPH acceleration capped at a_max = 50 m/s². A drop on skin
+// is slow (cm/s); the low speed of sound keeps 3 substeps enough and is why the fluid is only
+// weakly incompressible (density varies by some per cent), which drops do not show.
+struct FluidSettings {
+  float spacing = 1.0e-3f;          // m, rest particle spacing (particle volume = spacing³)
+  float support_radius = 2.0e-3f;   // m, h
+  float rest_density = 1000.0f;     // kg/m³
+  float stiffness = 0.01f;          // m²/s²
+  float viscosity = 0.02f;          // Müller μ
+  float cohesion = 0.02f;           // Akinci γ
+  float max_sph_acceleration = 50.0f;  // m/s²
+  std::uint32_t substeps = 3;
+  glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // world space, m/s²
+  // Skin contact (water on skin beads: contact angle ~90°). Thresholds are for one isolated
+  // particle and fall with the local drop size s = ρ_i / ρ_self (ρ_self: a particle's own density).
+  float pinning = 12.0f;            // m/s²: tangential pull needed to start a drop of size 1 running
+  float adhesion = 10.0f;           // m/s²: pull away from the skin a drop of size 1 withstands
+  float drag = 150.0f;              // 1/s: running-drop friction (terminal speed = pull / drag)
+  float stop_speed = 2.0e-3f;       // m/s: a running drop slower than this, with too little pull, stops
+  float remove_below = 0.05f;       // m below the mesh's lowest point a falling drop is removed
+  std::uint32_t max_particles = 6000;  // hard cap over the world; emission beyond it is refused and counted
+};
+
+constexpr auto xf_fields(const FluidSettings*) {
+  return std::tuple{&FluidSettings::spacing,      &FluidSettings::support_radius, &FluidSettings::rest_density,
+                    &FluidSettings::stiffness,    &FluidSettings::viscosity,      &FluidSettings::cohesion,
+                    &FluidSettings::max_sph_acceleration, &FluidSettings::substeps, &FluidSettings::gravity,
+                    &FluidSettings::pinning,      &FluidSettings::adhesion,       &FluidSettings::drag,
+                    &FluidSettings::stop_speed,   &FluidSettings::remove_below,   &FluidSettings::max_particles};
+}
+
+// The SPH parameters for a face-space solve (gravity set by the caller).
+fluid::SphParams sph_params(const FluidSettings& s);
+
+// Counters (a state resource, "fluid_stats"): they are part of what a run produced.
+struct FluidStats {
+  std::uint64_t emitted = 0;
+  std::uint64_t removed = 0;             // = lifetime + below + invalid
+  std::uint64_t removed_lifetime = 0;
+  std::uint64_t removed_below = 0;       // fell below the head
+  std::uint64_t removed_invalid = 0;     // non-finite state or a face that vanished
+  std::uint64_t refused_by_cap = 0;      // emissions refused because max_particles was reached
+  std::uint64_t detached = 0;            // left the skin (dripped, fell off an edge)
+  std::uint64_t ever_inside = 0;         // particles found below the skin (should stay 0)
+  std::uint64_t emit_errors = 0;         // emitter ticks skipped: no face, no mesh, no such region
+  std::vector<std::string> left_region_names;   // where drops left the face, first-seen order
+  std::vector<std::uint64_t> left_region_counts;
+};
+
+constexpr auto xf_fields(const FluidStats*) {
+  return std::tuple{&FluidStats::emitted,         &FluidStats::removed,       &FluidStats::removed_lifetime,
+                    &FluidStats::removed_below,   &FluidStats::removed_invalid, &FluidStats::refused_by_cap,
+                    &FluidStats::detached,        &FluidStats::ever_inside,   &FluidStats::emit_errors,
+                    &FluidStats::left_region_names, &FluidStats::left_region_counts};
+}
+
+// Wall-clock cost of the last tick per stage (transient: not simulation state).
+struct FluidTimings {
+  double emit_ms = 0.0, sph_ms = 0.0, surface_ms = 0.0;
+  double total_emit_ms = 0.0, total_sph_ms = 0.0, total_surface_ms = 0.0;
+  std::uint64_t ticks = 0;
+};
+
+// Transient scratch of the SPH stage: the solver, its worker threads, and the structure-of-arrays.
+struct FluidScratch {
+  std::shared_ptr<fluid::SphSolver> solver = std::make_shared<fluid::SphSolver>();
+  std::shared_ptr<fluid::WorkerPool> pool;
+  fluid::ParticleArrays arrays;
+  std::vector<float> nx, ny, nz;          // triangle normal of on-skin particles
+  std::vector<std::uint32_t> dense;       // dense index in the Particle storage of each array slot
+};
+
+// The stages (free functions, one per stage).
+void emit_system(World& world);
+void sph_step_system(World& world);
+void surface_constraint_system(World& world);
+
+// Registers Particle, FluidEmitter, Wetness, the resources above, and adds the three systems to
+// the emit, sph_step and surface_constraint stages. `threads` (1 or more) only changes speed: the
+// results are bit-identical for any count. Needs install_core() first (clock, RNG).
+void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings = {}, unsigned threads = 2);
+
+}  // namespace xf

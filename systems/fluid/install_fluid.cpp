@@ -1,0 +1,22 @@
+#include <thread>
+
+#include "systems/fluid/fluid.hpp"
+
+namespace xf {
+
+void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings, unsigned threads) {
+  if (!world.is_registered<Particle>()) world.register_component<Particle>("Particle");
+  if (!world.is_registered<FluidEmitter>()) world.register_component<FluidEmitter>("FluidEmitter");
+  if (!world.is_registered<Wetness>()) world.register_component<Wetness>("Wetness");
+  world.set_resource<FluidSettings>("fluid_settings", settings, Persistence::state);
+  world.set_resource<FluidStats>("fluid_stats", FluidStats{}, Persistence::state);
+  world.set_resource<FluidTimings>("fluid_timings", FluidTimings{}, Persistence::transient);
+  FluidScratch scratch;
+  scratch.pool = std::make_shared<fluid::WorkerPool>(threads == 0 ? 1u : threads);
+  world.set_resource<FluidScratch>("fluid_scratch", std::move(scratch), Persistence::transient);
+  schedule.add_system(stage::emit, "emit_system", &emit_system);
+  schedule.add_system(stage::sph_step, "sph_step_system", &sph_step_system);
+  schedule.add_system(stage::surface_constraint, "surface_constraint_system", &surface_constraint_system);
+}
+
+}  // namespace xf

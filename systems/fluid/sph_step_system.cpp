@@ -1,0 +1,165 @@
+// sph_step: SPH (xf::fluid, Müller 2003 + Akinci 2013 cohesion) on each face's particles, in fixed
+// substeps. Particles are entities (one Particle component each); each tick this stage gathers a
+// face's particles from the component storage into float structure-of-arrays scratch (a transient
+// resource), runs every substep on those arrays, and writes the results back once. Gathering costs
+// a few ns per particle per tick against hundreds per substep for the SPH itself, and keeps the
+// component the single hashed, snapshotted truth (no second copy of state to keep in sync).
+//
+// Integration per substep, by particle state:
+//   free_fall  symplectic Euler under SPH + gravity;
+//   on skin    only the tangential part a_t of the acceleration acts (the skin takes the normal
+//              part). A drop is pinned (held, velocity zero) while |a_t| < pinning / s, s = ρ_i/ρ_self
+//              its local size (small beads cling; bigger drops run); a running drop feels drag:
+//              v ← (v + a_t Δt) / (1 + drag Δt) (implicit, unconditionally stable), and stops again
+//              below stop_speed when the pull is too weak.
+// The surface_constraint stage then puts on-skin particles back onto the moved surface.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <span>
+
+#include <components/face.hpp>
+#include <xf/ecs/clock.hpp>
+
+#include "systems/fluid/fluid.hpp"
+#include "systems/fluid/surface.hpp"
+
+namespace xf {
+
+fluid::SphParams sph_params(const FluidSettings& s) {
+  fluid::SphParams p;
+  p.support_radius = s.support_radius;
+  p.rest_density = s.rest_density;
+  p.stiffness = s.stiffness;
+  p.viscosity = s.viscosity;
+  p.cohesion = s.cohesion;
+  p.particle_mass = fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
+  p.max_acceleration = s.max_sph_acceleration;
+  return p;
+}
+
+namespace {
+
+// World gravity in the face's own space (the inverse of face_to_world's linear part).
+glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
+  const glm::mat3 linear(face.face_to_world);
+  const float det = glm::determinant(linear);
+  if (!(std::abs(det) > 1e-12f)) return g;
+  return glm::inverse(linear) * g;
+}
+
+void step_face(World& world, FluidScratch& scratch, const FluidSettings& settings, const Face* face,
+               const FaceMesh* mesh, std::span<const std::uint32_t> members, std::vector<Particle>& particles) {
+  const std::size_t n = members.size();
+  fluid::ParticleArrays& a = scratch.arrays;
+  a.resize(n);
+  scratch.nx.resize(n);
+  scratch.ny.resize(n);
+  scratch.nz.resize(n);
+  const std::vector<glm::vec3>* surface_positions = nullptr;
+  if (face != nullptr && mesh != nullptr)
+    surface_positions = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Particle& p = particles[members[k]];
+    a.x[k] = p.position.x;
+    a.y[k] = p.position.y;
+    a.z[k] = p.position.z;
+    a.vx[k] = p.velocity.x;
+    a.vy[k] = p.velocity.y;
+    a.vz[k] = p.velocity.z;
+    glm::vec3 nrm(0.0f);
+    if (p.state != ParticleState::free_fall && surface_positions != nullptr && p.triangle < mesh->triangles.size())
+      nrm = surface::triangle_normal(*mesh, *surface_positions, p.triangle);
+    scratch.nx[k] = nrm.x;
+    scratch.ny[k] = nrm.y;
+    scratch.nz[k] = nrm.z;
+  }
+
+  fluid::SphParams params = sph_params(settings);
+  const glm::vec3 g = face != nullptr ? face_gravity(*face, settings.gravity) : settings.gravity;
+  params.gravity = {g.x, g.y, g.z};
+  scratch.solver->set_params(params);
+  const float self_density = params.particle_mass * scratch.solver->kernels().poly6_w(0.0f);
+  const std::uint32_t substeps = std::max(settings.substeps, 1u);
+  const float dt = clock(world).dt() / static_cast<float>(substeps);
+
+  for (std::uint32_t s = 0; s < substeps; ++s) {
+    scratch.solver->compute(a.particles(), a.forces(), scratch.pool.get());
+    for (std::size_t k = 0; k < n; ++k) {
+      Particle& p = particles[members[k]];
+      glm::vec3 acc(a.ax[k], a.ay[k], a.az[k]);
+      glm::vec3 vel(a.vx[k], a.vy[k], a.vz[k]);
+      const glm::vec3 nrm(scratch.nx[k], scratch.ny[k], scratch.nz[k]);
+      if (p.state == ParticleState::free_fall || nrm == glm::vec3(0.0f)) {
+        vel += acc * dt;
+      } else {
+        const glm::vec3 a_t = acc - glm::dot(acc, nrm) * nrm;
+        vel -= glm::dot(vel, nrm) * nrm;
+        const float size = std::max(a.density[k] / self_density, 1.0f);
+        const float hold = settings.pinning / size;
+        const float pull = glm::length(a_t);
+        if (p.state == ParticleState::attached && pull < hold) {
+          vel = glm::vec3(0.0f);  // pinned: static friction holds the bead
+        } else {
+          vel = (vel + a_t * dt) / (1.0f + settings.drag * dt);
+          p.state = ParticleState::sliding;
+          if (pull < hold && glm::length(vel) < settings.stop_speed) {
+            vel = glm::vec3(0.0f);
+            p.state = ParticleState::attached;
+          }
+        }
+      }
+      a.vx[k] = vel.x;
+      a.vy[k] = vel.y;
+      a.vz[k] = vel.z;
+      a.x[k] += vel.x * dt;
+      a.y[k] += vel.y * dt;
+      a.z[k] += vel.z * dt;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    Particle& p = particles[members[k]];
+    p.position = {a.x[k], a.y[k], a.z[k]};
+    p.velocity = {a.vx[k], a.vy[k], a.vz[k]};
+    p.density = a.density[k];
+    p.pressure = a.pressure[k];
+  }
+}
+
+}  // namespace
+
+void sph_step_system(World& world) {
+  const auto started = std::chrono::steady_clock::now();
+  auto& settings = world.resource<FluidSettings>();
+  auto& scratch = world.resource<FluidScratch>();
+  auto& storage = world.storage<Particle>();
+  std::vector<Particle>& particles = storage.values();
+  const std::size_t n = particles.size();
+  const auto* library = world.try_resource<FaceLibrary>();
+
+  // Group by face (faces never interact): dense indices stably sorted by the face's entity index,
+  // a deterministic order that depends on the state only.
+  scratch.dense.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) scratch.dense[i] = i;
+  std::stable_sort(scratch.dense.begin(), scratch.dense.end(), [&](std::uint32_t l, std::uint32_t r) {
+    return particles[l].face < particles[r].face;
+  });
+  for (std::size_t b = 0; b < n;) {
+    std::size_t e = b + 1;
+    while (e < n && particles[scratch.dense[e]].face == particles[scratch.dense[b]].face) ++e;
+    const Entity face_entity = particles[scratch.dense[b]].face;
+    const Face* face = world.try_get<Face>(face_entity);
+    const FaceMesh* mesh = nullptr;
+    if (face != nullptr && library != nullptr && face->mesh < library->meshes.size()) mesh = &library->get(face->mesh);
+    if (mesh == nullptr) face = nullptr;
+    step_face(world, scratch, settings, face, mesh, std::span<const std::uint32_t>(scratch.dense.data() + b, e - b),
+              particles);
+    b = e;
+  }
+  if (auto* t = world.try_resource<FluidTimings>()) {
+    t->sph_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+    t->total_sph_ms += t->sph_ms;
+  }
+}
+
+}  // namespace xf

@@ -1,0 +1,124 @@
+#include "systems/fluid/surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xf::surface {
+
+namespace {
+struct Corners {
+  glm::vec3 a, b, c;
+};
+Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
+  const auto& tri = mesh.triangles[t];
+  return {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
+}
+}  // namespace
+
+glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec2 bc) {
+  const Corners k = corners(mesh, positions, t);
+  return k.a * (1.0f - bc.x - bc.y) + k.b * bc.x + k.c * bc.y;
+}
+
+glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
+  const Corners k = corners(mesh, positions, t);
+  const glm::vec3 n = glm::cross(k.b - k.a, k.c - k.a);
+  const float len = glm::length(n);
+  return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+glm::vec2 project_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p) {
+  const glm::vec3 e0 = b - a, e1 = c - a, d = p - a;
+  const float d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1);
+  const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
+  const float den = d00 * d11 - d01 * d01;
+  if (!(std::abs(den) > 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};  // degenerate triangle: its centre
+  return {(d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den};
+}
+
+glm::vec2 closest_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0f && d2 <= 0.0f) return {0.0f, 0.0f};
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0f && d4 <= d3) return {1.0f, 0.0f};
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) {
+    const float v = d1 - d3 != 0.0f ? d1 / (d1 - d3) : 0.0f;
+    return {v, 0.0f};
+  }
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0f && d5 <= d6) return {0.0f, 1.0f};
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) {
+    const float w = d2 - d6 != 0.0f ? d2 / (d2 - d6) : 0.0f;
+    return {0.0f, w};
+  }
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0f && (d4 - d3) >= 0.0f && (d5 - d6) >= 0.0f) {
+    const float den = (d4 - d3) + (d5 - d6);
+    const float w = den != 0.0f ? (d4 - d3) / den : 0.0f;
+    return {1.0f - w, w};
+  }
+  const float sum = va + vb + vc;
+  if (!(sum != 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};
+  return {vb / sum, vc / sum};
+}
+
+bool walkable(const FaceMesh& mesh, std::uint32_t t) {
+  return t < mesh.triangles.size() &&
+         (t >= mesh.triangle_materials.size() || mesh.triangle_materials[t] == MaterialClass::skin);
+}
+
+WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, glm::vec3 target,
+                int max_steps) {
+  WalkResult out;
+  std::uint32_t t = start;
+  std::uint32_t previous = no_neighbour;
+  const auto& neighbours = mesh.topology.triangle_neighbours;
+  for (int step = 0;; ++step) {
+    const Corners k = corners(mesh, positions, t);
+    const glm::vec2 bc = project_barycentric(k.a, k.b, k.c, target);
+    const float wa = 1.0f - bc.x - bc.y;
+    constexpr float eps = -1e-6f;
+    if (wa >= eps && bc.x >= eps && bc.y >= eps) {
+      out.triangle = t;
+      out.barycentric = closest_barycentric(k.a, k.b, k.c, target);
+      return out;
+    }
+    // The edge to cross: opposite the most negative weight. Edges are ab (0), bc (1), ca (2).
+    int edge = 0;
+    if (wa <= bc.x && wa <= bc.y) edge = 1;       // opposite a
+    else if (bc.x <= bc.y) edge = 2;              // opposite b
+    const std::uint32_t next = t < neighbours.size() ? neighbours[t][static_cast<std::size_t>(edge)] : no_neighbour;
+    const bool cannot = next == no_neighbour || !walkable(mesh, next);
+    // Stepping straight back (target outside both triangles across a fold) ends the walk too.
+    if (cannot || next == previous || step >= max_steps) {
+      out.triangle = t;
+      out.barycentric = closest_barycentric(k.a, k.b, k.c, target);
+      out.blocked = cannot;
+      out.boundary = next == no_neighbour;
+      return out;
+    }
+    previous = t;
+    t = next;
+  }
+}
+
+std::string_view region_of_triangle(const FaceMesh& mesh, std::uint32_t t) {
+  if (t >= mesh.triangles.size()) return "other";
+  const std::uint32_t v = mesh.triangles[t][0];
+  for (const FaceRegion& r : mesh.regions)
+    if (std::binary_search(r.vertices.begin(), r.vertices.end(), v)) return r.name;
+  return "other";
+}
+
+float distance_to_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec3 p) {
+  const Corners k = corners(mesh, positions, t);
+  const glm::vec2 bc = closest_barycentric(k.a, k.b, k.c, p);
+  return glm::length(p - (k.a * (1.0f - bc.x - bc.y) + k.b * bc.x + k.c * bc.y));
+}
+
+}  // namespace xf::surface

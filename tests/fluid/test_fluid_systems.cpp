@@ -1,0 +1,280 @@
+// The fluid stages on the real ICT head: drops run downhill and stay on the skin, tears leave the
+// left eye down the left cheek, drops stay on a moving face and drip from the chin; particle
+// counts balance, the cap holds, and runs are deterministic (twice, snapshot/restore, 1 vs 2 threads).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <systems/fluid/surface.hpp>
+
+#include "test_face_fixture.hpp"
+
+namespace {
+
+using namespace xf;
+using xf::test::FluidScene;
+
+#define REQUIRE_HEAD(scene)                                                      \
+  do {                                                                           \
+    std::string why;                                                             \
+    if (!xf::test::ict_head(&why)) GTEST_FAIL() << "ICT head did not load: " << why; \
+  } while (0)
+
+std::vector<const Particle*> particles_of(const World& w) {
+  std::vector<const Particle*> out;
+  for (const Particle& p : w.storage<Particle>().values()) out.push_back(&p);
+  return out;
+}
+
+bool on_skin(const Particle& p) { return p.state != ParticleState::free_fall; }
+
+// Largest |distance| of on-skin particles to the skin (brute force, every skin triangle), and the
+// most negative signed distance (inside the head), over at most `sample` particles.
+struct SkinCheck {
+  float max_distance = 0.0f, most_inside = 0.0f;
+  int checked = 0;
+};
+SkinCheck check_skin(const FluidScene& s, std::size_t sample = 40) {
+  SkinCheck c;
+  const auto& pos = s.face_component().positions;
+  const auto all = particles_of(s.world);
+  std::size_t seen = 0;
+  for (const Particle* p : all) {
+    if (!on_skin(*p)) continue;
+    if (seen++ % std::max<std::size_t>(1, all.size() / sample) != 0) continue;
+    const float d = xf::test::signed_distance_to_skin(*s.mesh, pos, p->position);
+    c.max_distance = std::max(c.max_distance, std::abs(d));
+    c.most_inside = std::min(c.most_inside, d);
+    ++c.checked;
+  }
+  return c;
+}
+
+TEST(FluidFace, DropOnTheForeheadRunsDownhillAndStaysOnTheSkin) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const glm::vec3 centre = xf::test::region_centre(*s.mesh, region_names::forehead_middle);
+  ASSERT_TRUE(std::isfinite(centre.x));
+  const auto drop = s.place_drop(centre, 24);
+  auto mean_height = [&] {
+    double y = 0.0;
+    int n = 0;
+    for (Entity e : drop)
+      if (const Particle* p = s.world.try_get<Particle>(e)) {
+        y += p->position.y;
+        ++n;
+      }
+    return n > 0 ? y / n : 0.0;
+  };
+  const double start = mean_height();
+  float worst = 0.0f;
+  for (int second = 0; second < 4; ++second) {
+    s.tick(15);
+    const SkinCheck c = check_skin(s);
+    worst = std::max(worst, c.max_distance);
+    EXPECT_GE(c.most_inside, -0.5e-3f);
+  }
+  const double end = mean_height();
+  EXPECT_LT(end, start - 3e-3) << "the drop should have run at least 3 mm down";
+  EXPECT_LE(worst, 0.5e-3f);
+  EXPECT_EQ(s.world.resource<FluidStats>().ever_inside, 0u);
+}
+
+TEST(FluidFace, TearsFromTheLeftEyeRunDownTheLeftCheek) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  FluidEmitter tears = make_tear_emitter(s.face, FaceSide::left);
+  tears.manual_drive = 1.0f;
+  tears.rise_time = 0.2f;
+  s.add_emitter(tears);
+  s.tick(60 * 5);
+  // The lowest point of the left lower-lid margin at rest.
+  float lid_bottom = 1e9f;
+  for (const FaceRegion& r : s.mesh->regions)
+    if (r.name == region_names::lower_lid_margin_left)
+      for (std::uint32_t v : r.vertices) lid_bottom = std::min(lid_bottom, s.mesh->rest_positions[v].y);
+  ASSERT_LT(lid_bottom, 1e8f);
+  int below_left = 0, right = 0, total = 0;
+  for (const Particle* p : particles_of(s.world)) {
+    ++total;
+    if (p->position.y < lid_bottom - 5e-3f && p->position.x > 0.0f) ++below_left;
+    if (p->position.x < 0.0f) ++right;
+    if (on_skin(*p)) {
+      EXPECT_TRUE(surface::walkable(*s.mesh, p->triangle)) << "a tear on a non-skin triangle";
+    }
+  }
+  const FluidStats& st = s.world.resource<FluidStats>();
+  std::string left;
+  for (std::size_t i = 0; i < st.left_region_names.size(); ++i)
+    left += st.left_region_names[i] + "=" + std::to_string(st.left_region_counts[i]) + " ";
+  SCOPED_TRACE("emitted " + std::to_string(st.emitted) + " alive " + std::to_string(total) + " detached " +
+               std::to_string(st.detached) + " left: " + left);
+  EXPECT_GT(st.emitted, 20u);
+  EXPECT_GT(below_left, 5) << "tears should run below the lid on the character's left (+X)";
+  EXPECT_EQ(right, 0);
+  const SkinCheck c = check_skin(s);
+  EXPECT_LE(c.max_distance, 0.5e-3f);
+  EXPECT_GE(c.most_inside, -0.5e-3f);
+}
+
+TEST(FluidFace, DropsStayOnAMovingFace) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  ASSERT_TRUE(s.mesh->find_morph_target("jawOpen") && s.mesh->find_morph_target("browInnerUp_L"));
+  const auto* mesh = s.mesh.get();
+  s.animation = [mesh](std::uint64_t tick) {
+    const float t = static_cast<float>(tick) / 60.0f;
+    const float w = 0.5f - 0.5f * std::cos(t * 2.0f);  // opens and closes over ~3 s
+    return xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
+  };
+  FluidEmitter sweat = make_sweat_emitter(s.face, SweatPattern::forehead);
+  sweat.manual_drive = 1.0f;
+  sweat.rise_time = 0.2f;
+  s.add_emitter(sweat);
+  FluidEmitter tears = make_tear_emitter(s.face, FaceSide::right);
+  tears.manual_drive = 1.0f;
+  s.add_emitter(tears);
+  // Drops on the chin ride the jaw.
+  s.place_drop(xf::test::region_centre(*s.mesh, region_names::chin), 10);
+  for (int k = 0; k < 8; ++k) {
+    s.tick(30);
+    const SkinCheck c = check_skin(s, 30);
+    EXPECT_GT(c.checked, 0);
+    EXPECT_LE(c.max_distance, 0.5e-3f) << "after " << (k + 1) * 30 << " ticks";
+    EXPECT_GE(c.most_inside, -0.5e-3f);
+  }
+  EXPECT_EQ(s.world.resource<FluidStats>().ever_inside, 0u);
+}
+
+TEST(FluidFace, DropsFallFromTheChin) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  FluidEmitter chin = make_sweat_emitter(s.face);
+  chin.region = std::string(region_names::chin);
+  chin.manual_drive = 1.0f;
+  chin.rise_time = 0.1f;
+  s.add_emitter(chin);
+  s.tick(60 * 6);
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_GT(st.detached, 0u);
+  std::uint64_t chin_or_jaw = 0;
+  for (std::size_t i = 0; i < st.left_region_names.size(); ++i)
+    if (st.left_region_names[i] == region_names::chin || st.left_region_names[i] == region_names::jaw_line)
+      chin_or_jaw += st.left_region_counts[i];
+  EXPECT_GT(chin_or_jaw, 0u);
+  EXPECT_GT(st.removed_below, 0u) << "dripped drops fall below the head and are removed";
+}
+
+TEST(FluidFace, CountsBalanceAndTheCapHolds) {
+  REQUIRE_HEAD();
+  FluidSettings settings;
+  settings.max_particles = 20;
+  FluidScene s(settings);
+  FluidEmitter sweat = make_sweat_emitter(s.face);
+  sweat.manual_drive = 1.0f;
+  sweat.rise_time = 0.1f;
+  sweat.lifetime = 1.0f;  // removals by lifetime too
+  s.add_emitter(sweat);
+  for (int k = 0; k < 180; ++k) {
+    s.tick();
+    const FluidStats& st = s.world.resource<FluidStats>();
+    const std::size_t alive = s.world.storage<Particle>().size();
+    ASSERT_LE(alive, 20u);
+    ASSERT_EQ(st.emitted, alive + st.removed) << "tick " << k;
+  }
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_GT(st.refused_by_cap, 0u);
+  EXPECT_GT(st.removed_lifetime, 0u);
+  EXPECT_EQ(st.removed, st.removed_lifetime + st.removed_below + st.removed_invalid);
+}
+
+TEST(FluidFace, ArousalDrivesEmissionWithALag) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const Entity em = s.add_emitter(make_sweat_emitter(s.face));
+  s.world.get<Emotion>(s.face)[EmotionKind::fear] = 0.4f;  // below the sweat threshold
+  s.tick(120);
+  EXPECT_EQ(s.world.get<FluidEmitter>(em).emitted, 0u);
+  s.world.get<Emotion>(s.face)[EmotionKind::fear] = 1.0f;
+  s.tick(30);
+  const float early = s.world.get<FluidEmitter>(em).drive;
+  s.tick(300);
+  const float later = s.world.get<FluidEmitter>(em).drive;
+  EXPECT_GT(early, 0.0f);
+  EXPECT_LT(early, 0.3f) << "sweat takes seconds to build";
+  EXPECT_GT(later, 0.6f);
+  EXPECT_GT(s.world.get<FluidEmitter>(em).emitted, 0u);
+  s.world.get<Emotion>(s.face)[EmotionKind::fear] = 0.0f;
+  s.tick(60);
+  EXPECT_GT(s.world.get<FluidEmitter>(em).drive, 0.5f * later) << "and longer to go";
+}
+
+TEST(FluidFace, DroppingSweatFallsWithoutTheSurface) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  FluidEmitter sweat = make_sweat_emitter(s.face, SweatPattern::sides);
+  sweat.mode = EmitMode::dropping;
+  sweat.manual_drive = 1.0f;
+  sweat.rise_time = 0.1f;
+  s.add_emitter(sweat);
+  s.tick(90);
+  int on = 0, total = 0;
+  for (const Particle* p : particles_of(s.world)) {
+    ++total;
+    on += on_skin(*p) ? 1 : 0;
+  }
+  EXPECT_GT(total, 0);
+  EXPECT_EQ(on, 0);
+  s.tick(60);
+  EXPECT_GT(s.world.resource<FluidStats>().removed_below, 0u);
+}
+
+// A busy scene for the determinism tests: sweat and both tears on a moving face.
+std::unique_ptr<FluidScene> busy_scene(unsigned threads) {
+  auto s = std::make_unique<FluidScene>(FluidSettings{}, threads, 77);
+  const auto* mesh = s->mesh.get();
+  s->animation = [mesh](std::uint64_t tick) {
+    const float w = 0.5f - 0.5f * std::cos(static_cast<float>(tick) / 30.0f);
+    return xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
+  };
+  s->world.get<Emotion>(s->face)[EmotionKind::fear] = 1.0f;
+  s->world.get<Emotion>(s->face)[EmotionKind::sadness] = 1.0f;
+  s->add_emitter(make_sweat_emitter(s->face, SweatPattern::sides_middle));
+  s->add_emitter(make_tear_emitter(s->face, FaceSide::left));
+  s->add_emitter(make_tear_emitter(s->face, FaceSide::right));
+  return s;
+}
+
+TEST(FluidFace, TwoRunsHashTheSame) {
+  REQUIRE_HEAD();
+  auto a = busy_scene(1), b = busy_scene(1);
+  a->tick(240);
+  b->tick(240);
+  EXPECT_GT(a->world.storage<Particle>().size(), 10u);
+  EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+}
+
+TEST(FluidFace, TwoThreadsHashTheSameAsOne) {
+  REQUIRE_HEAD();
+  auto a = busy_scene(1), b = busy_scene(2);
+  a->tick(240);
+  b->tick(240);
+  EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+}
+
+TEST(FluidFace, SnapshotRestoreReplaysIdentically) {
+  REQUIRE_HEAD();
+  auto a = busy_scene(1);
+  a->tick(150);
+  const auto snap = a->world.snapshot();
+  a->tick(90);
+  const std::uint64_t reference = a->world.hash_state();
+  auto b = busy_scene(1);
+  b->tick(5);  // diverged on purpose before restoring
+  b->world.restore(snap);
+  b->tick(90);
+  EXPECT_EQ(b->world.hash_state(), reference);
+}
+
+}  // namespace
