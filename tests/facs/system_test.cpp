@@ -85,12 +85,9 @@ TEST(ExpressionSystem, DeformsTheFaceAndKeepsPreviousPositions) {
   const std::uint64_t rev = f.revision;
   s.run(2);
   EXPECT_EQ(f.revision, rev) << "a held expression (blink aside) does not bump the revision";
-  // The untouched entity b stays at rest until tick 45... it got happiness at 45; check a mid-onset Face instead.
 }
 
-TEST(ExpressionSystem, IncrementalDeformationMatchesAFreshFullDeformation) {
-  Scene s;
-  s.run(20);  // mid-onset of the fear, with incremental updates every tick
+void expect_matches_fresh_full_deform(Scene& s) {
   const Face& f = s.world.get<Face>(s.a);
   const FaceMesh& mesh = s.world.resource<FaceLibrary>().get(f.mesh);
   const facs::FaceRig rig = facs::FaceRig::build(mesh, s.world.resource<facs::FacsLibrary>());
@@ -100,6 +97,16 @@ TEST(ExpressionSystem, IncrementalDeformationMatchesAFreshFullDeformation) {
   ASSERT_EQ(fresh.positions.size(), f.positions.size());
   EXPECT_EQ(std::memcmp(fresh.positions.data(), f.positions.data(), f.positions.size() * sizeof(glm::vec3)), 0);
   EXPECT_EQ(std::memcmp(fresh.normals.data(), f.normals.data(), f.normals.size() * sizeof(glm::vec3)), 0);
+}
+
+TEST(ExpressionSystem, IncrementalDeformationMatchesAFreshFullDeformation) {
+  Scene s;
+  s.run(20);  // mid-onset of the fear: most targets change every tick (the dense path)
+  expect_matches_fresh_full_deform(s);
+  s.run(85);  // tick 105: the fear is gone and only the hand-set 12R is rising (the sparse path)
+  EXPECT_GT(facs::au_intensity(s.world.get<AuPose>(s.a), facs::au_index("AU12"), facs::Side::right), 0.0f);
+  EXPECT_EQ(facs::au_intensity(s.world.get<AuPose>(s.a), facs::au_index("AU12"), facs::Side::left), 0.0f);
+  expect_matches_fresh_full_deform(s);
 }
 
 TEST(ExpressionSystem, StateHashIsIdenticalAcrossTwoRuns) {

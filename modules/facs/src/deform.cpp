@@ -20,41 +20,99 @@ void build_csr(std::size_t keys, const std::vector<std::pair<std::uint32_t, std:
   for (const auto& [k, v] : pairs) values[cursor[k]++] = v;
 }
 
-glm::vec3 triangle_normal(const std::vector<glm::vec3>& p, const std::array<std::uint32_t, 3>& t) {
-  const glm::vec3 a = p[t[0]], b = p[t[1]], c = p[t[2]];
-  return glm::cross(b - a, c - a);
+// Unnormalised (area-weighted) triangle normal, written out in scalars: this runs for every moved
+// triangle every tick and must inline into the sweep.
+[[gnu::always_inline]] inline void triangle_normal(const glm::vec3* p, const std::array<std::uint32_t, 3>& t, glm::vec3& out) {
+  const glm::vec3& a = p[t[0]];
+  const glm::vec3& b = p[t[1]];
+  const glm::vec3& c = p[t[2]];
+  const float e1x = b.x - a.x, e1y = b.y - a.y, e1z = b.z - a.z;
+  const float e2x = c.x - a.x, e2y = c.y - a.y, e2z = c.z - a.z;
+  out.x = e1y * e2z - e1z * e2y;
+  out.y = e1z * e2x - e1x * e2z;
+  out.z = e1x * e2y - e1y * e2x;
 }
 
-void blend_vertex(const FaceMesh& mesh, const DeformCache& c, const std::vector<float>& w, std::uint32_t v,
-                  std::vector<glm::vec3>& positions) {
-  glm::vec3 p = mesh.rest_positions[v];
-  for (std::uint32_t k = c.vertex_entry_offsets[v]; k < c.vertex_entry_offsets[v + 1]; ++k) {
-    const float wt = w[c.entry_target[k]];
-    if (wt != 0.0f) p += wt * c.entry_delta[k];
+// Adds w_t * delta_t for every target with a non-zero weight, in ascending target order, to the
+// vertices `take` accepts. Per vertex that is the same sequence of float additions whichever
+// vertices are being rebuilt, so a partial rebuild equals a full one bit for bit.
+template <class Take>
+void add_deltas(const FaceMesh& mesh, const std::vector<float>& w, std::vector<glm::vec3>& positions, Take take) {
+  glm::vec3* out = positions.data();
+  for (std::size_t t = 0; t < mesh.morph_targets.size(); ++t) {
+    const float wt = w[t];
+    if (wt == 0.0f) continue;
+    const MorphTarget& m = mesh.morph_targets[t];
+    const std::uint32_t* verts = m.vertices.data();
+    const glm::vec3* deltas = m.position_deltas.data();
+    const std::size_t n = m.vertices.size();
+    for (std::size_t k = 0; k < n; ++k)
+      if (take(verts[k])) out[verts[k]] += wt * deltas[k];
   }
-  positions[v] = p;
 }
 
-void group_normal(const DeformCache& c, const DeformState& s, std::uint32_t g, std::vector<glm::vec3>& normals) {
-  glm::vec3 n(0.0f);
-  for (std::uint32_t k = c.group_triangle_offsets[g]; k < c.group_triangle_offsets[g + 1]; ++k)
-    n += s.triangle_normals[c.group_triangles[k]];
-  const float len2 = glm::dot(n, n);
+void prepare(const DeformCache& c, DeformState& s) {
+  if (s.vertex_mark.size() != c.vertex_count) s.vertex_mark.assign(c.vertex_count, 0);
+  if (s.group_mark.size() != c.group_count) s.group_mark.assign(c.group_count, 0);
+  if (s.group_sums.size() != c.group_count) s.group_sums.assign(c.group_count, glm::vec3(0.0f));
+  s.triangle_normals.resize(c.triangle_count);
+  if (++s.stamp == 0) {  // wrapped: clear once every 2^32 ticks
+    std::fill(s.vertex_mark.begin(), s.vertex_mark.end(), 0u);
+    std::fill(s.group_mark.begin(), s.group_mark.end(), 0u);
+    s.stamp = 1;
+  }
+}
+
+void write_group_normal(const DeformCache& c, const DeformState& s, std::uint32_t g, std::vector<glm::vec3>& normals) {
+  const glm::vec3 n = s.group_sums[g];
+  const float len2 = n.x * n.x + n.y * n.y + n.z * n.z;
   // Degenerate (zero-area) neighbourhoods keep their rest normal: never a NaN.
   const glm::vec3 unit = (len2 > 1e-30f && std::isfinite(len2)) ? n / std::sqrt(len2) : c.fallback_normals[g];
   for (std::uint32_t k = c.group_member_offsets[g]; k < c.group_member_offsets[g + 1]; ++k) normals[c.group_members[k]] = unit;
 }
 
-void prepare(const DeformCache& c, DeformState& s) {
-  if (s.vertex_mark.size() != c.vertex_count) s.vertex_mark.assign(c.vertex_count, 0);
-  if (s.triangle_mark.size() != c.triangle_count) s.triangle_mark.assign(c.triangle_count, 0);
-  if (s.group_mark.size() + 1 != c.group_member_offsets.size()) s.group_mark.assign(c.group_member_offsets.size() - 1, 0);
-  if (++s.stamp == 0) {  // wrapped: clear once every 2^32 ticks
-    std::fill(s.vertex_mark.begin(), s.vertex_mark.end(), 0u);
-    std::fill(s.triangle_mark.begin(), s.triangle_mark.end(), 0u);
-    std::fill(s.group_mark.begin(), s.group_mark.end(), 0u);
-    s.stamp = 1;
+// Normals after positions changed. `moved(v)` says whether vertex v moved. Sweep 1 recomputes the
+// cross product of every triangle with a moved corner and marks its corners' groups; sweep 2 sums,
+// for each marked group, all its triangles (moved or not) in ascending order; then each marked
+// group's normal goes to all its members.
+template <class Moved>
+void update_normals(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<glm::vec3>& positions,
+                    std::vector<glm::vec3>& normals, Moved moved) {
+  const std::uint32_t stamp = s.stamp;
+  const glm::vec3* p = positions.data();
+  const std::size_t nt = c.triangle_count;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    if (!(moved(tri[0]) || moved(tri[1]) || moved(tri[2]))) continue;
+    triangle_normal(p, tri, s.triangle_normals[t]);
+    for (std::uint32_t g : c.triangle_groups[t]) {
+      if (g == DeformCache::no_group || s.group_mark[g] == stamp) continue;
+      s.group_mark[g] = stamp;
+      s.group_sums[g] = glm::vec3(0.0f);
+    }
   }
+  for (std::size_t t = 0; t < nt; ++t) {
+    const glm::vec3 n = s.triangle_normals[t];
+    for (std::uint32_t g : c.triangle_groups[t])
+      if (g != DeformCache::no_group && s.group_mark[g] == stamp) s.group_sums[g] += n;
+  }
+  for (std::uint32_t g = 0; g < c.group_count; ++g)
+    if (s.group_mark[g] == stamp) write_group_normal(c, s, g, normals);
+}
+
+// Every triangle and group, in one fused sweep: the same per-group sums in the same (ascending
+// triangle) order as update_normals, so the bits agree.
+void all_normals(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<glm::vec3>& positions,
+                 std::vector<glm::vec3>& normals) {
+  std::fill(s.group_sums.begin(), s.group_sums.end(), glm::vec3(0.0f));
+  const glm::vec3* p = positions.data();
+  for (std::size_t t = 0; t < c.triangle_count; ++t) {
+    glm::vec3& n = s.triangle_normals[t];
+    triangle_normal(p, mesh.triangles[t], n);
+    for (std::uint32_t g : c.triangle_groups[t])
+      if (g != DeformCache::no_group) s.group_sums[g] += n;
+  }
+  for (std::uint32_t g = 0; g < c.group_count; ++g) write_group_normal(c, s, g, normals);
 }
 
 }  // namespace
@@ -68,65 +126,41 @@ DeformCache DeformCache::build(const FaceMesh& mesh) {
   for (const auto& t : mesh.triangles)
     for (std::uint32_t v : t)
       if (v >= nv) throw std::invalid_argument("xf::facs::DeformCache: triangle index " + std::to_string(v) + " out of range");
-
-  // Transposed morph deltas, per vertex in ascending target order.
-  std::vector<std::uint32_t> counts(nv + 1, 0);
-  for (std::size_t t = 0; t < mesh.morph_targets.size(); ++t) {
-    const MorphTarget& m = mesh.morph_targets[t];
+  for (const MorphTarget& m : mesh.morph_targets) {
     if (m.vertices.size() != m.position_deltas.size())
       throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name + "' has mismatched vertex/delta counts");
-    for (std::uint32_t v : m.vertices) {
+    for (std::uint32_t v : m.vertices)
       if (v >= nv) throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name + "' vertex out of range");
-      ++counts[v + 1];
-    }
-  }
-  for (std::size_t i = 0; i < nv; ++i) counts[i + 1] += counts[i];
-  c.vertex_entry_offsets = counts;
-  c.entry_target.resize(counts[nv]);
-  c.entry_delta.resize(counts[nv]);
-  std::vector<std::uint32_t> cursor(counts.begin(), counts.end() - 1);
-  for (std::size_t t = 0; t < mesh.morph_targets.size(); ++t) {
-    const MorphTarget& m = mesh.morph_targets[t];
-    for (std::size_t k = 0; k < m.vertices.size(); ++k) {
-      const std::uint32_t slot = cursor[m.vertices[k]]++;
-      c.entry_target[slot] = static_cast<std::uint32_t>(t);
-      c.entry_delta[slot] = m.position_deltas[k];
-    }
   }
 
   // Weld groups (identity when the asset has no weld map).
   const bool has_weld = mesh.topology.weld.size() == nv;
-  std::vector<std::uint32_t> group_of_rep(nv, 0xffffffffu);
+  std::vector<std::uint32_t> group_of_rep(nv, no_group);
   c.group_of.resize(nv);
   std::uint32_t groups = 0;
   for (std::size_t v = 0; v < nv; ++v) {
     std::uint32_t rep = has_weld ? mesh.topology.weld[v] : static_cast<std::uint32_t>(v);
     if (rep >= nv) rep = static_cast<std::uint32_t>(v);
-    if (group_of_rep[rep] == 0xffffffffu) group_of_rep[rep] = groups++;
+    if (group_of_rep[rep] == no_group) group_of_rep[rep] = groups++;
     c.group_of[v] = group_of_rep[rep];
   }
+  c.group_count = groups;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   pairs.reserve(nv);
   for (std::size_t v = 0; v < nv; ++v) pairs.emplace_back(c.group_of[v], static_cast<std::uint32_t>(v));
   build_csr(groups, pairs, c.group_member_offsets, c.group_members);
 
-  pairs.clear();
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (std::uint32_t v : mesh.triangles[t]) pairs.emplace_back(v, static_cast<std::uint32_t>(t));
-  build_csr(nv, pairs, c.vertex_triangle_offsets, c.vertex_triangles);
-
-  pairs.clear();
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+  c.triangle_groups.resize(c.triangle_count);
+  for (std::size_t t = 0; t < c.triangle_count; ++t) {
     const auto& tri = mesh.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t g = c.group_of[tri[static_cast<std::size_t>(k)]];
-      // A triangle with two corners in one group (collapsed edge) counts once for that group.
+    auto& tg = c.triangle_groups[t];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint32_t g = c.group_of[tri[k]];
       bool seen = false;
-      for (int j = 0; j < k; ++j) seen = seen || c.group_of[tri[static_cast<std::size_t>(j)]] == g;
-      if (!seen) pairs.emplace_back(g, static_cast<std::uint32_t>(t));
+      for (std::size_t j = 0; j < k; ++j) seen = seen || c.group_of[tri[j]] == g;
+      tg[k] = seen ? no_group : g;
     }
   }
-  build_csr(groups, pairs, c.group_triangle_offsets, c.group_triangles);
 
   c.fallback_normals.assign(groups, glm::vec3(0.0f, 0.0f, 1.0f));
   for (std::uint32_t g = 0; g < groups; ++g) {
@@ -145,23 +179,31 @@ void deform_full(const FaceMesh& mesh, const DeformCache& c, DeformState& s, con
   if (weights.size() != c.target_count) throw std::invalid_argument("xf::facs::deform_full: one weight per morph target expected");
   positions.resize(c.vertex_count);
   normals.resize(c.vertex_count);
-  for (std::uint32_t v = 0; v < c.vertex_count; ++v) blend_vertex(mesh, c, weights, v, positions);
-  s.triangle_normals.resize(c.triangle_count);
-  for (std::size_t t = 0; t < c.triangle_count; ++t) s.triangle_normals[t] = triangle_normal(positions, mesh.triangles[t]);
-  const auto groups = static_cast<std::uint32_t>(c.group_member_offsets.size() - 1);
-  for (std::uint32_t g = 0; g < groups; ++g) group_normal(c, s, g, normals);
+  prepare(c, s);
+  std::copy(mesh.rest_positions.begin(), mesh.rest_positions.end(), positions.begin());
+  add_deltas(mesh, weights, positions, [](std::uint32_t) { return true; });
+  all_normals(mesh, c, s, positions, normals);
+  s.dirty_vertices.clear();
 }
 
 std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<std::uint32_t>& changed,
                            const std::vector<float>& weights, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
   if (weights.size() != c.target_count || !s.valid_for(c) || positions.size() != c.vertex_count || normals.size() != c.vertex_count)
     throw std::invalid_argument("xf::facs::deform_changed: state does not match the mesh (run deform_full first)");
+  s.dirty_vertices.clear();
   if (changed.empty()) return 0;
+  // When the changed targets touch most of what is morphed, a straight full rebuild (sequential,
+  // no marks) is cheaper than tracking what moved; both give the same bits.
+  std::size_t changed_entries = 0, active_entries = 0;
+  for (std::uint32_t t : changed) changed_entries += mesh.morph_targets.at(t).vertices.size();
+  for (std::size_t t = 0; t < c.target_count; ++t)
+    if (weights[t] != 0.0f) active_entries += mesh.morph_targets[t].vertices.size();
+  if (changed_entries * 2 > active_entries + c.vertex_count) {
+    deform_full(mesh, c, s, weights, positions, normals);
+    return c.vertex_count;
+  }
   prepare(c, s);
   const std::uint32_t stamp = s.stamp;
-  s.dirty_vertices.clear();
-  s.dirty_triangles.clear();
-  s.dirty_groups.clear();
   for (std::uint32_t t : changed) {
     for (std::uint32_t v : mesh.morph_targets.at(t).vertices) {
       if (s.vertex_mark[v] == stamp) continue;
@@ -169,25 +211,10 @@ std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& c, DeformSta
       s.dirty_vertices.push_back(v);
     }
   }
-  for (std::uint32_t v : s.dirty_vertices) blend_vertex(mesh, c, weights, v, positions);
-  for (std::uint32_t v : s.dirty_vertices) {
-    for (std::uint32_t k = c.vertex_triangle_offsets[v]; k < c.vertex_triangle_offsets[v + 1]; ++k) {
-      const std::uint32_t t = c.vertex_triangles[k];
-      if (s.triangle_mark[t] == stamp) continue;
-      s.triangle_mark[t] = stamp;
-      s.dirty_triangles.push_back(t);
-    }
-  }
-  for (std::uint32_t t : s.dirty_triangles) {
-    s.triangle_normals[t] = triangle_normal(positions, mesh.triangles[t]);
-    for (std::uint32_t v : mesh.triangles[t]) {
-      const std::uint32_t g = c.group_of[v];
-      if (s.group_mark[g] == stamp) continue;
-      s.group_mark[g] = stamp;
-      s.dirty_groups.push_back(g);
-    }
-  }
-  for (std::uint32_t g : s.dirty_groups) group_normal(c, s, g, normals);
+  for (std::uint32_t v : s.dirty_vertices) positions[v] = mesh.rest_positions[v];
+  const auto moved = [&](std::uint32_t v) { return s.vertex_mark[v] == stamp; };
+  add_deltas(mesh, weights, positions, moved);
+  update_normals(mesh, c, s, positions, normals, moved);
   return s.dirty_vertices.size();
 }
 

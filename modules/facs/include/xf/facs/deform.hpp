@@ -1,12 +1,13 @@
 #pragma once
 // Mesh deformation: sparse morph blend and area-weighted normals, consistent across UV seams.
 //
-// Positions are rebuilt from the rest pose, per vertex, as rest + sum_t w_t * delta_t over the
-// targets that move that vertex, in ascending target order. So a vertex's position depends only on
+// Positions are rebuilt from the rest pose as rest + sum_t w_t * delta_t over the targets that
+// move a vertex, added in ascending target order (targets at weight zero add nothing). So a vertex's position depends only on
 // the current weights — never on history — and updating just the vertices of targets whose weight
 // changed gives bit-for-bit the same mesh as rebuilding everything. Normals are the normalised sum of
 // the (unnormalised, hence area-weighted) cross products of every triangle around a vertex's weld
 // group (FaceTopology::weld), so vertices split at UV seams get one shared normal.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -17,17 +18,14 @@ namespace xf::facs {
 
 // Per-mesh precomputation (immutable, shared by every face wearing the mesh).
 struct DeformCache {
-  std::size_t vertex_count = 0, triangle_count = 0, target_count = 0;
-  // Morph deltas transposed: per vertex, the (target, delta) pairs that move it, target ascending.
-  std::vector<std::uint32_t> vertex_entry_offsets;
-  std::vector<std::uint32_t> entry_target;
-  std::vector<glm::vec3> entry_delta;
-  // Weld groups: dense group id per vertex, members per group, triangles around each group.
+  static constexpr std::uint32_t no_group = 0xffffffffu;
+  std::size_t vertex_count = 0, triangle_count = 0, target_count = 0, group_count = 0;
+  // Weld groups: dense group id per vertex and the members of each group (CSR).
   std::vector<std::uint32_t> group_of;
   std::vector<std::uint32_t> group_member_offsets, group_members;
-  std::vector<std::uint32_t> group_triangle_offsets, group_triangles;
-  // Triangles around each vertex (this vertex only, not its group).
-  std::vector<std::uint32_t> vertex_triangle_offsets, vertex_triangles;
+  // Per triangle, the weld groups of its corners; a corner whose group repeats an earlier corner's
+  // (a collapsed edge) is no_group, so each triangle counts once per group.
+  std::vector<std::array<std::uint32_t, 3>> triangle_groups;
   std::vector<glm::vec3> fallback_normals;  // per group: used when a group's area vanishes
 
   // Throws std::invalid_argument on a mesh whose indices are out of range.
@@ -37,10 +35,11 @@ struct DeformCache {
 // Per-face working state that is not simulation state (rebuilt by a full deform when missing).
 struct DeformState {
   std::vector<glm::vec3> triangle_normals;  // unnormalised cross products of the current positions
+  std::vector<glm::vec3> group_sums;        // scratch: per weld group, the sum being rebuilt
   // Scratch marks (stamps avoid clearing per tick).
-  std::vector<std::uint32_t> vertex_mark, group_mark, triangle_mark;
+  std::vector<std::uint32_t> vertex_mark, group_mark;
   std::uint32_t stamp = 0;
-  std::vector<std::uint32_t> dirty_vertices, dirty_triangles, dirty_groups;
+  std::vector<std::uint32_t> dirty_vertices;  // rebuilt by the last deform_changed
   [[nodiscard]] bool valid_for(const DeformCache& c) const { return triangle_normals.size() == c.triangle_count; }
 };
 
@@ -48,8 +47,10 @@ struct DeformState {
 void deform_full(const FaceMesh& mesh, const DeformCache& cache, DeformState& state, const std::vector<float>& weights,
                  std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals);
 
-// Only what the targets in `changed` touch (their vertices, the triangles around those, the
-// normals of the weld groups around those triangles). Requires state.valid_for(cache) and
+// Only what the targets in `changed` touch: their vertices, the triangles with a moved corner, and
+// the normals of the weld groups around those triangles. Triangles are visited in index order in
+// one sequential sweep (cache-friendly), each group summing its triangles in ascending order in
+// both paths. Requires state.valid_for(cache) and
 // positions/normals/state consistent with the weights before the change. Returns the number of
 // vertices rebuilt.
 std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& cache, DeformState& state,
