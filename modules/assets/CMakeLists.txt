@@ -25,3 +25,10 @@ xf_add_library(assets
 target_include_directories(xf_assets PRIVATE ${XF_STB_INCLUDE_DIRS})
 target_include_directories(xf_assets PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
+
+# Small project tool: Draco-compresses a GLB's primitives with sequential encoding (vertex order
+# kept, so uncompressed morph targets still line up). Debian's draco_transcoder refuses morph
+# targets. The tests use it to make a Draco ICT head at build time.
+add_executable(xf_draco_pack tools/draco_pack.cpp)
+target_link_libraries(xf_draco_pack PRIVATE draco::draco)
+xf_configure_target(xf_draco_pack)

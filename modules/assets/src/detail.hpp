@@ -29,6 +29,8 @@ struct DracoPrimitive {
   std::uint32_t mesh = 0, primitive = 0;
   std::uint32_t buffer_view = 0;
   std::map<std::string, int> attributes;  // glTF attribute name -> Draco unique id
+  int indices = -1;                       // the primitive's indices accessor (hidden from tinygltf, which
+                                          // insists an indices accessor has a bufferView)
 };
 
 // The file after our own validation, with every byte tinygltf may ask for already read (it reads

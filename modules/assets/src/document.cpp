@@ -591,6 +591,10 @@ void check_meshes(Document& doc, json& root) {
             fail(error_codes::invalid_gltf, "Draco attribute " + it.key() + " is not an attribute of the primitive", ap);
           dprim.attributes[it.key()] = static_cast<int>(as_uint(it.value(), ap, 0x7fffffff));
         }
+        if (prim.contains("indices")) {
+          dprim.indices = static_cast<int>(prim["indices"].get<std::uint64_t>());
+          prim.erase("indices");
+        }
         doc.draco.push_back(std::move(dprim));
         ext->erase("KHR_draco_mesh_compression");
       }

@@ -41,6 +41,7 @@ std::uint64_t triangles_for(int mode, std::uint64_t n) {
 struct DracoDecoded {
   std::map<std::string, FloatArray> attributes;
   std::vector<std::uint32_t> indices;
+  bool has_indices = false;
 };
 
 DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d) {
@@ -61,6 +62,7 @@ DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d)
     fail(error_codes::too_large, "Draco mesh has " + std::to_string(mesh.num_points()) + " points and " +
                                      std::to_string(mesh.num_faces()) + " faces, over the caps", ptr);
   DracoDecoded out;
+  out.has_indices = d.indices >= 0;
   out.indices.resize(static_cast<std::size_t>(mesh.num_faces()) * 3);
   for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f)
     for (int c = 0; c < 3; ++c) out.indices[f.value() * 3 + static_cast<std::size_t>(c)] = mesh.face(f)[c].value();
@@ -256,7 +258,7 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     if (first + nv > limits::max_face_vertices) fail(error_codes::too_large, "face mesh has more than " + std::to_string(limits::max_face_vertices) + " vertices", pos_ptr);
     std::vector<std::uint32_t> idx;
     std::string idx_ptr = pointer_join(pp, "indices");
-    if (dr && prim.indices >= 0) idx = dr->indices;
+    if (dr && dr->has_indices) idx = dr->indices;
     else if (prim.indices >= 0) idx = read_indices(model, prim.indices, idx_ptr);
     else {
       idx.resize(nv);
@@ -432,10 +434,12 @@ LoadResult load_impl(const std::filesystem::path& file, const LoadOptions& optio
         pi.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
       pi.material = classify_material(pi.material_name.empty() ? info.name : pi.material_name);
       pi.morph_target_count = static_cast<std::uint32_t>(prim.targets.size());
-      pi.draco = std::any_of(doc.draco.begin(), doc.draco.end(), [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
+      auto dr = std::find_if(doc.draco.begin(), doc.draco.end(), [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
+      pi.draco = dr != doc.draco.end();
+      const int indices = pi.draco ? dr->indices : prim.indices;
       if (auto it = prim.attributes.find("POSITION"); it != prim.attributes.end())
         pi.vertex_count = model.accessors[static_cast<std::size_t>(it->second)].count;
-      const std::uint64_t nidx = prim.indices >= 0 ? model.accessors[static_cast<std::size_t>(prim.indices)].count : pi.vertex_count;
+      const std::uint64_t nidx = indices >= 0 ? model.accessors[static_cast<std::size_t>(indices)].count : pi.vertex_count;
       pi.triangle_count = triangles_for(prim.mode, nidx);
       info.vertex_count += pi.vertex_count;
       info.triangle_count += pi.triangle_count;

@@ -1,0 +1,102 @@
+// `xf inspect FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures]
+//                  [--no-sidecar] [--no-landmarks]`
+// Prints one JSON document describing a glTF / GLB face asset: extensions, meshes and primitives
+// with counts, morph target names, the rig convention and the AUs it can express, the face regions
+// found (vertex counts, source), units and up axis chosen, bounding box in metres, warnings.
+// On failure: {"error": {code, message, where (JSON pointer)}} and exit status 1.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <xf/assets/loader.hpp>
+
+#include "command.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+json vec3(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+int run_inspect(const xf::cli::Args& args) {
+  if (args.positional().size() != 1) throw std::invalid_argument("inspect takes exactly one FILE");
+  xf::LoadOptions options;
+  options.mesh_name = args.get_or("mesh", "");
+  if (auto u = args.get("units")) {
+    if (*u == "m") options.units = xf::Units::metres;
+    else if (*u == "cm") options.units = xf::Units::centimetres;
+    else if (*u == "mm") options.units = xf::Units::millimetres;
+    else throw std::invalid_argument("--units must be m, cm or mm");
+  }
+  if (auto u = args.get("up")) {
+    if (*u == "y") options.up = xf::UpAxis::y;
+    else if (*u == "z") options.up = xf::UpAxis::z;
+    else throw std::invalid_argument("--up must be y or z");
+  }
+  options.skip_unsupported_textures = args.has("skip-unsupported-textures");
+  options.use_sidecar = !args.has("no-sidecar");
+  options.use_landmarks = !args.has("no-landmarks");
+
+  const std::string file = args.positional()[0];
+  const xf::LoadResult r = xf::load_face(file, options);
+  json out;
+  out["file"] = file;
+  out["warnings"] = r.warnings;
+  if (!r.face) {
+    out["error"] = {{"code", r.error->code}, {"message", r.error->message}, {"where", r.error->json_pointer}};
+    std::printf("%s\n", out.dump(2, ' ', false, json::error_handler_t::replace).c_str());
+    return 1;
+  }
+  const xf::SceneInfo& s = r.scene;
+  const xf::FaceMesh& f = *r.face;
+  out["generator"] = s.generator;
+  out["extensions_used"] = s.extensions_used;
+  out["extensions_required"] = s.extensions_required;
+  json meshes = json::array();
+  for (std::size_t m = 0; m < s.meshes.size(); ++m) {
+    const xf::MeshInfo& mi = s.meshes[m];
+    json prims = json::array();
+    for (const xf::PrimitiveInfo& p : mi.primitives)
+      prims.push_back({{"material", p.material_name},
+                       {"material_class", std::string(xf::material_class_name(p.material))},
+                       {"mode", p.mode},
+                       {"vertices", p.vertex_count},
+                       {"triangles", p.triangle_count},
+                       {"morph_targets", p.morph_target_count},
+                       {"draco", p.draco}});
+    meshes.push_back({{"index", m},
+                      {"name", mi.name},
+                      {"face", static_cast<std::int64_t>(m) == s.face_mesh},
+                      {"vertices", mi.vertex_count},
+                      {"triangles", mi.triangle_count},
+                      {"primitives", prims},
+                      {"morph_targets", mi.morph_target_names}});
+  }
+  out["meshes"] = meshes;
+  out["face"] = {{"mesh", f.name},
+                 {"vertices", f.rest_positions.size()},
+                 {"triangles", f.triangles.size()},
+                 {"morph_targets", f.morph_targets.size()},
+                 {"landmarks", f.landmarks.size()}};
+  out["rig"] = {{"convention", s.rig_convention}, {"aus", s.expressible_aus}};
+  json regions = json::array();
+  for (const xf::FaceRegion& reg : f.regions)
+    regions.push_back({{"name", reg.name},
+                       {"vertices", reg.vertices.size()},
+                       {"triangles", reg.triangles.size()},
+                       {"source", std::string(xf::region_source_name(reg.source))}});
+  out["regions"] = regions;
+  out["units"] = {{"unit", std::string(xf::units_name(s.units))},
+                  {"detected", s.units_detected},
+                  {"up", std::string(xf::up_axis_name(s.up))},
+                  {"up_detected", s.up_detected}};
+  out["bounds_m"] = {{"min", vec3(f.bounds_min)}, {"max", vec3(f.bounds_max)}};
+  std::printf("%s\n", out.dump(2, ' ', false, json::error_handler_t::replace).c_str());
+  return 0;
+}
+
+}  // namespace
+
+XF_COMMAND(inspect, "FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures] [--no-sidecar] [--no-landmarks]",
+           "print what a glTF/GLB face asset holds (meshes, morph targets, rig, regions, units), as JSON",
+           (std::vector<std::string>{"skip-unsupported-textures", "no-sidecar", "no-landmarks"}), run_inspect);
