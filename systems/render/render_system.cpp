@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include <map>
+
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
 #include <components/skin_color.hpp>
+#include <components/wetness.hpp>
 #include <xf/assets/face_mesh.hpp>
 #include <xf/ecs/clock.hpp>
 
@@ -14,6 +19,64 @@ namespace {
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
+}
+
+render::SweatPattern texture_pattern(SweatPattern p) {
+  switch (p) {
+    case SweatPattern::sides: return render::SweatPattern::sides;
+    case SweatPattern::sides_middle: return render::SweatPattern::sides_and_middle;
+    case SweatPattern::forehead: return render::SweatPattern::whole_forehead;
+  }
+  return render::SweatPattern::whole_forehead;
+}
+
+// What the fluid emitters of one face say: their lagged drives (so the texture sweat and the tear
+// film build and fade with the same lags as the particles) and the sweat pattern.
+struct EmitterDrive {
+  float sweat = 0.0f, tears = 0.0f;
+  bool has_sweat = false, has_tears = false;
+  SweatPattern pattern = SweatPattern::forehead;
+};
+
+std::map<std::uint32_t, EmitterDrive> emitter_drives(const World& world) {
+  std::map<std::uint32_t, EmitterDrive> drives;
+  if (!world.is_registered<FluidEmitter>()) return drives;
+  world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+    EmitterDrive& d = drives[em.face.index];
+    const float drive = std::isfinite(em.drive) ? std::clamp(em.drive, 0.0f, 1.0f) : 0.0f;
+    if (em.kind == FluidKind::sweat) {
+      if (!d.has_sweat || drive > d.sweat) d.pattern = em.pattern;
+      d.sweat = std::max(d.sweat, drive);
+      d.has_sweat = true;
+    } else {
+      d.tears = std::max(d.tears, drive);
+      d.has_tears = true;
+    }
+  });
+  return drives;
+}
+
+// Droplets from the fluid's particles: on the skin a bead is a spherical cap, drawn as the sphere
+// of a hemisphere's volume; in free fall a sphere of the particle's volume. Fading particles shrink
+// (the impostors are opaque). Sweat particles are left out when sweat is shown as texture or off.
+void collect_droplets(const World& world, const RenderSettings& settings, render::FrameDesc& frame) {
+  if (!settings.draw_particles || !world.is_registered<Particle>() || !world.is_registered<Face>()) return;
+  const bool have_emitters = world.is_registered<FluidEmitter>();
+  const bool skip_sweat = settings.sweat == SweatStyle::texture || settings.sweat == SweatStyle::off;
+  constexpr float water_density = 1000.0f;
+  constexpr float pi = 3.14159265358979f;
+  world.view<const Particle>().each([&](const Particle& p) {
+    const Face* face = world.try_get<Face>(p.face);
+    if (face == nullptr) return;
+    const FluidEmitter* em = have_emitters ? world.try_get<FluidEmitter>(p.emitter) : nullptr;
+    if (skip_sweat && (em == nullptr || em->kind == FluidKind::sweat)) return;
+    const float opacity = particle_opacity(p, em ? em->fade_out : 0.0f);
+    if (!(opacity > 0.0f) || !(p.mass > 0.0f)) return;
+    const float volume = p.mass / water_density;
+    const bool on_skin = p.state != ParticleState::free_fall;
+    const float radius = std::cbrt((on_skin ? 1.5f : 0.75f) * volume / pi) * std::cbrt(opacity);
+    frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(p.position, 1.0f)), radius});
+  });
 }
 
 }  // namespace
@@ -41,6 +104,11 @@ float texture_sweat_drive(const Emotion& emotion) {
   return std::isfinite(drive) ? drive : 0.0f;
 }
 
+float tear_film_drive(const Emotion& emotion) {
+  const float drive = std::max(smoothstep(0.4f, 1.0f, emotion[EmotionKind::sadness]), smoothstep(0.85f, 1.0f, emotion[EmotionKind::happiness]));
+  return std::isfinite(drive) ? drive : 0.0f;
+}
+
 render::FrameDesc build_frame(const World& world, render::Renderer& renderer, const RenderSettings& settings) {
   render::FrameDesc frame;
   frame.exposure = settings.exposure;
@@ -50,6 +118,8 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
   const bool have_emotion = world.is_registered<Emotion>();
   const double seconds = world.has_resource<FixedClock>() ? clock(world).seconds() : 0.0;
   const float aspect = static_cast<float>(renderer.width()) / static_cast<float>(renderer.height());
+  const std::map<std::uint32_t, EmitterDrive> drives = emitter_drives(world);
+  const bool have_wetness = world.is_registered<Wetness>();
   bool framed = false;
   world.view<const Face>().each([&](Entity e, const Face& face) {
     if (face.mesh >= library->meshes.size() || !library->meshes[face.mesh]) return;
@@ -67,14 +137,33 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
         inst.oiliness = skin->oiliness;
       }
     }
+    if (have_wetness)
+      if (const Wetness* wet = world.try_get<Wetness>(e); wet != nullptr && wet->value.size() == nv) inst.wetness = wet->value;
+    const Emotion* emotion = have_emotion ? world.try_get<Emotion>(e) : nullptr;
+    const auto drive_it = drives.find(e.index);
+    const EmitterDrive* emitters = drive_it != drives.end() ? &drive_it->second : nullptr;
+    // The emitters' lagged drives where the face has them, else the emotion directly.
+    if (settings.tears) {
+      if (emitters != nullptr && emitters->has_tears)
+        inst.tear_film = emitters->tears;
+      else if (emotion != nullptr)
+        inst.tear_film = tear_film_drive(*emotion);
+    }
     if (settings.sweat == SweatStyle::texture) {
       float drive = settings.texture_drive.value_or(0.0f);
-      if (!settings.texture_drive && have_emotion)
-        if (const Emotion* emotion = world.try_get<Emotion>(e)) drive = texture_sweat_drive(*emotion);
+      render::SweatPattern pattern = settings.pattern;
+      if (!settings.texture_drive) {
+        if (emitters != nullptr && emitters->has_sweat) {
+          drive = emitters->sweat;
+          pattern = texture_pattern(emitters->pattern);
+        } else if (emotion != nullptr) {
+          drive = texture_sweat_drive(*emotion);
+        }
+      }
       drive = std::isfinite(drive) ? std::clamp(drive, 0.0f, 1.0f) : 0.0f;
       inst.texture_sweat.intensity = settings.texture_intensity * drive;
       inst.texture_sweat.drops_per_second = settings.texture_drops_per_second * drive;
-      inst.texture_sweat.pattern = settings.pattern;
+      inst.texture_sweat.pattern = pattern;
       inst.texture_sweat.time_s = seconds;
       inst.texture_sweat.seed = 0x5eed5u + e.index;  // each character's drops differ
     }
@@ -85,6 +174,7 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
       framed = true;
     }
   });
+  collect_droplets(world, settings, frame);
   return frame;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // The render stage. Once per frame, after the fixed ticks, it reads the world — every Face (its
 // deformed positions and normals), SkinColor (per-vertex colour and oiliness from the blush
-// stage), Emotion (how hard the texture sweat runs) — and draws one frame with xf::render. It
+// stage), Wetness (per-vertex water film), Particle (droplets), FluidEmitter (the lagged sweat and
+// tear drives, for the texture sweat and the tear film; Emotion where a face has no emitters) —
+// and draws one frame with xf::render. It
 // changes nothing in the world; the frame is left in the renderer for the caller to read back
 // (PNG) or present (window).
 //
@@ -35,13 +37,17 @@ struct RenderSettings {
   std::optional<render::Camera> camera_override;  // the viewer's orbit camera
   SweatStyle sweat = SweatStyle::particle;
   // Texture sweat: at full drive the bead map covers the zone at `texture_intensity` and
-  // `texture_drops_per_second` decals slide down. The drive is the emotion's (fear above 0.6,
-  // anger above 0.85, as in DESIGN.md's table) unless `texture_drive` is set (0..1).
+  // `texture_drops_per_second` decals slide down. The drive is the face's sweat emitters' lagged
+  // drive (and their pattern), else the emotion's (fear above 0.6, anger above 0.85, as in
+  // DESIGN.md's table), unless `texture_drive` is set (0..1).
   float texture_intensity = 1.0f;
   float texture_drops_per_second = 2.0f;
   render::SweatPattern pattern = render::SweatPattern::whole_forehead;
   std::optional<float> texture_drive;
   bool draw_particles = true;
+  // Tear film on the lid margins thickens with the tear emitters' drive (else the emotion's:
+  // sadness above 0.4, happiness above 0.85, tears of joy only at the extreme), unless tears are off.
+  bool tears = true;
   float exposure = 1.0f;
 };
 
@@ -52,6 +58,9 @@ struct RenderTarget {
 
 // How strongly an Emotion makes the forehead sweat (0..1), for the texture sweat.
 float texture_sweat_drive(const Emotion& emotion);
+
+// How full the tear film is (0..1) for an Emotion.
+float tear_film_drive(const Emotion& emotion);
 
 // The frame the stage would draw (for tests and tools that draw it themselves). `renderer` is
 // used only for its cached face frames and size.

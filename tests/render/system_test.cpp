@@ -3,6 +3,9 @@
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
+#include <components/wetness.hpp>
 #include <components/skin_color.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/ecs/clock.hpp>
@@ -95,6 +98,45 @@ TEST(RenderSystem, CameraPresetAndOverride) {
   orbit.yaw_degrees = 90.0f;
   s.world.resource<RenderSettings>().camera_override = orbit.camera();
   EXPECT_FALSE(s.frame().rgba == front.rgba);
+}
+
+TEST(RenderSystem, DrawsParticlesAndWetnessFromTheFluid) {
+  SceneWorld s;
+  s.world.register_component<Particle>("Particle");
+  s.world.register_component<FluidEmitter>("FluidEmitter");
+  s.world.register_component<Wetness>("Wetness");
+  const Image dry = s.frame();
+  const FaceFrame& f = test_renderer().face_frame(test_face());
+  const Entity sweat = s.world.create();
+  FluidEmitter em = make_sweat_emitter(s.npc, xf::SweatPattern::sides);
+  em.drive = 1.0f;  // as if fear had built up for a while
+  s.world.add<FluidEmitter>(sweat, em);
+  Particle p;
+  p.position = f.forehead + glm::vec3(0.0f, 0.0f, 0.0005f);
+  p.mass = 2e-6f;  // 2 µL
+  p.lifetime = 30.0f;
+  p.face = s.npc;
+  p.emitter = sweat;
+  s.world.add<Particle>(s.world.create(), p);
+  const Image bead = s.frame();
+  EXPECT_EQ(test_renderer().stats().droplets, 1u);
+  EXPECT_FALSE(bead.rgba == dry.rgba);
+  // Shown as texture: the particle is not drawn, the emitter's drive runs the texture sweat.
+  s.world.resource<RenderSettings>().sweat = SweatStyle::texture;
+  s.world.resource<FixedClock>().tick = 300;
+  (void)s.frame();
+  EXPECT_EQ(test_renderer().stats().droplets, 0u);
+  EXPECT_GT(test_renderer().stats().sweat_decals, 0u);
+  s.world.resource<RenderSettings>().sweat = SweatStyle::off;
+  EXPECT_TRUE(s.frame().rgba == dry.rgba);
+  // Wetness per vertex changes the skin; a wrong-sized array is ignored.
+  s.world.resource<RenderSettings>().sweat = SweatStyle::particle;
+  s.world.add<Wetness>(s.npc, Wetness{std::vector<float>(test_face().rest_positions.size(), 1.0f)});
+  const Image wet = s.frame();
+  EXPECT_FALSE(wet.rgba == bead.rgba);
+  s.world.get<Wetness>(s.npc).value.resize(3);
+  EXPECT_TRUE(s.frame().rgba == bead.rgba);
+  EXPECT_EQ(s.world.hash_state(), s.world.hash_state());
 }
 
 }  // namespace
