@@ -120,27 +120,10 @@ BloodSlice::BloodSlice(TableAxis hemoglobin, TableAxis oxygenation, std::vector<
       h_last_(static_cast<float>(hemoglobin.nodes - 1)),
       g_last_(static_cast<float>(oxygenation.nodes - 1)),
       nodes_g_(oxygenation.nodes),
+      last_cell_h_(hemoglobin.nodes - 2),
+      last_cell_g_(oxygenation.nodes - 2),
       h_sqrt_(hemoglobin.sqrt_spacing) {
   if (rgb_.size() != hemoglobin.nodes * oxygenation.nodes) throw std::invalid_argument("BloodSlice: size mismatch");
-}
-
-glm::vec3 BloodSlice::linear_rgb(float hemoglobin, float oxygenation) const {
-  // std::clamp/fmin chains written so NaN lands on the minimum (comparisons with NaN are false).
-  float fh = (hemoglobin - h_min_) * h_scale_;
-  fh = fh > 0.0f ? (fh < 1.0f ? fh : 1.0f) : 0.0f;
-  float ch = (h_sqrt_ ? std::sqrt(fh) : fh) * h_last_;
-  float cg = (oxygenation - g_min_) * g_scale_;
-  cg = cg > 0.0f ? (cg < g_last_ ? cg : g_last_) : 0.0f;
-  const std::size_t last_cell_h = static_cast<std::size_t>(h_last_) - 1, last_cell_g = nodes_g_ - 2;
-  std::size_t ih = static_cast<std::size_t>(ch), ig = static_cast<std::size_t>(cg);
-  ih = ih < last_cell_h ? ih : last_cell_h;
-  ig = ig < last_cell_g ? ig : last_cell_g;
-  const float th = ch - static_cast<float>(ih), tg = cg - static_cast<float>(ig);
-  const glm::vec3* row0 = rgb_.data() + ih * nodes_g_ + ig;
-  const glm::vec3* row1 = row0 + nodes_g_;
-  const glm::vec3 a = row0[0] + tg * (row0[1] - row0[0]);
-  const glm::vec3 b = row1[0] + tg * (row1[1] - row1[0]);
-  return a + th * (b - a);
 }
 
 TableErrorReport SkinTable::measure_error(const SkinModel& model, std::size_t random_samples) const {

@@ -9,6 +9,7 @@
 //
 // Axes with `sqrt_spacing` put their nodes at min + (max − min) u², u uniform: colour changes fastest
 // at low melanin and low hemoglobin (absorption saturates as it grows), so nodes crowd there.
+#include <cmath>
 #include <cstddef>
 #include <glm/glm.hpp>
 #include <vector>
@@ -39,7 +40,7 @@ class BloodSlice {
  public:
   BloodSlice() = default;
   BloodSlice(TableAxis hemoglobin, TableAxis oxygenation, std::vector<glm::vec3> rgb);
-  // Clamped to the table's range; NaN inputs read the range's minimum.
+  // Clamped to the table's range; NaN inputs read the range's minimum. Inline: it runs per vertex.
   [[nodiscard]] glm::vec3 linear_rgb(float hemoglobin, float oxygenation) const;
   [[nodiscard]] bool empty() const { return rgb_.empty(); }
 
@@ -47,9 +48,27 @@ class BloodSlice {
   std::vector<glm::vec3> rgb_;  // [h * nodes_g + g]
   float h_min_ = 0.0f, h_scale_ = 0.0f, g_min_ = 0.0f, g_scale_ = 0.0f;
   float h_last_ = 0.0f, g_last_ = 0.0f;
-  std::size_t nodes_g_ = 0;
+  std::size_t nodes_g_ = 0, last_cell_h_ = 0, last_cell_g_ = 0;  // last cells: nodes − 2
   bool h_sqrt_ = false;
 };
+
+inline glm::vec3 BloodSlice::linear_rgb(float hemoglobin, float oxygenation) const {
+  // Clamps written as comparisons so NaN lands on the minimum (comparisons with NaN are false).
+  float fh = (hemoglobin - h_min_) * h_scale_;
+  fh = fh > 0.0f ? (fh < 1.0f ? fh : 1.0f) : 0.0f;
+  float ch = (h_sqrt_ ? std::sqrt(fh) : fh) * h_last_;
+  float cg = (oxygenation - g_min_) * g_scale_;
+  cg = cg > 0.0f ? (cg < g_last_ ? cg : g_last_) : 0.0f;
+  std::size_t ih = static_cast<std::size_t>(ch), ig = static_cast<std::size_t>(cg);
+  ih = ih < last_cell_h_ ? ih : last_cell_h_;
+  ig = ig < last_cell_g_ ? ig : last_cell_g_;
+  const float th = ch - static_cast<float>(ih), tg = cg - static_cast<float>(ig);
+  const glm::vec3* row0 = rgb_.data() + ih * nodes_g_ + ig;
+  const glm::vec3* row1 = row0 + nodes_g_;
+  const glm::vec3 a = row0[0] + tg * (row0[1] - row0[0]);
+  const glm::vec3 b = row1[0] + tg * (row1[1] - row1[0]);
+  return a + th * (b - a);
+}
 
 struct TableErrorReport {
   double max_delta_e76 = 0.0;
