@@ -255,16 +255,19 @@ TEST(BlushSystem, ColoursEveryVertexAndFollowsEmotion) {
   EXPECT_GT(happy.revision, rest.revision);
 }
 
+// The rest colour, then the colour after feeling `k` fully for 20 s (well past the onset constants).
+std::pair<SkinColor, SkinColor> colour_before_after(std::shared_ptr<const FaceMesh> mesh, EmotionKind k) {
+  Scene s(std::move(mesh));
+  s.run_seconds(0.05);
+  const SkinColor rest = s.color();
+  s.feel(k, 1.0f);
+  s.run_seconds(20.0);
+  return {rest, s.color()};
+}
+
 TEST(BlushSystem, AngerReddensMoreAreaThanHappinessAndFearPales) {
   const auto mesh = face_patch();
-  const auto colour_after = [&](EmotionKind k) {
-    Scene s(mesh);
-    s.run_seconds(0.05);
-    const SkinColor rest = s.color();
-    s.feel(k, 1.0f);
-    s.run_seconds(20.0);
-    return std::pair{rest, s.color()};
-  };
+  const auto colour_after = [&](EmotionKind k) { return colour_before_after(mesh, k); };
   const auto [rest_a, anger] = colour_after(EmotionKind::anger);
   const auto [rest_h, happy] = colour_after(EmotionKind::happiness);
   const auto [rest_f, fear] = colour_after(EmotionKind::fear);
@@ -315,14 +318,7 @@ TEST(BlushSystem, IctHeadAngerFloodsMoreThanHappiness) {
   const LoadResult loaded = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
   ASSERT_TRUE(loaded.face) << (loaded.error ? loaded.error->message : "");
   ASSERT_FALSE(loaded.face->regions.empty());
-  const auto colour_after = [&](EmotionKind k) {
-    Scene s(loaded.face);
-    s.run_seconds(0.05);
-    const SkinColor rest = s.color();
-    s.feel(k, 1.0f);
-    s.run_seconds(20.0);
-    return std::pair{rest, s.color()};
-  };
+  const auto colour_after = [&](EmotionKind k) { return colour_before_after(loaded.face, k); };
   const auto [rest_a, anger] = colour_after(EmotionKind::anger);
   const auto [rest_h, happy] = colour_after(EmotionKind::happiness);
   ASSERT_EQ(anger.linear_rgb.size(), loaded.face->rest_positions.size());
