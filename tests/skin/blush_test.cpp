@@ -300,6 +300,21 @@ TEST(BlushSystem, DeterministicAndNaNProof) {
   for (const glm::vec3& c : a.color().linear_rgb) ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
 }
 
+TEST(BlushSystem, SnapshotRestoreReplaysTheSameBlush) {
+  const auto mesh = face_patch();
+  Scene s(mesh);
+  s.feel(EmotionKind::embarrassment, 0.9f);
+  s.run_seconds(1.0);
+  const std::vector<std::byte> snap = s.world.snapshot();
+  s.run_seconds(2.0);
+  const std::uint64_t first = s.world.hash_state();
+  const std::vector<glm::vec3> first_colour = s.color().linear_rgb;
+  s.world.restore(snap);
+  s.run_seconds(2.0);
+  EXPECT_EQ(s.world.hash_state(), first);
+  EXPECT_EQ(s.color().linear_rgb, first_colour);  // the transient colour is rebuilt from the restored state
+}
+
 TEST(BlushSystem, WithoutFaceLibraryOrEmotionItStillRuns) {
   World world;
   Schedule schedule;
