@@ -1,0 +1,279 @@
+// Hostile files written by the tests: each is refused with the right code (and where it makes
+// sense the JSON pointer of the offending part), never a crash or a hang.
+#include "test_util.hpp"
+
+namespace {
+using namespace xf_test;
+
+void expect_refused(const fs::path& file, const std::string& code, const std::string& pointer = "*", const xf::LoadOptions& o = {}) {
+  const xf::LoadResult r = xf::load_face(file, o);
+  ASSERT_FALSE(r.face) << file;
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(r.error->code, code) << r.error->message;
+  if (pointer != "*") {
+    EXPECT_EQ(r.error->json_pointer, pointer) << r.error->message;
+  }
+  EXPECT_FALSE(r.error->message.empty());
+}
+
+TEST(Hostile, TheQuadItselfLoads) {
+  TempDir dir;
+  Quad q;
+  for (const fs::path& p : {q.write(dir.path(), "embedded"), q.write(dir.path(), "external", "quad.bin")}) {
+    const xf::LoadResult r = xf::load_face(p);
+    ASSERT_TRUE(r.face) << r.error->message;
+    EXPECT_EQ(r.face->triangles.size(), 2u);
+  }
+  write_bytes(dir.path() / "quad.glb", q.glb());
+  EXPECT_TRUE(xf::load_face(dir.path() / "quad.glb").face);
+}
+
+TEST(Hostile, PathEscapes) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "asset");
+  Quad q;
+  write_bytes(dir.path() / "outside.bin", q.bin);
+  for (const char* uri : {"../outside.bin", "sub/../../outside.bin", "..%2Foutside.bin", "..\\outside.bin"}) {
+    Quad e;
+    e.gltf["buffers"][0]["uri"] = uri;
+    expect_refused(e.write(dir.path() / "asset", "escape"), "path_escape", "/buffers/0/uri");
+  }
+  // A symbolic link inside the folder that points outside it.
+  std::error_code ec;
+  fs::create_symlink(dir.path() / "outside.bin", dir.path() / "asset" / "link.bin", ec);
+  if (!ec) {
+    Quad e;
+    e.gltf["buffers"][0]["uri"] = "link.bin";
+    expect_refused(e.write(dir.path() / "asset", "link"), "path_escape", "/buffers/0/uri");
+  }
+}
+
+TEST(Hostile, AbsolutePathsAndSchemes) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"/etc/passwd", "absolute_path"},     {"C:/Windows/win.ini", "absolute_path"}, {"file:///etc/passwd", "uri_scheme"},
+      {"file:quad.bin", "uri_scheme"},       {"http://example.com/x.bin", "uri_scheme"}, {"https://example.com/x.bin", "uri_scheme"},
+      {"%2Fetc%2Fpasswd", "absolute_path"}};
+  for (const auto& [uri, code] : cases) {
+    Quad e;
+    e.gltf["buffers"][0]["uri"] = uri;
+    expect_refused(e.write(dir.path(), "abs"), code, "/buffers/0/uri");
+  }
+  Quad img;
+  img.gltf["images"] = {{{"uri", "file:///etc/hostname"}}};
+  expect_refused(img.write(dir.path(), "img"), "uri_scheme", "/images/0/uri");
+}
+
+TEST(Hostile, OversizeLengths) {
+  TempDir dir;
+  {
+    Quad e;
+    e.gltf["buffers"][0]["byteLength"] = 1ull << 40;
+    expect_refused(e.write(dir.path(), "huge_buffer"), "too_large", "/buffers/0/byteLength");
+  }
+  {
+    Quad e;  // declared longer than the data it has
+    e.gltf["buffers"][0]["byteLength"] = 4096;
+    expect_refused(e.write(dir.path(), "short_data"), "truncated", "/buffers/0/uri");
+  }
+  {
+    Quad e;
+    e.gltf["bufferViews"][1]["byteLength"] = 100000;
+    expect_refused(e.write(dir.path(), "view"), "out_of_bounds", "/bufferViews/1");
+  }
+  {
+    Quad e;  // count x stride past the bufferView
+    e.gltf["accessors"][0]["count"] = 1000;
+    expect_refused(e.write(dir.path(), "count"), "out_of_bounds", "/accessors/0");
+  }
+  {
+    Quad e;
+    e.gltf["accessors"][0]["count"] = 1ull << 33;
+    expect_refused(e.write(dir.path(), "count_cap"), "too_large", "/accessors/0/count");
+  }
+  {
+    Quad e;
+    e.gltf["bufferViews"][0]["byteStride"] = 2;
+    expect_refused(e.write(dir.path(), "stride"), "invalid_gltf", "/bufferViews/0/byteStride");
+  }
+  {
+    Quad e;  // a sparse accessor promising more substitutions than its views hold
+    e.gltf["accessors"][3]["sparse"] = {{"count", 4}, {"indices", {{"bufferView", 2}, {"componentType", 5123}}}, {"values", {{"bufferView", 2}}}};
+    expect_refused(e.write(dir.path(), "sparse"), "out_of_bounds", "/accessors/3/sparse/values");
+  }
+}
+
+TEST(Hostile, TruncatedAndZeroLengthGlb) {
+  TempDir dir;
+  Quad q;
+  const std::vector<std::uint8_t> glb = q.glb();
+  write_bytes(dir.path() / "empty.glb", {});
+  expect_refused(dir.path() / "empty.glb", "empty_file");
+  for (std::size_t n : {std::size_t{4}, std::size_t{11}, std::size_t{16}, std::size_t{40}, glb.size() - 20, glb.size() - 1}) {
+    write_bytes(dir.path() / "cut.glb", std::vector<std::uint8_t>(glb.begin(), glb.begin() + static_cast<std::ptrdiff_t>(n)));
+    expect_refused(dir.path() / "cut.glb", "truncated");
+  }
+  // The real ICT head, cut in half.
+  auto ict = read_bytes(assets + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+  ict.resize(ict.size() / 2);
+  write_bytes(dir.path() / "half.glb", ict);
+  expect_refused(dir.path() / "half.glb", "truncated");
+}
+
+TEST(Hostile, GlbHeaderAndChunks) {
+  TempDir dir;
+  Quad q;
+  auto glb = q.glb();
+  auto bad = glb;
+  bad[16] = 'X';  // first chunk type not JSON
+  write_bytes(dir.path() / "type.glb", bad);
+  expect_refused(dir.path() / "type.glb", "bad_glb");
+  bad = glb;
+  bad[4] = 1;  // container version 1
+  write_bytes(dir.path() / "version.glb", bad);
+  expect_refused(dir.path() / "version.glb", "unsupported_version");
+  bad = glb;
+  bad[0] = 'x';
+  write_bytes(dir.path() / "magic.glb", bad);
+  expect_refused(dir.path() / "magic.glb", "bad_glb");
+  // No BIN chunk although buffer 0 needs one.
+  bad = glb;
+  std::uint32_t jlen;
+  std::memcpy(&jlen, bad.data() + 12, 4);
+  bad.resize(20 + jlen);
+  const auto total = static_cast<std::uint32_t>(bad.size());
+  std::memcpy(bad.data() + 8, &total, 4);
+  write_bytes(dir.path() / "nobin.glb", bad);
+  expect_refused(dir.path() / "nobin.glb", "bad_glb", "/buffers/0");
+}
+
+TEST(Hostile, BadJson) {
+  TempDir dir;
+  std::ofstream(dir.path() / "bad.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
+  expect_refused(dir.path() / "bad.gltf", "bad_json");
+  std::ofstream(dir.path() / "deep.gltf") << std::string(100000, '[') << std::string(100000, ']');
+  expect_refused(dir.path() / "deep.gltf", "bad_json");
+  std::ofstream(dir.path() / "array.gltf") << "[1, 2, 3]";
+  expect_refused(dir.path() / "array.gltf", "invalid_gltf");
+  std::ofstream(dir.path() / "v1.gltf") << R"({"asset": {"version": "1.0"}})";
+  expect_refused(dir.path() / "v1.gltf", "unsupported_version", "/asset/version");
+  Quad e;
+  e.gltf["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = "zero";
+  expect_refused(e.write(dir.path(), "type"), "invalid_gltf", "/meshes/0/primitives/0/attributes/POSITION");
+  Quad f;
+  f.gltf["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}};
+  expect_refused(f.write(dir.path(), "cycle"), "invalid_gltf");
+}
+
+TEST(Hostile, IndexOverflowAndBadReferences) {
+  TempDir dir;
+  {
+    Quad e;  // index 7 in a 4-vertex primitive
+    e.bin[96 + 4] = 7;
+    expect_refused(e.write(dir.path(), "index"), "index_out_of_range", "/meshes/0/primitives/0/indices");
+  }
+  {
+    Quad e;
+    e.gltf["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 99;
+    expect_refused(e.write(dir.path(), "accessor"), "index_out_of_range", "/meshes/0/primitives/0/attributes/POSITION");
+  }
+  {
+    Quad e;
+    e.gltf["accessors"][1]["bufferView"] = 42;
+    expect_refused(e.write(dir.path(), "view"), "index_out_of_range", "/accessors/1/bufferView");
+  }
+  {
+    Quad e;  // sparse index past the accessor's count
+    std::vector<std::uint8_t> extra{9, 0, 0, 0};
+    const std::size_t at = e.bin.size();
+    e.bin.insert(e.bin.end(), extra.begin(), extra.end());
+    const std::vector<float> val{0, 1, 0};
+    append(e.bin, val);
+    e.gltf["buffers"][0]["byteLength"] = e.bin.size();
+    e.gltf["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", 4}});
+    e.gltf["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at + 4}, {"byteLength", 12}});
+    e.gltf["accessors"][3]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 4}, {"componentType", 5125}}}, {"values", {{"bufferView", 5}}}};
+    expect_refused(e.write(dir.path(), "sparse_index"), "index_out_of_range", "/meshes/0/primitives/0/targets/0/POSITION/sparse/indices");
+  }
+}
+
+TEST(Hostile, NanPositions) {
+  TempDir dir;
+  Quad e;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(e.bin.data() + 16, &nan, 4);
+  expect_refused(e.write(dir.path(), "nan"), "non_finite", "/meshes/0/primitives/0/attributes/POSITION");
+  Quad d;
+  const float inf = std::numeric_limits<float>::infinity();
+  std::memcpy(d.bin.data() + 108 + 28, &inf, 4);
+  expect_refused(d.write(dir.path(), "inf_delta"), "non_finite", "/meshes/0/primitives/0/targets/0/POSITION");
+  Quad n;
+  n.gltf["nodes"][0]["scale"] = {1.0, std::numeric_limits<double>::infinity(), 1.0};  // dumps as null: not a number
+  expect_refused(n.write(dir.path(), "scale"), "invalid_gltf", "/nodes/0/scale");
+}
+
+TEST(Hostile, RequiredExtensions) {
+  TempDir dir;
+  Quad e;
+  e.gltf["extensionsUsed"] = {"EXT_made_up"};
+  e.gltf["extensionsRequired"] = {"EXT_made_up"};
+  const xf::LoadResult r = xf::load_face(e.write(dir.path(), "ext"));
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(r.error->code, "unsupported_extension");
+  EXPECT_NE(r.error->message.find("EXT_made_up"), std::string::npos);
+  EXPECT_EQ(r.error->json_pointer, "/extensionsRequired/0");
+
+  Quad b;
+  b.gltf["extensionsUsed"] = {"KHR_texture_basisu"};
+  b.gltf["extensionsRequired"] = {"KHR_texture_basisu"};
+  const fs::path p = b.write(dir.path(), "basisu");
+  expect_refused(p, "unsupported_extension", "/extensionsRequired/0");
+  xf::LoadOptions skip;
+  skip.skip_unsupported_textures = true;
+  const xf::LoadResult ok = xf::load_face(p, skip);
+  ASSERT_TRUE(ok.face) << ok.error->message;
+  EXPECT_TRUE(std::any_of(ok.warnings.begin(), ok.warnings.end(), [](const std::string& w) { return w.find("KHR_texture_basisu") != std::string::npos; }));
+}
+
+TEST(Hostile, GarbageDraco) {
+  TempDir dir;
+  Quad e;  // claims its primitive is Draco-compressed in the normals' bytes
+  e.gltf["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  e.gltf["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  e.gltf["meshes"][0]["primitives"][0]["extensions"] = {{"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", {{"POSITION", 0}}}}}};
+  expect_refused(e.write(dir.path(), "draco"), "draco_error", "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression");
+  // A real Draco stream whose attribute ids do not exist.
+  const auto box = read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb");
+  json g = gltf_json(assets + "/draco-box/google-draco/Box_Draco.glb");
+  for (auto& [k, v] : g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].items()) v = 77;
+  std::string text = g.dump();
+  while (text.size() % 4) text += ' ';
+  std::uint32_t jlen;
+  std::memcpy(&jlen, box.data() + 12, 4);
+  std::vector<std::uint8_t> out(box.begin(), box.begin() + 12);
+  const auto tl = static_cast<std::uint32_t>(text.size());
+  const std::uint8_t* tlp = reinterpret_cast<const std::uint8_t*>(&tl);
+  out.insert(out.end(), tlp, tlp + 4);
+  out.insert(out.end(), box.begin() + 16, box.begin() + 20);
+  out.insert(out.end(), text.begin(), text.end());
+  out.insert(out.end(), box.begin() + 20 + jlen, box.end());
+  const auto total = static_cast<std::uint32_t>(out.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  write_bytes(dir.path() / "ids.glb", out);
+  expect_refused(dir.path() / "ids.glb", "draco_error");
+}
+
+TEST(Hostile, MissingFilesAndMeshes) {
+  TempDir dir;
+  expect_refused(dir.path() / "nope.glb", "file_not_found");
+  Quad e;
+  e.gltf["buffers"][0]["uri"] = "missing.bin";
+  expect_refused(e.write(dir.path(), "missing"), "file_not_found", "/buffers/0/uri");
+  Quad q;
+  xf::LoadOptions o;
+  o.mesh_name = "head";
+  expect_refused(q.write(dir.path(), "named"), "mesh_not_found", "/meshes", o);
+  std::ofstream(dir.path() / "nomesh.gltf") << R"({"asset": {"version": "2.0"}})";
+  expect_refused(dir.path() / "nomesh.gltf", "no_mesh", "/meshes");
+}
+}  // namespace
