@@ -150,11 +150,12 @@ BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float falloff_m) {
   return data;
 }
 
-const BlushMeshData& BlushCache::get(const FaceMesh& mesh, float falloff_m) {
-  for (const auto& e : entries)
-    if (e->mesh == &mesh && e->falloff_m == falloff_m) return *e;
-  entries.push_back(std::make_shared<const BlushMeshData>(build_blush_mesh_data(mesh, falloff_m)));
-  return *entries.back();
+const BlushMeshData& BlushCache::get(const std::shared_ptr<const FaceMesh>& mesh, float falloff_m) {
+  std::erase_if(entries, [](const Entry& e) { return e.mesh.expired(); });
+  for (const Entry& e : entries)
+    if (e.mesh.lock() == mesh && e.data->falloff_m == falloff_m) return *e.data;
+  entries.push_back({mesh, std::make_shared<const BlushMeshData>(build_blush_mesh_data(*mesh, falloff_m))});
+  return *entries.back().data;
 }
 
 void update_region_blood(SkinTone& tone, std::span<const RegionResponse> responses, const Emotion& emotion, float dt) {
@@ -224,12 +225,12 @@ void blush_system(World& world) {
   auto& cache = world.resource<BlushCache>();
   const skin::SkinTable& table = *world.resource<SkinTableResource>().table;
   const Emotion at_rest{};
+  const bool has_emotion = world.is_registered<Emotion>();
   world.view<const Face, SkinTone>().each([&](Entity e, const Face& face, SkinTone& tone) {
     if (face.mesh >= library.meshes.size() || !library.meshes[face.mesh]) return;  // no mesh: nothing to colour
-    const FaceMesh& mesh = *library.meshes[face.mesh];
     sanitize(tone);
-    const BlushMeshData& data = cache.get(mesh, tone.blush.falloff_m);
-    const Emotion* emotion = world.try_get<Emotion>(e);
+    const BlushMeshData& data = cache.get(library.meshes[face.mesh], tone.blush.falloff_m);
+    const Emotion* emotion = has_emotion ? world.try_get<Emotion>(e) : nullptr;
     update_region_blood(tone, data.responses, emotion ? *emotion : at_rest, dt);
     const skin::BloodSlice slice = table.slice(tone.melanin, tone.eumelanin_ratio);
     if (SkinColor* out = world.try_get<SkinColor>(e)) {

@@ -49,10 +49,16 @@ struct BlushMeshData {
 };
 BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float falloff_m);
 
-// Cache of BlushMeshData per mesh (and falloff): a transient resource named "blush_cache".
+// Cache of BlushMeshData per mesh (and falloff): a transient resource named "blush_cache". Keyed by
+// a weak reference, so a mesh dropped from the library (and another allocated where it was) can never
+// be served stale data.
 struct BlushCache {
-  std::vector<std::shared_ptr<const BlushMeshData>> entries;
-  const BlushMeshData& get(const FaceMesh& mesh, float falloff_m);
+  struct Entry {
+    std::weak_ptr<const FaceMesh> mesh;
+    std::shared_ptr<const BlushMeshData> data;
+  };
+  std::vector<Entry> entries;
+  const BlushMeshData& get(const std::shared_ptr<const FaceMesh>& mesh, float falloff_m);
 };
 
 // Advances every region of `tone` by dt towards what `emotion` asks (regions sized to `responses`).
@@ -66,8 +72,9 @@ void shade_vertices(const BlushMeshData& data, std::span<const BloodState> regio
 void blush_system(World& world);
 
 // Registers SkinTone ("SkinTone", state) and SkinColor ("SkinColor", transient), the "skin_table"
-// and "blush_cache" resources, and adds blush_system to stage "blush" as "blush". The world needs a
-// FaceLibrary resource and the core clock (install_core) by the time the schedule runs.
+// and "blush_cache" resources, and adds blush_system to stage "blush" as "blush". Face (and
+// Emotion, if characters feel anything) are registered by whoever owns them (the plugin); the world
+// needs the core clock (install_core) and, for anything to be coloured, a FaceLibrary resource.
 void install_blush(World& world, Schedule& schedule);
 
 }  // namespace xf
