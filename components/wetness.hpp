@@ -11,7 +11,7 @@ namespace xf {
 struct Wetness {
   std::vector<float> value;   // per vertex of the Face's mesh, 0..1
   float drying_time = 30.0f;  // s, e-folding time of evaporation (a thin film on warm skin: tens of s)
-  float deposit = 0.08f;      // wetness a sliding particle adds per tick to the corners of its triangle
+  float deposit = 0.02f;      // wetness a sliding particle adds per tick to the corners of its triangle
 };
 
 constexpr auto xf_fields(const Wetness*) { return std::tuple{&Wetness::value, &Wetness::drying_time, &Wetness::deposit}; }

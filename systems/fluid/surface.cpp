@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace xf::surface {
 
@@ -113,6 +114,20 @@ std::string_view region_of_triangle(const FaceMesh& mesh, std::uint32_t t) {
   for (const FaceRegion& r : mesh.regions)
     if (std::binary_search(r.vertices.begin(), r.vertices.end(), v)) return r.name;
   return "other";
+}
+
+bool near_eye(const FaceMesh& mesh, std::uint32_t t) {
+  if (t >= mesh.triangles.size()) return false;
+  static constexpr std::string_view eye_regions[] = {
+      region_names::upper_lid_left,         region_names::upper_lid_right,        region_names::lower_lid_left,
+      region_names::lower_lid_right,        region_names::lower_lid_margin_left,  region_names::lower_lid_margin_right,
+      region_names::inner_eye_corner_left,  region_names::inner_eye_corner_right};
+  for (const FaceRegion& r : mesh.regions) {
+    if (std::find(std::begin(eye_regions), std::end(eye_regions), r.name) == std::end(eye_regions)) continue;
+    for (std::uint32_t v : mesh.triangles[t])
+      if (std::binary_search(r.vertices.begin(), r.vertices.end(), v)) return true;
+  }
+  return false;
 }
 
 float distance_to_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec3 p) {

@@ -38,6 +38,9 @@ WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, s
 // Name of the first region of the mesh containing corner a of triangle t, or "other".
 std::string_view region_of_triangle(const FaceMesh& mesh, std::uint32_t t);
 
+// Whether triangle t touches an eye region (upper/lower lid, lid margin, inner eye corner).
+bool near_eye(const FaceMesh& mesh, std::uint32_t t);
+
 // Unsigned distance from p to triangle t.
 float distance_to_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec3 p);
 

@@ -157,7 +157,11 @@ void surface_constraint_system(World& world) {
     // 4. Detach where the skin turns away (or the mesh ends).
     const float size = std::max(p.density / self_density, 1.0f);
     const bool falls_off = glm::dot(g, n) * size > settings.adhesion;
-    if (hit.boundary || falls_off) {
+    // The mesh's open edges: at the eye openings the lashes and lid margin hold a drop (it must not
+    // fall into the eye); elsewhere (neck, mouth, the cut at the back) it runs off the mesh.
+    const bool runs_off = hit.boundary && !surface::near_eye(*mesh, p.triangle);
+    if (hit.boundary && !runs_off) p.velocity = glm::vec3(0.0f);
+    if (runs_off || falls_off) {
       count_left_region(stats, surface::region_of_triangle(*mesh, p.triangle));
       ++stats.detached;
       p.state = ParticleState::free_fall;

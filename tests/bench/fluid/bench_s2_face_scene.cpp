@@ -1,0 +1,117 @@
+// S2: the face scene — 8 ICT heads side by side, each with forehead sweat and tears from both eyes,
+// about 1,500 particles per face (the world's particle cap is 8 × 1,500 and the emitters run hot so
+// it stays full). One iteration = the whole fluid cost of one 1/60 s tick: emit + 3 SPH substeps
+// per face + surface constraint (+ applying their commands). The faces move (jawOpen,
+// browInnerUp_L/R on a 3 s cycle); deforming them is the expression stage's cost and is not timed.
+//
+// Counters: ms per tick, particles (alive at the end), us_per_face_tick, bytes_per_particle (the
+// Particle component + the ECS's dense entity entry and sparse slot + the entity registry's slot;
+// the SPH scratch is per face and reused, so it adds its size for one face divided by all particles).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+
+#include "test_face_fixture.hpp"
+
+namespace {
+
+using namespace xf;
+
+struct FaceScene {
+  World world;
+  Schedule schedule;  // unused: the fluid systems are called directly so that only they are timed
+  std::vector<Entity> faces;
+  std::shared_ptr<const FaceMesh> mesh;
+  std::vector<float> weights;
+
+  explicit FaceScene(unsigned threads) {
+    install_core(world, 2024);
+    world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
+    world.register_component<Emotion>("Emotion");
+    world.register_component<Face>("Face");
+    FluidSettings settings;
+    settings.max_particles = 8 * 1500;
+    install_fluid(world, schedule, settings, threads);
+    mesh = xf::test::ict_head();
+    if (!mesh) return;
+    const FaceMeshId id = world.resource<FaceLibrary>().add(mesh);
+    for (int k = 0; k < 8; ++k) {
+      const Entity f = world.create();
+      Face face = make_face(*mesh, id);
+      face.face_to_world[3] = glm::vec4(0.4f * static_cast<float>(k), 0.0f, 0.0f, 1.0f);
+      face.previous_positions = face.positions;
+      world.add<Face>(f, std::move(face));
+      world.add<Emotion>(f, Emotion{});
+      FluidEmitter sweat = make_sweat_emitter(f, SweatPattern::forehead);
+      sweat.manual_drive = 1.0f;
+      sweat.rise_time = 0.05f;
+      sweat.rate = 240.0f;
+      sweat.lifetime = 120.0f;
+      world.add<FluidEmitter>(world.create(), sweat);
+      for (FaceSide side : {FaceSide::left, FaceSide::right}) {
+        FluidEmitter tears = make_tear_emitter(f, side);
+        tears.manual_drive = 1.0f;
+        tears.rise_time = 0.05f;
+        tears.rate = 60.0f;
+        tears.lifetime = 120.0f;
+        world.add<FluidEmitter>(world.create(), tears);
+      }
+      faces.push_back(f);
+    }
+  }
+  void deform() {
+    const float t = static_cast<float>(clock(world).tick) / 60.0f;
+    const float w = 0.5f - 0.5f * std::cos(t * 2.0f);
+    weights = xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
+    for (Entity f : faces) {
+      Face& fc = world.get<Face>(f);
+      fc.previous_positions = fc.positions;
+      apply_morph_targets(*mesh, weights, fc.positions);
+      ++fc.revision;
+    }
+  }
+  void fluid_tick() {
+    emit_system(world);
+    world.apply_commands();
+    sph_step_system(world);
+    world.apply_commands();
+    surface_constraint_system(world);
+    world.apply_commands();
+    ++clock(world).tick;
+  }
+};
+
+void BM_S2_FaceScene(benchmark::State& state) {
+  auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)));
+  if (!scene->mesh) {
+    state.SkipWithError("ICT head did not load");
+    return;
+  }
+  for (int i = 0; i < 360; ++i) {  // 6 s to fill the faces
+    scene->deform();
+    scene->fluid_tick();
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    scene->deform();
+    state.ResumeTiming();
+    scene->fluid_tick();
+  }
+  const auto n = static_cast<double>(scene->world.storage<Particle>().size());
+  state.counters["particles"] = n;
+  state.counters["particles_per_face"] = n / 8.0;
+  state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
+                                                               benchmark::Counter::kInvert);
+  const auto& scratch = scene->world.resource<FluidScratch>();
+  const double scratch_bytes = static_cast<double>(scratch.arrays.x.capacity()) * 11.0 * sizeof(float) +
+                               static_cast<double>(scratch.nx.capacity()) * 3.0 * sizeof(float);
+  const double per_particle = sizeof(Particle) + sizeof(Entity) + sizeof(std::uint32_t) /* sparse slot */ +
+                              sizeof(std::uint32_t) + 1.0 /* registry: generation, alive bit */;
+  state.counters["bytes_per_particle"] = per_particle + (n > 0 ? scratch_bytes / n : 0.0);
+}
+BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
