@@ -320,6 +320,7 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
       closed += m * (P[v] + mt.position_deltas[k]);
       wsum += m;
     }
+    if (!(wsum > 0.0f)) return std::nullopt;  // the target moves the other side: not an ARKit blink
     margin /= wsum;
     closed /= wsum;
     auto by_lateral = [&](std::uint32_t x, std::uint32_t y) { return lateral(a, P[x]) < lateral(a, P[y]); };
