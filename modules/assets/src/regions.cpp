@@ -678,14 +678,19 @@ void build_regions(FaceMesh& mesh, const RegionInputs& in, std::vector<std::stri
         result.push_back(std::move(r));
   };
   if (in.use_landmarks && mesh.landmarks.size() == 68) add_missing(regions_from_landmarks(mesh));
-  add_missing(regions_automatic(mesh, warnings));
-  // Stable order: the order of region_names.
-  static const std::array<std::string_view, 19> order{
+  // Every region name, in region_names order.
+  static const std::array<std::string_view, 19> all{
       region_names::forehead_left, region_names::forehead_middle, region_names::forehead_right, region_names::brow_left,
       region_names::brow_right, region_names::upper_lid_left, region_names::upper_lid_right, region_names::lower_lid_left,
       region_names::lower_lid_right, region_names::inner_eye_corner_left, region_names::inner_eye_corner_right,
       region_names::lower_lid_margin_left, region_names::lower_lid_margin_right, region_names::cheek_left, region_names::cheek_right,
       region_names::nose, region_names::upper_lip, region_names::chin, region_names::jaw_line};
+  const bool complete = std::all_of(all.begin(), all.end(), [&](std::string_view n) {
+    return std::any_of(result.begin(), result.end(), [&](const FaceRegion& r) { return r.name == n; });
+  });
+  if (!complete) add_missing(regions_automatic(mesh, warnings));
+  // Stable order: the order of region_names.
+  const auto& order = all;
   auto rank = [&](const FaceRegion& r) {
     auto it = std::find(order.begin(), order.end(), r.name);
     return static_cast<std::size_t>(it - order.begin());
