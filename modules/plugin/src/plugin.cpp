@@ -3,17 +3,24 @@
 #include <stdexcept>
 
 #include <components/emotion.hpp>
-#include <components/face.hpp>
+#include <components/wetness.hpp>
+#include <systems/blush/blush_system.hpp>
+#include <systems/expression/expression_system.hpp>
 #include <xf/assets/face_mesh.hpp>
 
 namespace xf {
 
 void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceConfig& config) {
-  (void)schedule;
   install_core(world, config.seed, config.clock);
   world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
+  // Shared components first, in a fixed order, so every world hashes its storages alike.
   world.register_component<Emotion>("Emotion");
   world.register_component<Face>("Face");
+  world.register_component<Character>("Character");
+  // Then each stage's part, in stage order.
+  install_expression(world, schedule);
+  install_fluid(world, schedule, config.fluid, config.fluid_threads);
+  install_blush(world, schedule);
 }
 
 FaceMeshId add_face_mesh(World& world, std::shared_ptr<const FaceMesh> mesh) {
@@ -28,6 +35,26 @@ Entity spawn_character(World& world, FaceMeshId mesh_id, const CharacterOptions&
   face.face_to_world = options.face_to_world;
   world.add<Face>(e, std::move(face));
   world.add<Emotion>(e);
+  ensure_au_pose(world, e);
+  world.add<SkinTone>(e, skin_tone_preset(options.skin));
+  Wetness wetness;
+  wetness.value.assign(mesh.rest_positions.size(), 0.0f);
+  world.add<Wetness>(e, std::move(wetness));
+
+  Character parts;
+  if (options.sweat) {
+    parts.sweat = world.create();
+    FluidEmitter sweat = make_sweat_emitter(e, options.sweat_pattern);
+    sweat.mode = options.sweat_mode;
+    world.add<FluidEmitter>(parts.sweat, std::move(sweat));
+  }
+  if (options.tears) {
+    parts.tears_left = world.create();
+    world.add<FluidEmitter>(parts.tears_left, make_tear_emitter(e, FaceSide::left));
+    parts.tears_right = world.create();
+    world.add<FluidEmitter>(parts.tears_right, make_tear_emitter(e, FaceSide::right));
+  }
+  world.add<Character>(e, parts);
   return e;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The ExtremeFace plugin: one call installs everything into a world and its schedule, in stage
-// order (expression → emit → sph_step → surface_constraint → blush, and render when linked).
+// order — expression → emit → sph_step → surface_constraint → blush — after the game's own
+// gameplay stage. Rendering needs a GL context and is installed separately (xf::install_render in
+// systems/render), by games that draw.
 //
 //   xf::World world;
 //   xf::Schedule schedule;
@@ -15,7 +17,11 @@
 
 #include <glm/glm.hpp>
 
+#include <components/character.hpp>
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/skin_tone.hpp>
+#include <systems/fluid/fluid.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
@@ -27,6 +33,8 @@ struct FaceMesh;
 struct ExtremeFaceConfig {
   std::uint64_t seed = 0x5eed;  // the simulation RNG's seed (kept in the world state)
   FixedClock clock{};           // tick length and frame clamp
+  FluidSettings fluid{};        // SPH and skin-contact parameters, particle cap
+  unsigned fluid_threads = 2;   // worker threads of the SPH step (results identical for any count)
 };
 
 void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceConfig& config = {});
@@ -35,10 +43,16 @@ void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceCon
 FaceMeshId add_face_mesh(World& world, std::shared_ptr<const FaceMesh> mesh);
 
 struct CharacterOptions {
-  glm::mat4 face_to_world{1.0f};  // where the head stands
+  glm::mat4 face_to_world{1.0f};                 // where the head stands
+  Fitzpatrick skin = Fitzpatrick::III;           // base skin (melanin, blood) preset
+  bool sweat = true;                             // a forehead sweat emitter
+  SweatPattern sweat_pattern = SweatPattern::forehead;
+  EmitMode sweat_mode = EmitMode::surface;       // or seed 001's dropping sweat
+  bool tears = true;                             // tear emitters at both eyes
 };
 
-// Creates a character wearing `mesh`, with every component the installed stages need, at rest.
+// Creates a character wearing `mesh`, at rest, with every component the installed stages need:
+// Face, Emotion, AuPose, SkinTone, Wetness, Character, and its emitters as entities of their own.
 Entity spawn_character(World& world, FaceMeshId mesh, const CharacterOptions& options = {});
 
 }  // namespace xf
