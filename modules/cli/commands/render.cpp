@@ -19,75 +19,14 @@
 #include <systems/render/render_system.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
-// The world is built by the plugin where the tool links it; otherwise from the stages this build
-// has (the same order the plugin uses).
-#if __has_include(<xf/plugin/extreme_face.hpp>)
-#include <xf/plugin/extreme_face.hpp>
-#define XF_RENDER_CLI_PLUGIN 1
-#else
-#if __has_include(<systems/expression/expression_system.hpp>)
-#include <systems/expression/expression_system.hpp>
-#define XF_RENDER_CLI_EXPRESSION 1
-#endif
-#if __has_include(<systems/blush/blush_system.hpp>)
-#include <systems/blush/blush_system.hpp>
-#define XF_RENDER_CLI_BLUSH 1
-#endif
-#if __has_include(<systems/fluid/fluid.hpp>)
-#include <systems/fluid/fluid.hpp>
-#define XF_RENDER_CLI_FLUID 1
-#endif
-#endif
-#include <components/fluid_emitter.hpp>
-#include <xf/render/context.hpp>
-#include <xf/render/error.hpp>
-#include <xf/render/image.hpp>
-#include <xf/render/renderer.hpp>
+#include <components/particle.hpp>
 
+#include "commands/render_scene.hpp"
 #include "command.hpp"
 
 namespace {
 
 using xf::cli::Args;
-
-// A world with every stage this build has, and one character wearing `face`.
-xf::Entity build_scene(xf::World& world, xf::Schedule& schedule, std::shared_ptr<const xf::FaceMesh> face) {
-#ifdef XF_RENDER_CLI_PLUGIN
-  xf::install_extreme_face(world, schedule);
-  return xf::spawn_character(world, xf::add_face_mesh(world, std::move(face)));
-#else
-  xf::install_core(world, 0x5eed);
-  world.set_resource<xf::FaceLibrary>("face_library", {}, xf::Persistence::transient);
-  world.register_component<xf::Emotion>("Emotion");
-  world.register_component<xf::Face>("Face");
-#ifdef XF_RENDER_CLI_EXPRESSION
-  xf::install_expression(world, schedule);
-#endif
-#ifdef XF_RENDER_CLI_FLUID
-  xf::install_fluid(world, schedule);
-#endif
-#ifdef XF_RENDER_CLI_BLUSH
-  xf::install_blush(world, schedule);
-#endif
-  const xf::FaceMesh& mesh = *face;
-  const xf::FaceMeshId id = world.resource<xf::FaceLibrary>().add(std::move(face));
-  const xf::Entity npc = world.create();
-  world.add<xf::Face>(npc, xf::make_face(mesh, id));
-  world.add<xf::Emotion>(npc);
-#ifdef XF_RENDER_CLI_EXPRESSION
-  xf::ensure_au_pose(world, npc);
-#endif
-#ifdef XF_RENDER_CLI_BLUSH
-  world.add<xf::SkinTone>(npc, xf::skin_tone_preset(xf::Fitzpatrick::III));
-#endif
-#ifdef XF_RENDER_CLI_FLUID
-  world.add<xf::FluidEmitter>(world.create(), xf::make_sweat_emitter(npc));
-  world.add<xf::FluidEmitter>(world.create(), xf::make_tear_emitter(npc, xf::FaceSide::left));
-  world.add<xf::FluidEmitter>(world.create(), xf::make_tear_emitter(npc, xf::FaceSide::right));
-#endif
-  return npc;
-#endif
-}
 
 bool parse_size(const std::string& s, int& w, int& h) {
   const auto x = s.find('x');
@@ -155,7 +94,7 @@ int run_render(const Args& args) {
     auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{width, height, 4});
     xf::World world;
     xf::Schedule schedule;
-    const xf::Entity npc = build_scene(world, schedule, loaded.face);
+    const xf::Entity npc = xf::cli::build_scene(world, schedule, loaded.face);
     xf::install_render(world, schedule, renderer, settings);
     if (emotion) world.get<xf::Emotion>(npc)[*emotion] = static_cast<float>(intensity);
     if (skin && world.is_registered<xf::SkinTone>()) {
@@ -164,20 +103,7 @@ int run_render(const Args& args) {
       world.add<xf::SkinTone>(npc, tone);
     }
 
-    // The sweat style decides what the sweat emitters make: particles on the skin, particles
-    // dropping off it, or none (texture sweat and "off" keep the emitters' drive, which runs the
-    // texture). Tears off: the tear emitters make nothing.
-    if (world.is_registered<xf::FluidEmitter>()) {
-      world.view<xf::FluidEmitter>().each([&](xf::FluidEmitter& em) {
-        if (em.face != npc) return;
-        if (em.kind == xf::FluidKind::sweat) {
-          if (settings.sweat == xf::SweatStyle::texture || settings.sweat == xf::SweatStyle::off) em.rate = 0.0f;
-          if (settings.sweat == xf::SweatStyle::dropping) em.mode = xf::EmitMode::dropping;
-        } else if (!settings.tears) {
-          em.rate = 0.0f;
-        }
-      });
-    }
+    xf::cli::steer_emitters(world, npc, settings);
 
     const int frames = std::max(1, static_cast<int>(std::lround(seconds * fps)));
     const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / fps));
@@ -186,14 +112,7 @@ int run_render(const Args& args) {
     double render_s = 0.0;
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < frames; ++i) {
-      // Feed the clock in pieces no longer than its frame clamp, so a slow frame rate still
-      // simulates the whole interval between frames.
-      for (std::int64_t left = frame_ns; left > 0;) {
-        const std::int64_t piece = std::min(left, world.resource<xf::FixedClock>().max_frame_ns);
-        left -= piece;
-        const std::uint32_t ticks = world.resource<xf::FixedClock>().advance(piece);
-        for (std::uint32_t t = 0; t < ticks; ++t) xf::run_fixed_tick(world, schedule);
-      }
+      xf::cli::advance_simulation(world, schedule, frame_ns);
       const auto r0 = std::chrono::steady_clock::now();
       schedule.run_render(world);
       images.push_back(renderer->read_pixels());
@@ -204,11 +123,13 @@ int run_render(const Args& args) {
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     xf::render::write_png(std::filesystem::path(*out) / "contact_sheet.png", xf::render::contact_sheet(images));
+    std::size_t particles = 0;
+    if (world.is_registered<xf::Particle>()) particles = world.storage<xf::Particle>().size();
     std::printf(
-        "{\"frames\": %d, \"size\": [%d, %d], \"wall_ms_per_frame\": %.3f, \"render_ms_per_frame\": %.3f, "
+        "{\"frames\": %d, \"particles\": %zu, \"size\": [%d, %d], \"wall_ms_per_frame\": %.3f, \"render_ms_per_frame\": %.3f, "
         "\"state_hash\": \"0x%016llx\", \"ticks\": %llu, \"camera\": \"%s\", \"sweat\": \"%s\", \"tears\": %s, "
         "\"expression\": \"%s\", \"renderer\": \"%s\", \"out\": \"%s\", \"contact_sheet\": \"%s\"}\n",
-        frames, width, height, wall_s * 1e3 / frames, render_s * 1e3 / frames, static_cast<unsigned long long>(world.hash_state()),
+        frames, particles, width, height, wall_s * 1e3 / frames, render_s * 1e3 / frames, static_cast<unsigned long long>(world.hash_state()),
         static_cast<unsigned long long>(xf::clock(world).tick), std::string(xf::render::camera_preset_name(settings.camera)).c_str(),
         std::string(xf::sweat_style_name(settings.sweat)).c_str(), settings.tears ? "true" : "false",
         xf::cli::json_escape(expression).c_str(), xf::cli::json_escape(context.renderer_name()).c_str(), xf::cli::json_escape(*out).c_str(),
