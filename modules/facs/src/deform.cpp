@@ -54,7 +54,6 @@ void add_deltas(const FaceMesh& mesh, const std::vector<float>& w, std::vector<g
 void prepare(const DeformCache& c, DeformState& s) {
   if (s.vertex_mark.size() != c.vertex_count) s.vertex_mark.assign(c.vertex_count, 0);
   if (s.group_mark.size() != c.group_count) s.group_mark.assign(c.group_count, 0);
-  if (s.group_sums.size() != c.group_count) s.group_sums.assign(c.group_count, glm::vec3(0.0f));
   s.triangle_normals.resize(c.triangle_count);
   if (++s.stamp == 0) {  // wrapped: clear once every 2^32 ticks
     std::fill(s.vertex_mark.begin(), s.vertex_mark.end(), 0u);
@@ -63,55 +62,42 @@ void prepare(const DeformCache& c, DeformState& s) {
   }
 }
 
+// A group's normal: the sum of its triangles' cross products (ascending triangle order, in
+// registers), normalised, written to every member.
 void write_group_normal(const DeformCache& c, const DeformState& s, std::uint32_t g, std::vector<glm::vec3>& normals) {
-  const glm::vec3 n = s.group_sums[g];
+  glm::vec3 n(0.0f);
+  for (std::uint32_t k = c.group_triangle_offsets[g]; k < c.group_triangle_offsets[g + 1]; ++k)
+    n += s.triangle_normals[c.group_triangles[k]];
   const float len2 = n.x * n.x + n.y * n.y + n.z * n.z;
   // Degenerate (zero-area) neighbourhoods keep their rest normal: never a NaN.
-  const glm::vec3 unit = (len2 > 1e-30f && std::isfinite(len2)) ? n / std::sqrt(len2) : c.fallback_normals[g];
+  const glm::vec3 unit = (len2 > 1e-30f && std::isfinite(len2)) ? n * (1.0f / std::sqrt(len2)) : c.fallback_normals[g];
   for (std::uint32_t k = c.group_member_offsets[g]; k < c.group_member_offsets[g + 1]; ++k) normals[c.group_members[k]] = unit;
 }
 
-// Normals after positions changed. `moved(v)` says whether vertex v moved. Sweep 1 recomputes the
-// cross product of every triangle with a moved corner and marks its corners' groups; sweep 2 sums,
-// for each marked group, all its triangles (moved or not) in ascending order; then each marked
-// group's normal goes to all its members.
+// Normals after positions changed. `moved(v)` says whether vertex v moved. One sweep recomputes
+// the cross product of every triangle with a moved corner and marks its corners' groups; then each
+// marked group sums all its triangles (moved or not).
 template <class Moved>
 void update_normals(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<glm::vec3>& positions,
                     std::vector<glm::vec3>& normals, Moved moved) {
   const std::uint32_t stamp = s.stamp;
   const glm::vec3* p = positions.data();
-  const std::size_t nt = c.triangle_count;
-  for (std::size_t t = 0; t < nt; ++t) {
+  for (std::size_t t = 0; t < c.triangle_count; ++t) {
     const auto& tri = mesh.triangles[t];
     if (!(moved(tri[0]) || moved(tri[1]) || moved(tri[2]))) continue;
     triangle_normal(p, tri, s.triangle_normals[t]);
-    for (std::uint32_t g : c.triangle_groups[t]) {
-      if (g == DeformCache::no_group || s.group_mark[g] == stamp) continue;
-      s.group_mark[g] = stamp;
-      s.group_sums[g] = glm::vec3(0.0f);
-    }
-  }
-  for (std::size_t t = 0; t < nt; ++t) {
-    const glm::vec3 n = s.triangle_normals[t];
     for (std::uint32_t g : c.triangle_groups[t])
-      if (g != DeformCache::no_group && s.group_mark[g] == stamp) s.group_sums[g] += n;
+      if (g != DeformCache::no_group) s.group_mark[g] = stamp;
   }
   for (std::uint32_t g = 0; g < c.group_count; ++g)
     if (s.group_mark[g] == stamp) write_group_normal(c, s, g, normals);
 }
 
-// Every triangle and group, in one fused sweep: the same per-group sums in the same (ascending
-// triangle) order as update_normals, so the bits agree.
+// Every triangle and group.
 void all_normals(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<glm::vec3>& positions,
                  std::vector<glm::vec3>& normals) {
-  std::fill(s.group_sums.begin(), s.group_sums.end(), glm::vec3(0.0f));
   const glm::vec3* p = positions.data();
-  for (std::size_t t = 0; t < c.triangle_count; ++t) {
-    glm::vec3& n = s.triangle_normals[t];
-    triangle_normal(p, mesh.triangles[t], n);
-    for (std::uint32_t g : c.triangle_groups[t])
-      if (g != DeformCache::no_group) s.group_sums[g] += n;
-  }
+  for (std::size_t t = 0; t < c.triangle_count; ++t) triangle_normal(p, mesh.triangles[t], s.triangle_normals[t]);
   for (std::uint32_t g = 0; g < c.group_count; ++g) write_group_normal(c, s, g, normals);
 }
 
@@ -162,6 +148,26 @@ DeformCache DeformCache::build(const FaceMesh& mesh) {
     }
   }
 
+  pairs.clear();
+  for (std::uint32_t t = 0; t < c.triangle_count; ++t)
+    for (std::uint32_t g : c.triangle_groups[t])
+      if (g != no_group) pairs.emplace_back(g, t);
+  build_csr(groups, pairs, c.group_triangle_offsets, c.group_triangles);  // ascending t per group
+
+  std::vector<std::uint8_t> morphable(nv, 0), dense_group(groups, 0);
+  for (const MorphTarget& m : mesh.morph_targets)
+    for (std::uint32_t v : m.vertices) morphable[v] = 1;
+  for (std::uint32_t v = 0; v < nv; ++v)
+    if (morphable[v]) c.morphable_vertices.push_back(v);
+  for (std::uint32_t t = 0; t < c.triangle_count; ++t) {
+    const auto& tri = mesh.triangles[t];
+    if (!(morphable[tri[0]] || morphable[tri[1]] || morphable[tri[2]])) continue;
+    c.dense_triangles.push_back(t);
+    for (std::uint32_t v : tri) dense_group[c.group_of[v]] = 1;
+  }
+  for (std::uint32_t g = 0; g < groups; ++g)
+    if (dense_group[g]) c.dense_groups.push_back(g);
+
   c.fallback_normals.assign(groups, glm::vec3(0.0f, 0.0f, 1.0f));
   for (std::uint32_t g = 0; g < groups; ++g) {
     const std::uint32_t v = c.group_members[c.group_member_offsets[g]];
@@ -186,23 +192,38 @@ void deform_full(const FaceMesh& mesh, const DeformCache& c, DeformState& s, con
   s.dirty_vertices.clear();
 }
 
+namespace {
+
+// Everything a morph target can move, nothing else: the groups that can change get the same sums
+// as all_normals gives them; the others keep their cached normals, which those sums would reproduce.
+void deform_dense(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<float>& weights,
+                  std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  for (std::uint32_t v : c.morphable_vertices) positions[v] = mesh.rest_positions[v];
+  add_deltas(mesh, weights, positions, [](std::uint32_t) { return true; });
+  const glm::vec3* p = positions.data();
+  for (std::uint32_t t : c.dense_triangles) triangle_normal(p, mesh.triangles[t], s.triangle_normals[t]);
+  for (std::uint32_t g : c.dense_groups) write_group_normal(c, s, g, normals);
+}
+
+}  // namespace
+
 std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<std::uint32_t>& changed,
                            const std::vector<float>& weights, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
   if (weights.size() != c.target_count || !s.valid_for(c) || positions.size() != c.vertex_count || normals.size() != c.vertex_count)
     throw std::invalid_argument("xf::facs::deform_changed: state does not match the mesh (run deform_full first)");
   s.dirty_vertices.clear();
   if (changed.empty()) return 0;
-  // When the changed targets touch most of what is morphed, a straight full rebuild (sequential,
-  // no marks) is cheaper than tracking what moved; both give the same bits.
+  // When the changed targets touch most of what is morphed, rebuilding everything morphable
+  // (sequential, no marks) is cheaper than tracking what moved; both give the same bits.
   std::size_t changed_entries = 0, active_entries = 0;
   for (std::uint32_t t : changed) changed_entries += mesh.morph_targets.at(t).vertices.size();
   for (std::size_t t = 0; t < c.target_count; ++t)
     if (weights[t] != 0.0f) active_entries += mesh.morph_targets[t].vertices.size();
-  if (changed_entries * 2 > active_entries + c.vertex_count) {
-    deform_full(mesh, c, s, weights, positions, normals);
-    return c.vertex_count;
-  }
   prepare(c, s);
+  if (changed_entries * 2 > active_entries + c.morphable_vertices.size()) {
+    deform_dense(mesh, c, s, weights, positions, normals);
+    return c.morphable_vertices.size();
+  }
   const std::uint32_t stamp = s.stamp;
   for (std::uint32_t t : changed) {
     for (std::uint32_t v : mesh.morph_targets.at(t).vertices) {

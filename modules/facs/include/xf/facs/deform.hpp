@@ -26,7 +26,12 @@ struct DeformCache {
   // Per triangle, the weld groups of its corners; a corner whose group repeats an earlier corner's
   // (a collapsed edge) is no_group, so each triangle counts once per group.
   std::vector<std::array<std::uint32_t, 3>> triangle_groups;
+  // Per group, the triangles around it, ascending (CSR): a group's normal sums these in this order.
+  std::vector<std::uint32_t> group_triangle_offsets, group_triangles;
   std::vector<glm::vec3> fallback_normals;  // per group: used when a group's area vanishes
+  // What any morph target can move, for the dense update (ascending lists): the vertices, the
+  // triangles with such a corner, and the groups of those triangles' corners.
+  std::vector<std::uint32_t> morphable_vertices, dense_triangles, dense_groups;
 
   // Throws std::invalid_argument on a mesh whose indices are out of range.
   static DeformCache build(const FaceMesh& mesh);
@@ -35,7 +40,6 @@ struct DeformCache {
 // Per-face working state that is not simulation state (rebuilt by a full deform when missing).
 struct DeformState {
   std::vector<glm::vec3> triangle_normals;  // unnormalised cross products of the current positions
-  std::vector<glm::vec3> group_sums;        // scratch: per weld group, the sum being rebuilt
   // Scratch marks (stamps avoid clearing per tick).
   std::vector<std::uint32_t> vertex_mark, group_mark;
   std::uint32_t stamp = 0;
@@ -49,8 +53,8 @@ void deform_full(const FaceMesh& mesh, const DeformCache& cache, DeformState& st
 
 // Only what the targets in `changed` touch: their vertices, the triangles with a moved corner, and
 // the normals of the weld groups around those triangles. Triangles are visited in index order in
-// one sequential sweep (cache-friendly), each group summing its triangles in ascending order in
-// both paths. Requires state.valid_for(cache) and
+// one sequential sweep (cache-friendly); each group then sums its triangles in ascending order, as
+// in the full path. Requires state.valid_for(cache) and
 // positions/normals/state consistent with the weights before the change. Returns the number of
 // vertices rebuilt.
 std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& cache, DeformState& state,
