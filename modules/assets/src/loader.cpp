@@ -409,8 +409,8 @@ void to_face_space(FaceMesh& f, double scale, UpAxis up) {
 
 }  // namespace
 
-LoadResult load_impl(const std::filesystem::path& file, const LoadOptions& options) {
-  LoadResult result;
+// Fills `result` as it goes, so a failure still reports the scene info gathered before it.
+void load_impl(const std::filesystem::path& file, const LoadOptions& options, LoadResult& result) {
   result.scene.file = file.string();
   Document doc = read_document(file, options);
   tinygltf::Model model;
@@ -550,7 +550,6 @@ LoadResult load_impl(const std::filesystem::path& file, const LoadOptions& optio
   scene.expressible_aus = rig.aus;
   result.warnings.insert(result.warnings.begin(), doc.warnings.begin(), doc.warnings.end());
   result.face = std::move(built.face);
-  return result;
 }
 
 }  // namespace detail
@@ -558,7 +557,7 @@ LoadResult load_impl(const std::filesystem::path& file, const LoadOptions& optio
 LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options) {
   LoadResult result;
   try {
-    result = detail::load_impl(file, options);
+    detail::load_impl(file, options, result);
   } catch (const detail::LoadFailure& f) {
     result.face.reset();
     result.error = f.error;
@@ -571,7 +570,6 @@ LoadResult load_face(const std::filesystem::path& file, const LoadOptions& optio
     result.face.reset();
     result.error = LoadError{error_codes::invalid_gltf, std::string("malformed glTF: ") + e.what(), ""};
   }
-  if (result.error) result.scene.file = file.string();
   return result;
 }
 
