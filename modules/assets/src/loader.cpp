@@ -204,6 +204,7 @@ std::vector<std::uint32_t> triangulate(int mode, const std::vector<std::uint32_t
 
 struct Built {
   std::shared_ptr<FaceMesh> face;
+  std::vector<std::size_t> gltf_primitive;  // per FacePrimitive: its index in the glTF mesh
   std::vector<std::int64_t> original_index;
   std::vector<std::string> names;
 };
@@ -283,6 +284,7 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     fp.first_triangle = static_cast<std::uint32_t>(f.triangles.size());
     fp.triangle_count = static_cast<std::uint32_t>(tris.size() / 3);
     f.primitives.push_back(fp);
+    b.gltf_primitive.push_back(p);
 
     for (std::size_t i = 0; i < nv; ++i) {
       const glm::dvec4 q = transform * glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0);
@@ -521,6 +523,8 @@ void load_impl(const std::filesystem::path& file, const LoadOptions& options, Lo
     biggest->material = MaterialClass::skin;
     std::fill_n(face.triangle_materials.begin() + biggest->first_triangle, biggest->triangle_count, MaterialClass::skin);
   }
+  for (std::size_t i = 0; i < face.primitives.size(); ++i)
+    scene.meshes[chosen].primitives[built.gltf_primitive[i]].material = face.primitives[i].material;
   build_topology(face, built.original_index);
   {
     // Normals the file lacked (or zero-length ones) from the geometry, on welded vertices.
