@@ -4,8 +4,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include <components/au_pose.hpp>
 #include <components/emotion.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
+#include <components/skin_color.hpp>
+#include <components/wetness.hpp>
 #include <xf/assets/loader.hpp>
+#include <xf/facs/catalogue.hpp>
+#include <xf/skin/color.hpp>
 
 namespace game {
 
@@ -84,6 +91,47 @@ void advance(GameSession& session, double seconds) {
   for (std::int64_t i = 0; i < ticks; ++i) xf::run_frame(session.world, session.schedule, clk.tick_ns);
 }
 
+namespace {
+
+glm::vec3 mean_srgb_255(const xf::SkinColor& colour, const xf::FaceMesh& mesh, std::string_view region) {
+  const xf::FaceRegion* r = mesh.find_region(region);
+  if (r == nullptr || r->vertices.empty() || colour.linear_rgb.size() != mesh.rest_positions.size()) return glm::vec3(0.0f);
+  glm::dvec3 sum(0.0);
+  for (std::uint32_t v : r->vertices) sum += glm::dvec3(colour.linear_rgb[v]);
+  const glm::dvec3 srgb = xf::skin::srgb_encode(sum / static_cast<double>(r->vertices.size()));
+  return glm::round(glm::vec3(srgb) * 255.0f);
+}
+
+}  // namespace
+
+BodySigns body_signs(const xf::World& w, xf::Entity npc) {
+  BodySigns b;
+  w.view<const xf::Particle>().each([&](const xf::Particle& p) {
+    if (p.face != npc) return;
+    const auto* emitter = w.try_get<xf::FluidEmitter>(p.emitter);
+    if (emitter != nullptr && emitter->kind == xf::FluidKind::tears) ++b.tear_drops;
+    else ++b.sweat_drops;
+    if (p.state == xf::ParticleState::sliding) ++b.running;
+    if (p.state == xf::ParticleState::free_fall) ++b.falling;
+  });
+  if (const auto* wet = w.try_get<xf::Wetness>(npc))
+    for (float x : wet->value) b.wet_vertices += x > 0.05f ? 1u : 0u;
+  const auto* colour = w.try_get<xf::SkinColor>(npc);
+  const auto& face = w.get<xf::Face>(npc);
+  if (colour != nullptr) {
+    const auto& mesh = w.resource<xf::FaceLibrary>().get(face.mesh);
+    b.cheek_srgb = mean_srgb_255(*colour, mesh, xf::region_names::cheek_left);
+    b.forehead_srgb = mean_srgb_255(*colour, mesh, xf::region_names::forehead_middle);
+  }
+  return b;
+}
+
+namespace {
+
+void write_rgb(std::ostream& out, glm::vec3 c) { out << "[" << c.r << ", " << c.g << ", " << c.b << "]"; }
+
+}  // namespace
+
 std::string report_json(const GameSession& session) {
   const xf::World& w = session.world;
   const auto& clk = xf::clock(w);
@@ -100,7 +148,24 @@ std::string report_json(const GameSession& session) {
     for (std::size_t k = 0; k < xf::emotion_count; ++k)
       out << (k ? ", " : "") << "\"" << xf::emotion_name(static_cast<xf::EmotionKind>(k))
           << "\": " << std::round(emotion.intensity[k] * 1000.0f) / 1000.0f;
-    out << "}}";
+    out << "},\n     \"face_aus\": {";
+    if (const auto* pose = w.try_get<xf::AuPose>(e)) {
+      bool first = true;
+      for (std::size_t au = 0; au < xf::facs::au_count; ++au) {
+        const float v = std::max(pose->intensity[xf::au_slot(au, 0)], pose->intensity[xf::au_slot(au, 1)]);
+        if (v < 0.05f) continue;
+        out << (first ? "" : ", ") << "\"" << xf::facs::au_label(au) << "\": " << std::round(v * 100.0f) / 100.0f;
+        first = false;
+      }
+    }
+    const BodySigns b = body_signs(w, e);
+    out << "},\n     \"sweat_drops\": " << b.sweat_drops << ", \"tear_drops\": " << b.tear_drops
+        << ", \"running\": " << b.running << ", \"falling\": " << b.falling << ", \"wet_vertices\": " << b.wet_vertices
+        << ",\n     \"cheek_srgb\": ";
+    write_rgb(out, b.cheek_srgb);
+    out << ", \"forehead_srgb\": ";
+    write_rgb(out, b.forehead_srgb);
+    out << "}";
   }
   out << "\n  ]\n}\n";
   return out.str();

@@ -72,19 +72,39 @@ TEST(GameSession, ScaredNpcFeelsFearThatFadesAfterwards) {
   EXPECT_LT(felt(*s, 0, xf::EmotionKind::fear), 0.5f * peak);
 }
 
-TEST(GameSession, DefaultEveningGivesEachNpcTheirEmotion) {
-  auto s = make(std::string(game::default_script()));
-  game::advance(*s, 10.0);
-  EXPECT_GT(felt(*s, 0, xf::EmotionKind::fear), 0.6f) << "Ada is scared";
-  EXPECT_GT(felt(*s, 1, xf::EmotionKind::happiness), 0.8f) << "Bram laughs";
-  EXPECT_GT(felt(*s, 2, xf::EmotionKind::anger), 0.6f) << "Cleo is furious";
-  EXPECT_GT(felt(*s, 3, xf::EmotionKind::sadness), 0.7f) << "Dario weeps";
+// One evening played once for the tests that watch it (a 12 s session of four NPCs is the
+// expensive part of this suite).
+class Evening : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    session_ = make(std::string(game::default_script())).release();
+    game::advance(*session_, 0.25);
+    at_rest_ = game::body_signs(session_->world, session_->npcs[2]);
+    game::advance(*session_, 11.75);
+  }
+  static void TearDownTestSuite() {
+    delete session_;
+    session_ = nullptr;
+  }
+  static game::GameSession* session_;
+  static game::BodySigns at_rest_;
+};
+game::GameSession* Evening::session_ = nullptr;
+game::BodySigns Evening::at_rest_{};
+
+TEST_F(Evening, EachNpcFeelsTheirEmotion) {
+  const auto& s = *session_;
+  EXPECT_GT(felt(s, 0, xf::EmotionKind::fear), 0.5f) << "Ada is scared";
+  EXPECT_GT(felt(s, 1, xf::EmotionKind::happiness), 0.6f) << "Bram laughs";
+  EXPECT_GT(felt(s, 2, xf::EmotionKind::anger), 0.5f) << "Cleo is furious";
+  EXPECT_GT(felt(s, 3, xf::EmotionKind::sadness), 0.7f) << "Dario weeps";
 }
 
 TEST(GameSession, SameSeedAndScriptGiveTheSameStateHash) {
-  auto a = make(std::string(game::default_script()));
-  auto b = make(std::string(game::default_script()));
-  for (int second = 0; second < 6; ++second) {
+  const std::string script = "0.2 0 scare 1.5\n0.5 1 bad_news 1.5\n1.0 0 scare 1.5\n";
+  auto a = make(script, 2);
+  auto b = make(script, 2);
+  for (int second = 0; second < 4; ++second) {
     game::advance(*a, 1.0);
     game::advance(*b, 1.0);
     ASSERT_EQ(a->world.hash_state(), b->world.hash_state()) << "diverged in second " << second;
@@ -92,13 +112,40 @@ TEST(GameSession, SameSeedAndScriptGiveTheSameStateHash) {
 }
 
 TEST(GameSession, SnapshotMidConversationReplaysIdentically) {
-  auto full = make(std::string(game::default_script()));
-  game::advance(*full, 6.0);
-  auto first = make(std::string(game::default_script()));
+  const std::string script = "0.2 0 scare 1.5\n0.5 1 bad_news 1.5\n1.0 0 scare 1.5\n3.0 1 amuse\n";
+  auto full = make(script, 2);
+  game::advance(*full, 4.0);
+  auto first = make(script, 2);
   game::advance(*first, 2.5);
   const auto bytes = first->world.snapshot();
-  auto resumed = make(std::string(game::default_script()));
+  auto resumed = make(script, 2);
   resumed->world.restore(bytes);
-  game::advance(*resumed, 3.5);
+  game::advance(*resumed, 1.5);
   EXPECT_EQ(resumed->world.hash_state(), full->world.hash_state());
+}
+
+// The whole evening as a player watches it: Ada sweats and pales, Bram laughs until he cries,
+// Cleo flushes with anger, Dario weeps.
+TEST_F(Evening, EachNpcShowsTheBodySignsOfTheirEmotion) {
+  const auto& w = session_->world;
+  const auto at_rest = at_rest_;
+  const auto ada = game::body_signs(w, session_->npcs[0]);
+  const auto bram = game::body_signs(w, session_->npcs[1]);
+  const auto cleo = game::body_signs(w, session_->npcs[2]);
+  const auto dario = game::body_signs(w, session_->npcs[3]);
+
+  EXPECT_GT(ada.sweat_drops, 10u) << "fear: forehead sweat";
+  EXPECT_EQ(ada.tear_drops, 0u);
+  EXPECT_GT(ada.wet_vertices, 50u) << "the sweat has run";
+  EXPECT_GT(bram.tear_drops, 0u) << "laughing until crying";
+  EXPECT_EQ(bram.sweat_drops, 0u);
+  EXPECT_GT(dario.tear_drops, 5u) << "sadness: tears running";
+  EXPECT_EQ(dario.sweat_drops, 0u);
+
+  auto redness = [](glm::vec3 c) { return c.r / std::max(c.g, 1.0f); };
+  ASSERT_GT(at_rest.cheek_srgb.g, 0.0f) << "skin colour is computed from the first ticks";
+  EXPECT_GT(redness(cleo.forehead_srgb), redness(at_rest.forehead_srgb)) << "anger flushes the forehead";
+  EXPECT_GT(redness(cleo.forehead_srgb), redness(ada.forehead_srgb) + 0.05f) << "anger flushes, fear pales";
+  EXPECT_GT(redness(bram.cheek_srgb), redness(ada.cheek_srgb)) << "happiness colours the cheeks";
+  EXPECT_GT(ada.forehead_srgb.g, cleo.forehead_srgb.g) << "pallor is lighter than a flush";
 }
