@@ -66,6 +66,24 @@ void BM_ExpressionSystem_IctFace_ExpressionInMotion(benchmark::State& state) {
 }
 BENCHMARK(BM_ExpressionSystem_IctFace_ExpressionInMotion)->Unit(benchmark::kMicrosecond);
 
+// The same face holding a full fear expression at its apex (blinking off): nothing changes, so the
+// tick costs the AU update and a comparison of the weights — what "touch only what changed" buys.
+void BM_ExpressionSystem_IctFace_HeldExpression(benchmark::State& state) {
+  xf::World world;
+  xf::Schedule schedule;
+  xf::install_core(world, 42, xf::FixedClock::with_rate(60));
+  world.set_resource<xf::FaceLibrary>("face_library", {}, xf::Persistence::transient);
+  xf::install_expression(world, schedule);
+  const auto id = world.resource<xf::FaceLibrary>().add(ict());
+  const xf::Entity e = world.create();
+  world.add<xf::Face>(e, xf::make_face(*ict(), id));
+  world.add<xf::Emotion>(e)[xf::EmotionKind::fear] = 1.0f;
+  world.add<xf::AuPose>(e).blink_enabled = false;
+  for (int i = 0; i < 120; ++i) xf::run_fixed_tick(world, schedule);  // past every onset
+  for (auto _ : state) xf::run_fixed_tick(world, schedule);
+}
+BENCHMARK(BM_ExpressionSystem_IctFace_HeldExpression)->Unit(benchmark::kMicrosecond);
+
 // Deformation only, every target's weight changing every call.
 void BM_PoseFace_IctFace_AllTargetsChanging(benchmark::State& state) {
   const auto mesh = ict();
