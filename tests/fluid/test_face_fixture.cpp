@@ -1,6 +1,7 @@
 #include "test_face_fixture.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
 
@@ -15,7 +16,10 @@ std::shared_ptr<const FaceMesh> ict_head(std::string* error) {
   static std::shared_ptr<const FaceMesh> mesh;
   static std::string reason;
   std::call_once(once, [] {
-    LoadResult r = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+    // XF_TEST_ASSETS_DIR in the environment overrides the build's path (a copied tree elsewhere).
+    const char* env = std::getenv("XF_TEST_ASSETS_DIR");
+    const std::string dir = env != nullptr ? env : XF_TEST_ASSETS_DIR;
+    LoadResult r = load_face(dir + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
     mesh = r.face;
     if (!mesh) reason = r.error ? r.error->code + ": " + r.error->message : "unknown";
   });

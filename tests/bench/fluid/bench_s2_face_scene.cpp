@@ -46,14 +46,14 @@ struct FaceScene {
       FluidEmitter sweat = make_sweat_emitter(f, SweatPattern::forehead);
       sweat.manual_drive = 1.0f;
       sweat.rise_time = 0.05f;
-      sweat.rate = 240.0f;
+      sweat.rate = 900.0f;
       sweat.lifetime = 120.0f;
       world.add<FluidEmitter>(world.create(), sweat);
       for (FaceSide side : {FaceSide::left, FaceSide::right}) {
         FluidEmitter tears = make_tear_emitter(f, side);
         tears.manual_drive = 1.0f;
         tears.rise_time = 0.05f;
-        tears.rate = 60.0f;
+        tears.rate = 200.0f;
         tears.lifetime = 120.0f;
         world.add<FluidEmitter>(world.create(), tears);
       }
