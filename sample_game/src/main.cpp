@@ -2,7 +2,7 @@
 // them, bring them bad news, and watch them sweat, cry and blush.
 //
 //   extreme_face_game --headless [--seconds 20] [--seed 1] [--npcs 4] [--script FILE] [--timeline]
-//   extreme_face_game                      (a window; needs a display)
+//   extreme_face_game [--size WxH] [--frames N] [--screenshot PNG]   (a window; needs a display)
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -10,13 +10,15 @@
 #include <string>
 
 #include "game.hpp"
+#include "window.hpp"
 
 namespace {
 
 int usage(const char* why) {
   std::fprintf(stderr,
                "extreme_face_game: %s\n"
-               "usage: extreme_face_game [--headless] [--seconds S] [--seed N] [--npcs N] [--script FILE] [--timeline]\n",
+               "usage: extreme_face_game [--headless] [--seconds S] [--seed N] [--npcs N] [--script FILE] [--timeline]\n"
+               "                         [--size WxH] [--frames N] [--screenshot PNG]   (windowed)\n",
                why);
   return 2;
 }
@@ -35,6 +37,7 @@ bool read_file(const std::string& path, std::string& out) {
 int main(int argc, char** argv) {
   game::GameOptions options;
   bool headless = false, timeline = false;
+  game::WindowOptions window;
   double seconds = 20.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -50,7 +53,14 @@ int main(int argc, char** argv) {
       else if (a == "--timeline") timeline = true;
       else if (a == "--seconds") seconds = std::stod(value("--seconds"));
       else if (a == "--seed") options.seed = std::stoull(value("--seed"));
-      else if (a == "--npcs") options.npc_count = static_cast<std::uint32_t>(std::stoul(value("--npcs")));
+      else if (a == "--frames") window.max_frames = std::stol(value("--frames"));
+      else if (a == "--screenshot") window.screenshot = value("--screenshot");
+      else if (a == "--size") {
+        const std::string size = value("--size");
+        if (std::sscanf(size.c_str(), "%dx%d", &window.width, &window.height) != 2 || window.width < 64 ||
+            window.height < 64 || window.width > 8192 || window.height > 8192)
+          return usage("--size must be WxH, 64..8192 each");
+      } else if (a == "--npcs") options.npc_count = static_cast<std::uint32_t>(std::stoul(value("--npcs")));
       else if (a == "--script") {
         const std::string path = value("--script");
         if (!read_file(path, options.script)) return usage(("cannot read script " + path).c_str());
@@ -60,12 +70,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!(seconds >= 0.0 && seconds <= 3600.0)) return usage("--seconds must be 0..3600");
-  if (!headless) {
-    // The windowed game arrives with the renderer; until it is linked, say so instead of failing late.
-    std::fprintf(stderr, "extreme_face_game: this build has no window support yet; run with --headless\n");
-    return 2;
-  }
-
+  if (window.max_frames < 0) return usage("--frames must be >= 0");
   std::string error;
   auto session = game::create_session(options, error);
   if (!session) {
@@ -73,6 +78,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const auto& w : session->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (!headless) {
+    const int rc = game::run_window(*session, window);
+    std::fputs(game::report_json(*session).c_str(), stdout);
+    return rc;
+  }
   if (timeline) {
     for (double t = 0.0; t < seconds; t += 1.0) {
       game::advance(*session, std::min(1.0, seconds - t));
