@@ -1,6 +1,6 @@
 # Render tests: need a display, so ctest runs them under xvfb-run (Mesa llvmpipe).
 xf_add_test(xf_render_tests
-  SOURCES render_test.cpp image_test.cpp sweat_test.cpp system_test.cpp procedural_face.cpp render_helpers.cpp
+  SOURCES render_test.cpp image_test.cpp sweat_test.cpp system_test.cpp cli_test.cpp procedural_face.cpp render_helpers.cpp
   DEPS xf::render xf::system_render
   LABELS render
   XVFB)
@@ -8,3 +8,8 @@ if(TARGET xf::assets)
   target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_HAVE_ASSETS=1)
 endif()
 target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/render")
+# The `xf render` end-to-end tests run the tool when this tree builds it.
+if(TARGET xf)
+  add_dependencies(xf_render_tests xf)
+  target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_CLI_PATH="$<TARGET_FILE:xf>")
+endif()
