@@ -277,3 +277,42 @@ TEST(Hostile, MissingFilesAndMeshes) {
   expect_refused(dir.path() / "nomesh.gltf", "no_mesh", "/meshes");
 }
 }  // namespace
+
+namespace {
+// Byte flips in small valid files (a GLB quad, the Draco box, the meshopt box): whatever comes out,
+// load_face returns (a face or an error), never crashes; run under ASan/UBSan too. A fixed LCG keeps
+// the cases the same every run.
+TEST(Hostile, RandomByteFlipsNeverCrash) {
+  TempDir dir;
+  Quad q;
+  const std::vector<std::vector<std::uint8_t>> seeds{q.glb(), read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb"),
+                                                     read_bytes(assets + "/unsupported-ext/BoxMeshopt.glb")};
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<std::uint32_t>(state >> 33);
+  };
+  int refused = 0, loaded = 0;
+  for (const auto& seed : seeds) {
+    for (int round = 0; round < 150; ++round) {
+      std::vector<std::uint8_t> b = seed;
+      const std::uint32_t flips = 1 + next() % 8;
+      for (std::uint32_t k = 0; k < flips; ++k) b[next() % b.size()] = static_cast<std::uint8_t>(next());
+      write_bytes(dir.path() / "flip.glb", b);
+      const xf::LoadResult r = xf::load_face(dir.path() / "flip.glb");
+      if (r.face) {
+        ++loaded;
+        for (const glm::vec3& p : r.face->rest_positions) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+        for (const auto& t : r.face->triangles)
+          for (std::uint32_t v : t) ASSERT_LT(v, r.face->rest_positions.size());
+      } else {
+        ++refused;
+        ASSERT_TRUE(r.error);
+        EXPECT_FALSE(r.error->code.empty());
+      }
+    }
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_EQ(refused + loaded, 450);
+}
+}  // namespace
