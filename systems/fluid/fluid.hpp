@@ -30,16 +30,19 @@ namespace xf {
 // water, 1 µL, 1 mg; h = 2 mm.
 //
 // Stability: each tick runs `substeps` explicit SPH substeps of Δt = tick / substeps. The defaults
-// (1/60 s, 3 substeps: Δt = 5.6 ms) meet Δt ≤ 0.4 h / c with c = sqrt(stiffness) = 0.1 m/s
-// (0.4 · 2 mm / 0.1 m/s = 8 ms), the viscous limit 0.125 h² ρ0 / μ = 25 ms, and the force limit
-// 0.25 sqrt(h / a_max) = 6.3 ms with the SPH acceleration capped at a_max = 50 m/s². A drop on skin
-// is slow (cm/s); the low speed of sound keeps 3 substeps enough and is why the fluid is only
-// weakly incompressible (density varies by some per cent), which drops do not show.
+// (1/60 s, 3 substeps: Δt = 5.6 ms) meet the CFL condition Δt ≤ 0.4 h / (c + v) with
+// c = sqrt(stiffness) = 0.071 m/s for speeds v up to 0.073 m/s ((0.4 · 2 mm) / 0.144 m/s = 5.6 ms;
+// drops on skin run at most pull / drag = 9.81 / 150 = 6.5 cm/s), and the explicit-viscosity limit
+// 0.125 h² ρ0 / μ = 25 ms. The SPH acceleration is capped at 50 m/s² as a safety clamp (a particle
+// jammed into a bead by the moving skin); at that cap Monaghan's force criterion
+// 0.25 sqrt(h / a) = 1.6 ms is not met, so the cap, not the step, is what bounds such a particle.
+// Free-falling drops are mostly alone (no SPH force) and fall under gravity exactly. The low speed
+// of sound is what keeps 3 substeps enough, and why the fluid is only weakly incompressible.
 struct FluidSettings {
   float spacing = 1.0e-3f;          // m, rest particle spacing (particle volume = spacing³)
   float support_radius = 2.0e-3f;   // m, h
   float rest_density = 1000.0f;     // kg/m³
-  float stiffness = 0.01f;          // m²/s²
+  float stiffness = 0.005f;         // m²/s² (c = 0.071 m/s)
   float viscosity = 0.02f;          // Müller μ
   float cohesion = 0.02f;           // Akinci γ
   float max_sph_acceleration = 50.0f;  // m/s²

@@ -59,36 +59,55 @@ void surface_constraint_system(World& world) {
   const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
   const float self_density = particle_mass * fluid::Kernels::make(settings.support_radius).poly6_w(0.0f);
 
-  // Per-face data, looked up once per run of particles of the same face.
+  // Per-face data, computed once per face per tick (particles of several faces interleave in
+  // storage order; a face's lowest point is a pass over its vertices).
+  struct FaceInfo {
+    Entity entity;
+    Face* face = nullptr;
+    const FaceMesh* mesh = nullptr;
+    Wetness* wet = nullptr;
+    glm::vec3 g{0.0f}, down{0.0f, -1.0f, 0.0f};
+    float floor_height = 0.0f;
+  };
+  std::vector<FaceInfo> infos;
   Entity cached_face = null_entity;
   Face* face = nullptr;
   const FaceMesh* mesh = nullptr;
   Wetness* wet = nullptr;
   glm::vec3 g(0.0f), down(0.0f, -1.0f, 0.0f);
   float floor_height = 0.0f;
+  auto make_info = [&](Entity f) {
+    FaceInfo info;
+    info.entity = f;
+    Face* fc = world.try_get<Face>(f);
+    if (fc == nullptr || library == nullptr || fc->mesh >= library->meshes.size()) return info;
+    const FaceMesh* m = &library->get(fc->mesh);
+    if (fc->positions.size() != m->rest_positions.size()) return info;
+    info.face = fc;
+    info.mesh = m;
+    const glm::mat3 linear(fc->face_to_world);
+    info.g = std::abs(glm::determinant(linear)) > 1e-12f ? glm::inverse(linear) * settings.gravity : settings.gravity;
+    const float gl = glm::length(info.g);
+    info.down = gl > 0.0f ? info.g / gl : glm::vec3(0.0f, -1.0f, 0.0f);
+    info.floor_height = lowest_height(*fc, info.down) + settings.remove_below;
+    info.wet = world.try_get<Wetness>(f);
+    if (info.wet != nullptr && info.wet->value.size() != fc->positions.size()) info.wet->value.assign(fc->positions.size(), 0.0f);
+    return info;
+  };
   auto select_face = [&](Entity f) {
     if (f == cached_face) return;
     cached_face = f;
-    face = world.try_get<Face>(f);
-    mesh = nullptr;
-    wet = nullptr;
-    if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size()) {
-      face = nullptr;
-      return;
+    auto it = std::find_if(infos.begin(), infos.end(), [&](const FaceInfo& i) { return i.entity == f; });
+    if (it == infos.end()) {
+      infos.push_back(make_info(f));
+      it = infos.end() - 1;
     }
-    mesh = &library->get(face->mesh);
-    if (face->positions.size() != mesh->rest_positions.size()) {
-      face = nullptr;
-      mesh = nullptr;
-      return;
-    }
-    const glm::mat3 linear(face->face_to_world);
-    g = std::abs(glm::determinant(linear)) > 1e-12f ? glm::inverse(linear) * settings.gravity : settings.gravity;
-    const float gl = glm::length(g);
-    down = gl > 0.0f ? g / gl : glm::vec3(0.0f, -1.0f, 0.0f);
-    floor_height = lowest_height(*face, down) + settings.remove_below;
-    wet = world.try_get<Wetness>(f);
-    if (wet != nullptr && wet->value.size() != face->positions.size()) wet->value.assign(face->positions.size(), 0.0f);
+    face = it->face;
+    mesh = it->mesh;
+    wet = it->wet;
+    g = it->g;
+    down = it->down;
+    floor_height = it->floor_height;
   };
 
   auto& storage = world.storage<Particle>();

@@ -48,7 +48,8 @@ class WorkerPool {
 // Serial fallback when no pool is given.
 inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
                        const std::function<void(std::size_t, std::size_t)>& fn) {
-  if (pool != nullptr && pool->threads() > 1) {
+  // One block is not worth waking a worker for (a face with a few dozen drops).
+  if (pool != nullptr && pool->threads() > 1 && count > block) {
     pool->for_blocks(count, block, fn);
     return;
   }
