@@ -7,6 +7,10 @@ xf_add_test(xf_render_tests
 if(TARGET xf::assets)
   target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_HAVE_ASSETS=1)
 endif()
+if(TARGET xf::system_blush)
+  target_link_libraries(xf_render_tests PRIVATE xf::system_blush)
+  target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_HAVE_BLUSH=1)
+endif()
 target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/render")
 # The `xf render` end-to-end tests run the tool when this tree builds it.
 if(TARGET xf)

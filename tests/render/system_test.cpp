@@ -10,6 +10,11 @@
 #include <systems/render/render_system.hpp>
 #include <xf/ecs/clock.hpp>
 
+#ifdef XF_RENDER_HAVE_BLUSH
+#include <components/skin_tone.hpp>
+#include <systems/blush/blush_system.hpp>
+#endif
+
 #include "render_helpers.hpp"
 
 namespace xf::render::testing {
@@ -22,12 +27,17 @@ struct SceneWorld {
   World world;
   Schedule schedule;
   Entity npc{};
-  SceneWorld() {
+  // `skin_stage`: install the blush stage (which registers SkinColor and computes it) instead of
+  // leaving SkinColor to the test.
+  explicit SceneWorld(void (*skin_stage)(World&, Schedule&) = nullptr) {
     install_core(world, 7);
     world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
     world.register_component<Face>("Face");
     world.register_component<Emotion>("Emotion");
-    world.register_component<SkinColor>("SkinColor", Persistence::transient);
+    if (skin_stage != nullptr)
+      skin_stage(world, schedule);
+    else
+      world.register_component<SkinColor>("SkinColor", Persistence::transient);
     auto mesh = std::shared_ptr<const FaceMesh>(&test_face(), [](const FaceMesh*) {});
     const FaceMeshId id = world.resource<FaceLibrary>().add(mesh);
     npc = world.create();
@@ -99,6 +109,27 @@ TEST(RenderSystem, CameraPresetAndOverride) {
   s.world.resource<RenderSettings>().camera_override = orbit.camera();
   EXPECT_FALSE(s.frame().rgba == front.rgba);
 }
+
+#ifdef XF_RENDER_HAVE_BLUSH
+// The whole chain: embarrassment → blush stage (spectral skin model) → SkinColor → the render
+// stage. The cheeks' red-to-green ratio rises against the neutral render of the same frame.
+TEST(RenderSystem, BlushFromTheSkinModelRaisesCheekRedToGreen) {
+  SceneWorld s(install_blush);
+  s.world.add<SkinTone>(s.npc, skin_tone_preset(Fitzpatrick::III));
+  for (int i = 0; i < 30; ++i) run_fixed_tick(s.world, s.schedule);
+  const Image neutral = s.frame();
+  s.world.get<Emotion>(s.npc)[EmotionKind::embarrassment] = 1.0f;
+  for (int i = 0; i < 360; ++i) run_fixed_tick(s.world, s.schedule);  // 6 s: most of the onset
+  const Image blushed = s.frame();
+  const FaceFrame& f = test_renderer().face_frame(test_face());
+  const Camera cam = frame_for(test_face(), CameraPreset::front).camera;
+  for (const glm::vec3& cheek : {f.left_cheek, f.right_cheek}) {
+    const PixelBox box = project_box(cam, cheek - glm::vec3(0.012f), cheek + glm::vec3(0.012f), test_width, test_height);
+    const double before = red_green_ratio(neutral, box), after = red_green_ratio(blushed, box);
+    EXPECT_GT(after, before * 1.02) << "neutral " << before << " blushed " << after;
+  }
+}
+#endif
 
 TEST(RenderSystem, DrawsParticlesAndWetnessFromTheFluid) {
   SceneWorld s;
