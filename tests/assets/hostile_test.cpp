@@ -246,19 +246,7 @@ TEST(Hostile, GarbageDraco) {
   const auto box = read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb");
   json g = gltf_json(assets + "/draco-box/google-draco/Box_Draco.glb");
   for (auto& [k, v] : g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].items()) v = 77;
-  std::string text = g.dump();
-  while (text.size() % 4) text += ' ';
-  std::uint32_t jlen;
-  std::memcpy(&jlen, box.data() + 12, 4);
-  std::vector<std::uint8_t> out(box.begin(), box.begin() + 12);
-  const auto tl = static_cast<std::uint32_t>(text.size());
-  const std::uint8_t* tlp = reinterpret_cast<const std::uint8_t*>(&tl);
-  out.insert(out.end(), tlp, tlp + 4);
-  out.insert(out.end(), box.begin() + 16, box.begin() + 20);
-  out.insert(out.end(), text.begin(), text.end());
-  out.insert(out.end(), box.begin() + 20 + jlen, box.end());
-  const auto total = static_cast<std::uint32_t>(out.size());
-  std::memcpy(out.data() + 8, &total, 4);
+  const std::vector<std::uint8_t> out = replace_glb_json(box, g);
   write_bytes(dir.path() / "ids.glb", out);
   expect_refused(dir.path() / "ids.glb", "draco_error");
 }

@@ -46,16 +46,7 @@ TEST(Regions, AutomaticOnARenamedCentimetreHead) {
   }
   extras.erase("landmarks_multiPIE68_ictVertexIndices");
   g["nodes"][0]["scale"] = {100.0, 100.0, 100.0};
-  std::string text = g.dump();
-  while (text.size() % 4) text += ' ';
-  std::vector<std::uint8_t> out(bytes.begin(), bytes.begin() + 12);
-  const auto tl = static_cast<std::uint32_t>(text.size());
-  out.insert(out.end(), reinterpret_cast<const std::uint8_t*>(&tl), reinterpret_cast<const std::uint8_t*>(&tl) + 4);
-  out.insert(out.end(), bytes.begin() + 16, bytes.begin() + 20);
-  out.insert(out.end(), text.begin(), text.end());
-  out.insert(out.end(), bytes.begin() + 20 + jlen, bytes.end());
-  const auto total = static_cast<std::uint32_t>(out.size());
-  std::memcpy(out.data() + 8, &total, 4);
+  const std::vector<std::uint8_t> out = replace_glb_json(bytes, g);
   write_bytes(dir.path() / "renamed_cm.glb", out);
 
   const xf::LoadResult r = xf::load_face(dir.path() / "renamed_cm.glb");

@@ -42,6 +42,23 @@ inline json gltf_json(const fs::path& p) {
   return json::parse(b.begin(), b.end());
 }
 
+// The same GLB with its JSON chunk replaced by `g` (BIN chunk kept).
+inline std::vector<std::uint8_t> replace_glb_json(const std::vector<std::uint8_t>& glb, const json& g) {
+  std::uint32_t jlen;
+  std::memcpy(&jlen, glb.data() + 12, 4);
+  std::string text = g.dump();
+  while (text.size() % 4) text += ' ';
+  const std::size_t rest = glb.size() - 20 - jlen;
+  std::vector<std::uint8_t> out(20 + text.size() + rest);
+  std::memcpy(out.data(), glb.data(), 20);  // header and JSON chunk header, fixed below
+  const auto tl = static_cast<std::uint32_t>(text.size()), total = static_cast<std::uint32_t>(out.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  std::memcpy(out.data() + 12, &tl, 4);
+  std::memcpy(out.data() + 20, text.data(), text.size());
+  std::memcpy(out.data() + 20 + text.size(), glb.data() + 20 + jlen, rest);
+  return out;
+}
+
 // Largest distance from a point of `a` to its nearest point of `b` (grid of cell `cell`).
 inline double max_nearest_distance(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b, double cell) {
   auto key = [&](const glm::vec3& p, int dx, int dy, int dz) {
