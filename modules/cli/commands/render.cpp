@@ -1,7 +1,8 @@
 // `xf render`: a face asset, an expression, simulated and rendered headless to numbered PNG frames
 // and a contact sheet.
 //   xf render FILE [--expression NAME] [--intensity X] [--sweat particle|texture|dropping|off]
-//             [--tears on|off] [--skin TYPE] [--camera NAME] [--seconds S] [--fps N] [--size WxH] --out DIR
+//             [--tears on|off] [--skin TYPE] [--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] --out DIR
+// (--msaa 0 renders about 4x faster on llvmpipe, which shades every sample).
 // Prints JSON: frames written, wall time per frame (simulation + render + readback + PNG), the
 // render time alone, and the simulation's state hash at the end. Needs a display (run headless
 // with xvfb-run -a); without one it fails with {"error": {"code": "no_display", ...}}.
@@ -49,6 +50,8 @@ int run_render(const Args& args) {
   if (!parse_size(args.get_or("size", "640x480"), width, height)) throw std::invalid_argument("--size must be WxH, e.g. 1280x720");
   const double seconds = args.number_or("seconds", 2.0);
   const double fps = args.number_or("fps", 10.0);
+  const double msaa = args.number_or("msaa", 4.0);
+  if (!(msaa >= 0.0 && msaa <= 16.0)) throw std::invalid_argument("--msaa must be 0..16 samples");
   if (!(seconds > 0.0 && seconds <= 600.0)) throw std::invalid_argument("--seconds must be in (0, 600]");
   if (!(fps > 0.0 && fps <= 240.0)) throw std::invalid_argument("--fps must be in (0, 240]");
   xf::RenderSettings settings;
@@ -91,7 +94,7 @@ int run_render(const Args& args) {
 
   try {
     xf::render::GlContext context(xf::render::ContextOptions{width, height, false, false, "xf render"});
-    auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{width, height, 4});
+    auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{width, height, static_cast<int>(msaa)});
     xf::World world;
     xf::Schedule schedule;
     const xf::Entity npc = xf::cli::build_scene(world, schedule, loaded.face);
@@ -145,5 +148,5 @@ int run_render(const Args& args) {
 
 XF_COMMAND(render,
            "FILE [--expression NAME] [--intensity X] [--sweat particle|texture|dropping|off] [--tears on|off] [--skin TYPE] "
-           "[--camera NAME] [--seconds S] [--fps N] [--size WxH] --out DIR",
+           "[--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] --out DIR",
            "simulate an expression on a face and render it headless to PNG frames + contact_sheet.png (JSON summary)", {}, run_render);

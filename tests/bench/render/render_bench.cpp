@@ -22,6 +22,7 @@ using namespace xf::render;
 struct Scene {
   std::unique_ptr<GlContext> context;
   std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<Renderer> renderer_no_msaa;  // to show what the 4 samples cost on the CPU
   std::shared_ptr<const xf::FaceMesh> mesh;
   std::vector<glm::vec3> positions, normals, colours;
   std::vector<float> wetness;
@@ -49,6 +50,7 @@ Scene& scene() {
     Scene sc;
     sc.context = std::make_unique<GlContext>(ContextOptions{1280, 720, false, false, "xf_render_bench"});
     sc.renderer = std::make_unique<Renderer>(RendererOptions{1280, 720, 4});
+    sc.renderer_no_msaa = std::make_unique<Renderer>(RendererOptions{1280, 720, 0});
     const xf::LoadResult r = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
     if (!r.face) throw RenderError("load", r.error ? r.error->message : "cannot load the ICT head");
     sc.mesh = r.face;
@@ -90,7 +92,7 @@ FrameDesc frame(const Scene& s, bool extreme) {
   return fd;
 }
 
-void run(benchmark::State& state, bool extreme) {
+void run(benchmark::State& state, bool extreme, bool msaa = true) {
   Scene* s = nullptr;
   try {
     s = &scene();
@@ -99,20 +101,25 @@ void run(benchmark::State& state, bool extreme) {
     return;
   }
   const FrameDesc fd = frame(*s, extreme);
+  Renderer& r = msaa ? *s->renderer : *s->renderer_no_msaa;
   for (auto _ : state) {
-    s->renderer->render(fd);
-    Image img = s->renderer->read_pixels();
+    r.render(fd);
+    Image img = r.read_pixels();
     benchmark::DoNotOptimize(img.rgba.data());
   }
-  state.counters["triangles"] = static_cast<double>(s->renderer->stats().triangles);
-  state.counters["droplets"] = static_cast<double>(s->renderer->stats().droplets);
+  state.counters["triangles"] = static_cast<double>(r.stats().triangles);
+  state.counters["droplets"] = static_cast<double>(r.stats().droplets);
+  state.counters["msaa"] = static_cast<double>(r.stats().msaa_samples);
   state.SetLabel(s->context->renderer_name());
 }
 
 void BM_FrameNeutral1280x720(benchmark::State& state) { run(state, false); }
 void BM_FrameExtremeWithParticles1280x720(benchmark::State& state) { run(state, true); }
 
+void BM_FrameNeutral1280x720NoMsaa(benchmark::State& state) { run(state, false, false); }
+
 BENCHMARK(BM_FrameNeutral1280x720)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FrameNeutral1280x720NoMsaa)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_FrameExtremeWithParticles1280x720)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
