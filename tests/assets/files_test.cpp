@@ -1,5 +1,6 @@
 // Every shared test asset: counts as the files state them, Draco twins, the meshopt box, and the
 // Draco ICT head made at build time by xf_draco_pack.
+#include <cctype>
 #include <xf/assets/rig.hpp>
 
 #include "test_util.hpp"
@@ -56,7 +57,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Expect{"khronos-morph/MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", 30, 32, 1},
                       Expect{"khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf", 1528, 2412, 8},
                       Expect{"khronos-morph/SimpleMorph/glTF/SimpleMorph.gltf", 3, 1, 2},
-                      Expect{"unsupported-ext/BoxMeshopt.glb", 24, 12, 0}, Expect{"unsupported-ext/BoxMeshopt.gltf", 24, 12, 0}));
+                      Expect{"unsupported-ext/BoxMeshopt.glb", 24, 12, 0}, Expect{"unsupported-ext/BoxMeshopt.gltf", 24, 12, 0}),
+    [](const ::testing::TestParamInfo<Expect>& info) {
+      // Test names from the file: its folder and name, letters and digits only.
+      std::string n;
+      for (const char* c = info.param.file; *c; ++c) n += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+      return n;
+    });
 
 // Draco quantises positions to `bits` over the bounding box: the decoded point is within one step.
 double quantization_step(const xf::FaceMesh& f, int bits) {
