@@ -58,10 +58,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Expect{"khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf", 1528, 2412, 8},
                       Expect{"khronos-morph/SimpleMorph/glTF/SimpleMorph.gltf", 3, 1, 2},
                       Expect{"unsupported-ext/BoxMeshopt.glb", 24, 12, 0}, Expect{"unsupported-ext/BoxMeshopt.gltf", 24, 12, 0}),
-    [](const ::testing::TestParamInfo<Expect>& info) {
+    [](const ::testing::TestParamInfo<Expect>& param) {
       // Test names from the file: its folder and name, letters and digits only.
       std::string n;
-      for (const char* c = info.param.file; *c; ++c) n += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+      for (const char* c = param.param.file; *c; ++c) n += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
       return n;
     });
 
