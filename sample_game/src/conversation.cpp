@@ -6,6 +6,22 @@
 
 namespace game {
 
+namespace {
+// A whole-token finite number in [lo, hi].
+template <class T>
+bool parse_number(const std::string& text, double lo, double hi, T& out) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v) || v < lo || v > hi) return false;
+    out = static_cast<T>(v);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 bool parse_script(std::string_view text, std::vector<ScriptedAction>& out, ScriptError& error) {
   std::size_t line_no = 0;
   std::size_t pos = 0;
@@ -27,29 +43,14 @@ bool parse_script(std::string_view text, std::vector<ScriptedAction>& out, Scrip
     };
     if (!(in >> seat >> action)) return fail("expected '<seconds> <seat> <action> [strength]'");
     ScriptedAction a;
-    try {
-      std::size_t used = 0;
-      a.at_s = std::stod(at, &used);
-      if (used != at.size() || !std::isfinite(a.at_s) || a.at_s < 0.0 || a.at_s > 86400.0)
-        return fail("time '" + at + "' is not a number of seconds in 0..86400");
-    } catch (const std::exception&) {
-      return fail("time '" + at + "' is not a number");
-    }
+    if (!parse_number(at, 0.0, 86400.0, a.at_s)) return fail("time '" + at + "' is not a number of seconds in 0..86400");
     const auto [p, ec] = std::from_chars(seat.data(), seat.data() + seat.size(), a.seat);
     if (ec != std::errc{} || p != seat.data() + seat.size() || a.seat > 64)
       return fail("seat '" + seat + "' is not an NPC seat number (0..64)");
     if (!parse_action(action, a.action))
       return fail("unknown action '" + action + "' (talk, scare, amuse, insult, bad_news, comfort)");
-    if (in >> strength) {
-      try {
-        std::size_t used = 0;
-        a.strength = std::stof(strength, &used);
-        if (used != strength.size() || !std::isfinite(a.strength) || a.strength < 0.0f || a.strength > 2.0f)
-          return fail("strength '" + strength + "' is not in 0..2");
-      } catch (const std::exception&) {
-        return fail("strength '" + strength + "' is not a number");
-      }
-    }
+    if (in >> strength && !parse_number(strength, 0.0, 2.0, a.strength))
+      return fail("strength '" + strength + "' is not a number in 0..2");
     std::string extra;
     if (in >> extra) return fail("unexpected '" + extra + "' after the action");
     out.push_back(a);
