@@ -23,40 +23,32 @@ void on_glfw_error(int code, const char* description) {
   last_glfw_error() = std::string(description ? description : "unknown GLFW error") + " (GLFW error " + std::to_string(code) + ")";
 }
 
-// glfwInit/glfwTerminate are process-wide; several contexts (tests, viewer + offscreen) share one
-// initialisation, released with the last context.
+// glfwInit is process-wide and done once, on the first context. GLFW is deliberately never
+// terminated: glfwTerminate closes the X connection and unloads the GL driver, and a driver
+// unloaded before exit turns its (by design) unfreed allocations into unattributable reports under
+// LeakSanitizer; the process exit releases everything anyway.
 std::mutex& glfw_mutex() {
   static std::mutex m;
   return m;
 }
-int& glfw_users() {
-  static int users = 0;
-  return users;
-}
 
 void acquire_glfw() {
   const std::lock_guard lock(glfw_mutex());
-  if (glfw_users() == 0) {
-    glfwSetErrorCallback(on_glfw_error);
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || *display == '\0') {
-      // GLFW would fail too; say it in our words, with the fix.
-      throw RenderError("no_display",
-                        "no display available: DISPLAY is not set. Run under a display, or headless with "
-                        "xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
-    }
-    if (glfwInit() != GLFW_TRUE) {
-      throw RenderError("no_display", "no display available: cannot initialise GLFW on DISPLAY=" + std::string(display) +
-                                          " (" + last_glfw_error() +
-                                          "). Run headless with xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
-    }
+  static bool initialised = false;
+  if (initialised) return;
+  glfwSetErrorCallback(on_glfw_error);
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    // GLFW would fail too; say it in our words, with the fix.
+    throw RenderError("no_display",
+                      "no display available: DISPLAY is not set. Run under a display, or headless with "
+                      "xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
   }
-  ++glfw_users();
-}
-
-void release_glfw() {
-  const std::lock_guard lock(glfw_mutex());
-  if (--glfw_users() == 0) glfwTerminate();
+  if (glfwInit() != GLFW_TRUE) {
+    throw RenderError("no_display", "no display available: cannot initialise GLFW on DISPLAY=" + std::string(display) + " (" +
+                                        last_glfw_error() + "). Run headless with xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
+  }
+  initialised = true;
 }
 
 }  // namespace
@@ -79,7 +71,6 @@ GlContext::GlContext(const ContextOptions& options) : visible_(options.visible) 
   window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
     const std::string why = last_glfw_error();
-    release_glfw();
     throw RenderError("no_gl33", "cannot create an OpenGL 3.3 core context: " + (why.empty() ? std::string("unknown reason") : why));
   }
   glfwMakeContextCurrent(window_);
@@ -87,16 +78,12 @@ GlContext::GlContext(const ContextOptions& options) : visible_(options.visible) 
   if (epoxy_gl_version() < 33) {
     glfwDestroyWindow(window_);
     window_ = nullptr;
-    release_glfw();
     throw RenderError("no_gl33", "the OpenGL context is older than 3.3 core");
   }
 }
 
 GlContext::~GlContext() {
-  if (window_ != nullptr) {
-    glfwDestroyWindow(window_);
-    release_glfw();
-  }
+  if (window_ != nullptr) glfwDestroyWindow(window_);
 }
 
 void GlContext::make_current() const { glfwMakeContextCurrent(window_); }
@@ -114,3 +101,13 @@ std::string GlContext::version() const {
 }
 
 }  // namespace xf::render
+
+// LeakSanitizer: the GL driver stack (Mesa's llvmpipe and its LLVM, the X client libraries, GLFW's
+// X11 state) and the UBSan runtime's per-thread data for the driver's threads keep allocations
+// until process exit by design. Under XF_SANITIZE every program that opens a context would
+// otherwise fail at exit on memory that is not ours; our own leaks are still reported. Weak, so a
+// program with its own suppressions keeps them.
+extern "C" __attribute__((weak, visibility("default"))) const char* __lsan_default_suppressions() {
+  return "leak:libubsan\nleak:libGLX_mesa\nleak:libGLX\nleak:libGL.so\nleak:swrast_dri\nleak:libgallium\nleak:libLLVM\n"
+         "leak:libX11\nleak:libxcb\nleak:libglfw\nleak:libepoxy\nleak:libdrm\n";
+}
