@@ -72,6 +72,17 @@ TEST(RenderCli, BadArgumentsAndNoDisplayAreJsonErrors) {
   EXPECT_NE(none.out.find("\"no_display\""), std::string::npos) << none.out;
   EXPECT_NE(none.out.find("xvfb-run"), std::string::npos) << none.out;
 }
+TEST(RenderCli, ViewerRunsFramesAndDrawsItsPanel) {
+  const auto shot = std::filesystem::temp_directory_path() / "xf_view_cli_test.png";
+  std::filesystem::remove(shot);
+  const ToolRun v = run(std::string("'") + XF_RENDER_CLI_PATH + "' view '" + head + "' --size 480x270 --expression fear --frames 3 --screenshot '" +
+                        shot.string() + "'");
+  ASSERT_TRUE(WIFEXITED(v.status) && WEXITSTATUS(v.status) == 0) << v.out;
+  EXPECT_EQ(field(v.out, "frames"), "3") << v.out;
+  ASSERT_TRUE(std::filesystem::exists(shot));
+  EXPECT_GT(std::filesystem::file_size(shot), 5000u);  // face and panel, not a blank window
+  std::filesystem::remove(shot);
+}
 #endif
 
 }  // namespace
