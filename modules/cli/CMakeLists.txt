@@ -6,7 +6,7 @@ add_executable(xf main.cpp command.cpp ${XF_CLI_COMMANDS})
 target_include_directories(xf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(xf PRIVATE xf::ecs xf::components)
 # Link whichever modules and systems this tree has (each subcommand uses some of them).
-foreach(dep assets facs fluid skin render plugin system_expression system_fluid system_blush system_render)
+foreach(dep assets facs fluid skin render extreme_face system_expression system_fluid system_blush system_render)
   if(TARGET xf::${dep})
     target_link_libraries(xf PRIVATE xf::${dep})
   endif()
