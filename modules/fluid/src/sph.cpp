@@ -105,13 +105,14 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline float lane_sum(f8 a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); }
 [[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
 
-// Squared distances from (xi, yi, zi) to candidates [b, e) into r2[0..), eight at a time (writes up
-// to 7 entries past e − b: the buffers and coordinate arrays have room), and appends the candidates
-// within h, except `self`, to list. Returns how many it appended.
+// Tests candidates [b, e) against (xi, yi, zi) eight at a time and appends those within h, except
+// `self`, to list, with their squared distances to r2 (both compact, in candidate order). Returns how
+// many it appended. Reads up to 7 coordinates past e (the coordinate arrays have room); lanes past
+// the range are masked off.
 XF_FLUID_CLONES
-std::uint32_t candidate_distances(const float* xs, const float* ys, const float* zs, std::uint32_t b, std::uint32_t e,
-                                  float xi, float yi, float zi, float h2, std::uint32_t self, float* r2,
-                                  std::uint32_t* list) {
+std::uint32_t candidate_neighbours(const float* xs, const float* ys, const float* zs, std::uint32_t b, std::uint32_t e,
+                                   float xi, float yi, float zi, float h2, std::uint32_t self, float* r2,
+                                   std::uint32_t* list) {
   const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
   const i8 bit = i8{1, 2, 4, 8, 16, 32, 64, 128};
   std::uint32_t count = 0;
@@ -119,13 +120,17 @@ std::uint32_t candidate_distances(const float* xs, const float* ys, const float*
   for (std::uint32_t t = 0; t < n; t += lanes) {
     const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
     const f8 d2 = dx * dx + dy * dy + dz * dz;
-    store8(r2 + t, d2);
     const i8 in = (d2 < lim) & bit;
     auto mask = static_cast<std::uint32_t>((in[0] | in[1]) | (in[2] | in[3]) | (in[4] | in[5]) | (in[6] | in[7]));
     if (n - t < lanes) mask &= (1u << (n - t)) - 1u;  // lanes past the range belong to other cells
+    if (mask == 0) continue;  // most groups of eight: no neighbour at all
+    float d2s[lanes];
+    store8(d2s, d2);
     while (mask != 0) {
-      const std::uint32_t j = b + t + static_cast<std::uint32_t>(__builtin_ctz(mask));
+      const auto lane = static_cast<std::uint32_t>(__builtin_ctz(mask));
+      const std::uint32_t j = b + t + lane;
       list[count] = j;
+      r2[count] = d2s[lane];
       count += static_cast<std::uint32_t>(j != self);
       mask &= mask - 1u;
     }
@@ -234,27 +239,27 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     if (blk.used + candidates + lanes > blk.data.size())
       blk.data.resize(std::max(blk.data.size() * 2, blk.used + candidates + lanes));
 
-    // Distances to every candidate, range by range, into one buffer; the neighbour list (r < h,
-    // self excluded) in candidate order.
+    // The neighbour list (r < h, self excluded) in candidate order, range by range, with the
+    // squared distances beside it for the density sum.
     const float xi = x_[k], yi = y_[k], zi = z_[k];
     const auto self = static_cast<std::uint32_t>(k);
     std::uint32_t* list = blk.data.data() + blk.used;
     std::uint32_t count = 0;
-    std::size_t t = 0;
-    for (std::size_t r = 0; r < range_count; ++r) {
-      count += candidate_distances(x_.data(), y_.data(), z_.data(), ranges[r].begin, ranges[r].end, xi, yi, zi, h2,
-                                   self, blk.r2.data() + t, list + count);
-      t += ranges[r].end - ranges[r].begin;
+    for (std::size_t r = 0; r < range_count; ++r)
+      count += candidate_neighbours(x_.data(), y_.data(), z_.data(), ranges[r].begin, ranges[r].end, xi, yi, zi, h2,
+                                    self, blk.r2.data() + count, list + count);
+    // Padding to a multiple of 8: the particle itself in the list (contributes exactly 0 to the
+    // forces) and r² = h² in the distances (W = 0).
+    const std::uint32_t padded = (count + 7u) / 8u * 8u;
+    for (std::uint32_t q = count; q < padded; ++q) {
+      list[q] = self;
+      blk.r2[q] = h2;
     }
-    // Density: ρ_i = m Σ_j W_poly6 (self included, r = 0).
-    const std::size_t padded = (t + lanes - 1) / lanes * lanes;
-    for (std::size_t q = t; q < padded; ++q) blk.r2[q] = h2;
-    const float rho = mass_poly6 * poly6_sum(blk.r2.data(), padded, h2);
-
-    for (std::uint32_t q = count; q < (count + 7u) / 8u * 8u; ++q) list[q] = self;
+    // Density: ρ_i = m (W_poly6(0) + Σ_j W_poly6(r_ij)), the particle's own term first.
+    const float rho = mass_poly6 * (h2 * h2 * h2 + poly6_sum(blk.r2.data(), padded, h2));
     nb_offset_[k] = static_cast<std::uint32_t>(blk.used);
     nb_count_[k] = count;
-    blk.used += (count + 7u) / 8u * 8u;
+    blk.used += padded;
 
     float p = k_stiff * (rho - rho0);
     if (clamp) p = std::max(p, 0.0f);
