@@ -114,25 +114,25 @@ std::uint32_t candidate_neighbours(const float* xs, const float* ys, const float
                                    float xi, float yi, float zi, float h2, std::uint32_t self, float* r2,
                                    std::uint32_t* list) {
   const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
-  const i8 bit = i8{1, 2, 4, 8, 16, 32, 64, 128};
   std::uint32_t count = 0;
   const std::uint32_t n = e - b;
   for (std::uint32_t t = 0; t < n; t += lanes) {
     const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
     const f8 d2 = dx * dx + dy * dy + dz * dz;
-    const i8 in = (d2 < lim) & bit;
-    auto mask = static_cast<std::uint32_t>((in[0] | in[1]) | (in[2] | in[3]) | (in[4] | in[5]) | (in[6] | in[7]));
-    if (n - t < lanes) mask &= (1u << (n - t)) - 1u;  // lanes past the range belong to other cells
-    if (mask == 0) continue;  // most groups of eight: no neighbour at all
+    // Branch-free compaction: every lane is written at `count`, which advances only for a hit, so
+    // the unpredictable "is this one a neighbour" never becomes a branch (the buffers have room
+    // for the overshoot).
+    const i8 in = d2 < lim;  // −1 where within h
     float d2s[lanes];
+    std::int32_t hit[lanes];
     store8(d2s, d2);
-    while (mask != 0) {
-      const auto lane = static_cast<std::uint32_t>(__builtin_ctz(mask));
-      const std::uint32_t j = b + t + lane;
+    std::memcpy(hit, &in, sizeof hit);
+    const std::uint32_t valid = n - t < lanes ? n - t : lanes;  // lanes past the range belong to other cells
+    for (std::uint32_t l = 0; l < valid; ++l) {
+      const std::uint32_t j = b + t + l;
       list[count] = j;
-      r2[count] = d2s[lane];
-      count += static_cast<std::uint32_t>(j != self);
-      mask &= mask - 1u;
+      r2[count] = d2s[l];
+      count += static_cast<std::uint32_t>(hit[l] & 1) & static_cast<std::uint32_t>(j != self);
     }
   }
   return count;
