@@ -24,12 +24,8 @@
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
 
-#if __has_include(<systems/expression/expression_system.hpp>)
-#include <systems/expression/expression_system.hpp>
-#define XF_SIMULATE_HAS_EXPRESSION 1
-#else
-#define XF_SIMULATE_HAS_EXPRESSION 0
-#endif
+#include <components/character.hpp>
+#include <xf/plugin/extreme_face.hpp>
 
 #include "command.hpp"
 
@@ -115,40 +111,25 @@ int run_simulate(const xf::cli::Args& args) {
     return 1;
   }
 
+  // The whole plugin (expression, fluid and blush stages), one character with the emitters asked for.
   World world;
   Schedule schedule;
-  FixedClock clk;
-  clk.tick_ns = static_cast<std::int64_t>(std::llround(tick_s * 1e9));
-  install_core(world, static_cast<std::uint64_t>(seed_d), clk);
-  world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
-  if (!world.is_registered<Emotion>()) world.register_component<Emotion>("Emotion");
-  if (!world.is_registered<Face>()) world.register_component<Face>("Face");
-#if XF_SIMULATE_HAS_EXPRESSION
-  install_expression(world, schedule);
-#endif
-  install_fluid(world, schedule, FluidSettings{}, static_cast<unsigned>(threads_d));
-  const FaceMeshId id = world.resource<FaceLibrary>().add(loaded.face);
+  ExtremeFaceConfig config;
+  config.seed = static_cast<std::uint64_t>(seed_d);
+  config.clock.tick_ns = static_cast<std::int64_t>(std::llround(tick_s * 1e9));
+  config.fluid_threads = static_cast<unsigned>(threads_d);
+  install_extreme_face(world, schedule, config);
   const FaceMesh& mesh = *loaded.face;
-  const Entity face = world.create();
-  Face f = make_face(mesh, id);
-  f.previous_positions = f.positions;
-  world.add<Face>(face, std::move(f));
-  Emotion emotion;
-  if (kind) emotion[*kind] = static_cast<float>(intensity);
-  world.add<Emotion>(face, emotion);
-#if XF_SIMULATE_HAS_EXPRESSION
-  ensure_au_pose(world, face);
-#endif
-  auto add_emitter = [&](FluidEmitter em) {
-    em.mode = mode_name == "dropping" ? EmitMode::dropping : EmitMode::surface;
-    em.manual_drive = static_cast<float>(drive);
-    world.add<FluidEmitter>(world.create(), std::move(em));
-  };
-  if (emit != "tears") add_emitter(make_sweat_emitter(face, pattern));
-  if (emit != "sweat") {
-    add_emitter(make_tear_emitter(face, FaceSide::left));
-    add_emitter(make_tear_emitter(face, FaceSide::right));
-  }
+  CharacterOptions character;
+  character.sweat = emit != "tears";
+  character.sweat_pattern = pattern;
+  character.sweat_mode = mode_name == "dropping" ? EmitMode::dropping : EmitMode::surface;
+  character.tears = emit != "sweat";
+  const Entity face = spawn_character(world, add_face_mesh(world, loaded.face), character);
+  if (kind) world.get<Emotion>(face)[*kind] = static_cast<float>(intensity);
+  const Character& parts = world.get<Character>(face);
+  for (Entity emitter : {parts.sweat, parts.tears_left, parts.tears_right})
+    if (auto* em = world.try_get<FluidEmitter>(emitter)) em->manual_drive = static_cast<float>(drive);
 
   const auto ticks = static_cast<std::uint64_t>(std::llround(seconds / tick_s));
   double total_ms = 0.0;
@@ -199,7 +180,7 @@ int run_simulate(const xf::cli::Args& args) {
       {"file", file},
       {"expression", expression},
       {"intensity", intensity},
-      {"expression_system", XF_SIMULATE_HAS_EXPRESSION == 1},
+      {"expression_system", true},
       {"emit", emit},
       {"pattern", pattern_name},
       {"mode", mode_name},
