@@ -8,3 +8,11 @@ add_test(NAME xf_package_install_test
     -DXF_BUILD_TYPE=$<CONFIG>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_package_test.cmake)
 set_tests_properties(xf_package_install_test PROPERTIES TIMEOUT 600 LABELS "package")
+
+# add_subdirectory/FetchContent use: configure a game that vendors the source tree (configure
+# only — building it would rebuild every library) and check that only the libraries come along.
+add_test(NAME xf_subdirectory_consumer_test
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consumer
+          -B ${CMAKE_CURRENT_BINARY_DIR}/subdirectory_consumer -DXF_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+set_tests_properties(xf_subdirectory_consumer_test PROPERTIES TIMEOUT 300 LABELS "package"
+  PASS_REGULAR_EXPRESSION "only ExtremeFace's libraries were added")
