@@ -52,37 +52,30 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
 std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
                                             std::array<IndexRange, max_ranges>& out) const {
   const std::uint32_t buckets = mask_ + 1;
-  std::array<std::uint32_t, 9> first{};
-  bool simple = true;  // no row wraps around the table and no two rows' bucket windows overlap
-  for (std::int32_t dz = -1, r = 0; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy, ++r) {
-      const std::uint32_t f = (row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_;
-      first[static_cast<std::size_t>(r)] = f;
-      simple &= f + 3u <= buckets;
-    }
-  for (std::size_t i = 0; i < 9 && simple; ++i)
-    for (std::size_t j = i + 1; j < 9; ++j) {
-      const std::uint32_t d = first[i] > first[j] ? first[i] - first[j] : first[j] - first[i];
-      simple &= d >= 3u;
-    }
   std::size_t count = 0;
   auto add = [&](std::uint32_t first_bucket, std::uint32_t end_bucket) {  // [first, end) buckets, no wrap
     const std::uint32_t b = start_[first_bucket], e = start_[end_bucket];
     if (b != e) out[count++] = IndexRange{b, e};
   };
-  if (simple) {  // the common case: nine disjoint windows, visited in row order
-    for (std::uint32_t f : first) add(f, f + 3u);
-    return count;
-  }
-  for (std::uint32_t f : first) {
-    if (f + 3u <= buckets) {
-      add(f, f + 3u);
-    } else {  // the row's three buckets wrap around the end of the table
-      add(f, buckets);
-      add(0, (f + 3u) & mask_);
+  // The nine rows' three-bucket windows, in row order (a window that wraps around the end of the
+  // table is two ranges). Empty ones are dropped at once: on a face most are empty.
+  for (std::int32_t dz = -1; dz <= 1; ++dz)
+    for (std::int32_t dy = -1; dy <= 1; ++dy) {
+      const std::uint32_t f = (row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_;
+      if (f + 3u <= buckets) {
+        add(f, f + 3u);
+      } else {
+        add(f, buckets);
+        add(0, (f + 3u) & mask_);
+      }
     }
-  }
-  if (count <= 1) return count;
+  // A candidate would be visited twice only where two rows hash onto a shared, non-empty bucket,
+  // i.e. where two of these slot ranges overlap. The common case: none do.
+  bool disjoint = true;
+  for (std::size_t i = 0; i < count; ++i)
+    for (std::size_t j = i + 1; j < count; ++j)
+      disjoint &= out[i].end <= out[j].begin || out[j].end <= out[i].begin;
+  if (disjoint) return count;
   // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
   // sort: at most 18 entries.
   for (std::size_t i = 1; i < count; ++i) {

@@ -105,34 +105,38 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline float lane_sum(f8 a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); }
 [[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
 
-// Tests candidates [b, e) against (xi, yi, zi) eight at a time and appends those within h, except
-// `self`, to list, with their squared distances to r2 (both compact, in candidate order). Returns how
-// many it appended. Reads up to 7 coordinates past e (the coordinate arrays have room); lanes past
-// the range are masked off.
+// Tests the candidates of ranges[0, range_count) against (xi, yi, zi) eight at a time and appends
+// those within h, except `self`, to list, with their squared distances to r2 (both compact, in
+// candidate order). Returns how many it appended. Reads up to 7 coordinates past a range's end (the
+// coordinate arrays have room); lanes past the range are not used. One call per particle, not per
+// range: on a face most ranges hold a handful of particles and a call through the clone's
+// dispatcher per range would cost more than the distances.
 XF_FLUID_CLONES
-std::uint32_t candidate_neighbours(const float* xs, const float* ys, const float* zs, std::uint32_t b, std::uint32_t e,
-                                   float xi, float yi, float zi, float h2, std::uint32_t self, float* r2,
-                                   std::uint32_t* list) {
+std::uint32_t candidate_neighbours(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                                   std::size_t range_count, float xi, float yi, float zi, float h2,
+                                   std::uint32_t self, float* r2, std::uint32_t* list) {
   const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
   std::uint32_t count = 0;
-  const std::uint32_t n = e - b;
-  for (std::uint32_t t = 0; t < n; t += lanes) {
-    const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
-    const f8 d2 = dx * dx + dy * dy + dz * dz;
-    // Branch-free compaction: every lane is written at `count`, which advances only for a hit, so
-    // the unpredictable "is this one a neighbour" never becomes a branch (the buffers have room
-    // for the overshoot).
-    const i8 in = d2 < lim;  // −1 where within h
-    float d2s[lanes];
-    std::int32_t hit[lanes];
-    store8(d2s, d2);
-    std::memcpy(hit, &in, sizeof hit);
-    const std::uint32_t valid = n - t < lanes ? n - t : lanes;  // lanes past the range belong to other cells
-    for (std::uint32_t l = 0; l < valid; ++l) {
-      const std::uint32_t j = b + t + l;
-      list[count] = j;
-      r2[count] = d2s[l];
-      count += static_cast<std::uint32_t>(hit[l] & 1) & static_cast<std::uint32_t>(j != self);
+  for (std::size_t r = 0; r < range_count; ++r) {
+    const std::uint32_t b = ranges[r].begin, n = ranges[r].end - ranges[r].begin;
+    for (std::uint32_t t = 0; t < n; t += lanes) {
+      const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
+      const f8 d2 = dx * dx + dy * dy + dz * dz;
+      // Branch-free compaction: every lane is written at `count`, which advances only for a hit, so
+      // the unpredictable "is this one a neighbour" never becomes a branch (the buffers have room
+      // for the overshoot).
+      const i8 in = d2 < lim;  // −1 where within h
+      float d2s[lanes];
+      std::int32_t hit[lanes];
+      store8(d2s, d2);
+      std::memcpy(hit, &in, sizeof hit);
+      const std::uint32_t valid = n - t < lanes ? n - t : lanes;  // lanes past the range belong to other cells
+      for (std::uint32_t l = 0; l < valid; ++l) {
+        const std::uint32_t j = b + t + l;
+        list[count] = j;
+        r2[count] = d2s[l];
+        count += static_cast<std::uint32_t>(hit[l] & 1) & static_cast<std::uint32_t>(j != self);
+      }
     }
   }
   return count;
@@ -244,10 +248,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     const float xi = x_[k], yi = y_[k], zi = z_[k];
     const auto self = static_cast<std::uint32_t>(k);
     std::uint32_t* list = blk.data.data() + blk.used;
-    std::uint32_t count = 0;
-    for (std::size_t r = 0; r < range_count; ++r)
-      count += candidate_neighbours(x_.data(), y_.data(), z_.data(), ranges[r].begin, ranges[r].end, xi, yi, zi, h2,
-                                    self, blk.r2.data() + count, list + count);
+    const std::uint32_t count = candidate_neighbours(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, xi,
+                                                     yi, zi, h2, self, blk.r2.data(), list);
     // Padding to a multiple of 8: the particle itself in the list (contributes exactly 0 to the
     // forces) and r² = h² in the distances (W = 0).
     const std::uint32_t padded = (count + 7u) / 8u * 8u;
