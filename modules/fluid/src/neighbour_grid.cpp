@@ -71,11 +71,13 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
     }
   // A candidate would be visited twice only where two rows hash onto a shared, non-empty bucket,
   // i.e. where two of these slot ranges overlap. The common case: none do.
-  bool disjoint = true;
+  // Bitwise, not short-circuit: the answer is almost always "no", and branches on each pair cost
+  // more than the comparisons themselves.
+  unsigned overlap = 0;
   for (std::size_t i = 0; i < count; ++i)
     for (std::size_t j = i + 1; j < count; ++j)
-      disjoint &= out[i].end <= out[j].begin || out[j].end <= out[i].begin;
-  if (disjoint) return count;
+      overlap |= static_cast<unsigned>(out[i].begin < out[j].end) & static_cast<unsigned>(out[j].begin < out[i].end);
+  if (overlap == 0) return count;
   // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
   // sort: at most 18 entries.
   for (std::size_t i = 1; i < count; ++i) {
