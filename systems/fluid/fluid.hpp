@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <components/fluid_emitter.hpp>
@@ -98,13 +99,25 @@ struct FluidTimings {
   std::uint64_t ticks = 0;
 };
 
-// Transient scratch of the SPH stage: the solver, its worker threads, and the structure-of-arrays.
-struct FluidScratch {
-  std::shared_ptr<fluid::SphSolver> solver = std::make_shared<fluid::SphSolver>();
-  std::shared_ptr<fluid::WorkerPool> pool;
+struct Face;
+struct FaceMesh;
+
+// One thread's SPH working set: a face is solved entirely by one thread in one of these, so its
+// size follows the largest face, not the whole world.
+struct FluidFaceScratch {
+  fluid::SphSolver solver;
   fluid::ParticleArrays arrays;
-  std::vector<float> nx, ny, nz;          // triangle normal of on-skin particles
-  std::vector<std::uint32_t> dense;       // dense index in the Particle storage of each array slot
+  std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
+};
+
+// Transient scratch of the SPH stage: the worker threads, one working set per thread, and the
+// grouping of particles by face.
+struct FluidScratch {
+  std::shared_ptr<fluid::WorkerPool> pool;
+  std::vector<FluidFaceScratch> per_thread;  // one per pool thread
+  std::vector<std::uint32_t> dense;          // dense index in the Particle storage, grouped by face
+  std::vector<std::uint32_t> face_begin;     // group g is dense[face_begin[g], face_begin[g + 1])
+  std::vector<std::pair<const Face*, const FaceMesh*>> faces;  // of each group (null: no usable face)
 };
 
 // The stages (free functions, one per stage).

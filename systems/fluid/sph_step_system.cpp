@@ -48,8 +48,9 @@ glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
   return glm::inverse(linear) * g;
 }
 
-void step_face(World& world, FluidScratch& scratch, const FluidSettings& settings, const Face* face,
-               const FaceMesh* mesh, std::span<const std::uint32_t> members, std::vector<Particle>& particles) {
+void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool, const FluidSettings& settings,
+               const Face* face, const FaceMesh* mesh, std::span<const std::uint32_t> members,
+               std::vector<Particle>& particles) {
   const std::size_t n = members.size();
   fluid::ParticleArrays& a = scratch.arrays;
   a.resize(n);
@@ -78,13 +79,13 @@ void step_face(World& world, FluidScratch& scratch, const FluidSettings& setting
   fluid::SphParams params = sph_params(settings);
   const glm::vec3 g = face != nullptr ? face_gravity(*face, settings.gravity) : settings.gravity;
   params.gravity = {g.x, g.y, g.z};
-  scratch.solver->set_params(params);
-  const float self_density = params.particle_mass * scratch.solver->kernels().poly6_w(0.0f);
+  scratch.solver.set_params(params);
+  const float self_density = params.particle_mass * scratch.solver.kernels().poly6_w(0.0f);
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
-  const float dt = clock(world).dt() / static_cast<float>(substeps);
+  const float dt = tick_dt / static_cast<float>(substeps);
 
   for (std::uint32_t s = 0; s < substeps; ++s) {
-    scratch.solver->compute(a.particles(), a.forces(), scratch.pool.get());
+    scratch.solver.compute(a.particles(), a.forces(), pool);
     for (std::size_t k = 0; k < n; ++k) {
       Particle& p = particles[members[k]];
       glm::vec3 acc(a.ax[k], a.ay[k], a.az[k]);
@@ -144,17 +145,36 @@ void sph_step_system(World& world) {
   std::stable_sort(scratch.dense.begin(), scratch.dense.end(), [&](std::uint32_t l, std::uint32_t r) {
     return particles[l].face < particles[r].face;
   });
-  for (std::size_t b = 0; b < n;) {
-    std::size_t e = b + 1;
-    while (e < n && particles[scratch.dense[e]].face == particles[scratch.dense[b]].face) ++e;
-    const Entity face_entity = particles[scratch.dense[b]].face;
-    const Face* face = world.try_get<Face>(face_entity);
+  scratch.face_begin.clear();
+  for (std::uint32_t b = 0; b < n; ++b)
+    if (b == 0 || particles[scratch.dense[b]].face != particles[scratch.dense[b - 1]].face) scratch.face_begin.push_back(b);
+  const std::size_t groups = scratch.face_begin.size();
+  scratch.face_begin.push_back(static_cast<std::uint32_t>(n));
+
+  fluid::WorkerPool* pool = scratch.pool.get();
+  const unsigned threads = pool != nullptr ? pool->threads() : 1u;
+  if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
+  const float tick_dt = clock(world).dt();
+  // The world is only read here, before any thread starts.
+  scratch.faces.resize(groups);
+  for (std::size_t g = 0; g < groups; ++g) {
+    const Face* face = world.try_get<Face>(particles[scratch.dense[scratch.face_begin[g]]].face);
     const FaceMesh* mesh = nullptr;
     if (face != nullptr && library != nullptr && face->mesh < library->meshes.size()) mesh = &library->get(face->mesh);
-    if (mesh == nullptr) face = nullptr;
-    step_face(world, scratch, settings, face, mesh, std::span<const std::uint32_t>(scratch.dense.data() + b, e - b),
-              particles);
-    b = e;
+    scratch.faces[g] = {mesh != nullptr ? face : nullptr, mesh};
+  }
+  auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
+    const std::uint32_t b = scratch.face_begin[g], e = scratch.face_begin[g + 1];
+    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g].first, scratch.faces[g].second,
+              std::span<const std::uint32_t>(scratch.dense.data() + b, e - b), particles);
+  };
+  // Faces never interact, and a face's result does not depend on which thread solves it or in
+  // which working set: with several faces, whole faces go to the threads (one hand-off per face
+  // instead of one per pass per substep); a single face is split into blocks inside the solver.
+  if (threads > 1 && groups > 1) {
+    pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
+  } else {
+    for (std::size_t g = 0; g < groups; ++g) solve(g, 0, pool);
   }
   if (auto* t = world.try_resource<FluidTimings>()) {
     t->sph_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

@@ -263,6 +263,38 @@ TEST(FluidFace, TwoThreadsHashTheSameAsOne) {
   EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
 }
 
+// With several faces the SPH stage hands whole faces to the threads (sph_step_system.cpp): the
+// hash must not depend on that either.
+TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
+  REQUIRE_HEAD();
+  auto make = [](unsigned threads) {
+    auto s = busy_scene(threads);
+    Face second = s->world.get<Face>(s->face);  // same mesh, standing beside the first
+    second.face_to_world[3] = glm::vec4(0.4f, 0.0f, 0.0f, 1.0f);
+    const Entity f = s->world.create();
+    s->world.add<Face>(f, std::move(second));
+    FluidEmitter tears = make_tear_emitter(f, FaceSide::left);
+    tears.manual_drive = 1.0f;
+    tears.rise_time = 0.05f;
+    tears.rate = 200.0f;  // crying hard: enough particles for drops to meet
+    s->add_emitter(tears);
+    return std::pair{std::move(s), f};
+  };
+  auto [a, second_a] = make(1);
+  auto [b, second_b] = make(2);
+  a->tick(240);
+  b->tick(240);
+  std::size_t on_first = 0, on_second = 0;
+  for (const Particle& p : a->world.storage<Particle>().values()) {
+    on_first += p.face == a->face ? 1 : 0;
+    on_second += p.face == second_a ? 1 : 0;
+  }
+  EXPECT_GT(on_first, 10u);
+  EXPECT_GT(on_second, 10u);
+  EXPECT_EQ(second_a, second_b);
+  EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+}
+
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {
   REQUIRE_HEAD();
   auto a = busy_scene(1);

@@ -3,7 +3,7 @@
 namespace xf::fluid {
 
 WorkerPool::WorkerPool(unsigned threads) {
-  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -16,17 +16,17 @@ WorkerPool::~WorkerPool() {
   for (auto& t : workers_) t.join();
 }
 
-void WorkerPool::drain() {
+void WorkerPool::drain(unsigned thread) {
   for (;;) {
     const std::size_t b = next_block_.fetch_add(1);
     if (b >= blocks_) return;
     const std::size_t begin = b * block_;
     const std::size_t end = begin + block_ < count_ ? begin + block_ : count_;
-    (*job_)(begin, end);
+    (*job_)(begin, end, thread);
   }
 }
 
-void WorkerPool::worker_loop() {
+void WorkerPool::worker_loop(unsigned thread) {
   std::uint64_t seen = 0;
   for (;;) {
     // Spin a little first: the SPH step issues its passes back to back.
@@ -41,18 +41,26 @@ void WorkerPool::worker_loop() {
     }
     seen = epoch_.load(std::memory_order_acquire);
     if (stop_.load()) return;
-    drain();
+    drain(thread);
     busy_.fetch_sub(1, std::memory_order_acq_rel);
   }
 }
 
 void WorkerPool::for_blocks(std::size_t count, std::size_t block,
                             const std::function<void(std::size_t, std::size_t)>& fn) {
+  run(count, block, [&fn](std::size_t b, std::size_t e, unsigned) { fn(b, e); });
+}
+
+void WorkerPool::for_items(std::size_t count, const std::function<void(std::size_t, unsigned)>& fn) {
+  run(count, 1, [&fn](std::size_t b, std::size_t, unsigned thread) { fn(b, thread); });
+}
+
+void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
   if (count == 0) return;
   if (block == 0) block = 1;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
+    job_ = &job;
     count_ = count;
     block_ = block;
     blocks_ = (count + block - 1) / block;
@@ -61,7 +69,7 @@ void WorkerPool::for_blocks(std::size_t count, std::size_t block,
     epoch_.fetch_add(1, std::memory_order_acq_rel);
   }
   wake_.notify_all();
-  drain();
+  drain(0);
   while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
 }
 

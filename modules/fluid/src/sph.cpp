@@ -310,6 +310,14 @@ void SphSolver::forces(std::size_t begin, std::size_t end, const SphForces& out)
   }
 }
 
+std::size_t SphSolver::scratch_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto* v : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &rho_, &inv_rho_, &p_, &p_over_rho_}) bytes += v->capacity() * sizeof(float);
+  bytes += (nb_offset_.capacity() + nb_count_.capacity()) * sizeof(std::uint32_t);
+  for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t) + b.r2.capacity() * sizeof(float);
+  return bytes + grid_.scratch_bytes();
+}
+
 void ParticleArrays::resize(std::size_t n) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &density, &pressure}) v->resize(n, 0.0f);
 }

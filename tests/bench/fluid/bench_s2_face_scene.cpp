@@ -6,7 +6,8 @@
 //
 // Counters: ms per tick, particles (alive at the end), us_per_face_tick, bytes_per_particle (the
 // Particle component + the ECS's dense entity entry and sparse slot + the entity registry's slot;
-// the SPH scratch is per face and reused, so it adds its size for one face divided by all particles).
+// the SPH working sets are one per thread, reused face after face, so they add their size divided
+// by all particles).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -103,9 +104,14 @@ void BM_S2_FaceScene(benchmark::State& state) {
   state.counters["particles_per_face"] = n / 8.0;
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
+  // The SPH working sets (one per thread, each sized for the largest face it solved): the
+  // arrays, the normals and the solver's own sorted copies and neighbour lists.
   const auto& scratch = scene->world.resource<FluidScratch>();
-  const double scratch_bytes = static_cast<double>(scratch.arrays.x.capacity()) * 11.0 * sizeof(float) +
-                               static_cast<double>(scratch.nx.capacity()) * 3.0 * sizeof(float);
+  double scratch_bytes = 0.0;
+  for (const FluidFaceScratch& s : scratch.per_thread)
+    scratch_bytes += static_cast<double>(s.arrays.x.capacity()) * 11.0 * sizeof(float) +
+                     static_cast<double>(s.nx.capacity()) * 3.0 * sizeof(float) +
+                     static_cast<double>(s.solver.scratch_bytes());
   const double per_particle = sizeof(Particle) + sizeof(Entity) + sizeof(std::uint32_t) /* sparse slot */ +
                               sizeof(std::uint32_t) + 1.0 /* registry: generation, alive bit */;
   state.counters["bytes_per_particle"] = per_particle + (n > 0 ? scratch_bytes / n : 0.0);

@@ -42,6 +42,10 @@ class NeighbourGrid {
                                std::array<IndexRange, max_ranges>& out) const;
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
+  [[nodiscard]] std::size_t scratch_bytes() const {
+    return (start_.capacity() + order_.capacity() + bucket_.capacity()) * sizeof(std::uint32_t) +
+           (cx_.capacity() + cy_.capacity() + cz_.capacity()) * sizeof(std::int32_t);
+  }
 
  private:
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const {

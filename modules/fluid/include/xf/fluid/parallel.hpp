@@ -29,10 +29,16 @@ class WorkerPool {
 
   // Calls fn(begin, end) over [0, count) in blocks of `block` items. Returns when all are done.
   void for_blocks(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
+  // Calls fn(item, thread) for every item of [0, count), thread in [0, threads()) the index of the
+  // thread running it (0 = the caller), so that each thread can work in scratch of its own. Which
+  // thread gets which item varies from run to run: fn's results must not depend on `thread`.
+  void for_items(std::size_t count, const std::function<void(std::size_t, unsigned)>& fn);
 
  private:
-  void worker_loop();
-  void drain();
+  using Job = std::function<void(std::size_t, std::size_t, unsigned)>;
+  void run(std::size_t count, std::size_t block, const Job& job);
+  void worker_loop(unsigned thread);
+  void drain(unsigned thread);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -41,7 +47,7 @@ class WorkerPool {
   std::atomic<std::size_t> next_block_{0};
   std::atomic<unsigned> busy_{0};
   std::atomic<bool> stop_{false};
-  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  const Job* job_ = nullptr;
   std::size_t count_ = 0, block_ = 1, blocks_ = 0;
 };
 

@@ -90,6 +90,8 @@ class SphSolver {
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
+  // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
+  [[nodiscard]] std::size_t scratch_bytes() const;
 
  private:
   static constexpr std::size_t block_size = 256;
