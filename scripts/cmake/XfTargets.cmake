@@ -84,6 +84,19 @@ function(xf_add_test name)
     add_test(NAME ${name} COMMAND ${name})
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  if(ARG_XVFB)
+    xf_gl_test_environment(${name})
+  endif()
+endfunction()
+
+# GL processes under the sanitizers: Mesa's driver is dlopen()ed and its few bytes of start-up
+# allocations are reported as leaks from an "<unknown module>" once it is unloaded, which no
+# suppression can match. For tests that open a GL context, leak detection is off; every other
+# AddressSanitizer and UBSan check stays on (and leaks are still checked in all other tests).
+function(xf_gl_test_environment test)
+  if(XF_SANITIZE)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endfunction()
 
 # xf_add_benchmark(name SOURCES ... DEPS ...) — Google Benchmark executable, built, not run by ctest.

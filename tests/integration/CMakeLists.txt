@@ -10,4 +10,5 @@ if(TARGET extreme_face_game)
             --screenshot ${CMAKE_CURRENT_BINARY_DIR}/game_window.png)
   set_tests_properties(xf_game_window_test PROPERTIES TIMEOUT 300 LABELS "render"
     PASS_REGULAR_EXPRESSION "\"state_hash\"")
+  xf_gl_test_environment(xf_game_window_test)
 endif()

@@ -6,6 +6,7 @@ add_test(NAME xf_package_install_test
     -DXF_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DXF_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
     -DXF_BUILD_TYPE=$<CONFIG>
+    -DXF_SANITIZE=${XF_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_package_test.cmake)
 set_tests_properties(xf_package_install_test PROPERTIES TIMEOUT 600 LABELS "package")
 
