@@ -7,13 +7,13 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 
 #include <components/emotion.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/render/context.hpp>
 #include <xf/render/error.hpp>
+#include <xf/render/frame_timer.hpp>
 #include <xf/render/image.hpp>
 #include <xf/render/imgui_layer.hpp>
 #include <xf/render/renderer.hpp>
@@ -111,19 +111,15 @@ int run_window(GameSession& s, const WindowOptions& options) {
     Controls controls;
     const xf::FaceMesh& mesh = s.world.resource<xf::FaceLibrary>().get(s.mesh);
 
-    auto last = std::chrono::steady_clock::now();
-    double fps = 0.0;
+    xf::render::FrameTimer timer;
     long frames = 0;
     while (!context.should_close()) {
       glfwPollEvents();
-      const auto now = std::chrono::steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - last).count();
-      last = now;
-      fps = fps == 0.0 ? 1.0 / std::max(dt, 1e-6) : 0.9 * fps + 0.1 / std::max(dt, 1e-6);
+      const double dt = timer.tick();
 
       ui.begin_frame();
       if (!ui.wants_keyboard()) keyboard(context.window(), s, controls);
-      panel(s, controls, fps);
+      panel(s, controls, timer.fps());
 
       // Frame the selected NPC with the chosen camera.
       const xf::Face& face = s.world.get<xf::Face>(s.npcs[controls.selected]);

@@ -8,7 +8,6 @@
 #include <imgui.h>
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -23,6 +22,7 @@
 #include <xf/assets/loader.hpp>
 #include <xf/facs/catalogue.hpp>
 #include <xf/facs/expression.hpp>
+#include <xf/render/frame_timer.hpp>
 #include <xf/render/imgui_layer.hpp>
 
 #include "command.hpp"
@@ -190,18 +190,15 @@ int run_view(const Args& args) {
     const xf::render::FaceFrame frame = renderer->face_frame(*loaded.face);
     xf::render::OrbitCamera orbit = xf::render::OrbitCamera::around(frame);
 
-    double last_x = 0.0, last_y = 0.0, fps = 0.0;
-    auto last = std::chrono::steady_clock::now();
+    double last_x = 0.0, last_y = 0.0;
+    xf::render::FrameTimer timer;
     long frames = 0;
     while (!context.should_close()) {
       glfwPollEvents();
-      const auto now = std::chrono::steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - last).count();
-      last = now;
-      fps = fps == 0.0 ? 1.0 / std::max(dt, 1e-6) : 0.9 * fps + 0.1 / std::max(dt, 1e-6);
+      const double dt = timer.tick();
 
       ui.begin_frame();
-      panel(world, npc, tuning, orbit, frame, fps);
+      panel(world, npc, tuning, orbit, frame, timer.fps());
       // Orbit camera from the mouse, unless the panel has it.
       double mx = 0.0, my = 0.0;
       glfwGetCursorPos(context.window(), &mx, &my);
