@@ -27,25 +27,33 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   cz_.resize(n);
 
   const float inv_cell = 1.0f / cell;
-  // Pass 1: bucket per particle, counted.
+  rank_.resize(n);
+  // Pass 1: cell and bucket per particle, counted (the cell kept in input order for now).
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t ix = cell_coord(x[i], inv_cell);
     const std::int32_t iy = cell_coord(y[i], inv_cell);
     const std::int32_t iz = cell_coord(z[i], inv_cell);
     const std::uint32_t b = (row(iy, iz) + static_cast<std::uint32_t>(ix)) & mask_;
     bucket_[i] = b;
+    cx_[i] = ix;
+    cy_[i] = iy;
+    cz_[i] = iz;
     ++start_[b + 1];
   }
   // Pass 2: prefix sum -> first slot of each bucket.
   for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
   // Pass 3: stable placement (input order inside a bucket).
-  std::vector<std::uint32_t> cursor(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[cursor[bucket_[i]]++] = static_cast<std::uint32_t>(i);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t i = order_[k];
-    cx_[k] = cell_coord(x[i], inv_cell);
-    cy_[k] = cell_coord(y[i], inv_cell);
-    cz_[k] = cell_coord(z[i], inv_cell);
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = cursor_[bucket_[i]]++;
+    order_[k] = static_cast<std::uint32_t>(i);
+    rank_[i] = k;
+  }
+  // Cells into sorted order (bucket_ is free again: reused as the staging copy).
+  for (auto* c : {&cx_, &cy_, &cz_}) {
+    std::vector<std::int32_t>& v = *c;
+    for (std::size_t k = 0; k < n; ++k) bucket_[k] = static_cast<std::uint32_t>(v[order_[k]]);
+    for (std::size_t k = 0; k < n; ++k) v[k] = static_cast<std::int32_t>(bucket_[k]);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "xf/fluid/sph.hpp"
 
+#include "simd_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -31,12 +33,22 @@ float stable_substep(const SphParams& p, float max_speed) {
   return dt;
 }
 
-SphSolver::SphSolver(const SphParams& params) { set_params(params); }
+SphSolver::SphSolver(const SphParams& params) {
+  set_params(params);
+  set_simd(SimdLevel::best);
+}
 
 void SphSolver::set_params(const SphParams& params) {
   params_ = params;
   kernels_ = Kernels::make(params.support_radius);
 }
+
+void SphSolver::set_simd(SimdLevel level) {
+  const detail::SimdKernels* best = detail::avx2_kernels();
+  simd_ = level == SimdLevel::best && best != nullptr ? best : &detail::baseline_kernels();
+}
+
+const char* SphSolver::simd_name() const { return simd_->name; }
 
 void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool* pool) {
   const std::size_t n = in.n;
@@ -46,9 +58,10 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
   grid_.build(in.x, in.y, in.z, n, kernels_.h);
-  for (auto* v : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &rho_, &inv_rho_, &p_, &p_over_rho_}) v->resize(n);
+  for (auto* v : {&x_, &y_, &z_, &rho_, &p_, &ax_, &ay_, &az_}) v->resize(n);
+  records_.resize(n);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight.
-  for (auto* v : {&x_, &y_, &z_}) v->resize(n + 8, 0.0f);
+  for (auto* v : {&x_, &y_, &z_}) v->resize(n + detail::lanes, 0.0f);
   nb_offset_.resize(n);
   nb_count_.resize(n);
   blocks_.resize((n + block_size - 1) / block_size);
@@ -59,169 +72,48 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
       x_[k] = in.x[i];
       y_[k] = in.y[i];
       z_[k] = in.z[i];
-      vx_[k] = in.vx[i];
-      vy_[k] = in.vy[i];
-      vz_[k] = in.vz[i];
+      detail::ForceRecord& rec = records_[k];
+      rec.x = in.x[i];
+      rec.y = in.y[i];
+      rec.z = in.z[i];
+      rec.vx = in.vx[i];
+      rec.vy = in.vy[i];
+      rec.vz = in.vz[i];
     }
   });
 
   // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
 
-  // --- 3+4. non-pressure forces and pressure, accelerations scattered back to caller order.
-  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e, out); });
+  // --- 3+4. non-pressure forces and pressure, in sorted order ...
+  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
+
+  // ... gathered back into the caller's order (contiguous writes per thread).
+  const std::uint32_t* rank = grid_.rank().data();
+  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const std::uint32_t k = rank[i];
+      out.ax[i] = ax_[k];
+      out.ay[i] = ay_[k];
+      out.az[i] = az_[k];
+      if (out.density != nullptr) out.density[i] = rho_[k];
+      if (out.pressure != nullptr) out.pressure[i] = p_[k];
+    }
+  });
 
   for (std::size_t k = 0; k < n; ++k) pairs_ += nb_count_[k];
 }
 
-// --- The two hot loops ---------------------------------------------------------------------------
-// Written as fixed 8-lane loops over small arrays so that GCC vectorises them (SSE2 on any x86-64,
-// AVX2 where the CPU has it, picked at load time by target_clones) without -ffast-math: every lane
-// accumulates its own sum in a fixed order and the lanes are added in a fixed order at the end, so
-// the result is the same bit pattern whichever instruction set runs it. The clones never use FMA
-// (-ffp-contract=off), and sqrt and division are correctly rounded in every one of them.
-namespace {
-
-constexpr std::size_t lanes = 8;
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define XF_FLUID_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define XF_FLUID_CLONES
-#endif
-
-// Eight floats / ints as one value (GCC/Clang vector extension: lowered to AVX2, SSE2 pairs or
-// scalar code, with the same per-lane IEEE results in every case).
-typedef float f8 __attribute__((vector_size(32)));
-typedef std::int32_t i8 __attribute__((vector_size(32)));
-
-[[gnu::always_inline]] inline f8 load8(const float* p) {
-  f8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void store8(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
-[[gnu::always_inline]] inline f8 splat(float v) { return f8{v, v, v, v, v, v, v, v}; }
-[[gnu::always_inline]] inline float lane_sum(f8 a) { return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])); }
-[[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
-
-// Tests the candidates of ranges[0, range_count) against (xi, yi, zi) eight at a time and appends
-// those within h, except `self`, to list, with their squared distances to r2 (both compact, in
-// candidate order). Returns how many it appended. Reads up to 7 coordinates past a range's end (the
-// coordinate arrays have room); lanes past the range are not used. One call per particle, not per
-// range: on a face most ranges hold a handful of particles and a call through the clone's
-// dispatcher per range would cost more than the distances.
-XF_FLUID_CLONES
-std::uint32_t candidate_neighbours(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
-                                   std::size_t range_count, float xi, float yi, float zi, float h2,
-                                   std::uint32_t self, float* r2, std::uint32_t* list) {
-  const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
-  std::uint32_t count = 0;
-  for (std::size_t r = 0; r < range_count; ++r) {
-    const std::uint32_t b = ranges[r].begin, n = ranges[r].end - ranges[r].begin;
-    for (std::uint32_t t = 0; t < n; t += lanes) {
-      const f8 dx = px - load8(xs + b + t), dy = py - load8(ys + b + t), dz = pz - load8(zs + b + t);
-      const f8 d2 = dx * dx + dy * dy + dz * dz;
-      // Branch-free compaction: every lane is written at `count`, which advances only for a hit, so
-      // the unpredictable "is this one a neighbour" never becomes a branch (the buffers have room
-      // for the overshoot).
-      const i8 in = d2 < lim;  // −1 where within h
-      float d2s[lanes];
-      std::int32_t hit[lanes];
-      store8(d2s, d2);
-      std::memcpy(hit, &in, sizeof hit);
-      const std::uint32_t valid = n - t < lanes ? n - t : lanes;  // lanes past the range belong to other cells
-      for (std::uint32_t l = 0; l < valid; ++l) {
-        const std::uint32_t j = b + t + l;
-        list[count] = j;
-        r2[count] = d2s[l];
-        count += static_cast<std::uint32_t>(hit[l] & 1) & static_cast<std::uint32_t>(j != self);
-      }
-    }
-  }
-  return count;
-}
-
-// Σ max(h² − r², 0)³ over n (a multiple of 8, padded with r² = h²) squared distances.
-XF_FLUID_CLONES
-float poly6_sum(const float* r2, std::size_t n, float h2) {
-  f8 acc = splat(0.0f);
-  const f8 lim = splat(h2), zero = splat(0.0f);
-  for (std::size_t t = 0; t < n; t += lanes) {
-    f8 d = lim - load8(r2 + t);
-    d = select(d > zero, d, zero);
-    acc += d * d * d;
-  }
-  return lane_sum(acc);
-}
-
-struct ForceInputs {
-  const float *x, *y, *z, *vx, *vy, *vz, *inv_rho, *p_over_rho, *rho;
-  float h, h2, coh_tail;
-  bool cohesion;
-};
-struct ForceSums {
-  float p[3], v[3], c[3];
-};
-
-[[gnu::always_inline]] inline f8 gather8(const float* base, const std::uint32_t* idx) {
-  return f8{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]],
-            base[idx[4]], base[idx[5]], base[idx[6]], base[idx[7]]};
-}
-
-// Sums over one particle's neighbour list (padded to a multiple of 8 with the particle itself,
-// which contributes exactly zero: r = 0 gives 1/r := 0 and v_j − v_i = 0).
-XF_FLUID_CLONES
-ForceSums neighbour_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n) {
-  const f8 xi = splat(in.x[i]), yi = splat(in.y[i]), zi = splat(in.z[i]);
-  const f8 vxi = splat(in.vx[i]), vyi = splat(in.vy[i]), vzi = splat(in.vz[i]);
-  const f8 pi_ = splat(in.p_over_rho[i] * in.rho[i]), rhoi = splat(in.rho[i]);
-  const f8 h = splat(in.h), zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f), tail = splat(in.coh_tail);
-  f8 pax = zero, pay = zero, paz = zero, vax = zero, vay = zero, vaz = zero, cax = zero, cay = zero, caz = zero;
-  for (std::size_t t = 0; t < n; t += lanes) {
-    const std::uint32_t* j = list + t;
-    const f8 dx = xi - gather8(in.x, j), dy = yi - gather8(in.y, j), dz = zi - gather8(in.z, j);
-    const f8 r2 = dx * dx + dy * dy + dz * dz;
-    f8 r;
-    for (std::size_t l = 0; l < lanes; ++l) r[l] = std::sqrt(r2[l]);
-    const i8 positive = r > zero;
-    const f8 inv_r = select(positive, one / select(positive, r, one), zero);
-    const f8 hr = h - r;
-    const f8 inv_rho_j = gather8(in.inv_rho, j);
-    // pressure  (p_i/ρ_j + p_j/ρ_j)(h − r)²/r · (x_i − x_j)
-    const f8 sp = (pi_ * inv_rho_j + gather8(in.p_over_rho, j)) * hr * hr * inv_r;
-    pax += sp * dx;
-    pay += sp * dy;
-    paz += sp * dz;
-    // viscosity (v_j − v_i)/ρ_j (h − r)
-    const f8 sv = inv_rho_j * hr;
-    vax += sv * (gather8(in.vx, j) - vxi);
-    vay += sv * (gather8(in.vy, j) - vyi);
-    vaz += sv * (gather8(in.vz, j) - vzi);
-    if (in.cohesion) {
-      // Akinci 2013 cohesion: K_ij C(r) r̂ without constants, K_ij ∝ 1/(ρ_i + ρ_j)
-      const f8 hr3 = hr * hr * hr, r3 = r2 * r;
-      const f8 c = select(two * r > h, hr3 * r3, two * hr3 * r3 - tail);
-      const f8 sc = c * inv_r / (rhoi + gather8(in.rho, j));
-      cax += sc * dx;
-      cay += sc * dy;
-      caz += sc * dz;
-    }
-  }
-  return ForceSums{{lane_sum(pax), lane_sum(pay), lane_sum(paz)},
-                   {lane_sum(vax), lane_sum(vay), lane_sum(vaz)},
-                   {lane_sum(cax), lane_sum(cay), lane_sum(caz)}};
-}
-
-}  // namespace
-
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
+  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const float h2 = kernels_.h2;
   const float mass_poly6 = params_.particle_mass * kernels_.poly6;
   const float k_stiff = params_.stiffness, rho0 = params_.rest_density;
   const bool clamp = params_.clamp_negative_pressure;
+  // The block's fill level is kept in a local and stored once at the end: neighbouring blocks'
+  // bookkeeping shares cache lines, and two threads updating it per particle would fight over them.
   NeighbourBlock& blk = blocks_[begin / block_size];
-  blk.used = 0;
+  std::size_t used = 0;
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
@@ -235,55 +127,47 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       cached = cell;
       candidates = 0;
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
-      if (blk.r2.size() < candidates + 2 * lanes) {
-        blk.r2.resize(candidates + 2 * lanes);
-      }
     }
-    // List capacity: every candidate plus the padding to a multiple of 8.
-    if (blk.used + candidates + lanes > blk.data.size())
-      blk.data.resize(std::max(blk.data.size() * 2, blk.used + candidates + lanes));
+    // List capacity: every candidate plus one group of overshoot, then the padding.
+    if (used + candidates + 2 * lanes > blk.data.size())
+      blk.data.resize(std::max(blk.data.size() * 2, used + candidates + 2 * lanes));
 
-    // The neighbour list (r < h, self excluded) in candidate order, range by range, with the
-    // squared distances beside it for the density sum.
-    const float xi = x_[k], yi = y_[k], zi = z_[k];
+    // The neighbour list (r < h, the particle itself included) in candidate order, and the
+    // density sum of the same test.
+    std::uint32_t* list = blk.data.data() + used;
+    const detail::ScanResult found =
+        simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k], h2, list);
+    // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
     const auto self = static_cast<std::uint32_t>(k);
-    std::uint32_t* list = blk.data.data() + blk.used;
-    const std::uint32_t count = candidate_neighbours(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, xi,
-                                                     yi, zi, h2, self, blk.r2.data(), list);
-    // Padding to a multiple of 8: the particle itself in the list (contributes exactly 0 to the
-    // forces) and r² = h² in the distances (W = 0).
-    const std::uint32_t padded = (count + 7u) / 8u * 8u;
-    for (std::uint32_t q = count; q < padded; ++q) {
-      list[q] = self;
-      blk.r2[q] = h2;
-    }
-    // Density: ρ_i = m (W_poly6(0) + Σ_j W_poly6(r_ij)), the particle's own term first.
-    const float rho = mass_poly6 * (h2 * h2 * h2 + poly6_sum(blk.r2.data(), padded, h2));
-    nb_offset_[k] = static_cast<std::uint32_t>(blk.used);
-    nb_count_[k] = count;
-    blk.used += padded;
+    const std::uint32_t padded = (found.count + lanes - 1) / lanes * lanes;
+    for (std::uint32_t q = found.count; q < padded; ++q) list[q] = self;
+    nb_offset_[k] = static_cast<std::uint32_t>(used);
+    nb_count_[k] = found.count - 1;  // neighbours other than itself
+    used += padded;
 
+    // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
+    const float rho = mass_poly6 * found.poly6_sum;
     float p = k_stiff * (rho - rho0);
     if (clamp) p = std::max(p, 0.0f);
     rho_[k] = rho;
-    inv_rho_[k] = 1.0f / rho;
     p_[k] = p;
-    p_over_rho_[k] = p / rho;
+    records_[k].inv_rho = 1.0f / rho;
+    records_[k].p_over_rho = p / rho;
   }
+  blk.used = used;
 }
 
-void SphSolver::forces(std::size_t begin, std::size_t end, const SphForces& out) {
+void SphSolver::forces(std::size_t begin, std::size_t end) {
+  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const float m = params_.particle_mass;
   const float a_max = params_.max_acceleration;
-  const ForceInputs in{x_.data(),       y_.data(),          z_.data(),    vx_.data(),
-                       vy_.data(),      vz_.data(),         inv_rho_.data(), p_over_rho_.data(),
-                       rho_.data(),     kernels_.h,         kernels_.h2,  kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
-                       params_.cohesion != 0.0f};
+  const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
+                               kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
-  const std::uint32_t* order = grid_.order().data();
   for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t padded = (nb_count_[k] + 7u) / 8u * 8u;
-    const ForceSums s = neighbour_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
+    const std::uint32_t padded = (nb_count_[k] + 1 + lanes - 1) / lanes * lanes;
+    const detail::ForceSums s =
+        simd_->force_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
     const float rhoi = rho_[k];
     // a_i = f_i / ρ_i with the kernel constants folded back in:
     //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
@@ -301,20 +185,18 @@ void SphSolver::forces(std::size_t begin, std::size_t end, const SphForces& out)
         for (float& v : a) v *= scale;
       }
     }
-    const std::uint32_t i = order[k];
-    out.ax[i] = a[0] + params_.gravity[0];
-    out.ay[i] = a[1] + params_.gravity[1];
-    out.az[i] = a[2] + params_.gravity[2];
-    if (out.density != nullptr) out.density[i] = rhoi;
-    if (out.pressure != nullptr) out.pressure[i] = p_[k];
+    ax_[k] = a[0] + params_.gravity[0];
+    ay_[k] = a[1] + params_.gravity[1];
+    az_[k] = a[2] + params_.gravity[2];
   }
 }
 
 std::size_t SphSolver::scratch_bytes() const {
   std::size_t bytes = 0;
-  for (const auto* v : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &rho_, &inv_rho_, &p_, &p_over_rho_}) bytes += v->capacity() * sizeof(float);
+  for (const auto* v : {&x_, &y_, &z_, &rho_, &p_, &ax_, &ay_, &az_}) bytes += v->capacity() * sizeof(float);
+  bytes += records_.capacity() * sizeof(detail::ForceRecord);
   bytes += (nb_offset_.capacity() + nb_count_.capacity()) * sizeof(std::uint32_t);
-  for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t) + b.r2.capacity() * sizeof(float);
+  for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t);
   return bytes + grid_.scratch_bytes();
 }
 

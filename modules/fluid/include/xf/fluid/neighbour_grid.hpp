@@ -34,6 +34,10 @@ class NeighbourGrid {
   [[nodiscard]] std::size_t size() const { return order_.size(); }
   // order()[k] = input index of the particle in sorted slot k.
   [[nodiscard]] const std::vector<std::uint32_t>& order() const { return order_; }
+  // rank()[i] = sorted slot of input particle i (the inverse of order()): results are gathered back
+  // into the caller's order through it, so each thread writes a contiguous stretch of the output
+  // (scattering through order() would have two threads writing the same cache lines).
+  [[nodiscard]] const std::vector<std::uint32_t>& rank() const { return rank_; }
   // Integer cell coordinates of sorted slot k.
   [[nodiscard]] std::array<std::int32_t, 3> cell_of(std::size_t k) const { return {cx_[k], cy_[k], cz_[k]}; }
 
@@ -43,7 +47,8 @@ class NeighbourGrid {
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return (start_.capacity() + order_.capacity() + bucket_.capacity()) * sizeof(std::uint32_t) +
+    return (start_.capacity() + order_.capacity() + rank_.capacity() + bucket_.capacity() + cursor_.capacity()) *
+               sizeof(std::uint32_t) +
            (cx_.capacity() + cy_.capacity() + cz_.capacity()) * sizeof(std::int32_t);
   }
 
@@ -57,9 +62,10 @@ class NeighbourGrid {
 
   std::uint32_t mask_ = 0;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
-  std::vector<std::uint32_t> order_;
+  std::vector<std::uint32_t> order_, rank_;
   std::vector<std::int32_t> cx_, cy_, cz_;
   std::vector<std::uint32_t> bucket_;  // scratch: bucket per input particle
+  std::vector<std::uint32_t> cursor_;  // scratch: next free slot per bucket
 };
 
 }  // namespace xf::fluid

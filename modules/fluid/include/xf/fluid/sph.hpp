@@ -77,9 +77,26 @@ struct SphForces {
   float* pressure = nullptr;
 };
 
+namespace detail {
+struct SimdKernels;
+// What the force sums read of a neighbour, one 32-byte record per particle in sorted order: a group
+// of eight neighbours is eight aligned loads and an 8×8 transpose instead of 64 scalar gathers from
+// eight arrays.
+struct alignas(32) ForceRecord {
+  float x, y, z, p_over_rho;
+  float vx, vy, vz, inv_rho;
+};
+}  // namespace detail
+
+// Which compiled copy of the hot loops runs (both give the same bits; `best` is AVX2 where the CPU
+// has it). For tests and for measuring; games keep the default.
+enum class SimdLevel { baseline, best };
+
 class SphSolver {
  public:
   explicit SphSolver(const SphParams& params = {});
+  void set_simd(SimdLevel level);
+  [[nodiscard]] const char* simd_name() const;
   void set_params(const SphParams& params);
   [[nodiscard]] const SphParams& params() const { return params_; }
   [[nodiscard]] const Kernels& kernels() const { return kernels_; }
@@ -98,16 +115,18 @@ class SphSolver {
   struct NeighbourBlock {
     std::vector<std::uint32_t> data;  // capacity; `used` entries are valid
     std::size_t used = 0;
-    std::vector<float> r2;            // scratch: squared distances of one particle's candidates
   };
   void neighbours_and_density(std::size_t begin, std::size_t end);
-  void forces(std::size_t begin, std::size_t end, const SphForces& out);
+  void forces(std::size_t begin, std::size_t end);
 
+  const detail::SimdKernels* simd_ = nullptr;
   SphParams params_;
   Kernels kernels_;
   NeighbourGrid grid_;
   // Sorted-order scratch (structure of arrays).
-  std::vector<float> x_, y_, z_, vx_, vy_, vz_, rho_, inv_rho_, p_, p_over_rho_;
+  std::vector<float> x_, y_, z_, rho_, p_;
+  std::vector<detail::ForceRecord> records_;  // what the force sums read of each neighbour
+  std::vector<float> ax_, ay_, az_;  // accelerations in sorted order, gathered back at the end
   std::vector<std::uint32_t> nb_offset_, nb_count_;
   std::vector<NeighbourBlock> blocks_;
   std::uint64_t pairs_ = 0;

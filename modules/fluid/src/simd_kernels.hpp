@@ -1,0 +1,69 @@
+#pragma once
+// The SPH step's two hot loops, compiled twice from one source (simd_kernels.inl): once for the
+// x86-64 baseline (SSE2) and once with AVX2 enabled, the faster one picked at run time from what
+// the CPU has. Both are written on 8-lane GCC vector types with the same per-lane operations in the
+// same order, no FMA (-ffp-contract=off) and correctly rounded sqrt and division, and their lanes
+// are summed in one fixed order, so the two give the same bits (Sph.SimdLevelsAreBitIdentical checks
+// it): a saved game replays identically on a machine with or without AVX2.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "xf/fluid/neighbour_grid.hpp"
+#include "xf/fluid/sph.hpp"
+
+namespace xf::fluid::detail {
+
+inline constexpr std::size_t lanes = 8;
+
+// compact_offsets[m] lists the set bits of the 8-bit mask m in ascending order (then zeros), so a
+// group's hits are written with one vector store: base + compact_offsets[m]. popcount8[m] = bits.
+inline constexpr auto compact_offsets = [] {
+  std::array<std::array<std::int32_t, lanes>, 256> t{};
+  for (std::size_t m = 0; m < 256; ++m) {
+    std::size_t k = 0;
+    for (std::int32_t l = 0; l < 8; ++l)
+      if ((m >> l) & 1u) t[m][k++] = l;
+  }
+  return t;
+}();
+inline constexpr auto popcount8 = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (std::size_t m = 0; m < 256; ++m)
+    for (std::size_t l = 0; l < 8; ++l) t[m] = static_cast<std::uint8_t>(t[m] + ((m >> l) & 1u));
+  return t;
+}();
+
+struct ScanResult {
+  std::uint32_t count = 0;  // neighbours written (the particle itself included)
+  float poly6_sum = 0.0f;   // Σ (h² − r²)³ over them (the particle's own h⁶ included)
+};
+
+struct ForceInputs {
+  const ForceRecord* records;
+  const float* rho;       // ρ and p in sorted order
+  const float* pressure;
+  float h, coh_tail;
+  bool cohesion;
+};
+struct ForceSums {
+  float p[3], v[3], c[3];
+};
+
+struct SimdKernels {
+  const char* name;
+  // Every candidate of ranges[0, range_count) within h of (xi, yi, zi) — the particle itself
+  // included — is appended to `list` in candidate order. list needs room for every candidate plus
+  // 8; the coordinate arrays must be readable 8 floats past any range's end.
+  ScanResult (*scan)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                     std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* list);
+  // Pressure, viscosity and cohesion sums of particle i over list[0, n), n a multiple of 8 (padded
+  // with i itself, which contributes exactly zero).
+  ForceSums (*force_sums)(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n);
+};
+
+const SimdKernels& baseline_kernels();
+// Null where AVX2 was not compiled in (not x86-64, or a sanitizer build) or the CPU lacks it.
+const SimdKernels* avx2_kernels();
+
+}  // namespace xf::fluid::detail
