@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "xf/fluid/sph.hpp"
 #include "xf/math/hash.hpp"
@@ -66,6 +67,29 @@ TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Extents, GridTest, ::testing::Values(0.1f, 0.4f, 5.0f));
+
+// Neighbours exactly at the edge of the sphere and of the cells are found: a lattice whose points
+// sit on the cell boundaries with spacings that put neighbours at exactly h and just inside, also
+// far from the origin where float rounding of the cell coordinate is coarsest.
+TEST(Grid, FindsNeighboursOnCellBoundaries) {
+  const SphParams params = test_params();
+  const float h = params.support_radius;
+  for (const float offset : {0.0f, -3.0f, 250.0f}) {
+    for (const float spacing : {h / 2.0f, h / 3.0f, 0.999f * h, h}) {
+      ParticleArrays p;
+      for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 9; ++j)
+          for (int k = 0; k < 9; ++k)
+            p.push(offset + static_cast<float>(i) * spacing, offset + static_cast<float>(j) * spacing,
+                   offset + static_cast<float>(k) * spacing);
+      SphSolver solver(params);
+      solver.compute(p.particles(), p.forces());
+      std::uint64_t pairs = 0;
+      brute_density(p, params, pairs);
+      EXPECT_EQ(solver.last_pair_count(), pairs) << "offset " << offset << " spacing " << spacing;
+    }
+  }
+}
 
 TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
   ParticleArrays p = random_cloud(3000, 0.3f, 11);
@@ -200,6 +224,34 @@ std::uint64_t hash_arrays(const ParticleArrays& p) {
   for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.density})
     h.bytes(v->data(), v->size() * sizeof(float));
   return h.finish();
+}
+
+// The baseline and AVX2 copies of the hot loops give the same bits, so a replay does not depend on
+// the CPU it runs on.
+TEST(Sph, SimdLevelsAreBitIdentical) {
+  auto run = [](SimdLevel level, std::string& name) {
+    SphParams params = test_params();
+    params.gravity = {0.0f, -9.81f, 0.0f};
+    params.cohesion = 1.0f;
+    ParticleArrays p;
+    add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+    const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+    SphSolver solver(params);
+    solver.set_simd(level);
+    name = solver.simd_name();
+    for (int s = 0; s < 40; ++s) {
+      solver.compute(p.particles(), p.forces());
+      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(),
+                       p.z.data(), p.vx.data(), p.vy.data(), p.vz.data());
+    }
+    return hash_arrays(p);
+  };
+  std::string baseline_name, best_name;
+  const std::uint64_t baseline = run(SimdLevel::baseline, baseline_name);
+  const std::uint64_t best = run(SimdLevel::best, best_name);
+  EXPECT_EQ(baseline_name, "baseline");
+  if (best_name == baseline_name) GTEST_SKIP() << "this CPU has no AVX2: only the baseline copy runs";
+  EXPECT_EQ(baseline, best) << baseline_name << " vs " << best_name;
 }
 
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {

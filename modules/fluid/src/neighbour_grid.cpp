@@ -3,44 +3,54 @@
 #include <algorithm>
 #include <cmath>
 
+#include "xf/fluid/parallel.hpp"
+
 namespace xf::fluid {
 
 namespace {
 // Cell coordinate, clamped so that far-away particles (a drop that fell a long way) cannot overflow
 // the integer arithmetic; clamped particles share an edge cell and still pass the distance test.
+constexpr float coord_limit = 1.0e8f;
+
+// Whether any two of the ranges overlap. Bitwise, not short-circuit: the answer is almost always
+// "no", and a branch on each pair costs more than the comparisons themselves.
+bool any_overlap(const IndexRange* r, std::size_t n) {
+  unsigned overlap = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      overlap |= static_cast<unsigned>(r[i].begin < r[j].end) & static_cast<unsigned>(r[j].begin < r[i].end);
+  return overlap != 0;
+}
 std::int32_t cell_coord(float v, float inv_cell) {
   const float c = std::floor(v * inv_cell);
-  constexpr float limit = 1.0e8f;
-  return static_cast<std::int32_t>(std::clamp(c, -limit, limit));
+  return static_cast<std::int32_t>(std::clamp(c, -coord_limit, coord_limit));
 }
 }  // namespace
 
-void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell) {
+void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell,
+                          WorkerPool* pool) {
   std::size_t buckets = 64;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 1, 0);
-  bucket_.resize(n);
-  order_.resize(n);
-  cx_.resize(n);
-  cy_.resize(n);
-  cz_.resize(n);
+  for (auto* v : {&bucket_, &order_, &rank_}) v->resize(n);
+  for (auto* v : {&cx_, &cy_, &cz_, &in_cx_, &in_cy_, &in_cz_}) v->resize(n);
 
   const float inv_cell = 1.0f / cell;
-  rank_.resize(n);
-  // Pass 1: cell and bucket per particle, counted (the cell kept in input order for now).
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t ix = cell_coord(x[i], inv_cell);
-    const std::int32_t iy = cell_coord(y[i], inv_cell);
-    const std::int32_t iz = cell_coord(z[i], inv_cell);
-    const std::uint32_t b = (row(iy, iz) + static_cast<std::uint32_t>(ix)) & mask_;
-    bucket_[i] = b;
-    cx_[i] = ix;
-    cy_[i] = iy;
-    cz_[i] = iz;
-    ++start_[b + 1];
-  }
-  // Pass 2: prefix sum -> first slot of each bucket.
+  // Pass 1: cell and bucket of every particle (independent per particle).
+  for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const std::int32_t ix = cell_coord(x[i], inv_cell);
+      const std::int32_t iy = cell_coord(y[i], inv_cell);
+      const std::int32_t iz = cell_coord(z[i], inv_cell);
+      bucket_[i] = (row(iy, iz) + static_cast<std::uint32_t>(ix)) & mask_;
+      in_cx_[i] = ix;
+      in_cy_[i] = iy;
+      in_cz_[i] = iz;
+    }
+  });
+  // Pass 2: counts, prefix sum -> first slot of each bucket.
+  for (std::size_t i = 0; i < n; ++i) ++start_[bucket_[i] + 1];
   for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
   // Pass 3: stable placement (input order inside a bucket).
   cursor_.assign(start_.begin(), start_.end() - 1);
@@ -49,43 +59,44 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
-  // Cells into sorted order (bucket_ is free again: reused as the staging copy).
-  for (auto* c : {&cx_, &cy_, &cz_}) {
-    std::vector<std::int32_t>& v = *c;
-    for (std::size_t k = 0; k < n; ++k) bucket_[k] = static_cast<std::uint32_t>(v[order_[k]]);
-    for (std::size_t k = 0; k < n; ++k) v[k] = static_cast<std::int32_t>(bucket_[k]);
+  // Pass 4: cells into sorted order.
+  for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = order_[k];
+      cx_[k] = in_cx_[i];
+      cy_[k] = in_cy_[i];
+      cz_[k] = in_cz_[i];
+    }
+  });
+}
+
+void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
+                               std::size_t& n) const {
+  // Buckets [first, first + count) mod B: one range, or two where the window wraps around.
+  const std::uint32_t buckets = mask_ + 1;
+  auto add = [&](std::uint32_t b0, std::uint32_t b1) {
+    const std::uint32_t b = start_[b0], e = start_[b1];
+    if (b != e) out[n++] = IndexRange{b, e};
+  };
+  if (first + count <= buckets) {
+    add(first, first + count);
+  } else {
+    add(first, buckets);
+    add(0, (first + count) & mask_);
   }
 }
 
 std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
                                             std::array<IndexRange, max_ranges>& out) const {
-  const std::uint32_t buckets = mask_ + 1;
   std::size_t count = 0;
-  auto add = [&](std::uint32_t first_bucket, std::uint32_t end_bucket) {  // [first, end) buckets, no wrap
-    const std::uint32_t b = start_[first_bucket], e = start_[end_bucket];
-    if (b != e) out[count++] = IndexRange{b, e};
-  };
-  // The nine rows' three-bucket windows, in row order (a window that wraps around the end of the
-  // table is two ranges). Empty ones are dropped at once: on a face most are empty.
+  // The nine rows' three-bucket windows, in row order. Empty ones are dropped at once: on a face
+  // most are empty.
   for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy) {
-      const std::uint32_t f = (row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_;
-      if (f + 3u <= buckets) {
-        add(f, f + 3u);
-      } else {
-        add(f, buckets);
-        add(0, (f + 3u) & mask_);
-      }
-    }
+    for (std::int32_t dy = -1; dy <= 1; ++dy)
+      add_window((row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_, 3u, out, count);
   // A candidate would be visited twice only where two rows hash onto a shared, non-empty bucket,
   // i.e. where two of these slot ranges overlap. The common case: none do.
-  // Bitwise, not short-circuit: the answer is almost always "no", and branches on each pair cost
-  // more than the comparisons themselves.
-  unsigned overlap = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    for (std::size_t j = i + 1; j < count; ++j)
-      overlap |= static_cast<unsigned>(out[i].begin < out[j].end) & static_cast<unsigned>(out[j].begin < out[i].end);
-  if (overlap == 0) return count;
+  if (!any_overlap(out.data(), count)) return count;
   // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
   // sort: at most 18 entries.
   for (std::size_t i = 1; i < count; ++i) {

@@ -2,7 +2,18 @@
 
 namespace xf::fluid {
 
-WorkerPool::WorkerPool(unsigned threads) {
+namespace {
+// A few cycles of "still waiting" that leave the core's resources to the other hardware thread.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+}  // namespace
+
+WorkerPool::WorkerPool(unsigned threads) : shares_(threads > 1 ? threads : 1) {
   for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
@@ -17,12 +28,16 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::drain(unsigned thread) {
-  for (;;) {
-    const std::size_t b = next_block_.fetch_add(1);
-    if (b >= blocks_) return;
-    const std::size_t begin = b * block_;
-    const std::size_t end = begin + block_ < count_ ? begin + block_ : count_;
-    (*job_)(begin, end, thread);
+  const std::size_t shares = shares_.size();
+  for (std::size_t s = 0; s < shares; ++s) {
+    Share& share = shares_[(thread + s) % shares];
+    for (;;) {
+      const std::size_t b = share.next.fetch_add(1, std::memory_order_relaxed);
+      if (b >= share.end) break;
+      const std::size_t begin = b * block_;
+      const std::size_t end = begin + block_ < count_ ? begin + block_ : count_;
+      (*job_)(begin, end, thread);
+    }
   }
 }
 
@@ -33,7 +48,10 @@ void WorkerPool::worker_loop(unsigned thread) {
     int spins = 0;
     while (epoch_.load(std::memory_order_acquire) == seen && spins < 20000) {
       ++spins;
-      std::this_thread::yield();
+      if (spins < 4096)
+        cpu_relax();
+      else
+        std::this_thread::yield();
     }
     if (epoch_.load(std::memory_order_acquire) == seen) {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -64,13 +82,24 @@ void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
     count_ = count;
     block_ = block;
     blocks_ = (count + block - 1) / block;
-    next_block_.store(0);
+    const std::size_t shares = shares_.size();
+    for (std::size_t t = 0; t < shares; ++t) {
+      shares_[t].next.store(blocks_ * t / shares, std::memory_order_relaxed);
+      shares_[t].end = blocks_ * (t + 1) / shares;
+    }
     busy_.store(static_cast<unsigned>(workers_.size()));
     epoch_.fetch_add(1, std::memory_order_acq_rel);
   }
   wake_.notify_all();
   drain(0);
-  while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+  // The other threads finish their last block within microseconds: spin (with the CPU's pause
+  // hint) before giving the core away, a system call per check costs more than the wait.
+  for (int spins = 0; busy_.load(std::memory_order_acquire) != 0; ++spins) {
+    if (spins < 4096)
+      cpu_relax();
+    else
+      std::this_thread::yield();
+  }
 }
 
 }  // namespace xf::fluid

@@ -52,12 +52,12 @@ const char* SphSolver::simd_name() const { return simd_->name; }
 
 void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool* pool) {
   const std::size_t n = in.n;
-  pairs_ = 0;
+  pairs_ = candidates_ = 0;
   if (n == 0) return;
 
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
-  grid_.build(in.x, in.y, in.z, n, kernels_.h);
+  grid_.build(in.x, in.y, in.z, n, kernels_.h, pool);
   for (auto* v : {&x_, &y_, &z_, &rho_, &p_, &ax_, &ay_, &az_}) v->resize(n);
   records_.resize(n);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight.
@@ -101,7 +101,11 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
     }
   });
 
-  for (std::size_t k = 0; k < n; ++k) pairs_ += nb_count_[k];
+  candidates_ = 0;
+  for (const NeighbourBlock& blk : blocks_) {
+    pairs_ += blk.pairs;
+    candidates_ += blk.candidates;
+  }
 }
 
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
@@ -114,6 +118,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   // bookkeeping shares cache lines, and two threads updating it per particle would fight over them.
   NeighbourBlock& blk = blocks_[begin / block_size];
   std::size_t used = 0;
+  std::uint64_t pairs = 0, examined = 0;
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
@@ -128,6 +133,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       candidates = 0;
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
     }
+    examined += candidates;
     // List capacity: every candidate plus one group of overshoot, then the padding.
     if (used + candidates + 2 * lanes > blk.data.size())
       blk.data.resize(std::max(blk.data.size() * 2, used + candidates + 2 * lanes));
@@ -143,6 +149,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     for (std::uint32_t q = found.count; q < padded; ++q) list[q] = self;
     nb_offset_[k] = static_cast<std::uint32_t>(used);
     nb_count_[k] = found.count - 1;  // neighbours other than itself
+    pairs += found.count - 1;
     used += padded;
 
     // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
@@ -155,6 +162,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     records_[k].p_over_rho = p / rho;
   }
   blk.used = used;
+  blk.pairs = pairs;
+  blk.candidates = examined;
 }
 
 void SphSolver::forces(std::size_t begin, std::size_t end) {

@@ -2,10 +2,10 @@
 // One iteration = one SPH step of every particle: neighbour grid (counting sort), density and
 // pressure, viscosity and pressure forces, symplectic-Euler integration. The scene is warmed up for
 // 0.15 s of simulated time first so the column is already collapsing (neighbour counts of a real
-// flow, not of a perfect lattice), and keeps evolving while it is timed.
+// flow, not of a perfect lattice), and keeps evolving while it is timed (600 steps, 0.18 s more).
 //
 // Counters: ns_per_particle_step (the metric), ns_per_pair (per ordered neighbour pair
-// i != j), neighbours (mean per particle).
+// i != j), neighbours (mean per particle), candidates (mean distance tests per particle).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -46,22 +46,26 @@ void BM_S1_DamBreak(benchmark::State& state) {
   auto scene = std::make_unique<DamBreak>();
   const int warmup = static_cast<int>(0.15f / scene->dt);
   for (int i = 0; i < warmup; ++i) scene->step(&pool);
-  std::uint64_t pairs = 0;
+  std::uint64_t pairs = 0, candidates = 0;
   for (auto _ : state) {
     scene->step(&pool);
     pairs += scene->solver.last_pair_count();
+    candidates += scene->solver.last_candidate_count();
   }
   const double n = static_cast<double>(scene->p.size());
   const double iters = static_cast<double>(state.iterations());
   state.counters["particles"] = n;
   state.counters["neighbours"] = static_cast<double>(pairs) / (iters * n);
+  state.counters["candidates"] = static_cast<double>(candidates) / (iters * n);
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["ns_per_pair"] = benchmark::Counter(static_cast<double>(pairs) * 1e-9 / iters,
                                                      benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+// A fixed number of steps, so that every run (1 or 2 threads, every repetition) times the same
+// stretch of the same flow: the neighbour counts, and so the cost, change as the column collapses.
+BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 
 }  // namespace
 

@@ -11,6 +11,11 @@
 // is never visited twice, and candidates from far cells fail the distance test. Unlike a dense
 // bounding-box grid, memory is O(n) however far the particles spread (drops falling off a face).
 //
+// Measured and rejected: trimming each particle's rows to the part of its sphere they can reach
+// (also with half-width cells in x) removed a quarter of the candidates but cost more per particle
+// in range arithmetic than the vectorised distance test saved; as it is, the ranges are worked out
+// once per cell and shared by its ~7 particles.
+//
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
 // every range are functions of the positions alone.
 #include <array>
@@ -19,6 +24,8 @@
 #include <vector>
 
 namespace xf::fluid {
+
+class WorkerPool;
 
 struct IndexRange {
   std::uint32_t begin = 0, end = 0;  // [begin, end) in sorted order
@@ -29,7 +36,9 @@ class NeighbourGrid {
   static constexpr std::size_t max_ranges = 18;
 
   // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
-  void build(const float* x, const float* y, const float* z, std::size_t n, float cell);
+  // With a pool, the per-particle passes run on its threads (the counting itself stays serial: it is
+  // one increment and one store per particle); the result does not depend on the thread count.
+  void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr);
 
   [[nodiscard]] std::size_t size() const { return order_.size(); }
   // order()[k] = input index of the particle in sorted slot k.
@@ -49,7 +58,9 @@ class NeighbourGrid {
   [[nodiscard]] std::size_t scratch_bytes() const {
     return (start_.capacity() + order_.capacity() + rank_.capacity() + bucket_.capacity() + cursor_.capacity()) *
                sizeof(std::uint32_t) +
-           (cx_.capacity() + cy_.capacity() + cz_.capacity()) * sizeof(std::int32_t);
+           (cx_.capacity() + cy_.capacity() + cz_.capacity() + in_cx_.capacity() + in_cy_.capacity() +
+            in_cz_.capacity()) *
+               sizeof(std::int32_t);
   }
 
  private:
@@ -60,10 +71,14 @@ class NeighbourGrid {
     return (a ^ b) & mask_;
   }
 
+  void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
+                  std::size_t& n) const;
+
   std::uint32_t mask_ = 0;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
   std::vector<std::uint32_t> order_, rank_;
-  std::vector<std::int32_t> cx_, cy_, cz_;
+  std::vector<std::int32_t> cx_, cy_, cz_;           // cell of each sorted slot
+  std::vector<std::int32_t> in_cx_, in_cy_, in_cz_;  // scratch: cell of each input particle
   std::vector<std::uint32_t> bucket_;  // scratch: bucket per input particle
   std::vector<std::uint32_t> cursor_;  // scratch: next free slot per bucket
 };

@@ -44,7 +44,14 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::atomic<std::uint64_t> epoch_{0};
-  std::atomic<std::size_t> next_block_{0};
+  // The blocks are dealt out in one contiguous share per thread (so consecutive passes over the
+  // same items tend to find them in the same core's cache), and a thread that finishes its share
+  // takes what is left of the others'. One cache line per share: the cursors are hot.
+  struct alignas(64) Share {
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
+  std::vector<Share> shares_;
   std::atomic<unsigned> busy_{0};
   std::atomic<bool> stop_{false};
   const Job* job_ = nullptr;

@@ -106,6 +106,8 @@ class SphSolver {
 
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
+  // Candidates the distance test examined in the last compute() (27 cells of side h around each).
+  [[nodiscard]] std::uint64_t last_candidate_count() const { return candidates_; }
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
   // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
   [[nodiscard]] std::size_t scratch_bytes() const;
@@ -115,6 +117,7 @@ class SphSolver {
   struct NeighbourBlock {
     std::vector<std::uint32_t> data;  // capacity; `used` entries are valid
     std::size_t used = 0;
+    std::uint64_t pairs = 0, candidates = 0;  // of this block's particles
   };
   void neighbours_and_density(std::size_t begin, std::size_t end);
   void forces(std::size_t begin, std::size_t end);
@@ -129,7 +132,7 @@ class SphSolver {
   std::vector<float> ax_, ay_, az_;  // accelerations in sorted order, gathered back at the end
   std::vector<std::uint32_t> nb_offset_, nb_count_;
   std::vector<NeighbourBlock> blocks_;
-  std::uint64_t pairs_ = 0;
+  std::uint64_t pairs_ = 0, candidates_ = 0;
 };
 
 // Owning structure-of-arrays for free fluid (the benchmarks, tests and `dropping` sweat use it).
