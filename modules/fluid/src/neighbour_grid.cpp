@@ -34,38 +34,37 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 1, 0);
   for (auto* v : {&bucket_, &order_, &rank_}) v->resize(n);
-  for (auto* v : {&cx_, &cy_, &cz_, &in_cx_, &in_cy_, &in_cz_}) v->resize(n);
+  for (auto* v : {&cx_, &cy_, &cz_}) v->resize(n);
 
   const float inv_cell = 1.0f / cell;
-  // Pass 1: cell and bucket of every particle (independent per particle).
+  const auto bucket_of = [&](std::size_t i) {
+    return (row(cell_coord(y[i], inv_cell), cell_coord(z[i], inv_cell)) +
+            static_cast<std::uint32_t>(cell_coord(x[i], inv_cell))) &
+           mask_;
+  };
+  // Pass 1: bucket of every particle (independent per particle).
   for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const std::int32_t ix = cell_coord(x[i], inv_cell);
-      const std::int32_t iy = cell_coord(y[i], inv_cell);
-      const std::int32_t iz = cell_coord(z[i], inv_cell);
-      bucket_[i] = (row(iy, iz) + static_cast<std::uint32_t>(ix)) & mask_;
-      in_cx_[i] = ix;
-      in_cy_[i] = iy;
-      in_cz_[i] = iz;
-    }
+    for (std::size_t i = b; i < e; ++i) bucket_[i] = bucket_of(i);
   });
   // Pass 2: counts, prefix sum -> first slot of each bucket.
   for (std::size_t i = 0; i < n; ++i) ++start_[bucket_[i] + 1];
   for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
-  // Pass 3: stable placement (input order inside a bucket).
-  cursor_.assign(start_.begin(), start_.end() - 1);
+  // Pass 3: stable placement (input order inside a bucket), start_ itself serving as the cursors:
+  // afterwards start_[b] is where bucket b + 1 begins, so it is shifted back by one entry.
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = cursor_[bucket_[i]]++;
+    const std::uint32_t k = start_[bucket_[i]]++;
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
-  // Pass 4: cells into sorted order.
+  for (std::size_t b = buckets; b > 0; --b) start_[b] = start_[b - 1];
+  start_[0] = 0;
+  // Pass 4: cells in sorted order (recomputed: cheaper than keeping a copy in input order).
   for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const std::uint32_t i = order_[k];
-      cx_[k] = in_cx_[i];
-      cy_[k] = in_cy_[i];
-      cz_[k] = in_cz_[i];
+      cx_[k] = cell_coord(x[i], inv_cell);
+      cy_[k] = cell_coord(y[i], inv_cell);
+      cz_[k] = cell_coord(z[i], inv_cell);
     }
   });
 }
@@ -74,9 +73,12 @@ void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::ar
                                std::size_t& n) const {
   // Buckets [first, first + count) mod B: one range, or two where the window wraps around.
   const std::uint32_t buckets = mask_ + 1;
+  // Written unconditionally, kept only if non-empty: on a face most rows are empty in a pattern no
+  // branch predictor learns (at most 17 earlier ranges, so the slot is always inside `out`).
   auto add = [&](std::uint32_t b0, std::uint32_t b1) {
     const std::uint32_t b = start_[b0], e = start_[b1];
-    if (b != e) out[n++] = IndexRange{b, e};
+    out[n] = IndexRange{b, e};
+    n += static_cast<std::size_t>(b != e);
   };
   if (first + count <= buckets) {
     add(first, first + count);

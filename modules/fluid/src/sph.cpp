@@ -58,7 +58,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
   grid_.build(in.x, in.y, in.z, n, kernels_.h, pool);
-  for (auto* v : {&x_, &y_, &z_, &rho_, &p_, &ax_, &ay_, &az_}) v->resize(n);
+  for (auto* v : {&x_, &y_, &z_, &rho_, &p_}) v->resize(n);
   records_.resize(n);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight.
   for (auto* v : {&x_, &y_, &z_}) v->resize(n + detail::lanes, 0.0f);
@@ -90,12 +90,13 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 
   // ... gathered back into the caller's order (contiguous writes per thread).
   const std::uint32_t* rank = grid_.rank().data();
+  const float *ax_sorted = x_.data(), *ay_sorted = y_.data(), *az_sorted = z_.data();  // see sph.hpp
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const std::uint32_t k = rank[i];
-      out.ax[i] = ax_[k];
-      out.ay[i] = ay_[k];
-      out.az[i] = az_[k];
+      out.ax[i] = ax_sorted[k];
+      out.ay[i] = ay_sorted[k];
+      out.az[i] = az_sorted[k];
       if (out.density != nullptr) out.density[i] = rho_[k];
       if (out.pressure != nullptr) out.pressure[i] = p_[k];
     }
@@ -173,6 +174,8 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
                                kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
+  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
+  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t padded = (nb_count_[k] + 1 + lanes - 1) / lanes * lanes;
     const detail::ForceSums s =
@@ -194,15 +197,15 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
         for (float& v : a) v *= scale;
       }
     }
-    ax_[k] = a[0] + params_.gravity[0];
-    ay_[k] = a[1] + params_.gravity[1];
-    az_[k] = a[2] + params_.gravity[2];
+    ax[k] = a[0] + params_.gravity[0];
+    ay[k] = a[1] + params_.gravity[1];
+    az[k] = a[2] + params_.gravity[2];
   }
 }
 
 std::size_t SphSolver::scratch_bytes() const {
   std::size_t bytes = 0;
-  for (const auto* v : {&x_, &y_, &z_, &rho_, &p_, &ax_, &ay_, &az_}) bytes += v->capacity() * sizeof(float);
+  for (const auto* v : {&x_, &y_, &z_, &rho_, &p_}) bytes += v->capacity() * sizeof(float);
   bytes += records_.capacity() * sizeof(detail::ForceRecord);
   bytes += (nb_offset_.capacity() + nb_count_.capacity()) * sizeof(std::uint32_t);
   for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t);

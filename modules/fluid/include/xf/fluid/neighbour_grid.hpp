@@ -56,11 +56,8 @@ class NeighbourGrid {
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return (start_.capacity() + order_.capacity() + rank_.capacity() + bucket_.capacity() + cursor_.capacity()) *
-               sizeof(std::uint32_t) +
-           (cx_.capacity() + cy_.capacity() + cz_.capacity() + in_cx_.capacity() + in_cy_.capacity() +
-            in_cz_.capacity()) *
-               sizeof(std::int32_t);
+    return (start_.capacity() + order_.capacity() + rank_.capacity() + bucket_.capacity()) * sizeof(std::uint32_t) +
+           (cx_.capacity() + cy_.capacity() + cz_.capacity()) * sizeof(std::int32_t);
   }
 
  private:
@@ -77,10 +74,8 @@ class NeighbourGrid {
   std::uint32_t mask_ = 0;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
   std::vector<std::uint32_t> order_, rank_;
-  std::vector<std::int32_t> cx_, cy_, cz_;           // cell of each sorted slot
-  std::vector<std::int32_t> in_cx_, in_cy_, in_cz_;  // scratch: cell of each input particle
+  std::vector<std::int32_t> cx_, cy_, cz_;  // cell of each sorted slot
   std::vector<std::uint32_t> bucket_;  // scratch: bucket per input particle
-  std::vector<std::uint32_t> cursor_;  // scratch: next free slot per bucket
 };
 
 }  // namespace xf::fluid

@@ -127,9 +127,11 @@ class SphSolver {
   Kernels kernels_;
   NeighbourGrid grid_;
   // Sorted-order scratch (structure of arrays).
+  // x_, y_, z_ feed the candidate scan; once every list is built the force pass needs only
+  // records_, so it writes the sorted accelerations into these same arrays (named ax/ay/az there),
+  // which are then gathered back into the caller's order: one working set fewer per particle.
   std::vector<float> x_, y_, z_, rho_, p_;
   std::vector<detail::ForceRecord> records_;  // what the force sums read of each neighbour
-  std::vector<float> ax_, ay_, az_;  // accelerations in sorted order, gathered back at the end
   std::vector<std::uint32_t> nb_offset_, nb_count_;
   std::vector<NeighbourBlock> blocks_;
   std::uint64_t pairs_ = 0, candidates_ = 0;
