@@ -61,31 +61,38 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #endif
 }
 
+// One group of eight candidates starting at slot t: the distance test, the density terms of the
+// hits, and the hits appended to the list. `valid` masks lanes past the range's end (they belong
+// to other cells); full groups pass all ones.
+[[gnu::always_inline]] inline void scan_group(const float* xs, const float* ys, const float* zs, std::int32_t t,
+                                              i8 valid, f8 px, f8 py, f8 pz, f8 lim, f8& acc,
+                                              std::uint32_t* list, std::uint32_t& count) {
+  const auto at = static_cast<std::size_t>(t);
+  const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
+  const f8 d2 = dx * dx + dy * dy + dz * dz;
+  const i8 hit = (d2 < lim) & valid;
+  const f8 w = lim - d2;
+  acc += keep(hit, w * w * w);
+  // Compaction without a branch per candidate: all eight lanes' slots are written at the end of
+  // the list, which then advances by the number of hits.
+  const unsigned bits = mask_bits(hit);
+  const i8 packed = splati(t) + load8i(compact_offsets[bits].data());
+  std::memcpy(list + count, &packed, sizeof packed);
+  count += popcount8[bits];
+}
+
 ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
                 float xi, float yi, float zi, float h2, std::uint32_t* list) {
   const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
-  const i8 iota{0, 1, 2, 3, 4, 5, 6, 7};
+  const i8 iota{0, 1, 2, 3, 4, 5, 6, 7}, all = splati(-1);
+  constexpr auto width = static_cast<std::int32_t>(lanes);
   f8 acc = splat(0.0f);
   std::uint32_t count = 0;
   for (std::size_t r = 0; r < range_count; ++r) {
     const auto b = static_cast<std::int32_t>(ranges[r].begin), e = static_cast<std::int32_t>(ranges[r].end);
-    const i8 end = splati(e);
-    for (std::int32_t t = b; t < e; t += static_cast<std::int32_t>(lanes)) {
-      const auto at = static_cast<std::size_t>(t);
-      const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
-      const f8 d2 = dx * dx + dy * dy + dz * dz;
-      // Lanes past the range's end belong to other cells: masked out.
-      const i8 index = splati(t) + iota;
-      const i8 hit = (d2 < lim) & (index < end);
-      const f8 w = lim - d2;
-      acc += keep(hit, w * w * w);
-      // Compaction without a branch per candidate: all eight lanes' slots are written at the end
-      // of the list, which then advances by the number of hits.
-      const unsigned bits = mask_bits(hit);
-      const i8 packed = splati(t) + load8i(compact_offsets[bits].data());
-      std::memcpy(list + count, &packed, sizeof packed);
-      count += popcount8[bits];
-    }
+    std::int32_t t = b;
+    for (; t + width <= e; t += width) scan_group(xs, ys, zs, t, all, px, py, pz, lim, acc, list, count);
+    if (t < e) scan_group(xs, ys, zs, t, iota < splati(e - t), px, py, pz, lim, acc, list, count);
   }
   return ScanResult{count, lane_sum(acc)};
 }

@@ -147,7 +147,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
     const auto self = static_cast<std::uint32_t>(k);
     const std::uint32_t padded = (found.count + lanes - 1) / lanes * lanes;
-    for (std::uint32_t q = found.count; q < padded; ++q) list[q] = self;
+    // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
+    const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
+    std::memcpy(list + found.count, pad.data(), sizeof pad);
     nb_offset_[k] = static_cast<std::uint32_t>(used);
     nb_count_[k] = found.count - 1;  // neighbours other than itself
     pairs += found.count - 1;
@@ -177,6 +179,14 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
   // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
   float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
   for (std::size_t k = begin; k < end; ++k) {
+    // A particle alone in its sphere (most drops on a face) feels no SPH force: its sums would be
+    // exactly +0 (its own list entry contributes 0), so skipping them changes no bit.
+    if (nb_count_[k] == 0) {
+      ax[k] = 0.0f + params_.gravity[0];
+      ay[k] = 0.0f + params_.gravity[1];
+      az[k] = 0.0f + params_.gravity[2];
+      continue;
+    }
     const std::uint32_t padded = (nb_count_[k] + 1 + lanes - 1) / lanes * lanes;
     const detail::ForceSums s =
         simd_->force_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
