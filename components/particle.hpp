@@ -23,7 +23,10 @@ enum class ParticleState : std::uint8_t {
 };
 
 inline constexpr std::uint8_t particle_flag_ever_inside = 1u;  // was once found below the skin (a bug if ever set)
-inline constexpr std::uint8_t particle_flag_dropping = 2u;     // seed 001 "dropping sweat": ignores the surface
+inline constexpr std::uint8_t particle_flag_dropping = 2u;     // seed 001 "dropping sweat": emitted falling, not on the
+                                                               // skin (cleared when it lands: it never passes through)
+inline constexpr std::uint8_t particle_flag_absorbed = 4u;     // hit the eyeball, tear film, lashes, teeth or mouth: the
+                                                               // surface constraint removes it this tick
 
 struct Particle {
   glm::vec3 position{0.0f};  // face space of `face` (metres)

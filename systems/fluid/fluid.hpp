@@ -3,7 +3,8 @@
 //
 //   emit                emit_system                 emitters spawn particles (world RNG, command buffer)
 //   sph_step            sph_step_system             SPH (xf::fluid) on each face's particles, substepped;
-//                                                   on the skin: tangential motion with pinning and drag
+//                                                   on the skin: tangential motion with pinning and drag;
+//                                                   falling drops collide with the face (land or are absorbed)
 //   surface_constraint  surface_constraint_system   the skin carries attached drops, they walk across
 //                                                   triangles, detach, drip, dry; wetness; removal
 //
@@ -24,6 +25,8 @@
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
 #include <xf/fluid/sph.hpp>
+
+#include <systems/fluid/face_collider.hpp>
 
 namespace xf {
 
@@ -73,13 +76,16 @@ fluid::SphParams sph_params(const FluidSettings& s);
 // Counters (a state resource, "fluid_stats"): they are part of what a run produced.
 struct FluidStats {
   std::uint64_t emitted = 0;
-  std::uint64_t removed = 0;             // = lifetime + below + invalid
+  std::uint64_t removed = 0;             // = lifetime + below + invalid + absorbed
   std::uint64_t removed_lifetime = 0;
   std::uint64_t removed_below = 0;       // fell below the head
   std::uint64_t removed_invalid = 0;     // non-finite state or a face that vanished
+  std::uint64_t removed_absorbed = 0;    // a falling drop hit the eyeball, tear film, lashes, teeth or mouth
   std::uint64_t refused_by_cap = 0;      // emissions refused because max_particles was reached
   std::uint64_t detached = 0;            // left the skin (dripped, fell off an edge)
-  std::uint64_t ever_inside = 0;         // particles found below the skin (should stay 0)
+  std::uint64_t landed = 0;              // falling drops that hit the skin and re-attached
+  std::uint64_t ever_inside = 0;         // particles found below the skin (should stay 0): on the skin,
+                                         // or falling and caught behind it deeper than the release offset
   std::uint64_t emit_errors = 0;         // emitter ticks skipped: no face, no mesh, no such region
   std::vector<std::string> left_region_names;   // where drops left the face, first-seen order
   std::vector<std::uint64_t> left_region_counts;
@@ -87,8 +93,9 @@ struct FluidStats {
 
 constexpr auto xf_fields(const FluidStats*) {
   return std::tuple{&FluidStats::emitted,         &FluidStats::removed,       &FluidStats::removed_lifetime,
-                    &FluidStats::removed_below,   &FluidStats::removed_invalid, &FluidStats::refused_by_cap,
-                    &FluidStats::detached,        &FluidStats::ever_inside,   &FluidStats::emit_errors,
+                    &FluidStats::removed_below,   &FluidStats::removed_invalid, &FluidStats::removed_absorbed,
+                    &FluidStats::refused_by_cap,  &FluidStats::detached,      &FluidStats::landed,
+                    &FluidStats::ever_inside,     &FluidStats::emit_errors,
                     &FluidStats::left_region_names, &FluidStats::left_region_counts};
 }
 
@@ -108,16 +115,28 @@ struct FluidFaceScratch {
   fluid::SphSolver solver;
   fluid::ParticleArrays arrays;
   std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
+  std::vector<surface::Box> collider_boxes;  // the collider's node boxes for the face being solved
 };
 
-// Transient scratch of the SPH stage: the worker threads, one working set per thread, and the
-// grouping of particles by face.
+// One face's share of the SPH stage (a group of particles solved by one thread): what it found,
+// merged into FluidStats in group order after the threads join.
+struct FluidFaceGroup {
+  const Face* face = nullptr;  // null: no usable face
+  const FaceMesh* mesh = nullptr;
+  const surface::FaceCollider* collider = nullptr;
+  std::uint64_t landed = 0, ever_inside = 0;
+};
+
+// Transient scratch of the SPH stage: the worker threads, one working set per thread, the
+// grouping of particles by face, and one collider per face mesh (built on first use, kept: the
+// shared_ptr holds the mesh, so a cached address can never be a different mesh).
 struct FluidScratch {
   std::shared_ptr<fluid::WorkerPool> pool;
   std::vector<FluidFaceScratch> per_thread;  // one per pool thread
   std::vector<std::uint32_t> dense;          // dense index in the Particle storage, grouped by face
   std::vector<std::uint32_t> face_begin;     // group g is dense[face_begin[g], face_begin[g + 1])
-  std::vector<std::pair<const Face*, const FaceMesh*>> faces;  // of each group (null: no usable face)
+  std::vector<FluidFaceGroup> faces;         // of each group
+  std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
 };
 
 // The stages (free functions, one per stage).

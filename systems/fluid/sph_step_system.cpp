@@ -13,6 +13,24 @@
 //              v ← (v + a_t Δt) / (1 + drag Δt) (implicit, unconditionally stable), and stops again
 //              below stop_speed when the pull is too weak.
 // The surface_constraint stage then puts on-skin particles back onto the moved surface.
+//
+// Falling drops never pass through the face: after the substeps, each free particle's path this
+// tick (start → end, face space) is tested against the face as it is now (Face::positions) with
+// the mesh's FaceCollider (face_collider.hpp). The path is the chord of the substeps (under
+// gravity alone it bows by g·tick²/8 = 0.34 mm at most); every triangle blocks:
+//   skin       the drop lands: on the hit triangle (attached to the skin again, sliding), its
+//              velocity relative to the skin with the normal part removed; its position is the hit
+//              point on the skin as it was at the start of the tick, like every on-skin particle at
+//              this stage, so that the surface constraint carries it onto the skin as it is now.
+//              Dropping-mode particles land the same way (and become ordinary surface drops): the
+//              mode is how sweat leaves the pores, not leave to pass through the head.
+//   non-skin   the eyeball, tear film, lashes, teeth and mouth take the drop in (it mixes with the
+//              tear film, is caught by the lashes, or is in the mouth): flagged absorbed, removed and
+//              counted by the surface constraint this tick; it is never left standing on the eye.
+// The guard against tunnelling: a path that crosses nothing but ends (or, not having left through
+// a back side, starts) behind its nearest triangle within half a particle spacing — a drop
+// released 0.25 spacing off the skin that the moving skin overtook — lands there too; deeper than
+// the release offset it also counts in FluidStats::ever_inside.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,9 +66,40 @@ glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
   return glm::inverse(linear) * g;
 }
 
+// A free drop whose path met the face (see the top of this file).
+void resolve_contact(Particle& p, const surface::Contact& c, glm::vec3 velocity, float tick_dt, float release_offset,
+                     const Face& face, const FaceMesh& mesh, FluidFaceGroup& group) {
+  if (c.kind == surface::Contact::Kind::inside && c.depth > release_offset &&
+      (p.flags & particle_flag_ever_inside) == 0) {
+    p.flags |= particle_flag_ever_inside;
+    ++group.ever_inside;
+  }
+  p.triangle = c.triangle;
+  p.barycentric = c.barycentric;
+  const glm::vec3 now = surface::point_on(mesh, face.positions, c.triangle, c.barycentric);
+  if (!surface::walkable(mesh, c.triangle)) {
+    p.position = now;
+    p.velocity = glm::vec3(0.0f);
+    p.flags |= particle_flag_absorbed;
+    return;
+  }
+  const std::vector<glm::vec3>& before =
+      face.previous_positions.size() == face.positions.size() ? face.previous_positions : face.positions;
+  const glm::vec3 was = surface::point_on(mesh, before, c.triangle, c.barycentric);
+  const glm::vec3 n = surface::triangle_normal(mesh, face.positions, c.triangle);
+  glm::vec3 v = velocity - (tick_dt > 0.0f ? (now - was) / tick_dt : glm::vec3(0.0f));  // relative to the skin
+  v -= glm::dot(v, n) * n;
+  p.position = was;
+  p.velocity = v;
+  p.state = ParticleState::sliding;
+  p.flags = static_cast<std::uint8_t>(p.flags & ~particle_flag_dropping);
+  ++group.landed;
+}
+
 void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool, const FluidSettings& settings,
-               const Face* face, const FaceMesh* mesh, std::span<const std::uint32_t> members,
-               std::vector<Particle>& particles) {
+               FluidFaceGroup& group, std::span<const std::uint32_t> members, std::vector<Particle>& particles) {
+  const Face* face = group.face;
+  const FaceMesh* mesh = group.mesh;
   const std::size_t n = members.size();
   fluid::ParticleArrays& a = scratch.arrays;
   a.resize(n);
@@ -118,13 +167,37 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
       a.z[k] += vel.z * dt;
     }
   }
+  const bool collide = group.collider != nullptr && face->positions.size() == mesh->rest_positions.size();
+  const float guard = 0.5f * settings.spacing, release_offset = 0.25f * settings.spacing;
+  bool posed = false;  // the collider's boxes for this face's pose: only when a drop is falling
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
-    p.position = {a.x[k], a.y[k], a.z[k]};
-    p.velocity = {a.vx[k], a.vy[k], a.vz[k]};
+    const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
     p.density = a.density[k];
     p.pressure = a.pressure[k];
+    if (collide && p.state == ParticleState::free_fall) {
+      if (!posed) {
+        group.collider->pose(face->morph_weights, scratch.collider_boxes);
+        posed = true;
+      }
+      const surface::Contact c =
+          group.collider->collide(*mesh, face->positions, scratch.collider_boxes, p.position, to, guard);
+      if (c.kind != surface::Contact::Kind::none) {
+        resolve_contact(p, c, vel, tick_dt, release_offset, *face, *mesh, group);
+        continue;
+      }
+    }
+    p.position = to;
+    p.velocity = vel;
   }
+}
+
+// The collider of a face mesh, built the first time a face wears it and kept in the scratch.
+const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh) {
+  for (const auto& [m, c] : scratch.colliders)
+    if (m == mesh) return c.get();
+  scratch.colliders.emplace_back(mesh, std::make_shared<const surface::FaceCollider>(surface::FaceCollider::build(*mesh)));
+  return scratch.colliders.back().second.get();
 }
 
 }  // namespace
@@ -156,16 +229,20 @@ void sph_step_system(World& world) {
   if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
   const float tick_dt = clock(world).dt();
   // The world is only read here, before any thread starts.
-  scratch.faces.resize(groups);
+  scratch.faces.assign(groups, FluidFaceGroup{});
   for (std::size_t g = 0; g < groups; ++g) {
     const Face* face = world.try_get<Face>(particles[scratch.dense[scratch.face_begin[g]]].face);
-    const FaceMesh* mesh = nullptr;
-    if (face != nullptr && library != nullptr && face->mesh < library->meshes.size()) mesh = &library->get(face->mesh);
-    scratch.faces[g] = {mesh != nullptr ? face : nullptr, mesh};
+    if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || !library->meshes[face->mesh])
+      continue;
+    const std::shared_ptr<const FaceMesh>& mesh = library->meshes[face->mesh];
+    FluidFaceGroup& group = scratch.faces[g];
+    group.face = face;
+    group.mesh = mesh.get();
+    group.collider = collider_for(scratch, mesh);
   }
   auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
     const std::uint32_t b = scratch.face_begin[g], e = scratch.face_begin[g + 1];
-    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g].first, scratch.faces[g].second,
+    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g],
               std::span<const std::uint32_t>(scratch.dense.data() + b, e - b), particles);
   };
   // Faces never interact, and a face's result does not depend on which thread solves it or in
@@ -175,6 +252,12 @@ void sph_step_system(World& world) {
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
   } else {
     for (std::size_t g = 0; g < groups; ++g) solve(g, 0, pool);
+  }
+  // What the faces found, in group order (a fixed order whatever the threads did).
+  auto& stats = world.resource<FluidStats>();
+  for (const FluidFaceGroup& group : scratch.faces) {
+    stats.landed += group.landed;
+    stats.ever_inside += group.ever_inside;
   }
   if (auto* t = world.try_resource<FluidTimings>()) {
     t->sph_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

@@ -13,8 +13,9 @@
 //   4. it detaches where the skin turns away — gravity's pull off the surface, g·n, times the drop's
 //      local size exceeds the adhesion (the underside of the chin and jaw, the nose tip), or where it
 //      runs off the mesh boundary — and then falls freely, keeping the skin's velocity.
-// Free particles are removed below the head; every particle at the end of its lifetime. Wetness is
-// left where drops run and dries exponentially.
+// Free particles are removed below the head, or when they fell onto the eye, lashes, teeth or mouth
+// (the SPH stage's collision flags those absorbed); every particle at the end of its lifetime.
+// Wetness is left where drops run and dries exponentially.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -136,7 +137,8 @@ void surface_constraint_system(World& world) {
       continue;
     }
     if (p.state == ParticleState::free_fall) {
-      if (glm::dot(p.position, down) > floor_height) remove(stats.removed_below);
+      if ((p.flags & particle_flag_absorbed) != 0) remove(stats.removed_absorbed);  // see sph_step_system.cpp
+      else if (glm::dot(p.position, down) > floor_height) remove(stats.removed_below);
       continue;
     }
     if (p.triangle >= mesh->triangles.size()) {

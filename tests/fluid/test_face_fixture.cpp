@@ -57,12 +57,8 @@ void FluidScene::tick(int count) {
   for (int i = 0; i < count; ++i) run_fixed_tick(world, schedule);
 }
 
-Entity FluidScene::place(std::uint32_t t, glm::vec2 bc) {
+Entity FluidScene::add(Particle p) {
   const FluidSettings& s = world.resource<FluidSettings>();
-  Particle p;
-  p.triangle = t;
-  p.barycentric = bc;
-  p.position = surface::point_on(*mesh, face_component().positions, t, bc);
   p.mass = fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
   p.density = s.rest_density;
   p.lifetime = 1000.0f;
@@ -71,6 +67,22 @@ Entity FluidScene::place(std::uint32_t t, glm::vec2 bc) {
   world.add<Particle>(e, p);
   world.resource<FluidStats>().emitted += 1;  // counted like an emission, so the balance holds
   return e;
+}
+
+Entity FluidScene::place(std::uint32_t t, glm::vec2 bc) {
+  Particle p;
+  p.triangle = t;
+  p.barycentric = bc;
+  p.position = surface::point_on(*mesh, face_component().positions, t, bc);
+  return add(p);
+}
+
+Entity FluidScene::release(glm::vec3 position, glm::vec3 velocity) {
+  Particle p;
+  p.position = position;
+  p.velocity = velocity;
+  p.state = ParticleState::free_fall;
+  return add(p);
 }
 
 std::vector<Entity> FluidScene::place_drop(glm::vec3 centre, int count) {
@@ -114,6 +126,12 @@ float signed_distance_to_skin(const FaceMesh& mesh, const std::vector<glm::vec3>
   std::uint32_t best_t = 0;
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     if (!surface::walkable(mesh, t)) continue;
+    // The distance to the triangle's box first: a lower bound, so most triangles cost six compares.
+    const auto& k = mesh.triangles[t];
+    const glm::vec3 lo = glm::min(glm::min(positions[k[0]], positions[k[1]]), positions[k[2]]);
+    const glm::vec3 hi = glm::max(glm::max(positions[k[0]], positions[k[1]]), positions[k[2]]);
+    const glm::vec3 gap = glm::max(glm::max(lo - p, p - hi), glm::vec3(0.0f));
+    if (glm::length(gap) >= best) continue;
     const float d = surface::distance_to_triangle(mesh, positions, t, p);
     if (d < best) {
       best = d;
@@ -123,6 +141,25 @@ float signed_distance_to_skin(const FaceMesh& mesh, const std::vector<glm::vec3>
   const auto& k = mesh.triangles[best_t];
   const glm::vec3 n = surface::triangle_normal(mesh, positions, best_t);
   return glm::dot(p - positions[k[0]], n) < 0.0f ? -best : best;
+}
+
+std::optional<RayHit> first_hit(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 origin, glm::vec3 dir) {
+  std::optional<RayHit> best;
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& k = mesh.triangles[t];
+    const glm::vec3 a = positions[k[0]], e1 = positions[k[1]] - a, e2 = positions[k[2]] - a;
+    const glm::vec3 pv = glm::cross(dir, e2);
+    const float det = glm::dot(e1, pv);
+    if (det == 0.0f) continue;
+    const glm::vec3 s = origin - a;
+    const float u = glm::dot(s, pv) / det;
+    const glm::vec3 q = glm::cross(s, e1);
+    const float v = glm::dot(dir, q) / det;
+    const float t_hit = glm::dot(e2, q) / det;
+    if (u < 0.0f || v < 0.0f || u + v > 1.0f || !(t_hit > 0.0f)) continue;
+    if (!best || t_hit < best->t) best = RayHit{t, t_hit, origin + t_hit * dir};
+  }
+  return best;
 }
 
 glm::vec3 region_centre(const FaceMesh& mesh, std::string_view name) {

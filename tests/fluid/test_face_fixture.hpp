@@ -3,6 +3,7 @@
 // stage (standing in for the expression system: morph weights as a function of the tick).
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -29,8 +30,13 @@ struct FluidScene {
   explicit FluidScene(const FluidSettings& settings = {}, unsigned threads = 1, std::uint64_t seed = 1234);
   void tick(int count = 1);
   [[nodiscard]] const Face& face_component() const { return world.get<Face>(face); }
+  // Adds p as a particle of this face (mass and density of the settings, a long life), counted
+  // like an emission so that the balance holds; returns its entity.
+  Entity add(Particle p);
   // Adds a particle on triangle t at barycentric bc (attached), returns its entity.
   Entity place(std::uint32_t t, glm::vec2 bc);
+  // Adds a free-falling particle at `position` (face space) moving at `velocity`.
+  Entity release(glm::vec3 position, glm::vec3 velocity = glm::vec3(0.0f));
   // A ball of particles around the skin point nearest `centre`, on the skin (for "a drop").
   std::vector<Entity> place_drop(glm::vec3 centre, int count);
   Entity add_emitter(const FluidEmitter& emitter);
@@ -41,6 +47,14 @@ std::uint32_t nearest_skin_triangle(const FaceMesh& mesh, const std::vector<glm:
 // Signed distance from p to the skin (brute force over every skin triangle; sign by the nearest
 // triangle's normal: negative = inside the head).
 float signed_distance_to_skin(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 p);
+// First triangle (any material, either side) hit by the ray origin + t·dir, t > 0 (brute force,
+// independent of the fluid's collider).
+struct RayHit {
+  std::uint32_t triangle = 0;
+  float t = 0.0f;
+  glm::vec3 point{0.0f};
+};
+std::optional<RayHit> first_hit(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 origin, glm::vec3 dir);
 // Mean position of a region's vertices at rest.
 glm::vec3 region_centre(const FaceMesh& mesh, std::string_view name);
 std::vector<float> morph(const FaceMesh& mesh, std::initializer_list<std::pair<std::string_view, float>> weights);

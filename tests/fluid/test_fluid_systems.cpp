@@ -1,5 +1,6 @@
 // The fluid stages on the real ICT head: drops run downhill and stay on the skin, tears leave the
-// left eye down the left cheek, drops stay on a moving face and drip from the chin; particle
+// left eye down the left cheek, drops stay on a moving face and drip from the chin, dropping sweat
+// lands on the face below its pores (test_face_collision.cpp has the collision itself); particle
 // counts balance, the cap holds, and runs are deterministic (twice, snapshot/restore, 1 vs 2 threads).
 #include <gtest/gtest.h>
 
@@ -186,7 +187,7 @@ TEST(FluidFace, CountsBalanceAndTheCapHolds) {
   const FluidStats& st = s.world.resource<FluidStats>();
   EXPECT_GT(st.refused_by_cap, 0u);
   EXPECT_GT(st.removed_lifetime, 0u);
-  EXPECT_EQ(st.removed, st.removed_lifetime + st.removed_below + st.removed_invalid);
+  EXPECT_EQ(st.removed, st.removed_lifetime + st.removed_below + st.removed_invalid + st.removed_absorbed);
 }
 
 TEST(FluidFace, ArousalDrivesEmissionWithALag) {
@@ -210,7 +211,9 @@ TEST(FluidFace, ArousalDrivesEmissionWithALag) {
   EXPECT_GT(s.world.get<FluidEmitter>(em).drive, 0.5f * later) << "and longer to go";
 }
 
-TEST(FluidFace, DroppingSweatFallsWithoutTheSurface) {
+// Seed 001's dropping sweat leaves the pores falling, not on the skin; the face below the pores is
+// still in the way: the drops land on it (and run from there) rather than pass through.
+TEST(FluidFace, DroppingSweatFallsFromThePoresAndLandsOnTheFaceBelow) {
   REQUIRE_HEAD();
   FluidScene s;
   FluidEmitter sweat = make_sweat_emitter(s.face, SweatPattern::sides);
@@ -218,16 +221,30 @@ TEST(FluidFace, DroppingSweatFallsWithoutTheSurface) {
   sweat.manual_drive = 1.0f;
   sweat.rise_time = 0.1f;
   s.add_emitter(sweat);
-  s.tick(90);
-  int on = 0, total = 0;
-  for (const Particle* p : particles_of(s.world)) {
-    ++total;
-    on += on_skin(*p) ? 1 : 0;
+  float pores_bottom = 1e9f;
+  for (std::string_view name : {region_names::forehead_left, region_names::forehead_right})
+    for (std::uint32_t v : s.mesh->find_region(name)->vertices) pores_bottom = std::min(pores_bottom, s.mesh->rest_positions[v].y);
+  int falling = 0;
+  for (int k = 0; k < 150; ++k) {
+    s.tick();
+    for (const Particle* p : particles_of(s.world)) {
+      if ((p->flags & particle_flag_dropping) == 0) continue;
+      ++falling;
+      EXPECT_FALSE(on_skin(*p)) << "a dropping-mode drop is off the skin until it lands (then it is an ordinary drop)";
+    }
   }
-  EXPECT_GT(total, 0);
-  EXPECT_EQ(on, 0);
-  s.tick(60);
-  EXPECT_GT(s.world.resource<FluidStats>().removed_below, 0u);
+  EXPECT_GT(falling, 0);
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_GT(st.landed, 0u);
+  EXPECT_EQ(st.ever_inside, 0u);
+  const SkinCheck c = check_skin(s);
+  EXPECT_GT(c.checked, 0);
+  EXPECT_GE(c.most_inside, -0.1e-3f);
+  int below_pores = 0;
+  for (const Particle* p : particles_of(s.world)) {
+    if (on_skin(*p)) below_pores += p->position.y < pores_bottom ? 1 : 0;
+  }
+  EXPECT_GT(below_pores, 0);
 }
 
 // A busy scene for the determinism tests: sweat and both tears on a moving face.

@@ -3,12 +3,13 @@
 // Runs the headless simulation on the face in FILE: the emotion NAME at intensity X (default 1)
 // drives the expression system (when this build has it) and the sweat/tear emitters (their own
 // thresholds and lags; --drive D forces the emitters' drive target to D instead). Prints one JSON
-// document: particles emitted / alive / attached / sliding / free / removed (by reason) and the cap;
-// for particles on the skin the mean and maximum distance to the surface (mm, closest point over
-// the triangles around the one it sits on) and how many ever went inside; the fraction of running
-// drops moving downhill; where drops left the face (region counts); the wet skin area; the final
-// state hash; and the mean wall-clock cost per tick of each stage. Output is always JSON (--json
-// is accepted for symmetry with the other commands).
+// document: particles emitted / alive / attached / sliding / free / removed (by reason: lifetime,
+// below the head, invalid, absorbed by the eye, lashes, teeth or mouth) and the cap; for particles
+// on the skin the mean and maximum distance to the surface (mm, closest point over the triangles
+// around the one it sits on) and how many ever went inside; the fraction of running drops moving
+// downhill; where drops left the face (region counts), and how many falling drops landed on the
+// skin again; the wet skin area; the final state hash; and the mean wall-clock cost per tick of
+// each stage. Output is always JSON (--json is accepted for symmetry with the other commands).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -198,6 +199,7 @@ int run_simulate(const xf::cli::Args& args) {
         {"removed_lifetime", st.removed_lifetime},
         {"removed_below_head", st.removed_below},
         {"removed_invalid", st.removed_invalid},
+        {"removed_absorbed", st.removed_absorbed},
         {"refused_by_cap", st.refused_by_cap},
         {"cap", settings.max_particles}}},
       {"surface",
@@ -209,6 +211,7 @@ int run_simulate(const xf::cli::Args& args) {
         {"downhill_fraction", running > 0 ? static_cast<double>(downhill) / static_cast<double>(running) : 0.0}}},
       {"left_face", left},
       {"detached", st.detached},
+      {"landed", st.landed},
       {"wetness_area_cm2", wet_area * 1e4},
       {"state_hash", hash},
       {"cost_ms_per_tick",

@@ -4,10 +4,10 @@
 // per face + surface constraint (+ applying their commands). The faces move (jawOpen,
 // browInnerUp_L/R on a 3 s cycle); deforming them is the expression stage's cost and is not timed.
 //
-// Counters: ms per tick, particles (alive at the end), us_per_face_tick, bytes_per_particle (the
+// Counters: ms per tick, particles (alive at the end), particles_per_face, bytes_per_particle (the
 // Particle component + the ECS's dense entity entry and sparse slot + the entity registry's slot;
 // the SPH working sets are one per thread, reused face after face, so they add their size divided
-// by all particles).
+// by all particles), collider_kib_per_mesh (the falling drops' collider, shared by the faces).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -68,6 +68,7 @@ struct FaceScene {
     for (Entity f : faces) {
       Face& fc = world.get<Face>(f);
       fc.previous_positions = fc.positions;
+      fc.morph_weights = weights;  // positions are the morph of these (the drops' collider relies on it)
       apply_morph_targets(*mesh, weights, fc.positions);
       ++fc.revision;
     }
@@ -105,13 +106,20 @@ void BM_S2_FaceScene(benchmark::State& state) {
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
   // The SPH working sets (one per thread, each sized for the largest face it solved): the
-  // arrays, the normals and the solver's own sorted copies and neighbour lists.
+  // arrays, the normals, the collider's posed boxes and the solver's own sorted copies and
+  // neighbour lists.
   const auto& scratch = scene->world.resource<FluidScratch>();
   double scratch_bytes = 0.0;
   for (const FluidFaceScratch& s : scratch.per_thread)
     scratch_bytes += static_cast<double>(s.arrays.x.capacity()) * 11.0 * sizeof(float) +
                      static_cast<double>(s.nx.capacity()) * 3.0 * sizeof(float) +
+                     static_cast<double>(s.collider_boxes.capacity() * sizeof(surface::Box)) +
                      static_cast<double>(s.solver.scratch_bytes());
+  // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
+  // on its own, not per particle.
+  double collider_bytes = 0.0;
+  for (const auto& entry : scratch.colliders) collider_bytes += static_cast<double>(entry.second->memory_bytes());
+  state.counters["collider_kib_per_mesh"] = collider_bytes / 1024.0;
   const double per_particle = sizeof(Particle) + sizeof(Entity) + sizeof(std::uint32_t) /* sparse slot */ +
                               sizeof(std::uint32_t) + 1.0 /* registry: generation, alive bit */;
   state.counters["bytes_per_particle"] = per_particle + (n > 0 ? scratch_bytes / n : 0.0);

@@ -1,0 +1,266 @@
+#include "systems/fluid/face_collider.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "systems/fluid/surface.hpp"
+
+namespace xf::surface {
+
+namespace {
+
+constexpr float box_pad = 1.0e-5f;       // m: rounding of the morph sums (µm-scale) with room to spare
+constexpr float barycentric_slack = 1e-5f;  // a path through a shared edge hits one of its two triangles
+
+Box point_box(glm::vec3 p) { return {p, p}; }
+void grow(Box& b, glm::vec3 p) {
+  b.lo = glm::min(b.lo, p);
+  b.hi = glm::max(b.hi, p);
+}
+Box merge(const Box& a, const Box& b) { return {glm::min(a.lo, b.lo), glm::max(a.hi, b.hi)}; }
+bool overlaps(const Box& a, const Box& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z &&
+         b.lo.z <= a.hi.z;
+}
+
+struct Builder {
+  std::vector<glm::vec3> centroid;
+  std::vector<std::uint32_t>& order;
+  std::vector<std::uint32_t>& node_first;
+  std::vector<std::uint32_t>& node_count;
+
+  // Median split on the longest axis of the centroids. Under the total order (coordinate, index)
+  // the halves are the same sets on every standard library; only the order inside a leaf is
+  // unspecified, so leaves are sorted by index (the traversal order decides ties).
+  void build(std::uint32_t first, std::uint32_t count) {
+    const auto self = static_cast<std::uint32_t>(node_first.size());
+    node_first.push_back(first);
+    node_count.push_back(count);
+    const auto begin = order.begin() + first, end = begin + count;
+    if (count <= FaceCollider::leaf_size) {
+      std::sort(begin, end);
+      return;
+    }
+    Box cb = point_box(centroid[order[first]]);
+    for (std::uint32_t i = first; i < first + count; ++i) grow(cb, centroid[order[i]]);
+    const glm::vec3 ext = cb.hi - cb.lo;
+    const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    const std::uint32_t half = count / 2;
+    std::nth_element(begin, begin + half, end, [&](std::uint32_t l, std::uint32_t r) {
+      const float a = centroid[l][axis], b = centroid[r][axis];
+      return a < b || (a == b && l < r);
+    });
+    build(first, half);
+    node_first[self] = static_cast<std::uint32_t>(node_first.size());  // right child
+    node_count[self] = 0;
+    build(first + half, count - half);
+  }
+};
+
+}  // namespace
+
+FaceCollider FaceCollider::build(const FaceMesh& mesh) {
+  FaceCollider c;
+  c.triangle_count_ = static_cast<std::uint32_t>(mesh.triangles.size());
+  c.vertex_count_ = static_cast<std::uint32_t>(mesh.rest_positions.size());
+  if (c.triangle_count_ == 0) return c;
+  const std::vector<glm::vec3>& rest = mesh.rest_positions;
+
+  // Tree over the rest pose.
+  c.order_.resize(c.triangle_count_);
+  std::iota(c.order_.begin(), c.order_.end(), 0u);
+  std::vector<std::uint32_t> first, count;
+  Builder b{std::vector<glm::vec3>(c.triangle_count_), c.order_, first, count};
+  for (std::uint32_t t = 0; t < c.triangle_count_; ++t) {
+    const auto& k = mesh.triangles[t];
+    b.centroid[t] = (rest[k[0]] + rest[k[1]] + rest[k[2]]) / 3.0f;
+  }
+  b.build(0, c.triangle_count_);
+  c.nodes_.resize(first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) c.nodes_[i] = {first[i], count[i]};
+
+  // Rest boxes: leaves from their vertices, then parents from children (children come later).
+  c.rest_boxes_.resize(c.nodes_.size());
+  for (std::size_t i = c.nodes_.size(); i-- > 0;) {
+    const Node& n = c.nodes_[i];
+    if (n.count == 0) {
+      c.rest_boxes_[i] = merge(c.rest_boxes_[i + 1], c.rest_boxes_[n.first]);
+      continue;
+    }
+    Box box = point_box(rest[mesh.triangles[c.order_[n.first]][0]]);
+    for (std::uint32_t j = n.first; j < n.first + n.count; ++j)
+      for (std::uint32_t v : mesh.triangles[c.order_[j]]) grow(box, rest[v]);
+    box.lo -= glm::vec3(box_pad);
+    box.hi += glm::vec3(box_pad);
+    c.rest_boxes_[i] = box;
+  }
+
+  // The leaves each vertex belongs to (CSR), to gather each target's per-leaf shift intervals.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> vertex_leaf;  // (vertex, leaf node)
+  vertex_leaf.reserve(std::size_t(c.triangle_count_) * 3);
+  for (std::uint32_t i = 0; i < c.nodes_.size(); ++i) {
+    const Node& n = c.nodes_[i];
+    for (std::uint32_t j = n.first; n.count > 0 && j < n.first + n.count; ++j)
+      for (std::uint32_t v : mesh.triangles[c.order_[j]]) vertex_leaf.emplace_back(v, i);
+  }
+  std::sort(vertex_leaf.begin(), vertex_leaf.end());
+  vertex_leaf.erase(std::unique(vertex_leaf.begin(), vertex_leaf.end()), vertex_leaf.end());
+  std::vector<std::uint32_t> leaf_offsets(std::size_t(c.vertex_count_) + 1, 0);
+  for (const auto& [v, leaf] : vertex_leaf) ++leaf_offsets[std::size_t(v) + 1];
+  std::partial_sum(leaf_offsets.begin(), leaf_offsets.end(), leaf_offsets.begin());
+
+  // Per target, the interval of its deltas over each leaf it touches (0 included: a leaf's other
+  // vertices stay where they are).
+  constexpr std::uint32_t none = 0xffffffffu;
+  std::vector<std::uint32_t> slot(c.nodes_.size(), none);
+  c.shift_offsets_.assign(mesh.morph_targets.size() + 1, 0);
+  for (std::size_t k = 0; k < mesh.morph_targets.size(); ++k) {
+    const MorphTarget& target = mesh.morph_targets[k];
+    const auto begin = static_cast<std::uint32_t>(c.shifts_.size());
+    for (std::size_t e = 0; e < target.vertices.size() && e < target.position_deltas.size(); ++e) {
+      const std::uint32_t v = target.vertices[e];
+      if (v >= c.vertex_count_) continue;
+      const glm::vec3 d = target.position_deltas[e];
+      for (std::uint32_t q = leaf_offsets[v]; q < leaf_offsets[std::size_t(v) + 1]; ++q) {
+        const std::uint32_t leaf = vertex_leaf[q].second;
+        if (slot[leaf] == none) {
+          slot[leaf] = static_cast<std::uint32_t>(c.shifts_.size());
+          c.shifts_.push_back({leaf, glm::vec3(0.0f), glm::vec3(0.0f)});
+        }
+        Shift& s = c.shifts_[slot[leaf]];
+        s.lo = glm::min(s.lo, d);
+        s.hi = glm::max(s.hi, d);
+      }
+    }
+    for (std::uint32_t i = begin; i < c.shifts_.size(); ++i) slot[c.shifts_[i].node] = none;
+    c.shift_offsets_[k + 1] = static_cast<std::uint32_t>(c.shifts_.size());
+  }
+  return c;
+}
+
+void FaceCollider::pose(const std::vector<float>& weights, std::vector<Box>& boxes) const {
+  boxes.assign(rest_boxes_.begin(), rest_boxes_.end());
+  bool moved = false;
+  const std::size_t targets = std::min(weights.size(), shift_offsets_.empty() ? 0 : shift_offsets_.size() - 1);
+  for (std::size_t k = 0; k < targets; ++k) {
+    const float w = weights[k];
+    if (w == 0.0f || !std::isfinite(w)) continue;  // as apply_morph_targets
+    moved = true;
+    for (std::uint32_t i = shift_offsets_[k]; i < shift_offsets_[k + 1]; ++i) {
+      const Shift& s = shifts_[i];
+      const glm::vec3 a = w * s.lo, b = w * s.hi;
+      boxes[s.node].lo += glm::min(a, b);
+      boxes[s.node].hi += glm::max(a, b);
+    }
+  }
+  if (!moved) return;
+  for (std::size_t i = nodes_.size(); i-- > 0;)
+    if (nodes_[i].count == 0) boxes[i] = merge(boxes[i + 1], boxes[nodes_[i].first]);
+}
+
+Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::span<const Box> boxes,
+                              glm::vec3 from, glm::vec3 to, float guard) const {
+  Contact out;
+  if (nodes_.empty() || boxes.size() != nodes_.size() || positions.size() != vertex_count_) return out;
+  const Box query{glm::min(from, to) - glm::vec3(guard), glm::max(from, to) + glm::vec3(guard)};
+  const glm::vec3 dir = to - from;
+
+  float best_t = 2.0f;
+  std::uint32_t hit_triangle = 0;
+  glm::vec2 hit_bc(0.0f);
+  bool exited = false;  // crossed a triangle from behind: it was inside and left
+  // Nearest triangle to each end point within `guard`, and whether the point is behind it.
+  struct Nearest {
+    float d2;
+    std::uint32_t triangle = 0;
+    glm::vec2 bc{0.0f};
+    bool behind = false;
+  };
+  Nearest near_to{guard * guard}, near_from{guard * guard};
+  auto nearest = [&](Nearest& n, glm::vec3 p, std::uint32_t t, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 normal) {
+    const glm::vec2 bc = closest_barycentric(a, b, c, p);
+    const glm::vec3 q = a * (1.0f - bc.x - bc.y) + b * bc.x + c * bc.y;
+    const float d2 = glm::dot(p - q, p - q);
+    if (!(d2 < n.d2)) return;
+    n = {d2, t, bc, glm::dot(p - q, normal) < 0.0f};
+  };
+
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const std::uint32_t i = stack[--top];
+    if (!overlaps(boxes[i], query)) continue;
+    const Node& node = nodes_[i];
+    if (node.count == 0) {
+      if (top + 2 > 64) continue;  // cannot happen for a balanced tree of < 2^60 leaves
+      stack[top++] = node.first;   // right, then left on top: left first
+      stack[top++] = i + 1;
+      continue;
+    }
+    for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
+      const std::uint32_t t = order_[j];
+      const auto& k = mesh.triangles[t];
+      const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
+      Box tb = point_box(a);
+      grow(tb, b);
+      grow(tb, c);
+      if (!overlaps(tb, query)) continue;
+      const glm::vec3 e1 = b - a, e2 = c - a;
+      // Möller–Trumbore. det = −dir · (e1 × e2): positive when the path enters the front side.
+      const glm::vec3 pvec = glm::cross(dir, e2);
+      const float det = glm::dot(e1, pvec);
+      if (det != 0.0f) {
+        const float inv = 1.0f / det;
+        const glm::vec3 s = from - a;
+        const float u = glm::dot(s, pvec) * inv;
+        if (u >= -barycentric_slack && u <= 1.0f + barycentric_slack) {
+          const glm::vec3 qvec = glm::cross(s, e1);
+          const float v = glm::dot(dir, qvec) * inv;
+          const float t_hit = glm::dot(e2, qvec) * inv;
+          if (v >= -barycentric_slack && u + v <= 1.0f + barycentric_slack && t_hit >= 0.0f && t_hit <= 1.0f) {
+            if (det < 0.0f) {
+              exited = true;
+            } else if (t_hit < best_t) {
+              best_t = t_hit;
+              hit_triangle = t;
+              hit_bc = {u, v};
+            }
+          }
+        }
+      }
+      const glm::vec3 normal = glm::cross(e1, e2);
+      const Box near_box{tb.lo - glm::vec3(guard), tb.hi + glm::vec3(guard)};
+      if (overlaps(point_box(to), near_box)) nearest(near_to, to, t, a, b, c, normal);
+      if (overlaps(point_box(from), near_box)) nearest(near_from, from, t, a, b, c, normal);
+    }
+  }
+
+  if (best_t <= 1.0f) {
+    out.kind = Contact::Kind::crossed;
+    out.triangle = hit_triangle;
+    glm::vec2 bc = glm::max(hit_bc, glm::vec2(0.0f));  // the slack may put it a hair outside
+    if (bc.x + bc.y > 1.0f) bc /= bc.x + bc.y;
+    out.barycentric = bc;
+    return out;
+  }
+  if (exited) return out;
+  for (const Nearest* n : {&near_to, &near_from}) {
+    if (!n->behind) continue;
+    out.kind = Contact::Kind::inside;
+    out.triangle = n->triangle;
+    out.barycentric = n->bc;
+    out.depth = std::sqrt(n->d2);
+    return out;
+  }
+  return out;
+}
+
+std::size_t FaceCollider::memory_bytes() const {
+  return nodes_.capacity() * sizeof(Node) + rest_boxes_.capacity() * sizeof(Box) +
+         order_.capacity() * sizeof(std::uint32_t) + shift_offsets_.capacity() * sizeof(std::uint32_t) +
+         shifts_.capacity() * sizeof(Shift);
+}
+
+}  // namespace xf::surface

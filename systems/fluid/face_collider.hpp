@@ -1,0 +1,85 @@
+#pragma once
+// Collision of free-falling drops with the deformed face: a bounding-volume hierarchy over the
+// mesh's triangles, built once per FaceMesh over the rest pose, whose boxes are moved each tick by
+// the morph weights instead of being rebuilt from the deformed vertices.
+//
+// Why the weights: Face::positions = rest + Σ_k w_k · δ_k (apply_morph_targets, and the FACS
+// deformer, which gives the same bits). For a leaf, every vertex's displacement along an axis lies
+// in Σ_k [min_v w_k δ_kv, max_v w_k δ_kv] over the leaf's vertices v, so the leaf's current box is
+// its rest box translated and grown by that interval — exact for any weights (negative or above 1
+// too), and per tick it costs one pass over the sparse (target, leaf) intervals of the targets
+// whose weight is not zero, plus a bottom-up union of the internal nodes: about a thousand nodes
+// instead of 52k triangles. (A bound by Σ_k |δ_k| at weight 1 is valid for weights in [0, 1] but is
+// up to 20 cm on the ICT mouth, which would put the whole head in every query.)
+//
+// Contract: Face::positions must be the morph of Face::morph_weights (missing or non-finite
+// weights count as zero), as the expression stage writes them. The boxes carry a 10 µm pad for
+// rounding.
+#include <array>
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <span>
+#include <vector>
+
+#include <xf/assets/face_mesh.hpp>
+
+namespace xf::surface {
+
+struct Box {
+  glm::vec3 lo{0.0f}, hi{0.0f};
+};
+
+// What a free drop's path did against the face this tick.
+struct Contact {
+  enum class Kind : std::uint8_t {
+    none,     // nothing in the way: still falling
+    crossed,  // the segment entered the surface from its front side: it meets it here
+    inside,   // no crossing, but an end of the segment was behind the surface (tunnelling guard)
+  };
+  Kind kind = Kind::none;
+  std::uint32_t triangle = 0;
+  glm::vec2 barycentric{0.0f};  // weights of corners b and c, inside the triangle
+  float depth = 0.0f;           // inside: how far behind the surface that end point was (m)
+};
+
+class FaceCollider {
+ public:
+  static constexpr std::uint32_t leaf_size = 32;  // triangles per leaf at most
+
+  static FaceCollider build(const FaceMesh& mesh);
+
+  // Current node boxes of a face posed with `weights` (size = node_count()).
+  void pose(const std::vector<float>& weights, std::vector<Box>& boxes) const;
+
+  // The path of a drop from `from` to `to` (face space, this tick) against the face whose current
+  // vertices are `positions` (and node boxes `boxes` from pose()): the earliest front-side crossing
+  // of any triangle (every material blocks: skin, eyeball, teeth, lashes...), else — when the path
+  // did not leave through a back side — an end point lying behind the nearest triangle within
+  // `guard` of it (a drop released just off the skin that the moving skin overtook, or one that
+  // slipped through a crack), `to` before `from`.
+  [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::span<const Box> boxes,
+                                glm::vec3 from, glm::vec3 to, float guard) const;
+
+  [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  struct Node {
+    std::uint32_t first = 0;  // leaf: first index into order_; internal: index of the right child
+    std::uint32_t count = 0;  // leaf: number of triangles (> 0); internal: 0 (left child = this + 1)
+  };
+  // How far target k moves the vertices of one leaf along each axis, at weight 1.
+  struct Shift {
+    std::uint32_t node = 0;
+    glm::vec3 lo{0.0f}, hi{0.0f};
+  };
+  std::vector<Node> nodes_;                 // depth-first: a parent before its children
+  std::vector<Box> rest_boxes_;             // per node, padded
+  std::vector<std::uint32_t> order_;        // triangle indices, leaf by leaf
+  std::vector<std::uint32_t> shift_offsets_;  // CSR per morph target into shifts_
+  std::vector<Shift> shifts_;
+  std::uint32_t triangle_count_ = 0;
+  std::uint32_t vertex_count_ = 0;
+};
+
+}  // namespace xf::surface

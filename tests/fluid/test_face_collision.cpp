@@ -1,0 +1,202 @@
+// Falling drops against the face (systems/fluid/face_collider.*, sph_step_system.cpp): the
+// collider finds what a brute-force test finds on a posed face; a drop from under the nose lands on
+// the upper lip; drops fired at the face land or are absorbed and never end up inside; a drop from
+// the chin with nothing below still falls and is removed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <systems/fluid/face_collider.hpp>
+#include <systems/fluid/surface.hpp>
+#include <xf/math/rng.hpp>
+
+#include "test_face_fixture.hpp"
+
+namespace {
+
+using namespace xf;
+using xf::test::FluidScene;
+
+#define REQUIRE_HEAD()                                                               \
+  do {                                                                               \
+    std::string why;                                                                 \
+    if (!xf::test::ict_head(&why)) GTEST_FAIL() << "ICT head did not load: " << why; \
+  } while (0)
+
+bool in_region(const FaceMesh& mesh, std::uint32_t t, std::string_view name) {
+  const FaceRegion* r = mesh.find_region(name);
+  if (r == nullptr) return false;
+  for (std::uint32_t v : mesh.triangles[t])
+    if (std::binary_search(r->vertices.begin(), r->vertices.end(), v)) return true;
+  return false;
+}
+
+// Earliest front-side crossing of the segment over every triangle (brute force), or none.
+std::optional<std::pair<std::uint32_t, float>> brute_first_crossing(const FaceMesh& mesh, const std::vector<glm::vec3>& pos,
+                                                                    glm::vec3 from, glm::vec3 to) {
+  std::optional<std::pair<std::uint32_t, float>> best;
+  const glm::vec3 dir = to - from;
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& k = mesh.triangles[t];
+    const glm::vec3 a = pos[k[0]], e1 = pos[k[1]] - a, e2 = pos[k[2]] - a;
+    const float det = glm::dot(e1, glm::cross(dir, e2));
+    if (!(det > 0.0f)) continue;
+    const glm::vec3 s = from - a, q = glm::cross(s, e1);
+    const float u = glm::dot(s, glm::cross(dir, e2)) / det, v = glm::dot(dir, q) / det, th = glm::dot(e2, q) / det;
+    if (u < 0.0f || v < 0.0f || u + v > 1.0f || th < 0.0f || th > 1.0f) continue;
+    if (!best || th < best->second) best = std::pair{t, th};
+  }
+  return best;
+}
+
+// Segments through the face region on a face posed with weights inside and outside [0, 1]: the
+// collider's boxes (moved by the weights, not rebuilt) must never hide the first crossing.
+TEST(FaceCollider, FindsTheBruteForceFirstCrossingOnAPosedFace) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  const auto collider = surface::FaceCollider::build(*mesh);
+  const std::vector<float> weights =
+      xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}, {"cheekPuff_L", 0.7f}});
+  std::vector<glm::vec3> pos;
+  apply_morph_targets(*mesh, weights, pos);
+  std::vector<surface::Box> boxes;
+  collider.pose(weights, boxes);
+  ASSERT_EQ(boxes.size(), collider.node_count());
+  Pcg32 rng = Pcg32::seeded(5);
+  int crossings = 0;
+  for (int i = 0; i < 120; ++i) {
+    // From in front of (or just under) the face towards points around it, 1–8 cm long.
+    const glm::vec3 target(rng.uniform(-0.07f, 0.07f), rng.uniform(-0.09f, 0.10f), rng.uniform(0.05f, 0.13f));
+    const glm::vec3 dir = glm::normalize(glm::vec3(rng.uniform(-0.5f, 0.5f), rng.uniform(-1.0f, 0.5f), rng.uniform(-1.0f, -0.2f)));
+    const float len = rng.uniform(0.01f, 0.08f);
+    const glm::vec3 from = target - dir * (0.5f * len), to = target + dir * (0.5f * len);
+    const auto expected = brute_first_crossing(*mesh, pos, from, to);
+    const surface::Contact got = collider.collide(*mesh, pos, boxes, from, to, 0.0f);
+    SCOPED_TRACE("segment " + std::to_string(i));
+    if (!expected) {
+      EXPECT_EQ(got.kind, surface::Contact::Kind::none);
+      continue;
+    }
+    ++crossings;
+    ASSERT_EQ(got.kind, surface::Contact::Kind::crossed);
+    // The same triangle, or one meeting the path at the same point (a shared edge).
+    const glm::vec3 hit = surface::point_on(*mesh, pos, got.triangle, got.barycentric);
+    EXPECT_LT(glm::length(hit - (from + expected->second * (to - from))), 1e-5f);
+  }
+  EXPECT_GT(crossings, 40);
+}
+
+TEST(FaceCollider, RestPoseBoxesHoldEveryTriangle) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  const auto collider = surface::FaceCollider::build(*mesh);
+  std::vector<surface::Box> boxes;
+  collider.pose({}, boxes);
+  // A zero-length path at each triangle's centroid, nudged behind it: found inside, on it.
+  int found = 0, tried = 0;
+  for (std::uint32_t t = 0; t < mesh->triangles.size(); t += 97) {
+    const auto& k = mesh->triangles[t];
+    const auto& p = mesh->rest_positions;
+    const glm::vec3 c = (p[k[0]] + p[k[1]] + p[k[2]]) / 3.0f;
+    const glm::vec3 n = surface::triangle_normal(*mesh, p, t);
+    const surface::Contact got = collider.collide(*mesh, p, boxes, c - n * 1e-4f, c - n * 1e-4f, 5e-4f);
+    ++tried;
+    if (got.kind == surface::Contact::Kind::inside && got.depth <= 1.01e-4f) ++found;
+  }
+  // Thin or folded places (lashes, the lid margin) can put another triangle nearer: nearly all.
+  EXPECT_GE(found, tried * 9 / 10);
+}
+
+TEST(FluidFaceCollision, DropReleasedUnderTheNoseLandsOnTheUpperLip) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const auto& pos = s.face_component().positions;
+  float tip_z = -1.0f, tip_y = 0.0f;
+  for (std::uint32_t v : s.mesh->find_region(region_names::nose)->vertices)
+    if (pos[v].z > tip_z) tip_z = pos[v].z, tip_y = pos[v].y;
+  // Straight down through the nose, 14 mm behind its tip: the nose, out of its underside, then the
+  // upper lip 1 cm below.
+  const glm::vec3 down(0.0f, -1.0f, 0.0f);
+  auto nose_top = xf::test::first_hit(*s.mesh, pos, glm::vec3(0.0f, tip_y + 0.05f, tip_z - 0.014f), down);
+  ASSERT_TRUE(nose_top);
+  auto underside = xf::test::first_hit(*s.mesh, pos, nose_top->point + down * 1e-5f, down);
+  ASSERT_TRUE(underside);
+  const glm::vec3 start = underside->point + down * 1e-3f;  // 1 mm under the nose
+  const auto lip = xf::test::first_hit(*s.mesh, pos, start, down);
+  ASSERT_TRUE(lip);
+  ASSERT_TRUE(in_region(*s.mesh, lip->triangle, region_names::upper_lip)) << "the scene: the upper lip is below";
+  ASSERT_GT(lip->t, 5e-3f);
+
+  const Entity drop = s.release(start);
+  bool landed = false;
+  for (int k = 0; k < 30 && !landed; ++k) {
+    s.tick();
+    const Particle* p = s.world.try_get<Particle>(drop);
+    ASSERT_NE(p, nullptr) << "removed at tick " << k;
+    EXPECT_GE(p->position.y, lip->point.y - 1e-3f) << "fell past the lip at tick " << k;
+    landed = p->state != ParticleState::free_fall;
+  }
+  ASSERT_TRUE(landed);
+  const Particle& p = s.world.get<Particle>(drop);
+  EXPECT_TRUE(in_region(*s.mesh, p.triangle, region_names::upper_lip));
+  EXPECT_LT(glm::length(p.position - lip->point), 3e-3f);
+  EXPECT_LT(std::abs(xf::test::signed_distance_to_skin(*s.mesh, pos, p.position)), 0.1e-3f);
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_EQ(st.landed, 1u);
+  EXPECT_EQ(st.ever_inside, 0u);
+}
+
+// A volley at the whole face from in front, 4 m/s (6.7 cm per tick: many times a triangle), on a
+// face opening its jaw: every drop lands or is absorbed, none ends inside or behind the head.
+TEST(FluidFaceCollision, DropsFiredAtTheFaceNeverEndUpInside) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const auto* mesh = s.mesh.get();
+  s.animation = [mesh](std::uint64_t tick) {
+    return xf::test::morph(*mesh, {{"jawOpen", std::min(1.0f, static_cast<float>(tick) / 30.0f)}});
+  };
+  int fired = 0;
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 8; ++j, ++fired)
+      s.release(glm::vec3(-0.048f + 0.012f * static_cast<float>(i), -0.07f + 0.022f * static_cast<float>(j), 0.25f),
+                glm::vec3(0.0f, 0.0f, -4.0f));
+  const FluidStats& st = s.world.resource<FluidStats>();
+  for (int k = 0; k < 40; ++k) {
+    s.tick();
+    if (k % 4 != 3) continue;
+    const auto& pos = s.face_component().positions;
+    for (const Particle& p : s.world.storage<Particle>().values()) {
+      SCOPED_TRACE("tick " + std::to_string(k));
+      EXPECT_GT(p.position.z, 0.0f) << "behind the face: it passed through";
+      EXPECT_GE(xf::test::signed_distance_to_skin(*s.mesh, pos, p.position), -0.1e-3f);
+      if (p.state != ParticleState::free_fall) {
+        EXPECT_TRUE(surface::walkable(*s.mesh, p.triangle));
+      }
+    }
+    ASSERT_EQ(st.emitted, s.world.storage<Particle>().size() + st.removed);
+  }
+  EXPECT_GT(st.landed, 40u);
+  EXPECT_GT(st.removed_absorbed, 0u) << "the volley crosses the eyes and the mouth";
+  EXPECT_GE(st.landed + st.removed_absorbed, static_cast<std::uint64_t>(fired));
+  EXPECT_EQ(st.ever_inside, 0u);
+}
+
+TEST(FluidFaceCollision, DropFromTheChinWithNothingBelowFallsAndIsRemoved) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const auto& pos = s.face_component().positions;
+  glm::vec3 low(0.0f, 1.0f, 0.0f);
+  for (std::uint32_t v : s.mesh->find_region(region_names::chin)->vertices)
+    if (pos[v].y < low.y) low = pos[v];
+  const glm::vec3 start = low - glm::vec3(0.0f, 1e-3f, 0.0f);
+  ASSERT_FALSE(xf::test::first_hit(*s.mesh, pos, start, glm::vec3(0.0f, -1.0f, 0.0f))) << "the scene: nothing below";
+  const Entity drop = s.release(start);
+  for (int k = 0; k < 60 && s.world.try_get<Particle>(drop) != nullptr; ++k) s.tick();
+  EXPECT_EQ(s.world.try_get<Particle>(drop), nullptr);
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_EQ(st.removed_below, 1u);
+  EXPECT_EQ(st.landed, 0u);
+}
+
+}  // namespace
