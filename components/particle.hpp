@@ -4,10 +4,13 @@
 // structure-of-arrays scratch each tick (systems/fluid/sph_step_system.cpp explains why) and writes
 // the results back, so this plain struct is the one truth that is hashed and snapshotted.
 //
-// One component, 76 bytes: the hot fields (position, velocity, state) and the cold ones (age,
+// One component, 72 bytes: the hot fields (position, velocity, state) and the cold ones (age,
 // emitter) are used by the same two systems in the same tick, so splitting them would only add a
 // second sparse lookup per particle. With the ECS's dense entity array and sparse page entry the
-// whole cost is about 92 bytes a particle.
+// whole cost is about 89 bytes a particle. Only what a later stage or the renderer reads is kept:
+// SPH pressure is recomputed from the density every substep, so it lives in the SPH scratch only;
+// density stays (the surface constraint sizes drops by it), mass stays (the renderer draws a
+// drop's volume from it).
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <tuple>
@@ -31,8 +34,7 @@ inline constexpr std::uint8_t particle_flag_absorbed = 4u;     // hit the eyebal
 struct Particle {
   glm::vec3 position{0.0f};  // face space of `face` (metres)
   glm::vec3 velocity{0.0f};  // face space; on the skin: relative to the skin
-  float density = 0.0f;      // SPH ρ (kg/m³)
-  float pressure = 0.0f;     // SPH p (Pa)
+  float density = 0.0f;      // SPH ρ (kg/m³) of the last substep
   float mass = 0.0f;         // kg
   float age = 0.0f;          // s since emission
   float lifetime = 0.0f;     // s; removed when age reaches it
@@ -45,10 +47,9 @@ struct Particle {
 };
 
 constexpr auto xf_fields(const Particle*) {
-  return std::tuple{&Particle::position, &Particle::velocity, &Particle::density, &Particle::pressure,
-                    &Particle::mass,     &Particle::age,      &Particle::lifetime, &Particle::emitter,
-                    &Particle::face,     &Particle::triangle, &Particle::barycentric, &Particle::state,
-                    &Particle::flags};
+  return std::tuple{&Particle::position, &Particle::velocity, &Particle::density, &Particle::mass,
+                    &Particle::age,      &Particle::lifetime, &Particle::emitter,  &Particle::face,
+                    &Particle::triangle, &Particle::barycentric, &Particle::state, &Particle::flags};
 }
 
 // Opacity for drawing: 1 until the last `fade_out` seconds of its life, then linearly to 0.

@@ -110,30 +110,43 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
   for (const auto& [v, leaf] : vertex_leaf) ++leaf_offsets[std::size_t(v) + 1];
   std::partial_sum(leaf_offsets.begin(), leaf_offsets.end(), leaf_offsets.begin());
 
-  // Per target, the interval of its deltas over each leaf it touches (0 included: a leaf's other
-  // vertices stay where they are).
+  std::vector<std::uint32_t> leaf_vertices(c.nodes_.size(), 0);  // distinct vertices per leaf
+  for (const auto& [v, leaf] : vertex_leaf) ++leaf_vertices[leaf];
+
+  // Per target, the interval of its deltas over each leaf it touches — with 0 in it when the
+  // target leaves some of the leaf's vertices where they are. (A leaf the jaw carries 4 cm down
+  // is translated by that, not grown by it.)
   constexpr std::uint32_t none = 0xffffffffu;
-  std::vector<std::uint32_t> slot(c.nodes_.size(), none);
+  std::vector<std::uint32_t> slot(c.nodes_.size(), none), moved(c.nodes_.size(), 0);
   c.shift_offsets_.assign(mesh.morph_targets.size() + 1, 0);
   for (std::size_t k = 0; k < mesh.morph_targets.size(); ++k) {
     const MorphTarget& target = mesh.morph_targets[k];
     const auto begin = static_cast<std::uint32_t>(c.shifts_.size());
     for (std::size_t e = 0; e < target.vertices.size() && e < target.position_deltas.size(); ++e) {
-      const std::uint32_t v = target.vertices[e];
+      const std::uint32_t v = target.vertices[e];  // ascending, so each (vertex, leaf) once
       if (v >= c.vertex_count_) continue;
       const glm::vec3 d = target.position_deltas[e];
       for (std::uint32_t q = leaf_offsets[v]; q < leaf_offsets[std::size_t(v) + 1]; ++q) {
         const std::uint32_t leaf = vertex_leaf[q].second;
         if (slot[leaf] == none) {
           slot[leaf] = static_cast<std::uint32_t>(c.shifts_.size());
-          c.shifts_.push_back({leaf, glm::vec3(0.0f), glm::vec3(0.0f)});
+          c.shifts_.push_back({leaf, d, d});
         }
         Shift& s = c.shifts_[slot[leaf]];
         s.lo = glm::min(s.lo, d);
         s.hi = glm::max(s.hi, d);
+        ++moved[leaf];
       }
     }
-    for (std::uint32_t i = begin; i < c.shifts_.size(); ++i) slot[c.shifts_[i].node] = none;
+    for (std::uint32_t i = begin; i < c.shifts_.size(); ++i) {
+      Shift& s = c.shifts_[i];
+      if (moved[s.node] < leaf_vertices[s.node]) {
+        s.lo = glm::min(s.lo, glm::vec3(0.0f));
+        s.hi = glm::max(s.hi, glm::vec3(0.0f));
+      }
+      slot[s.node] = none;
+      moved[s.node] = 0;
+    }
     c.shift_offsets_[k + 1] = static_cast<std::uint32_t>(c.shifts_.size());
   }
   return c;
@@ -203,9 +216,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
       const std::uint32_t t = order_[j];
       const auto& k = mesh.triangles[t];
       const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
-      Box tb = point_box(a);
-      grow(tb, b);
-      grow(tb, c);
+      const Box tb{glm::min(glm::min(a, b), c), glm::max(glm::max(a, b), c)};
       if (!overlaps(tb, query)) continue;
       const glm::vec3 e1 = b - a, e2 = c - a;
       // Möller–Trumbore. det = −dir · (e1 × e2): positive when the path enters the front side.

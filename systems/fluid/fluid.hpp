@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -127,17 +128,40 @@ struct FluidFaceGroup {
   std::uint64_t landed = 0, ever_inside = 0;
 };
 
-// Transient scratch of the SPH stage: the worker threads, one working set per thread, the
-// grouping of particles by face, and one collider per face mesh (built on first use, kept: the
-// shared_ptr holds the mesh, so a cached address can never be a different mesh).
+// A face's particles: dense indices in the Particle storage, in storage order.
+struct FluidParticleGroup {
+  Entity face{};
+  std::vector<std::uint32_t> members;
+};
+
+// One face's share of the surface constraint: what it decided, applied and merged into FluidStats
+// in group order after the threads join (removals become destroy commands in that order).
+enum class Removal : std::uint8_t { lifetime, below, invalid, absorbed };
+struct FluidSurfaceGroup {
+  std::vector<std::pair<Entity, Removal>> removals;
+  std::uint64_t detached = 0, ever_inside = 0;
+  std::vector<std::string_view> left_region_names;  // first-seen order within the face
+  std::vector<std::uint64_t> left_region_counts;
+};
+
+// Transient scratch of the fluid stages: the worker threads, one working set per thread, the
+// grouping of particles by face (made again by each stage: a system between them may add or
+// remove particles), and one collider per face mesh (built on first use, kept: the shared_ptr
+// holds the mesh, so a cached address can never be a different mesh).
 struct FluidScratch {
   std::shared_ptr<fluid::WorkerPool> pool;
   std::vector<FluidFaceScratch> per_thread;  // one per pool thread
-  std::vector<std::uint32_t> dense;          // dense index in the Particle storage, grouped by face
-  std::vector<std::uint32_t> face_begin;     // group g is dense[face_begin[g], face_begin[g + 1])
-  std::vector<FluidFaceGroup> faces;         // of each group
+  std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
+  std::size_t group_count = 0;
+  std::vector<std::pair<Entity, std::uint32_t>> group_index;  // (grouping's own)
+  std::vector<FluidFaceGroup> faces;         // the SPH stage's view of each group
+  std::vector<FluidSurfaceGroup> surface;    // the surface constraint's results per group
   std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
 };
+
+// Groups the Particle storage by face into scratch.groups[0, group_count): faces in ascending
+// entity order, storage order inside a face (what a stable sort by face gives), in one pass.
+void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch);
 
 // The stages (free functions, one per stage).
 void emit_system(World& world);

@@ -102,10 +102,17 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const FaceMesh* mesh = group.mesh;
   const std::size_t n = members.size();
   fluid::ParticleArrays& a = scratch.arrays;
+  // Grown to the face plus 1/16 when a face does not fit, instead of by the vectors' doubling: the
+  // working set is the largest face's size, not up to twice it (it counts in S2's bytes per particle).
+  if (n > a.x.capacity()) {
+    a.resize(0);
+    a.resize(n + n / 16);
+  }
   a.resize(n);
-  scratch.nx.resize(n);
-  scratch.ny.resize(n);
-  scratch.nz.resize(n);
+  for (std::vector<float>* v : {&scratch.nx, &scratch.ny, &scratch.nz}) {
+    if (n > v->capacity()) v->reserve(n + n / 16);
+    v->resize(n);
+  }
   const std::vector<glm::vec3>* surface_positions = nullptr;
   if (face != nullptr && mesh != nullptr)
     surface_positions = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
@@ -174,7 +181,6 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     Particle& p = particles[members[k]];
     const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
     p.density = a.density[k];
-    p.pressure = a.pressure[k];
     if (collide && p.state == ParticleState::free_fall) {
       if (!posed) {
         group.collider->pose(face->morph_weights, scratch.collider_boxes);
@@ -208,21 +214,12 @@ void sph_step_system(World& world) {
   auto& scratch = world.resource<FluidScratch>();
   auto& storage = world.storage<Particle>();
   std::vector<Particle>& particles = storage.values();
-  const std::size_t n = particles.size();
   const auto* library = world.try_resource<FaceLibrary>();
 
-  // Group by face (faces never interact): dense indices stably sorted by the face's entity index,
-  // a deterministic order that depends on the state only.
-  scratch.dense.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) scratch.dense[i] = i;
-  std::stable_sort(scratch.dense.begin(), scratch.dense.end(), [&](std::uint32_t l, std::uint32_t r) {
-    return particles[l].face < particles[r].face;
-  });
-  scratch.face_begin.clear();
-  for (std::uint32_t b = 0; b < n; ++b)
-    if (b == 0 || particles[scratch.dense[b]].face != particles[scratch.dense[b - 1]].face) scratch.face_begin.push_back(b);
-  const std::size_t groups = scratch.face_begin.size();
-  scratch.face_begin.push_back(static_cast<std::uint32_t>(n));
+  // Group by face (faces never interact): ascending face entity, storage order inside a face — a
+  // deterministic order that depends on the state only.
+  group_particles_by_face(particles, scratch);
+  const std::size_t groups = scratch.group_count;
 
   fluid::WorkerPool* pool = scratch.pool.get();
   const unsigned threads = pool != nullptr ? pool->threads() : 1u;
@@ -231,7 +228,7 @@ void sph_step_system(World& world) {
   // The world is only read here, before any thread starts.
   scratch.faces.assign(groups, FluidFaceGroup{});
   for (std::size_t g = 0; g < groups; ++g) {
-    const Face* face = world.try_get<Face>(particles[scratch.dense[scratch.face_begin[g]]].face);
+    const Face* face = world.try_get<Face>(scratch.groups[g].face);
     if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || !library->meshes[face->mesh])
       continue;
     const std::shared_ptr<const FaceMesh>& mesh = library->meshes[face->mesh];
@@ -241,9 +238,7 @@ void sph_step_system(World& world) {
     group.collider = collider_for(scratch, mesh);
   }
   auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
-    const std::uint32_t b = scratch.face_begin[g], e = scratch.face_begin[g + 1];
-    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g],
-              std::span<const std::uint32_t>(scratch.dense.data() + b, e - b), particles);
+    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.groups[g].members, particles);
   };
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face

@@ -16,9 +16,15 @@
 // Free particles are removed below the head, or when they fell onto the eye, lashes, teeth or mouth
 // (the SPH stage's collision flags those absorbed); every particle at the end of its lifetime.
 // Wetness is left where drops run and dries exponentially.
+//
+// Faces are independent (a particle reads and writes only itself, its own face's mesh and its own
+// face's Wetness), so with several faces they go to the worker threads, one face per task; what a
+// face decides (removals, counters, where drops left) is kept per face and applied in face order
+// afterwards, so the results are bit-identical for any thread count.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <span>
 
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
@@ -32,15 +38,29 @@ namespace {
 
 bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-void count_left_region(FluidStats& stats, std::string_view region) {
-  for (std::size_t i = 0; i < stats.left_region_names.size(); ++i)
-    if (stats.left_region_names[i] == region) {
-      ++stats.left_region_counts[i];
+void count_left_region(std::vector<std::string_view>& names, std::vector<std::uint64_t>& counts,
+                       std::string_view region, std::uint64_t by) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == region) {
+      counts[i] += by;
       return;
     }
-  stats.left_region_names.emplace_back(region);
-  stats.left_region_counts.push_back(1);
+  names.push_back(region);
+  counts.push_back(by);
 }
+
+// One face as this stage sees it, resolved from the world before any thread starts.
+struct SurfaceFace {
+  Face* face = nullptr;  // null: no usable face (its particles are removed as invalid)
+  const FaceMesh* mesh = nullptr;
+  Wetness* wet = nullptr;
+};
+
+struct Constants {
+  const FluidSettings& settings;
+  float dt;
+  float self_density;  // a particle's own SPH density: the unit of a drop's size
+};
 
 // Lowest point of the mesh along gravity, in face space (the height below which drops are gone).
 float lowest_height(const Face& face, glm::vec3 down) {
@@ -49,107 +69,63 @@ float lowest_height(const Face& face, glm::vec3 down) {
   return lowest;
 }
 
-}  // namespace
-
-void surface_constraint_system(World& world) {
-  const auto started = std::chrono::steady_clock::now();
-  auto& settings = world.resource<FluidSettings>();
-  auto& stats = world.resource<FluidStats>();
-  const float dt = clock(world).dt();
-  const auto* library = world.try_resource<FaceLibrary>();
-  const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
-  const float self_density = particle_mass * fluid::Kernels::make(settings.support_radius).poly6_w(0.0f);
-
-  // Per-face data, computed once per face per tick (particles of several faces interleave in
-  // storage order; a face's lowest point is a pass over its vertices).
-  struct FaceInfo {
-    Entity entity;
-    Face* face = nullptr;
-    const FaceMesh* mesh = nullptr;
-    Wetness* wet = nullptr;
-    glm::vec3 g{0.0f}, down{0.0f, -1.0f, 0.0f};
-    float floor_height = 0.0f;
-  };
-  std::vector<FaceInfo> infos;
-  Entity cached_face = null_entity;
-  Face* face = nullptr;
-  const FaceMesh* mesh = nullptr;
-  Wetness* wet = nullptr;
-  glm::vec3 g(0.0f), down(0.0f, -1.0f, 0.0f);
+void constrain_face(const Constants& k, const SurfaceFace& sf, std::span<const std::uint32_t> members,
+                    std::vector<Particle>& particles, const std::vector<Entity>& entities, FluidSurfaceGroup& out) {
+  out.removals.clear();
+  out.detached = out.ever_inside = 0;
+  out.left_region_names.clear();
+  out.left_region_counts.clear();
+  const FluidSettings& settings = k.settings;
+  Face* face = sf.face;
+  const FaceMesh* mesh = sf.mesh;
+  glm::vec3 g = settings.gravity, down(0.0f, -1.0f, 0.0f);
+  if (face != nullptr) {
+    const glm::mat3 linear(face->face_to_world);
+    if (std::abs(glm::determinant(linear)) > 1e-12f) g = glm::inverse(linear) * settings.gravity;
+    const float gl = glm::length(g);
+    if (gl > 0.0f) down = g / gl;
+  }
   float floor_height = 0.0f;
-  auto make_info = [&](Entity f) {
-    FaceInfo info;
-    info.entity = f;
-    Face* fc = world.try_get<Face>(f);
-    if (fc == nullptr || library == nullptr || fc->mesh >= library->meshes.size()) return info;
-    const FaceMesh* m = &library->get(fc->mesh);
-    if (fc->positions.size() != m->rest_positions.size()) return info;
-    info.face = fc;
-    info.mesh = m;
-    const glm::mat3 linear(fc->face_to_world);
-    info.g = std::abs(glm::determinant(linear)) > 1e-12f ? glm::inverse(linear) * settings.gravity : settings.gravity;
-    const float gl = glm::length(info.g);
-    info.down = gl > 0.0f ? info.g / gl : glm::vec3(0.0f, -1.0f, 0.0f);
-    info.floor_height = lowest_height(*fc, info.down) + settings.remove_below;
-    info.wet = world.try_get<Wetness>(f);
-    if (info.wet != nullptr && info.wet->value.size() != fc->positions.size()) info.wet->value.assign(fc->positions.size(), 0.0f);
-    return info;
-  };
-  auto select_face = [&](Entity f) {
-    if (f == cached_face) return;
-    cached_face = f;
-    auto it = std::find_if(infos.begin(), infos.end(), [&](const FaceInfo& i) { return i.entity == f; });
-    if (it == infos.end()) {
-      infos.push_back(make_info(f));
-      it = infos.end() - 1;
-    }
-    face = it->face;
-    mesh = it->mesh;
-    wet = it->wet;
-    g = it->g;
-    down = it->down;
-    floor_height = it->floor_height;
-  };
+  bool have_floor = false;  // a pass over the face's vertices: only when a drop is falling
+  const std::vector<glm::vec3>* before = nullptr;
+  if (face != nullptr)
+    before = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
 
-  auto& storage = world.storage<Particle>();
-  const std::vector<Entity>& entities = storage.entities();
-  std::vector<Particle>& particles = storage.values();
-  for (std::size_t i = 0; i < particles.size(); ++i) {
+  for (const std::uint32_t i : members) {
     Particle& p = particles[i];
-    const Entity e = entities[i];
-    auto remove = [&](std::uint64_t& counter) {
-      world.commands().destroy(e);
-      ++counter;
-      ++stats.removed;
-    };
-    p.age += dt;
+    auto remove = [&](Removal why) { out.removals.emplace_back(entities[i], why); };
+    p.age += k.dt;
     if (!finite(p.position) || !finite(p.velocity) || !std::isfinite(p.density)) {
-      remove(stats.removed_invalid);
+      remove(Removal::invalid);
       continue;
     }
     if (p.age >= p.lifetime) {
-      remove(stats.removed_lifetime);
+      remove(Removal::lifetime);
       continue;
     }
-    select_face(p.face);
     if (face == nullptr) {
-      remove(stats.removed_invalid);
+      remove(Removal::invalid);
       continue;
     }
     if (p.state == ParticleState::free_fall) {
-      if ((p.flags & particle_flag_absorbed) != 0) remove(stats.removed_absorbed);  // see sph_step_system.cpp
-      else if (glm::dot(p.position, down) > floor_height) remove(stats.removed_below);
+      if ((p.flags & particle_flag_absorbed) != 0) {  // see sph_step_system.cpp
+        remove(Removal::absorbed);
+        continue;
+      }
+      if (!have_floor) {
+        floor_height = lowest_height(*face, down) + settings.remove_below;
+        have_floor = true;
+      }
+      if (glm::dot(p.position, down) > floor_height) remove(Removal::below);
       continue;
     }
     if (p.triangle >= mesh->triangles.size()) {
-      remove(stats.removed_invalid);
+      remove(Removal::invalid);
       continue;
     }
 
     // 1. The skin carries the particle from where its point was at the start of the tick...
-    const std::vector<glm::vec3>& before =
-        face->previous_positions.size() == face->positions.size() ? face->previous_positions : face->positions;
-    const glm::vec3 was = surface::point_on(*mesh, before, p.triangle, p.barycentric);
+    const glm::vec3 was = surface::point_on(*mesh, *before, p.triangle, p.barycentric);
     const glm::vec3 carried = surface::point_on(*mesh, face->positions, p.triangle, p.barycentric);
     // 2. ... and it slides by what the SPH stage moved it, walking across edges.
     const glm::vec3 target = carried + (p.position - was);
@@ -165,34 +141,101 @@ void surface_constraint_system(World& world) {
     const auto& tri = mesh->triangles[p.triangle];
     if (glm::dot(p.position - face->positions[tri[0]], n) < -1e-5f && (p.flags & particle_flag_ever_inside) == 0) {
       p.flags |= particle_flag_ever_inside;
-      ++stats.ever_inside;
+      ++out.ever_inside;
     }
-    if (wet != nullptr && p.state == ParticleState::sliding) {
+    if (sf.wet != nullptr && p.state == ParticleState::sliding) {
       const float w[3] = {1.0f - p.barycentric.x - p.barycentric.y, p.barycentric.x, p.barycentric.y};
       for (int c = 0; c < 3; ++c) {
-        float& v = wet->value[tri[static_cast<std::size_t>(c)]];
-        v = std::min(1.0f, v + wet->deposit * w[c]);
+        float& v = sf.wet->value[tri[static_cast<std::size_t>(c)]];
+        v = std::min(1.0f, v + sf.wet->deposit * w[c]);
       }
     }
 
     // 4. Detach where the skin turns away (or the mesh ends).
-    const float size = std::max(p.density / self_density, 1.0f);
+    const float size = std::max(p.density / k.self_density, 1.0f);
     const bool falls_off = glm::dot(g, n) * size > settings.adhesion;
     // The mesh's open edges: at the eye openings the lashes and lid margin hold a drop (it must not
     // fall into the eye); elsewhere (neck, mouth, the cut at the back) it runs off the mesh.
     const bool runs_off = hit.boundary && !surface::near_eye(*mesh, p.triangle);
     if (hit.boundary && !runs_off) p.velocity = glm::vec3(0.0f);
     if (runs_off || falls_off) {
-      count_left_region(stats, surface::region_of_triangle(*mesh, p.triangle));
-      ++stats.detached;
+      count_left_region(out.left_region_names, out.left_region_counts, surface::region_of_triangle(*mesh, p.triangle), 1);
+      ++out.detached;
       p.state = ParticleState::free_fall;
-      p.velocity += dt > 0.0f ? (carried - was) / dt : glm::vec3(0.0f);
+      p.velocity += k.dt > 0.0f ? (carried - was) / k.dt : glm::vec3(0.0f);
       p.position += n * (0.25f * settings.spacing);  // start just off the skin
     }
   }
+}
 
-  // Drying: each face's wetness relaxes towards 0 with its e-folding time; faces without a Wetness
-  // get one (from the next tick on).
+}  // namespace
+
+void surface_constraint_system(World& world) {
+  const auto started = std::chrono::steady_clock::now();
+  auto& settings = world.resource<FluidSettings>();
+  auto& stats = world.resource<FluidStats>();
+  auto& scratch = world.resource<FluidScratch>();
+  const float dt = clock(world).dt();
+  const auto* library = world.try_resource<FaceLibrary>();
+  const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
+  const Constants constants{settings, dt, particle_mass * fluid::Kernels::make(settings.support_radius).poly6_w(0.0f)};
+
+  auto& storage = world.storage<Particle>();
+  std::vector<Particle>& particles = storage.values();
+  group_particles_by_face(particles, scratch);
+  const std::size_t groups = scratch.group_count;
+
+  // The world is only read here, before any thread starts.
+  std::vector<SurfaceFace> faces(groups);
+  for (std::size_t g = 0; g < groups; ++g) {
+    const Entity f = scratch.groups[g].face;
+    Face* fc = world.try_get<Face>(f);
+    if (fc == nullptr || library == nullptr || fc->mesh >= library->meshes.size()) continue;
+    const FaceMesh* m = &library->get(fc->mesh);
+    if (fc->positions.size() != m->rest_positions.size()) continue;
+    Wetness* wet = world.try_get<Wetness>(f);
+    if (wet != nullptr && wet->value.size() != fc->positions.size()) wet->value.assign(fc->positions.size(), 0.0f);
+    faces[g] = {fc, m, wet};
+  }
+  if (scratch.surface.size() < groups) scratch.surface.resize(groups);
+  auto solve = [&](std::size_t g) {
+    constrain_face(constants, faces[g], scratch.groups[g].members, particles, storage.entities(), scratch.surface[g]);
+  };
+  fluid::WorkerPool* pool = scratch.pool.get();
+  if (pool != nullptr && pool->threads() > 1 && groups > 1)
+    pool->for_items(groups, [&](std::size_t g, unsigned) { solve(g); });
+  else
+    for (std::size_t g = 0; g < groups; ++g) solve(g);
+
+  // What the faces decided, in face order.
+  for (std::size_t g = 0; g < groups; ++g) {
+    const FluidSurfaceGroup& r = scratch.surface[g];
+    for (const auto& [e, why] : r.removals) {
+      world.commands().destroy(e);
+      ++stats.removed;
+      switch (why) {
+        case Removal::lifetime: ++stats.removed_lifetime; break;
+        case Removal::below: ++stats.removed_below; break;
+        case Removal::invalid: ++stats.removed_invalid; break;
+        case Removal::absorbed: ++stats.removed_absorbed; break;
+      }
+    }
+    stats.detached += r.detached;
+    stats.ever_inside += r.ever_inside;
+    for (std::size_t i = 0; i < r.left_region_names.size(); ++i) {
+      auto it = std::find(stats.left_region_names.begin(), stats.left_region_names.end(), r.left_region_names[i]);
+      if (it == stats.left_region_names.end()) {
+        stats.left_region_names.emplace_back(r.left_region_names[i]);
+        stats.left_region_counts.push_back(0);
+        it = stats.left_region_names.end() - 1;
+      }
+      stats.left_region_counts[static_cast<std::size_t>(it - stats.left_region_names.begin())] += r.left_region_counts[i];
+    }
+  }
+
+  // Drying: each face's wetness relaxes towards 0 with its e-folding time (a pass over its
+  // vertices: per face on the threads too); faces without a Wetness get one (from the next tick on).
+  std::vector<Wetness*> drying;
   world.view<Face>().each([&](Entity f, Face& fc) {
     Wetness* w = world.try_get<Wetness>(f);
     if (w == nullptr) {
@@ -202,9 +245,17 @@ void surface_constraint_system(World& world) {
       return;
     }
     if (w->value.size() != fc.positions.size()) w->value.assign(fc.positions.size(), 0.0f);
-    const float keep = w->drying_time > 0.0f ? std::exp(-dt / w->drying_time) : 0.0f;
-    for (float& v : w->value) v *= keep;
+    drying.push_back(w);
   });
+  auto dry = [&](std::size_t i) {
+    Wetness& w = *drying[i];
+    const float keep = w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f;
+    for (float& v : w.value) v *= keep;
+  };
+  if (pool != nullptr && pool->threads() > 1 && drying.size() > 1)
+    pool->for_items(drying.size(), [&](std::size_t i, unsigned) { dry(i); });
+  else
+    for (std::size_t i = 0; i < drying.size(); ++i) dry(i);
 
   if (auto* t = world.try_resource<FluidTimings>()) {
     t->surface_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

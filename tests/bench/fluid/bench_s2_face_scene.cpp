@@ -103,6 +103,9 @@ void BM_S2_FaceScene(benchmark::State& state) {
   const auto n = static_cast<double>(scene->world.storage<Particle>().size());
   state.counters["particles"] = n;
   state.counters["particles_per_face"] = n / 8.0;
+  std::size_t falling = 0;
+  for (const Particle& p : scene->world.storage<Particle>().values()) falling += p.state == ParticleState::free_fall ? 1 : 0;
+  state.counters["falling"] = static_cast<double>(falling);  // each tested against its face by the collider
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
   // The SPH working sets (one per thread, each sized for the largest face it solved): the
@@ -123,6 +126,10 @@ void BM_S2_FaceScene(benchmark::State& state) {
   const double per_particle = sizeof(Particle) + sizeof(Entity) + sizeof(std::uint32_t) /* sparse slot */ +
                               sizeof(std::uint32_t) + 1.0 /* registry: generation, alive bit */;
   state.counters["bytes_per_particle"] = per_particle + (n > 0 ? scratch_bytes / n : 0.0);
+  state.counters["state_bytes_per_particle"] = per_particle;  // of which the component and the ECS's entries
+  double solver_bytes = 0.0;
+  for (const FluidFaceScratch& s : scratch.per_thread) solver_bytes += static_cast<double>(s.solver.scratch_bytes());
+  state.counters["solver_bytes_per_particle"] = n > 0 ? solver_bytes / n : 0.0;  // and the SPH core's own scratch
 }
 BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
