@@ -142,10 +142,16 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     // The neighbour list (r < h, the particle itself included) in candidate order, and the
     // density sum of the same test.
     std::uint32_t* list = blk.data.data() + used;
-    const detail::ScanResult found =
-        simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k], h2, list);
-    // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
     const auto self = static_cast<std::uint32_t>(k);
+    // A particle alone in its 27 cells (a lone drop on a face) is its own only candidate: the
+    // scan's answer is known — itself, and its own (h² − 0)³ in the sum, computed as the scan
+    // computes it (the other lanes add exact zeros), so skipping the call changes no bit.
+    const detail::ScanResult found =
+        candidates == 1 ? detail::ScanResult{1u, h2 * h2 * h2}
+                        : simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k],
+                                      h2, list);
+    if (candidates == 1) list[0] = self;
+    // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
     const std::uint32_t padded = (found.count + lanes - 1) / lanes * lanes;
     // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
     const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
