@@ -226,52 +226,53 @@ std::uint64_t hash_arrays(const ParticleArrays& p) {
   return h.finish();
 }
 
+// The scene of the determinism tests: a small dam break with cohesion, `steps` steps; returns the
+// hash of the particle state and the name of the copy of the hot loops that ran.
+std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std::string& simd_name) {
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  params.cohesion = 1.0f;
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  SphSolver solver(params);
+  solver.set_simd(level);
+  simd_name = solver.simd_name();
+  WorkerPool pool(threads);
+  for (int s = 0; s < steps; ++s) {
+    solver.compute(p.particles(), p.forces(), &pool);
+    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data(), &pool);
+  }
+  return hash_arrays(p);
+}
+
 // The baseline and AVX2 copies of the hot loops give the same bits, so a replay does not depend on
 // the CPU it runs on.
 TEST(Sph, SimdLevelsAreBitIdentical) {
-  auto run = [](SimdLevel level, std::string& name) {
-    SphParams params = test_params();
-    params.gravity = {0.0f, -9.81f, 0.0f};
-    params.cohesion = 1.0f;
-    ParticleArrays p;
-    add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
-    const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
-    SphSolver solver(params);
-    solver.set_simd(level);
-    name = solver.simd_name();
-    for (int s = 0; s < 40; ++s) {
-      solver.compute(p.particles(), p.forces());
-      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(),
-                       p.z.data(), p.vx.data(), p.vy.data(), p.vz.data());
-    }
-    return hash_arrays(p);
-  };
   std::string baseline_name, best_name;
-  const std::uint64_t baseline = run(SimdLevel::baseline, baseline_name);
-  const std::uint64_t best = run(SimdLevel::best, best_name);
+  const std::uint64_t baseline = small_dam_break(40, SimdLevel::baseline, 1, baseline_name);
+  const std::uint64_t best = small_dam_break(40, SimdLevel::best, 1, best_name);
   EXPECT_EQ(baseline_name, "baseline");
   if (best_name == baseline_name) GTEST_SKIP() << "this CPU has no AVX2: only the baseline copy runs";
   EXPECT_EQ(baseline, best) << baseline_name << " vs " << best_name;
 }
 
+// The golden state: the small dam break after 60 steps hashes to a fixed value on every machine,
+// with either copy of the hot loops and any thread count. A change to the SPH numerics changes it
+// on purpose; update it then, and say so in the commit.
+TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
+  constexpr std::uint64_t golden = 0x491a5056ba106f9eULL;
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::best}) {
+    std::string name;
+    const std::uint64_t actual = small_dam_break(60, level, 2, name);
+    EXPECT_EQ(actual, golden) << std::hex << name << ": actual 0x" << actual;
+  }
+}
+
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {
-  auto run = [](unsigned threads) {
-    SphParams params = test_params();
-    params.gravity = {0.0f, -9.81f, 0.0f};
-    params.cohesion = 1.0f;
-    ParticleArrays p;
-    add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
-    const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
-    SphSolver solver(params);
-    WorkerPool pool(threads);
-    for (int s = 0; s < 60; ++s) {
-      solver.compute(p.particles(), p.forces(), &pool);
-      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(),
-                       p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(), &pool);
-    }
-    return hash_arrays(p);
-  };
-  EXPECT_EQ(run(1), run(2));
+  std::string name;
+  EXPECT_EQ(small_dam_break(60, SimdLevel::best, 1, name), small_dam_break(60, SimdLevel::best, 2, name));
 }
 
 TEST(Sph, StableSubstepMeetsTheCflCondition) {
