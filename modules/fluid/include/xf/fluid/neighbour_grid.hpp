@@ -11,10 +11,11 @@
 // is never visited twice, and candidates from far cells fail the distance test. Unlike a dense
 // bounding-box grid, memory is O(n) however far the particles spread (drops falling off a face).
 //
-// Measured and rejected: trimming each particle's rows to the part of its sphere they can reach
-// (also with half-width cells in x) removed a quarter of the candidates but cost more per particle
-// in range arithmetic than the vectorised distance test saved; as it is, the ranges are worked out
-// once per cell and shared by its ~7 particles.
+// Measured and rejected (S1 dam break): trimming each particle's rows to the part of its sphere
+// they can reach (with half-width cells in x: 25 % fewer candidates) cost more per particle in
+// range arithmetic than the vectorised distance test saved; half-width cells in x alone, with the
+// windows still per cell, examined more candidates, not fewer (222 against 213 per particle). As
+// it is, the ranges are worked out once per cell and shared by its ~7 particles.
 //
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
 // every range are functions of the positions alone.
