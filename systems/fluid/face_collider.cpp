@@ -82,6 +82,7 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
 
   // Rest boxes: leaves from their vertices, then parents from children (children come later).
   c.rest_boxes_.resize(c.nodes_.size());
+  c.triangle_rest_boxes_.resize(c.triangle_count_);
   for (std::size_t i = c.nodes_.size(); i-- > 0;) {
     const Node& n = c.nodes_[i];
     if (n.count == 0) {
@@ -89,8 +90,14 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
       continue;
     }
     Box box = point_box(rest[mesh.triangles[c.order_[n.first]][0]]);
-    for (std::uint32_t j = n.first; j < n.first + n.count; ++j)
-      for (std::uint32_t v : mesh.triangles[c.order_[j]]) grow(box, rest[v]);
+    for (std::uint32_t j = n.first; j < n.first + n.count; ++j) {
+      const auto& k = mesh.triangles[c.order_[j]];
+      Box tb = point_box(rest[k[0]]);
+      grow(tb, rest[k[1]]);
+      grow(tb, rest[k[2]]);
+      box = merge(box, tb);
+      c.triangle_rest_boxes_[j] = {tb.lo - glm::vec3(box_pad), tb.hi + glm::vec3(box_pad)};
+    }
     box.lo -= glm::vec3(box_pad);
     box.hi += glm::vec3(box_pad);
     c.rest_boxes_[i] = box;
@@ -212,7 +219,11 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
       stack[top++] = i + 1;
       continue;
     }
+    // The leaf's shift this tick (posed − rest) bounds every one of its triangles' moves too.
+    const glm::vec3 shift_lo = boxes[i].lo - rest_boxes_[i].lo, shift_hi = boxes[i].hi - rest_boxes_[i].hi;
     for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
+      const Box& rb = triangle_rest_boxes_[j];
+      if (!overlaps({rb.lo + shift_lo, rb.hi + shift_hi}, query)) continue;
       const std::uint32_t t = order_[j];
       const auto& k = mesh.triangles[t];
       const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
@@ -270,7 +281,8 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
 
 std::size_t FaceCollider::memory_bytes() const {
   return nodes_.capacity() * sizeof(Node) + rest_boxes_.capacity() * sizeof(Box) +
-         order_.capacity() * sizeof(std::uint32_t) + shift_offsets_.capacity() * sizeof(std::uint32_t) +
+         order_.capacity() * sizeof(std::uint32_t) + triangle_rest_boxes_.capacity() * sizeof(Box) +
+         shift_offsets_.capacity() * sizeof(std::uint32_t) +
          shifts_.capacity() * sizeof(Shift);
 }
 

@@ -76,6 +76,9 @@ class FaceCollider {
   std::vector<Node> nodes_;                 // depth-first: a parent before its children
   std::vector<Box> rest_boxes_;             // per node, padded
   std::vector<std::uint32_t> order_;        // triangle indices, leaf by leaf
+  std::vector<Box> triangle_rest_boxes_;    // per entry of order_, padded: moved with their leaf's
+                                            // shift, they reject most of a leaf without touching
+                                            // the (scattered) vertices
   std::vector<std::uint32_t> shift_offsets_;  // CSR per morph target into shifts_
   std::vector<Shift> shifts_;
   std::uint32_t triangle_count_ = 0;
