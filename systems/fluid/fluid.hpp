@@ -116,7 +116,9 @@ struct FluidFaceScratch {
   fluid::SphSolver solver;
   fluid::ParticleArrays arrays;
   std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
-  std::vector<surface::Box> collider_boxes;  // the collider's node boxes for the face being solved
+  std::vector<surface::Box> collider_boxes;  // the collider's node boxes for the face being solved,
+  const surface::FaceCollider* posed_collider = nullptr;  // posed for this collider and these weights
+  std::vector<float> posed_weights;
 };
 
 // One face's share of the SPH stage (a group of particles solved by one thread): what it found,

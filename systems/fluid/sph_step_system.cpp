@@ -176,15 +176,17 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   }
   const bool collide = group.collider != nullptr && face->positions.size() == mesh->rest_positions.size();
   const float guard = 0.5f * settings.spacing, release_offset = 0.25f * settings.spacing;
-  bool posed = false;  // the collider's boxes for this face's pose: only when a drop is falling
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
     const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
     p.density = a.density[k];
     if (collide && p.state == ParticleState::free_fall) {
-      if (!posed) {
+      // The collider's boxes for this face's pose, only when a drop is falling; kept for the next
+      // face this thread solves when that one wears the same mesh with the same weights.
+      if (scratch.posed_collider != group.collider || scratch.posed_weights != face->morph_weights) {
         group.collider->pose(face->morph_weights, scratch.collider_boxes);
-        posed = true;
+        scratch.posed_collider = group.collider;
+        scratch.posed_weights = face->morph_weights;
       }
       const surface::Contact c =
           group.collider->collide(*mesh, face->positions, scratch.collider_boxes, p.position, to, guard);

@@ -94,12 +94,19 @@ void BM_S2_FaceScene(benchmark::State& state) {
     scene->deform();
     scene->fluid_tick();
   }
+  scene->world.resource<FluidTimings>() = FluidTimings{};
   for (auto _ : state) {
     state.PauseTiming();
     scene->deform();
     state.ResumeTiming();
     scene->fluid_tick();
   }
+  // Per stage, ms per tick (the stages' own clocks; apply_commands is in ms_per_tick only).
+  const FluidTimings& tm = scene->world.resource<FluidTimings>();
+  const double ticks = tm.ticks > 0 ? static_cast<double>(tm.ticks) : 1.0;
+  state.counters["emit_ms"] = tm.total_emit_ms / ticks;
+  state.counters["sph_ms"] = tm.total_sph_ms / ticks;
+  state.counters["surface_ms"] = tm.total_surface_ms / ticks;
   const auto n = static_cast<double>(scene->world.storage<Particle>().size());
   state.counters["particles"] = n;
   state.counters["particles_per_face"] = n / 8.0;
