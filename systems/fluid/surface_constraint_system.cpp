@@ -127,13 +127,21 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, std::span<const s
     // 1. The skin carries the particle from where its point was at the start of the tick...
     const glm::vec3 was = surface::point_on(*mesh, *before, p.triangle, p.barycentric);
     const glm::vec3 carried = surface::point_on(*mesh, face->positions, p.triangle, p.barycentric);
-    // 2. ... and it slides by what the SPH stage moved it, walking across edges.
-    const glm::vec3 target = carried + (p.position - was);
-    const surface::WalkResult hit = surface::walk(*mesh, face->positions, p.triangle, target);
-    p.triangle = hit.triangle;
-    p.barycentric = hit.barycentric;
-    // 3. Exactly on the surface.
-    p.position = surface::point_on(*mesh, face->positions, p.triangle, p.barycentric);
+    // 2. ... and it slides by what the SPH stage moved it, walking across edges. A pinned drop
+    // (the SPH stage left it where it was) keeps its triangle and barycentric: the skin alone
+    // carries it, with no walk (which would only find the same point again, up to rounding).
+    surface::WalkResult hit;
+    if (p.position == was) {
+      hit.triangle = p.triangle;
+      hit.barycentric = p.barycentric;
+      p.position = carried;
+    } else {
+      hit = surface::walk(*mesh, face->positions, p.triangle, carried + (p.position - was));
+      p.triangle = hit.triangle;
+      p.barycentric = hit.barycentric;
+      // 3. Exactly on the surface.
+      p.position = surface::point_on(*mesh, face->positions, p.triangle, p.barycentric);
+    }
     const glm::vec3 n = surface::triangle_normal(*mesh, face->positions, p.triangle);
     p.velocity -= glm::dot(p.velocity, n) * n;
     if (hit.blocked && !hit.boundary) p.velocity = glm::vec3(0.0f);  // stopped at the eye's edge: no push into it
