@@ -66,6 +66,14 @@ glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
   return glm::inverse(linear) * g;
 }
 
+// Sized to n; when it does not fit it grows to n plus 1/16 instead of doubling, so the working set
+// follows the largest face, not up to twice it (it counts in S2's bytes per particle).
+template <class Vector>
+void fit(Vector& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 16);
+  v.resize(n);
+}
+
 // A free drop whose path met the face (see the top of this file).
 void resolve_contact(Particle& p, const surface::Contact& c, glm::vec3 velocity, float tick_dt, float release_offset,
                      const Face& face, const FaceMesh& mesh, FluidFaceGroup& group) {
@@ -102,17 +110,14 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const FaceMesh* mesh = group.mesh;
   const std::size_t n = members.size();
   fluid::ParticleArrays& a = scratch.arrays;
-  // Grown to the face plus 1/16 when a face does not fit, instead of by the vectors' doubling: the
-  // working set is the largest face's size, not up to twice it (it counts in S2's bytes per particle).
+  // As fit(), through ParticleArrays' own resize (from empty, a resize allocates exactly).
   if (n > a.x.capacity()) {
     a.resize(0);
     a.resize(n + n / 16);
   }
   a.resize(n);
-  for (std::vector<float>* v : {&scratch.nx, &scratch.ny, &scratch.nz}) {
-    if (n > v->capacity()) v->reserve(n + n / 16);
-    v->resize(n);
-  }
+  for (std::vector<float>* v : {&scratch.nx, &scratch.ny, &scratch.nz}) fit(*v, n);
+  fit(scratch.state, n);
   const std::vector<glm::vec3>* surface_positions = nullptr;
   if (face != nullptr && mesh != nullptr)
     surface_positions = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
@@ -130,6 +135,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     scratch.nx[k] = nrm.x;
     scratch.ny[k] = nrm.y;
     scratch.nz[k] = nrm.z;
+    scratch.state[k] = p.state;
   }
 
   fluid::SphParams params = sph_params(settings);
@@ -143,11 +149,11 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   for (std::uint32_t s = 0; s < substeps; ++s) {
     scratch.solver.compute(a.particles(), a.forces(), pool);
     for (std::size_t k = 0; k < n; ++k) {
-      Particle& p = particles[members[k]];
+      ParticleState& state = scratch.state[k];
       glm::vec3 acc(a.ax[k], a.ay[k], a.az[k]);
       glm::vec3 vel(a.vx[k], a.vy[k], a.vz[k]);
       const glm::vec3 nrm(scratch.nx[k], scratch.ny[k], scratch.nz[k]);
-      if (p.state == ParticleState::free_fall || nrm == glm::vec3(0.0f)) {
+      if (state == ParticleState::free_fall || nrm == glm::vec3(0.0f)) {
         vel += acc * dt;
       } else {
         const glm::vec3 a_t = acc - glm::dot(acc, nrm) * nrm;
@@ -155,14 +161,14 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
         const float size = std::max(a.density[k] / self_density, 1.0f);
         const float hold = settings.pinning / size;
         const float pull = glm::length(a_t);
-        if (p.state == ParticleState::attached && pull < hold) {
+        if (state == ParticleState::attached && pull < hold) {
           vel = glm::vec3(0.0f);  // pinned: static friction holds the bead
         } else {
           vel = (vel + a_t * dt) / (1.0f + settings.drag * dt);
-          p.state = ParticleState::sliding;
+          state = ParticleState::sliding;
           if (pull < hold && glm::length(vel) < settings.stop_speed) {
             vel = glm::vec3(0.0f);
-            p.state = ParticleState::attached;
+            state = ParticleState::attached;
           }
         }
       }
@@ -180,6 +186,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     Particle& p = particles[members[k]];
     const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
     p.density = a.density[k];
+    p.state = scratch.state[k];
     if (collide && p.state == ParticleState::free_fall) {
       // The collider's boxes for this face's pose, only when a drop is falling; kept for the next
       // face this thread solves when that one wears the same mesh with the same weights.

@@ -123,6 +123,7 @@ void BM_S2_FaceScene(benchmark::State& state) {
   for (const FluidFaceScratch& s : scratch.per_thread)
     scratch_bytes += static_cast<double>(s.arrays.x.capacity()) * 11.0 * sizeof(float) +
                      static_cast<double>(s.nx.capacity()) * 3.0 * sizeof(float) +
+                     static_cast<double>(s.state.capacity() * sizeof(ParticleState)) +
                      static_cast<double>(s.collider_boxes.capacity() * sizeof(surface::Box)) +
                      static_cast<double>(s.solver.scratch_bytes());
   // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
