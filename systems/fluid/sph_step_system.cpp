@@ -23,7 +23,8 @@
 //              point on the skin as it was at the start of the tick, like every on-skin particle at
 //              this stage, so that the surface constraint carries it onto the skin as it is now.
 //              Dropping-mode particles land the same way (and become ordinary surface drops): the
-//              mode is how sweat leaves the pores, not leave to pass through the head.
+//              mode says how sweat leaves the pores (falling, not running), and a drop falling from
+//              the forehead onto the brow lands there as a real one would.
 //   non-skin   the eyeball, tear film, lashes, teeth and mouth take the drop in (it mixes with the
 //              tear film, is caught by the lashes, or is in the mouth): flagged absorbed, removed and
 //              counted by the surface constraint this tick; it is never left standing on the eye.

@@ -38,14 +38,16 @@ namespace {
 
 bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-void count_left_region(std::vector<std::string_view>& names, std::vector<std::uint64_t>& counts,
-                       std::string_view region, std::uint64_t by) {
+// Adds `by` drops that left the face at `region` (names in first-seen order: a face's own list of
+// views, or FluidStats' strings when the faces' lists are merged).
+template <class Names>
+void count_left_region(Names& names, std::vector<std::uint64_t>& counts, std::string_view region, std::uint64_t by) {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == region) {
       counts[i] += by;
       return;
     }
-  names.push_back(region);
+  names.emplace_back(region);
   counts.push_back(by);
 }
 
@@ -230,15 +232,8 @@ void surface_constraint_system(World& world) {
     }
     stats.detached += r.detached;
     stats.ever_inside += r.ever_inside;
-    for (std::size_t i = 0; i < r.left_region_names.size(); ++i) {
-      auto it = std::find(stats.left_region_names.begin(), stats.left_region_names.end(), r.left_region_names[i]);
-      if (it == stats.left_region_names.end()) {
-        stats.left_region_names.emplace_back(r.left_region_names[i]);
-        stats.left_region_counts.push_back(0);
-        it = stats.left_region_names.end() - 1;
-      }
-      stats.left_region_counts[static_cast<std::size_t>(it - stats.left_region_names.begin())] += r.left_region_counts[i];
-    }
+    for (std::size_t i = 0; i < r.left_region_names.size(); ++i)
+      count_left_region(stats.left_region_names, stats.left_region_counts, r.left_region_names[i], r.left_region_counts[i]);
   }
 
   // Drying: each face's wetness relaxes towards 0 with its e-folding time (a pass over its
