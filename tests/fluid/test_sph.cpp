@@ -262,7 +262,7 @@ TEST(Sph, SimdLevelsAreBitIdentical) {
 // with either copy of the hot loops and any thread count. A change to the SPH numerics changes it
 // on purpose; update it then, and say so in the commit.
 TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
-  constexpr std::uint64_t golden = 0x491a5056ba106f9eULL;
+  constexpr std::uint64_t golden = 0xc801cc3db4817cbaULL;
   for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::best}) {
     std::string name;
     const std::uint64_t actual = small_dam_break(60, level, 2, name);

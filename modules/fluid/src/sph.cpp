@@ -167,8 +167,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     if (clamp) p = std::max(p, 0.0f);
     rho_[k] = rho;
     p_[k] = p;
-    records_[k].inv_rho = 1.0f / rho;
-    records_[k].p_over_rho = p / rho;
+    const float inv_rho = 1.0f / rho;
+    records_[k].inv_rho = inv_rho;
+    records_[k].p_over_rho = p * inv_rho;
   }
   blk.used = used;
   blk.pairs = pairs;
@@ -196,13 +197,13 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     const std::uint32_t padded = (nb_count_[k] + 1 + lanes - 1) / lanes * lanes;
     const detail::ForceSums s =
         simd_->force_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
-    const float rhoi = rho_[k];
+    const float inv_rhoi = records_[k].inv_rho;
     // a_i = f_i / ρ_i with the kernel constants folded back in:
     //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
     //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
     //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
-    const float ps = 0.5f * m * kernels_.spiky_grad / rhoi;
-    const float vs = params_.viscosity * m * kernels_.visc_lap / rhoi;
+    const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
+    const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
     const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
     float a[3];
     for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
