@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <components/emotion.hpp>
@@ -119,6 +120,24 @@ void emit_system(World& world) {
   const double particle_volume_ul = double(settings.spacing) * settings.spacing * settings.spacing * 1e9;
   const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
   std::size_t alive = world.storage<Particle>().size();
+  // Alive particles per face (a handful of faces: a short list, in first-seen storage order).
+  std::vector<std::pair<Entity, std::uint32_t>> per_face;
+  const auto face_count = [&](Entity f) -> std::uint32_t& {
+    for (auto& [entity, count] : per_face)
+      if (entity == f) return count;
+    return per_face.emplace_back(f, 0u).second;
+  };
+  if (settings.max_particles_per_face > 0) {
+    Entity last = null_entity;
+    std::uint32_t* count = nullptr;
+    for (const Particle& p : world.storage<Particle>().values()) {
+      if (count == nullptr || p.face != last) {
+        last = p.face;
+        count = &face_count(p.face);
+      }
+      ++*count;
+    }
+  }
 
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
     const Face* face = world.try_get<Face>(em.face);
@@ -145,8 +164,11 @@ void emit_system(World& world) {
       return;
     }
     const std::vector<glm::vec3>& positions = face->positions;
+    std::uint32_t& on_face = face_count(em.face);
+    const std::uint32_t face_cap = settings.max_particles_per_face > 0 ? settings.max_particles_per_face
+                                                                  : std::numeric_limits<std::uint32_t>::max();
     for (std::uint32_t k = 0; k < due; ++k) {
-      if (alive >= settings.max_particles) {  // the cap holds: refuse and count, never exceed
+      if (alive >= settings.max_particles || on_face >= face_cap) {  // the caps hold: refuse and count, never exceed
         stats.refused_by_cap += due - k;
         break;
       }
@@ -174,6 +196,7 @@ void emit_system(World& world) {
       const Entity e = world.commands().create();
       world.commands().add<Particle>(e, p);
       ++alive;
+      ++on_face;
       ++em.emitted;
       ++stats.emitted;
     }

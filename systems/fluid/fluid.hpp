@@ -61,6 +61,9 @@ struct FluidSettings {
   float stop_speed = 2.0e-3f;       // m/s: a running drop slower than this, with too little pull, stops
   float remove_below = 0.05f;       // m below the mesh's lowest point a falling drop is removed
   std::uint32_t max_particles = 6000;  // hard cap over the world; emission beyond it is refused and counted
+  // Cap per face (0: none), so that one character's flood of tears cannot take the whole world's
+  // budget and leave the next character dry; refusals count in refused_by_cap too.
+  std::uint32_t max_particles_per_face = 2000;
 };
 
 constexpr auto xf_fields(const FluidSettings*) {
@@ -68,7 +71,8 @@ constexpr auto xf_fields(const FluidSettings*) {
                     &FluidSettings::stiffness,    &FluidSettings::viscosity,      &FluidSettings::cohesion,
                     &FluidSettings::max_sph_acceleration, &FluidSettings::substeps, &FluidSettings::gravity,
                     &FluidSettings::pinning,      &FluidSettings::adhesion,       &FluidSettings::drag,
-                    &FluidSettings::stop_speed,   &FluidSettings::remove_below,   &FluidSettings::max_particles};
+                    &FluidSettings::stop_speed,   &FluidSettings::remove_below,   &FluidSettings::max_particles,
+                    &FluidSettings::max_particles_per_face};
 }
 
 // The SPH parameters for a face-space solve (gravity set by the caller).
@@ -82,7 +86,7 @@ struct FluidStats {
   std::uint64_t removed_below = 0;       // fell below the head
   std::uint64_t removed_invalid = 0;     // non-finite state or a face that vanished
   std::uint64_t removed_absorbed = 0;    // a falling drop hit the eyeball, tear film, lashes, teeth or mouth
-  std::uint64_t refused_by_cap = 0;      // emissions refused because max_particles was reached
+  std::uint64_t refused_by_cap = 0;      // emissions refused: max_particles or max_particles_per_face reached
   std::uint64_t detached = 0;            // left the skin (dripped, fell off an edge)
   std::uint64_t landed = 0;              // falling drops that hit the skin and re-attached
   std::uint64_t ever_inside = 0;         // particles found below the skin (should stay 0): on the skin,

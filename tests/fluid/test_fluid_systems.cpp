@@ -190,6 +190,26 @@ TEST(FluidFace, CountsBalanceAndTheCapHolds) {
   EXPECT_EQ(st.removed, st.removed_lifetime + st.removed_below + st.removed_invalid + st.removed_absorbed);
 }
 
+TEST(FluidFace, PerFaceCapHoldsBelowTheWorldCap) {
+  REQUIRE_HEAD();
+  FluidSettings settings;
+  settings.max_particles = 1000;
+  settings.max_particles_per_face = 15;
+  FluidScene s(settings);
+  FluidEmitter sweat = make_sweat_emitter(s.face);
+  sweat.manual_drive = 1.0f;
+  sweat.rise_time = 0.1f;
+  s.add_emitter(sweat);
+  std::size_t most = 0;
+  for (int k = 0; k < 120; ++k) {
+    s.tick();
+    most = std::max(most, s.world.storage<Particle>().size());
+    ASSERT_LE(s.world.storage<Particle>().size(), 15u) << "tick " << k;
+  }
+  EXPECT_EQ(most, 15u) << "the face reached its own cap";
+  EXPECT_GT(s.world.resource<FluidStats>().refused_by_cap, 0u);
+}
+
 TEST(FluidFace, ArousalDrivesEmissionWithALag) {
   REQUIRE_HEAD();
   FluidScene s;

@@ -33,6 +33,7 @@ struct FaceScene {
     world.register_component<Face>("Face");
     FluidSettings settings;
     settings.max_particles = 8 * 1500;
+    settings.max_particles_per_face = 1500;  // each face its ~1,500, not the first faces all of it
     install_fluid(world, schedule, settings, threads);
     mesh = xf::test::ict_head();
     if (!mesh) return;
