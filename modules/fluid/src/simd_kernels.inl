@@ -34,6 +34,20 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
   return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
 }
 [[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
+// lane_sum of eight vectors at once, lane k of the result = lane_sum(v_k) bit for bit: the same
+// pairwise tree ((0+1)+(2+3))+((4+5)+(6+7)), each level one vector add over two shuffled halves,
+// instead of 7 scalar adds per vector (a particle with a handful of neighbours has one group of
+// sums to do and would spend most of its time here).
+[[gnu::always_inline]] inline f8 pair_sums(f8 a, f8 b) {
+  const i8 even{0, 2, 4, 6, 8, 10, 12, 14}, odd{1, 3, 5, 7, 9, 11, 13, 15};
+  return __builtin_shuffle(a, b, even) + __builtin_shuffle(a, b, odd);
+}
+[[gnu::always_inline]] inline f8 lane_sums8(f8 v0, f8 v1, f8 v2, f8 v3, f8 v4, f8 v5, f8 v6, f8 v7) {
+  // Level 1: lanes (0+1), (2+3), (4+5), (6+7) of two vectors side by side.
+  const f8 s01 = pair_sums(v0, v1), s23 = pair_sums(v2, v3), s45 = pair_sums(v4, v5), s67 = pair_sums(v6, v7);
+  // Level 2: ((0+1)+(2+3)), ((4+5)+(6+7)) of four vectors; level 3: the whole sum of each of eight.
+  return pair_sums(pair_sums(s01, s23), pair_sums(s45, s67));
+}
 // a where mask is set, +0 elsewhere (a bitwise and: no blend needed).
 [[gnu::always_inline]] inline f8 keep(i8 mask, f8 a) {
   i8 bits;
@@ -171,9 +185,8 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
       caz += sc * dz;
     }
   }
-  return ForceSums{{lane_sum(pax), lane_sum(pay), lane_sum(paz)},
-                   {lane_sum(vax), lane_sum(vay), lane_sum(vaz)},
-                   {lane_sum(cax), lane_sum(cay), lane_sum(caz)}};
+  const f8 sums = lane_sums8(pax, pay, paz, vax, vay, vaz, cax, cay);
+  return ForceSums{{sums[0], sums[1], sums[2]}, {sums[3], sums[4], sums[5]}, {sums[6], sums[7], lane_sum(caz)}};
 }
 
 }  // namespace
