@@ -1,7 +1,7 @@
 // Falling drops against the face (systems/fluid/face_collider.*, sph_step_system.cpp): the
 // collider finds what a brute-force test finds on a posed face; a drop from under the nose lands on
-// the upper lip; drops fired at the face land or are absorbed and never end up inside; a drop from
-// the chin with nothing below still falls and is removed.
+// the upper lip; drops fired at the face land or are absorbed and never end up inside; one fired at
+// the eye is absorbed; a drop from the chin with nothing below still falls and is removed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -180,6 +180,37 @@ TEST(FluidFaceCollision, DropsFiredAtTheFaceNeverEndUpInside) {
   EXPECT_GT(st.removed_absorbed, 0u) << "the volley crosses the eyes and the mouth";
   EXPECT_GE(st.landed + st.removed_absorbed, static_cast<std::uint64_t>(fired));
   EXPECT_EQ(st.ever_inside, 0u);
+}
+
+// The eye blocks like the skin but never holds a drop: one fired at the left cornea is taken in
+// (the tear film) and removed, not left on the eyeball nor let into the socket.
+TEST(FluidFaceCollision, DropFiredAtTheEyeIsAbsorbedNotLeftOnIt) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const auto& pos = s.face_component().positions;
+  glm::vec3 cornea(0.0f, 0.0f, -1.0f);  // the left eyeball's frontmost point
+  for (std::uint32_t t = 0; t < s.mesh->triangles.size(); ++t)
+    if (s.mesh->triangle_materials[t] == MaterialClass::eye)
+      for (std::uint32_t v : s.mesh->triangles[t])
+        if (pos[v].x > 0.0f && pos[v].z > cornea.z) cornea = pos[v];
+  ASSERT_GT(cornea.z, 0.0f);
+  const glm::vec3 start = cornea + glm::vec3(0.0f, 0.0f, 0.05f), velocity(0.0f, 0.0f, -2.0f);
+  const auto first = xf::test::first_hit(*s.mesh, pos, start, glm::vec3(0.0f, 0.0f, -1.0f));
+  ASSERT_TRUE(first);
+  ASSERT_FALSE(surface::walkable(*s.mesh, first->triangle)) << "the scene: the path meets the eye (or its lashes) first";
+  const Entity drop = s.release(start, velocity);
+  for (int k = 0; k < 20 && s.world.try_get<Particle>(drop) != nullptr; ++k) {
+    s.tick();
+    if (const Particle* p = s.world.try_get<Particle>(drop)) {
+      EXPECT_EQ(p->state, ParticleState::free_fall) << "never standing on the eye";
+      EXPECT_GT(p->position.z, first->point.z - 1e-4f) << "not past the eye's surface";
+    }
+  }
+  EXPECT_EQ(s.world.try_get<Particle>(drop), nullptr);
+  const FluidStats& st = s.world.resource<FluidStats>();
+  EXPECT_EQ(st.removed_absorbed, 1u);
+  EXPECT_EQ(st.landed, 0u);
+  EXPECT_EQ(st.emitted, st.removed);
 }
 
 TEST(FluidFaceCollision, DropFromTheChinWithNothingBelowFallsAndIsRemoved) {
