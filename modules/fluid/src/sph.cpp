@@ -152,7 +152,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
                                       h2, list);
     if (candidates == 1) list[0] = self;
     // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
-    const std::uint32_t padded = (found.count + lanes - 1) / lanes * lanes;
+    // A particle with no neighbour keeps no list (the force pass skips it).
+    const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
     // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
     const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
     std::memcpy(list + found.count, pad.data(), sizeof pad);
