@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "xf/fluid/sph.hpp"
@@ -273,6 +274,13 @@ TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {
   std::string name;
   EXPECT_EQ(small_dam_break(60, SimdLevel::best, 1, name), small_dam_break(60, SimdLevel::best, 2, name));
+}
+
+TEST(Sph, TooManyParticlesForOneSolveIsAClearError) {
+  SphSolver solver(test_params());
+  SphParticles in;  // nothing is read before the count is checked
+  in.n = SphSolver::max_particles + 1;
+  EXPECT_THROW(solver.compute(in, SphForces{}), std::length_error);
 }
 
 TEST(Sph, StableSubstepMeetsTheCflCondition) {

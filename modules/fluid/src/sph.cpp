@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace xf::fluid {
 
@@ -54,6 +56,10 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   const std::size_t n = in.n;
   pairs_ = candidates_ = 0;
   if (n == 0) return;
+  // Sorted slots are 32-bit (the scan does its lane arithmetic in int32): far beyond any cap.
+  if (n > max_particles)
+    throw std::length_error("SphSolver::compute: " + std::to_string(n) + " particles, more than the " +
+                            std::to_string(max_particles) + " one solve can index");
 
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.

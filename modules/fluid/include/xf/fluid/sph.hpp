@@ -94,6 +94,9 @@ enum class SimdLevel { baseline, best };
 
 class SphSolver {
  public:
+  // Most particles one compute() takes (std::length_error beyond).
+  static constexpr std::size_t max_particles = std::size_t{1} << 30;
+
   explicit SphSolver(const SphParams& params = {});
   void set_simd(SimdLevel level);
   [[nodiscard]] const char* simd_name() const;
