@@ -16,21 +16,23 @@ namespace xf::fluid::detail {
 
 inline constexpr std::size_t lanes = 8;
 
-// compact_offsets[m] lists the set bits of the 8-bit mask m in ascending order (then zeros), so a
-// group's hits are written with one vector store: base + compact_offsets[m]. popcount8[m] = bits.
-inline constexpr auto compact_offsets = [] {
-  std::array<std::array<std::int32_t, lanes>, 256> t{};
+// compact.offsets[m] lists the set bits of the 8-bit mask m in ascending order (then zeros), so a
+// group's hits are written with one vector store: base + compact.offsets[m]; compact.popcount[m]
+// counts them. Plain arrays, not std::array: the AVX2 copy must call no inline function that the
+// baseline copy also calls (at -O0 such a function is emitted in both and the linker keeps one,
+// possibly the AVX2 one, for both callers).
+struct CompactTable {
+  std::int32_t offsets[256][lanes];
+  std::uint8_t popcount[256];
+};
+inline constexpr CompactTable compact = [] {
+  CompactTable t{};
   for (std::size_t m = 0; m < 256; ++m) {
     std::size_t k = 0;
     for (std::int32_t l = 0; l < 8; ++l)
-      if ((m >> l) & 1u) t[m][k++] = l;
+      if ((m >> l) & 1u) t.offsets[m][k++] = l;
+    t.popcount[m] = static_cast<std::uint8_t>(k);
   }
-  return t;
-}();
-inline constexpr auto popcount8 = [] {
-  std::array<std::uint8_t, 256> t{};
-  for (std::size_t m = 0; m < 256; ++m)
-    for (std::size_t l = 0; l < 8; ++l) t[m] = static_cast<std::uint8_t>(t[m] + ((m >> l) & 1u));
   return t;
 }();
 

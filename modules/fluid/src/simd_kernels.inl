@@ -1,7 +1,7 @@
 // Body of the SPH hot loops; included by simd_kernels_baseline.cpp and simd_kernels_avx2.cpp with
 // XF_SIMD_NS set to a namespace of their own (the two copies are compiled with different flags, so
-// they must not share inline functions). See simd_kernels.hpp for what the loops promise.
-#include <cmath>
+// they must not share inline functions: everything here has internal linkage, and it calls no
+// library inline function — builtins only). See simd_kernels.hpp for what the loops promise.
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -90,9 +90,9 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
   // Compaction without a branch per candidate: all eight lanes' slots are written at the end of
   // the list, which then advances by the number of hits.
   const unsigned bits = mask_bits(hit);
-  const i8 packed = splati(t) + load8i(compact_offsets[bits].data());
+  const i8 packed = splati(t) + load8i(compact.offsets[bits]);
   std::memcpy(list + count, &packed, sizeof packed);
-  count += popcount8[bits];
+  count += compact.popcount[bits];
 }
 
 ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
@@ -160,7 +160,8 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
     const f8 dx = xi - f[0], dy = yi - f[1], dz = zi - f[2];
     const f8 r2 = dx * dx + dy * dy + dz * dz;
     f8 r;
-    for (std::size_t l = 0; l < lanes; ++l) r[l] = std::sqrt(r2[l]);
+    // __builtin_sqrtf, not std::sqrt: see CompactTable on inline functions shared by the copies.
+    for (std::size_t l = 0; l < lanes; ++l) r[l] = __builtin_sqrtf(r2[l]);
     const i8 positive = r > zero;
     const f8 inv_r = select(positive, one / select(positive, r, one), zero);
     const f8 hr = h - r;
