@@ -39,8 +39,7 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 // instead of 7 scalar adds per vector (a particle with a handful of neighbours has one group of
 // sums to do and would spend most of its time here).
 [[gnu::always_inline]] inline f8 pair_sums(f8 a, f8 b) {
-  const i8 even{0, 2, 4, 6, 8, 10, 12, 14}, odd{1, 3, 5, 7, 9, 11, 13, 15};
-  return __builtin_shuffle(a, b, even) + __builtin_shuffle(a, b, odd);
+  return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14) + __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
 }
 [[gnu::always_inline]] inline f8 lane_sums8(f8 v0, f8 v1, f8 v2, f8 v3, f8 v4, f8 v5, f8 v6, f8 v7) {
   // Level 1: lanes (0+1), (2+3), (4+5), (6+7) of two vectors side by side.
@@ -125,24 +124,21 @@ ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRa
   typedef float f8_alias __attribute__((vector_size(32), may_alias));
   f8 r[8];
   for (int l = 0; l < 8; ++l) r[l] = *reinterpret_cast<const f8_alias*>(&records[idx[l]]);
-  const i8 unpack_lo{0, 8, 1, 9, 4, 12, 5, 13}, unpack_hi{2, 10, 3, 11, 6, 14, 7, 15};
-  const i8 pair_lo{0, 1, 8, 9, 4, 5, 12, 13}, pair_hi{2, 3, 10, 11, 6, 7, 14, 15};
-  const i8 half_lo{0, 1, 2, 3, 8, 9, 10, 11}, half_hi{4, 5, 6, 7, 12, 13, 14, 15};
   f8 t[8], u[8];
   for (int q = 0; q < 4; ++q) {
-    t[2 * q] = __builtin_shuffle(r[2 * q], r[2 * q + 1], unpack_lo);
-    t[2 * q + 1] = __builtin_shuffle(r[2 * q], r[2 * q + 1], unpack_hi);
+    t[2 * q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 8, 1, 9, 4, 12, 5, 13);       // unpacklo
+    t[2 * q + 1] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 2, 10, 3, 11, 6, 14, 7, 15);  // unpackhi
   }
   for (int q = 0; q < 2; ++q) {
     const int a = 4 * q;
-    u[a + 0] = __builtin_shuffle(t[a + 0], t[a + 2], pair_lo);
-    u[a + 1] = __builtin_shuffle(t[a + 0], t[a + 2], pair_hi);
-    u[a + 2] = __builtin_shuffle(t[a + 1], t[a + 3], pair_lo);
-    u[a + 3] = __builtin_shuffle(t[a + 1], t[a + 3], pair_hi);
+    u[a + 0] = __builtin_shufflevector(t[a + 0], t[a + 2], 0, 1, 8, 9, 4, 5, 12, 13);  // shuffle 1:0:1:0
+    u[a + 1] = __builtin_shufflevector(t[a + 0], t[a + 2], 2, 3, 10, 11, 6, 7, 14, 15);  // shuffle 3:2:3:2
+    u[a + 2] = __builtin_shufflevector(t[a + 1], t[a + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+    u[a + 3] = __builtin_shufflevector(t[a + 1], t[a + 3], 2, 3, 10, 11, 6, 7, 14, 15);
   }
   for (int k = 0; k < 4; ++k) {
-    out[k] = __builtin_shuffle(u[k], u[k + 4], half_lo);
-    out[k + 4] = __builtin_shuffle(u[k], u[k + 4], half_hi);
+    out[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);       // permute2f128 0x20
+    out[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);  // permute2f128 0x31
   }
 }
 
