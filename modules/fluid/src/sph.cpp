@@ -142,8 +142,12 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     }
     examined += candidates;
     // List capacity: every candidate plus one group of overshoot, then the padding.
-    if (used + candidates + 2 * lanes > blk.data.size())
-      blk.data.resize(std::max(blk.data.size() * 2, used + candidates + 2 * lanes));
+    // Grown by an eighth, not doubled (vector's own growth): the lists are the largest part of the
+    // working set, which counts in the memory per particle, and they stop growing after warm-up.
+    if (const std::size_t need = used + candidates + 2 * lanes; need > blk.data.size()) {
+      blk.data.reserve(need + need / 8);
+      blk.data.resize(need + need / 8);
+    }
 
     // The neighbour list (r < h, the particle itself included) in candidate order, and the
     // density sum of the same test.
