@@ -118,7 +118,7 @@ void emit_system(World& world) {
   const float dt = clock(world).dt();
   const auto* library = world.try_resource<FaceLibrary>();
   const double particle_volume_ul = double(settings.spacing) * settings.spacing * settings.spacing * 1e9;
-  const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
+  const float mass = particle_mass(settings);
   std::size_t alive = world.storage<Particle>().size();
   // Alive particles per face (a handful of faces: a short list, in first-seen storage order).
   std::vector<std::pair<Entity, std::uint32_t>> per_face;
@@ -183,7 +183,7 @@ void emit_system(World& world) {
       p.barycentric = bc;
       p.position = surface::point_on(mesh, positions, p.triangle, bc);
       p.velocity = em.initial_velocity;
-      p.mass = particle_mass;
+      p.mass = mass;
       p.lifetime = em.lifetime;
       p.emitter = emitter_entity;
       p.face = em.face;
@@ -201,10 +201,7 @@ void emit_system(World& world) {
       ++stats.emitted;
     }
   });
-  if (auto* t = world.try_resource<FluidTimings>()) {
-    t->emit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-    t->total_emit_ms += t->emit_ms;
-  }
+  record_stage_ms(world, started, &FluidTimings::emit_ms, &FluidTimings::total_emit_ms);
 }
 
 }  // namespace xf

@@ -12,6 +12,7 @@
 //   auto e = world.create();
 //   world.add<xf::FluidEmitter>(e, xf::make_sweat_emitter(face_entity));
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -77,6 +78,10 @@ constexpr auto xf_fields(const FluidSettings*) {
 
 // The SPH parameters for a face-space solve (gravity set by the caller).
 fluid::SphParams sph_params(const FluidSettings& s);
+// Mass of one particle: the lattice mass for which a bead at rest spacing has the rest density.
+float particle_mass(const FluidSettings& s);
+// A lone particle's own SPH density, the unit of a drop's size (pinning and adhesion scale by it).
+float self_density(const fluid::SphParams& p);
 
 // Counters (a state resource, "fluid_stats"): they are part of what a run produced.
 struct FluidStats {
@@ -110,6 +115,10 @@ struct FluidTimings {
   double total_emit_ms = 0.0, total_sph_ms = 0.0, total_surface_ms = 0.0;
   std::uint64_t ticks = 0;
 };
+// Stores the time since `started` as a stage's last and running total cost, where the world has
+// the FluidTimings resource.
+void record_stage_ms(World& world, std::chrono::steady_clock::time_point started, double FluidTimings::*last,
+                     double FluidTimings::*total);
 
 struct Face;
 struct FaceMesh;

@@ -4,6 +4,14 @@
 
 namespace xf {
 
+void record_stage_ms(World& world, std::chrono::steady_clock::time_point started, double FluidTimings::*last,
+                     double FluidTimings::*total) {
+  if (auto* t = world.try_resource<FluidTimings>()) {
+    t->*last = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+    t->*total += t->*last;
+  }
+}
+
 void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings, unsigned threads) {
   if (!world.is_registered<Particle>()) world.register_component<Particle>("Particle");
   if (!world.is_registered<FluidEmitter>()) world.register_component<FluidEmitter>("FluidEmitter");

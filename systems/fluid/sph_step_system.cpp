@@ -45,6 +45,14 @@
 
 namespace xf {
 
+float particle_mass(const FluidSettings& s) {
+  return fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
+}
+
+float self_density(const fluid::SphParams& p) {
+  return p.particle_mass * fluid::Kernels::make(p.support_radius).poly6_w(0.0f);
+}
+
 fluid::SphParams sph_params(const FluidSettings& s) {
   fluid::SphParams p;
   p.support_radius = s.support_radius;
@@ -52,7 +60,7 @@ fluid::SphParams sph_params(const FluidSettings& s) {
   p.stiffness = s.stiffness;
   p.viscosity = s.viscosity;
   p.cohesion = s.cohesion;
-  p.particle_mass = fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
+  p.particle_mass = particle_mass(s);
   p.max_acceleration = s.max_sph_acceleration;
   return p;
 }
@@ -143,7 +151,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const glm::vec3 g = face != nullptr ? face_gravity(*face, settings.gravity) : settings.gravity;
   params.gravity = {g.x, g.y, g.z};
   scratch.solver.set_params(params);
-  const float self_density = params.particle_mass * scratch.solver.kernels().poly6_w(0.0f);
+  const float unit_density = self_density(params);
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);
 
@@ -159,7 +167,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
       } else {
         const glm::vec3 a_t = acc - glm::dot(acc, nrm) * nrm;
         vel -= glm::dot(vel, nrm) * nrm;
-        const float size = std::max(a.density[k] / self_density, 1.0f);
+        const float size = std::max(a.density[k] / unit_density, 1.0f);
         const float hold = settings.pinning / size;
         const float pull = glm::length(a_t);
         if (state == ParticleState::attached && pull < hold) {
@@ -264,10 +272,7 @@ void sph_step_system(World& world) {
     stats.landed += group.landed;
     stats.ever_inside += group.ever_inside;
   }
-  if (auto* t = world.try_resource<FluidTimings>()) {
-    t->sph_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-    t->total_sph_ms += t->sph_ms;
-  }
+  record_stage_ms(world, started, &FluidTimings::sph_ms, &FluidTimings::total_sph_ms);
 }
 
 }  // namespace xf

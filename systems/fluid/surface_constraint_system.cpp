@@ -187,8 +187,7 @@ void surface_constraint_system(World& world) {
   auto& scratch = world.resource<FluidScratch>();
   const float dt = clock(world).dt();
   const auto* library = world.try_resource<FaceLibrary>();
-  const float particle_mass = fluid::mass_for_lattice(settings.rest_density, settings.spacing, settings.support_radius);
-  const Constants constants{settings, dt, particle_mass * fluid::Kernels::make(settings.support_radius).poly6_w(0.0f)};
+  const Constants constants{settings, dt, self_density(sph_params(settings))};
 
   auto& storage = world.storage<Particle>();
   std::vector<Particle>& particles = storage.values();
@@ -260,11 +259,8 @@ void surface_constraint_system(World& world) {
   else
     for (std::size_t i = 0; i < drying.size(); ++i) dry(i);
 
-  if (auto* t = world.try_resource<FluidTimings>()) {
-    t->surface_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-    t->total_surface_ms += t->surface_ms;
-    ++t->ticks;
-  }
+  record_stage_ms(world, started, &FluidTimings::surface_ms, &FluidTimings::total_surface_ms);
+  if (auto* t = world.try_resource<FluidTimings>()) ++t->ticks;
 }
 
 }  // namespace xf

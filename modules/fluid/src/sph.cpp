@@ -141,8 +141,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
     }
     examined += candidates;
-    // List capacity: every candidate plus one group of overshoot, then the padding.
-    // Grown by an eighth, not doubled (vector's own growth): the lists are the largest part of the
+    // List capacity: every candidate plus one group of overshoot, then the padding; grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
     // working set, which counts in the memory per particle, and they stop growing after warm-up.
     if (const std::size_t need = used + candidates + 2 * lanes; need > blk.data.size()) {
       blk.data.reserve(need + need / 8);
@@ -160,7 +159,6 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
         candidates == 1 ? detail::ScanResult{1u, h2 * h2 * h2}
                         : simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k],
                                       h2, list);
-    if (candidates == 1) list[0] = self;
     // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
     // A particle with no neighbour keeps no list (the force pass skips it).
     const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
