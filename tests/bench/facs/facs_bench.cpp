@@ -27,6 +27,22 @@ std::shared_ptr<const xf::FaceMesh> ict() {
   return mesh;
 }
 
+// A world at 60 Hz with the expression stage and one ICT face (Face only: each benchmark adds its
+// Emotion and AuPose).
+struct ExpressionScene {
+  xf::World world;
+  xf::Schedule schedule;
+  xf::Entity face;
+  ExpressionScene() {
+    xf::install_core(world, 42, xf::FixedClock::with_rate(60));
+    world.set_resource<xf::FaceLibrary>("face_library", {}, xf::Persistence::transient);
+    xf::install_expression(world, schedule);
+    const auto id = world.resource<xf::FaceLibrary>().add(ict());
+    face = world.create();
+    world.add<xf::Face>(face, xf::make_face(*ict(), id));
+  }
+};
+
 // Every AU slot set by hand, to a value that changes every call: all 57 targets' weights change,
 // so every morphed vertex is rebuilt — the worst case for the incremental path.
 void all_aus_moving(xf::AuPose& pose, int phase) {
@@ -41,14 +57,10 @@ void all_aus_moving(xf::AuPose& pose, int phase) {
 // in motion: the emotion swings between fear and happiness+anger every 0.2 s, so every tick is
 // mid-onset or mid-offset for most AUs.
 void BM_ExpressionSystem_IctFace_ExpressionInMotion(benchmark::State& state) {
-  xf::World world;
-  xf::Schedule schedule;
-  xf::install_core(world, 42, xf::FixedClock::with_rate(60));
-  world.set_resource<xf::FaceLibrary>("face_library", {}, xf::Persistence::transient);
-  xf::install_expression(world, schedule);
-  const auto id = world.resource<xf::FaceLibrary>().add(ict());
-  const xf::Entity e = world.create();
-  world.add<xf::Face>(e, xf::make_face(*ict(), id));
+  ExpressionScene scene;
+  xf::World& world = scene.world;
+  xf::Schedule& schedule = scene.schedule;
+  const xf::Entity e = scene.face;
   world.add<xf::Emotion>(e);
   world.add<xf::AuPose>(e);
   std::uint64_t moved = 0;
@@ -69,14 +81,10 @@ BENCHMARK(BM_ExpressionSystem_IctFace_ExpressionInMotion)->Unit(benchmark::kMicr
 // The same face holding a full fear expression at its apex (blinking off): nothing changes, so the
 // tick costs the AU update and a comparison of the weights — what "touch only what changed" buys.
 void BM_ExpressionSystem_IctFace_HeldExpression(benchmark::State& state) {
-  xf::World world;
-  xf::Schedule schedule;
-  xf::install_core(world, 42, xf::FixedClock::with_rate(60));
-  world.set_resource<xf::FaceLibrary>("face_library", {}, xf::Persistence::transient);
-  xf::install_expression(world, schedule);
-  const auto id = world.resource<xf::FaceLibrary>().add(ict());
-  const xf::Entity e = world.create();
-  world.add<xf::Face>(e, xf::make_face(*ict(), id));
+  ExpressionScene scene;
+  xf::World& world = scene.world;
+  xf::Schedule& schedule = scene.schedule;
+  const xf::Entity e = scene.face;
   world.add<xf::Emotion>(e)[xf::EmotionKind::fear] = 1.0f;
   world.add<xf::AuPose>(e).blink_enabled = false;
   for (int i = 0; i < 120; ++i) xf::run_fixed_tick(world, schedule);  // past every onset
