@@ -141,8 +141,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
     }
     examined += candidates;
-    // List capacity: every candidate plus one group of overshoot, then the padding; grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
-    // working set, which counts in the memory per particle, and they stop growing after warm-up.
+    // List capacity: every candidate plus one group of overshoot, then the padding. Grown by an
+    // eighth, not doubled (vector's own growth): the lists are a large part of the working set,
+    // which counts in the memory per particle, and they stop growing after warm-up.
     if (const std::size_t need = used + candidates + 2 * lanes; need > blk.data.size()) {
       blk.data.reserve(need + need / 8);
       blk.data.resize(need + need / 8);
