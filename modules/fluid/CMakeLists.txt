@@ -2,10 +2,12 @@
 # float structure-of-arrays, and a small deterministic parallel-for. No ECS dependency: the fluid
 # systems (systems/fluid) gather particles into these arrays.
 set(xf_fluid_sources src/neighbour_grid.cpp src/sph.cpp src/parallel.cpp src/simd_kernels_baseline.cpp)
-# The hot loops again with AVX2 (picked at run time; same bits as the baseline copy).
+# The hot loops again with AVX2 and with AVX-512 (picked at run time; same bits as the baseline copy).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  list(APPEND xf_fluid_sources src/simd_kernels_avx2.cpp)
+  list(APPEND xf_fluid_sources src/simd_kernels_avx2.cpp src/simd_kernels_avx512.cpp)
   set_source_files_properties(src/simd_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(src/simd_kernels_avx512.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mpopcnt;-mno-fma")
   set(xf_fluid_avx2 ON)
 endif()
 xf_add_library(fluid SOURCES ${xf_fluid_sources} DEPS Threads::Threads)

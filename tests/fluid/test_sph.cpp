@@ -248,15 +248,37 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   return hash_arrays(p);
 }
 
-// The baseline and AVX2 copies of the hot loops give the same bits, so a replay does not depend on
-// the CPU it runs on.
+// The baseline, AVX2 and AVX-512 copies of the hot loops give the same bits, so a replay does not
+// depend on the CPU it runs on. A copy this CPU lacks falls back to a narrower one, which then has
+// nothing to compare against: it is reported, and the test fails only if even AVX2 cannot run where
+// the CPU has it.
 TEST(Sph, SimdLevelsAreBitIdentical) {
-  std::string baseline_name, best_name;
+  std::string baseline_name;
   const std::uint64_t baseline = small_dam_break(40, SimdLevel::baseline, 1, baseline_name);
-  const std::uint64_t best = small_dam_break(40, SimdLevel::best, 1, best_name);
   EXPECT_EQ(baseline_name, "baseline");
-  if (best_name == baseline_name) GTEST_SKIP() << "this CPU has no AVX2: only the baseline copy runs";
-  EXPECT_EQ(baseline, best) << baseline_name << " vs " << best_name;
+  int compared = 0;
+  for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
+    std::string name;
+    const std::uint64_t hash = small_dam_break(40, level, 1, name);
+    EXPECT_EQ(baseline, hash) << baseline_name << " vs " << name;
+    compared += name != baseline_name ? 1 : 0;
+  }
+  if (compared == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: only the baseline copy runs";
+}
+
+// Each copy names itself, and a level the CPU lacks falls back to a narrower copy, never a wider.
+TEST(Sph, SimdLevelNamesTheCopyThatRuns) {
+  SphSolver solver;
+  solver.set_simd(SimdLevel::baseline);
+  EXPECT_STREQ(solver.simd_name(), "baseline");
+  solver.set_simd(SimdLevel::avx2);
+  const std::string avx2 = solver.simd_name();
+  EXPECT_TRUE(avx2 == "avx2" || avx2 == "baseline") << avx2;
+  solver.set_simd(SimdLevel::avx512);
+  const std::string avx512 = solver.simd_name();
+  EXPECT_TRUE(avx512 == "avx512" || avx512 == avx2) << avx512;
+  solver.set_simd(SimdLevel::best);
+  EXPECT_EQ(std::string(solver.simd_name()), avx512);
 }
 
 // The golden state: the small dam break after 60 steps hashes to a fixed value on every machine,
@@ -264,7 +286,7 @@ TEST(Sph, SimdLevelsAreBitIdentical) {
 // on purpose; update it then, and say so in the commit.
 TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
   constexpr std::uint64_t golden = 0xc801cc3db4817cbaULL;
-  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::best}) {
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     std::string name;
     const std::uint64_t actual = small_dam_break(60, level, 2, name);
     EXPECT_EQ(actual, golden) << std::hex << name << ": actual 0x" << actual;

@@ -1,10 +1,10 @@
 #pragma once
-// The SPH step's two hot loops, compiled twice from one source (simd_kernels.inl): once for the
-// x86-64 baseline (SSE2) and once with AVX2 enabled, the faster one picked at run time from what
-// the CPU has. Both are written on 8-lane GCC vector types with the same per-lane operations in the
+// The SPH step's two hot loops, compiled three times from one source (simd_kernels.inl): for the
+// x86-64 baseline (SSE2), with AVX2 and with AVX-512, the fastest one the CPU has picked at run
+// time. All are written on 8-lane GCC vector types with the same per-lane operations in the
 // same order, no FMA (-ffp-contract=off) and correctly rounded sqrt and division, and their lanes
-// are summed in one fixed order, so the two give the same bits (Sph.SimdLevelsAreBitIdentical checks
-// it): a saved game replays identically on a machine with or without AVX2.
+// are summed in one fixed order, so all give the same bits (Sph.SimdLevelsAreBitIdentical checks
+// it): a saved game replays identically on a machine with or without AVX2 or AVX-512.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -62,10 +62,23 @@ struct SimdKernels {
   // Pressure, viscosity and cohesion sums of particle i over list[0, n), n a multiple of 8 (padded
   // with i itself, which contributes exactly zero).
   ForceSums (*force_sums)(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n);
+  // Two particles at once, each with exactly the bits of its own call above. scan_pair: two
+  // particles of one cell (they share the candidate ranges), a's hits to list_a, b's to list_b
+  // (each with the room scan needs). force_sums_pair: particles a and b with their own lists.
+  // The AVX-512 copy puts a in the low eight lanes of a 16-lane register and b in the high eight,
+  // so every lane does what it does in the 8-lane code. Null in the 8-lane copies (the solver then
+  // calls the single versions: two calls would only add the pair path's list shuffling).
+  void (*scan_pair)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                    std::size_t range_count, const float* a_xyz, const float* b_xyz, float h2, std::uint32_t* list_a,
+                    std::uint32_t* list_b, ScanResult out[2]);
+  void (*force_sums_pair)(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
+                          std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]);
 };
 
 const SimdKernels& baseline_kernels();
 // Null where AVX2 was not compiled in (not x86-64, or a sanitizer build) or the CPU lacks it.
 const SimdKernels* avx2_kernels();
+// Null where AVX-512 (F, VL, DQ, BW) was not compiled in or the CPU lacks it.
+const SimdKernels* avx512_kernels();
 
 }  // namespace xf::fluid::detail

@@ -1,7 +1,8 @@
-// Body of the SPH hot loops; included by simd_kernels_baseline.cpp and simd_kernels_avx2.cpp with
-// XF_SIMD_NS set to a namespace of their own (the two copies are compiled with different flags, so
-// they must not share inline functions: everything here has internal linkage, and it calls no
-// library inline function — builtins only). See simd_kernels.hpp for what the loops promise.
+// Body of the SPH hot loops; included by simd_kernels_baseline.cpp, simd_kernels_avx2.cpp and
+// simd_kernels_avx512.cpp with XF_SIMD_NS set to a namespace of their own (the copies are compiled
+// with different flags, so they must not share inline functions: everything here has internal
+// linkage, and it calls no library inline function — builtins and compiler intrinsics only). See
+// simd_kernels.hpp for what the loops promise.
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -33,7 +34,10 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline float lane_sum(f8 a) {
   return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
 }
-[[gnu::always_inline]] inline f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
+template <class F, class I>
+[[gnu::always_inline]] inline F select(I mask, F a, F b) {
+  return mask ? a : b;
+}
 // lane_sum of eight vectors at once, lane k of the result = lane_sum(v_k) bit for bit: the same
 // pairwise tree ((0+1)+(2+3))+((4+5)+(6+7)), each level one vector add over two shuffled halves,
 // instead of 7 scalar adds per vector (a particle with a handful of neighbours has one group of
@@ -47,12 +51,14 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
   // Level 2: ((0+1)+(2+3)), ((4+5)+(6+7)) of four vectors; level 3: the whole sum of each of eight.
   return pair_sums(pair_sums(s01, s23), pair_sums(s45, s67));
 }
-// a where mask is set, +0 elsewhere (a bitwise and: no blend needed).
-[[gnu::always_inline]] inline f8 keep(i8 mask, f8 a) {
-  i8 bits;
+// a where mask is set, +0 elsewhere (a bitwise and: no blend needed). F/I: f8/i8, or f16/i16 in
+// the AVX-512 copy's two-particle loops (the same lane operations, twice as many lanes).
+template <class F, class I>
+[[gnu::always_inline]] inline F keep(I mask, F a) {
+  I bits;
   std::memcpy(&bits, &a, sizeof bits);
   bits &= mask;
-  f8 out;
+  F out;
   std::memcpy(&out, &bits, sizeof out);
   return out;
 }
@@ -74,24 +80,34 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #endif
 }
 
-// One group of eight candidates starting at slot t: the distance test, the density terms of the
-// hits, and the hits appended to the list. `valid` masks lanes past the range's end (they belong
-// to other cells); full groups pass all ones.
+// The distance test of a group of candidates against the particle(s) in p, and the density terms
+// of the hits added to acc; returns the hit mask. `valid` masks lanes past the range's end (they
+// belong to other cells); full groups pass all ones.
+template <class F, class I>
+[[gnu::always_inline]] inline I distance_test(F px, F py, F pz, F cx, F cy, F cz, I valid, F lim, F& acc) {
+  const F dx = px - cx, dy = py - cy, dz = pz - cz;
+  const F d2 = dx * dx + dy * dy + dz * dz;
+  const I hit = (d2 < lim) & valid;
+  const F w = lim - d2;
+  acc += keep(hit, w * w * w);
+  return hit;
+}
+
+// Compaction without a branch per candidate: all eight lanes' slots (t + lane) are written at the
+// end of the list, which then advances by the number of hits (bits: the hit lanes).
+[[gnu::always_inline]] inline void append_hits(std::int32_t t, unsigned bits, std::uint32_t* list, std::uint32_t& count) {
+  const i8 packed = splati(t) + load8i(compact.offsets[bits]);
+  std::memcpy(list + count, &packed, sizeof packed);
+  count += compact.popcount[bits];
+}
+
+// One group of eight candidates starting at slot t.
 [[gnu::always_inline]] inline void scan_group(const float* xs, const float* ys, const float* zs, std::int32_t t,
                                               i8 valid, f8 px, f8 py, f8 pz, f8 lim, f8& acc,
                                               std::uint32_t* list, std::uint32_t& count) {
   const auto at = static_cast<std::size_t>(t);
-  const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
-  const f8 d2 = dx * dx + dy * dy + dz * dz;
-  const i8 hit = (d2 < lim) & valid;
-  const f8 w = lim - d2;
-  acc += keep(hit, w * w * w);
-  // Compaction without a branch per candidate: all eight lanes' slots are written at the end of
-  // the list, which then advances by the number of hits.
-  const unsigned bits = mask_bits(hit);
-  const i8 packed = splati(t) + load8i(compact.offsets[bits]);
-  std::memcpy(list + count, &packed, sizeof packed);
-  count += compact.popcount[bits];
+  const i8 hit = distance_test(px, py, pz, load8(xs + at), load8(ys + at), load8(zs + at), valid, lim, acc);
+  append_hits(t, mask_bits(hit), list, count);
 }
 
 ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
@@ -142,52 +158,200 @@ ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRa
   }
 }
 
+// The force terms of one group of neighbours (fields f of their records, see load_transposed)
+// added to the nine accumulators: acc[0..2] pressure, [3..5] viscosity, [6..8] cohesion. `self`
+// holds the particle's own fields broadcast; rho_j is only read with cohesion on.
+template <class F>
+struct ForceSelf {
+  F x, y, z, vx, vy, vz, p, rho;
+};
+template <class F, class I>
+[[gnu::always_inline]] inline void force_terms(const ForceSelf<F>& self, const F f[8], F rho_j, F h, F tail,
+                                               bool cohesion, F acc[9]) {
+  const F zero = F{}, one = zero + 1.0f, two = zero + 2.0f;
+  const F dx = self.x - f[0], dy = self.y - f[1], dz = self.z - f[2];
+  const F r2 = dx * dx + dy * dy + dz * dz;
+  F r;
+  // __builtin_sqrtf, not std::sqrt: see CompactTable on inline functions shared by the copies.
+  for (std::size_t l = 0; l < sizeof(F) / sizeof(float); ++l) r[l] = __builtin_sqrtf(r2[l]);
+  const I positive = r > zero;
+  const F inv_r = select(positive, one / select(positive, r, one), zero);
+  const F hr = h - r;
+  const F inv_rho_j = f[7];
+  // pressure  (p_i/ρ_j + p_j/ρ_j)(h − r)²/r · (x_i − x_j)
+  const F sp = (self.p * inv_rho_j + f[3]) * hr * hr * inv_r;
+  acc[0] += sp * dx;
+  acc[1] += sp * dy;
+  acc[2] += sp * dz;
+  // viscosity (v_j − v_i)/ρ_j (h − r)
+  const F sv = inv_rho_j * hr;
+  acc[3] += sv * (f[4] - self.vx);
+  acc[4] += sv * (f[5] - self.vy);
+  acc[5] += sv * (f[6] - self.vz);
+  if (cohesion) {
+    // Akinci 2013 cohesion: K_ij C(r) r̂ without constants, K_ij ∝ 1/(ρ_i + ρ_j)
+    const F hr3 = hr * hr * hr, r3 = r2 * r;
+    const F c = select(two * r > h, hr3 * r3, two * hr3 * r3 - tail);
+    const F sc = c * inv_r / (self.rho + rho_j);
+    acc[6] += sc * dx;
+    acc[7] += sc * dy;
+    acc[8] += sc * dz;
+  }
+}
+
+// The nine accumulators' lane sums, each the fixed tree of lane_sum.
+[[gnu::always_inline]] inline ForceSums to_sums(const f8 acc[9]) {
+  const f8 sums = lane_sums8(acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6], acc[7]);
+  return ForceSums{{sums[0], sums[1], sums[2]}, {sums[3], sums[4], sums[5]}, {sums[6], sums[7], lane_sum(acc[8])}};
+}
+
 ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n) {
-  const ForceRecord& self = in.records[i];
-  const f8 xi = splat(self.x), yi = splat(self.y), zi = splat(self.z);
-  const f8 vxi = splat(self.vx), vyi = splat(self.vy), vzi = splat(self.vz);
-  const f8 pi_ = splat(in.pressure[i]), rhoi = splat(in.rho[i]);
-  const f8 h = splat(in.h), zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f), tail = splat(in.coh_tail);
-  f8 pax = zero, pay = zero, paz = zero, vax = zero, vay = zero, vaz = zero, cax = zero, cay = zero, caz = zero;
+  const ForceRecord& rec = in.records[i];
+  const ForceSelf<f8> self{splat(rec.x),  splat(rec.y),  splat(rec.z),           splat(rec.vx),
+                           splat(rec.vy), splat(rec.vz), splat(in.pressure[i]), splat(in.rho[i])};
+  const f8 h = splat(in.h), tail = splat(in.coh_tail);
+  f8 acc[9];
+  for (f8& a : acc) a = splat(0.0f);
   for (std::size_t t = 0; t < n; t += lanes) {
     const std::uint32_t* j = list + t;
     f8 f[8];
     load_transposed(in.records, j, f);
-    const f8 dx = xi - f[0], dy = yi - f[1], dz = zi - f[2];
-    const f8 r2 = dx * dx + dy * dy + dz * dz;
-    f8 r;
-    // __builtin_sqrtf, not std::sqrt: see CompactTable on inline functions shared by the copies.
-    for (std::size_t l = 0; l < lanes; ++l) r[l] = __builtin_sqrtf(r2[l]);
-    const i8 positive = r > zero;
-    const f8 inv_r = select(positive, one / select(positive, r, one), zero);
-    const f8 hr = h - r;
-    const f8 inv_rho_j = f[7];
-    // pressure  (p_i/ρ_j + p_j/ρ_j)(h − r)²/r · (x_i − x_j)
-    const f8 sp = (pi_ * inv_rho_j + f[3]) * hr * hr * inv_r;
-    pax += sp * dx;
-    pay += sp * dy;
-    paz += sp * dz;
-    // viscosity (v_j − v_i)/ρ_j (h − r)
-    const f8 sv = inv_rho_j * hr;
-    vax += sv * (f[4] - vxi);
-    vay += sv * (f[5] - vyi);
-    vaz += sv * (f[6] - vzi);
-    if (in.cohesion) {
-      // Akinci 2013 cohesion: K_ij C(r) r̂ without constants, K_ij ∝ 1/(ρ_i + ρ_j)
-      const f8 hr3 = hr * hr * hr, r3 = r2 * r;
-      const f8 c = select(two * r > h, hr3 * r3, two * hr3 * r3 - tail);
-      const f8 sc = c * inv_r / (rhoi + gather8(in.rho, j));
-      cax += sc * dx;
-      cay += sc * dy;
-      caz += sc * dz;
+    force_terms<f8, i8>(self, f, in.cohesion ? gather8(in.rho, j) : h, h, tail, in.cohesion, acc);
+  }
+  return to_sums(acc);
+}
+
+#if defined(XF_SIMD_WIDE)
+// --- Two particles per register (the AVX-512 copy): particle a in lanes 0–7, b in lanes 8–15. ---
+typedef float f16 __attribute__((vector_size(64)));
+typedef std::int32_t i16 __attribute__((vector_size(64)));
+
+[[gnu::always_inline]] inline f16 join(f8 lo, f8 hi) {
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+[[gnu::always_inline]] inline f16 halves(float a, float b) { return join(splat(a), splat(b)); }
+[[gnu::always_inline]] inline f8 low(f16 v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7); }
+[[gnu::always_inline]] inline f8 high(f16 v) { return __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15); }
+// The eight lanes twice, as an intrinsics register.
+[[gnu::always_inline]] inline __m512 wide(f8 v) {
+  const f16 both = join(v, v);
+  __m512 out;
+  std::memcpy(&out, &both, sizeof out);
+  return out;
+}
+
+// Written with AVX-512 intrinsics rather than the generic vectors: the hit mask stays in a mask
+// register, the density terms are a masked add (a skipped lane adds nothing, the 8-lane code adds
+// +0: the same bits, as every sum here is ≥ +0), and the hits are packed by vpcompressd instead of
+// the lane-offset table. Per lane the arithmetic is the 8-lane scan's.
+void scan_pair(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
+               const float* a, const float* b, float h2, std::uint32_t* list_a, std::uint32_t* list_b,
+               ScanResult out[2]) {
+  const __m512 px = _mm512_insertf32x8(_mm512_set1_ps(a[0]), _mm256_set1_ps(b[0]), 1);
+  const __m512 py = _mm512_insertf32x8(_mm512_set1_ps(a[1]), _mm256_set1_ps(b[1]), 1);
+  const __m512 pz = _mm512_insertf32x8(_mm512_set1_ps(a[2]), _mm256_set1_ps(b[2]), 1);
+  const __m512 lim = _mm512_set1_ps(h2);
+  const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m512 acc = _mm512_setzero_ps();
+  std::uint32_t count_a = 0, count_b = 0;
+  // The eight candidates of slot t, against both particles; `valid`: the lanes inside the range.
+  auto group = [&](std::int32_t t, __mmask16 valid) {
+    const auto at = static_cast<std::size_t>(t);
+    const __m512 cx = wide(load8(xs + at));
+    const __m512 cy = wide(load8(ys + at));
+    const __m512 cz = wide(load8(zs + at));
+    const __m512 dx = _mm512_sub_ps(px, cx), dy = _mm512_sub_ps(py, cy), dz = _mm512_sub_ps(pz, cz);
+    const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
+    const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, lim, _CMP_LT_OQ);
+    const __m512 w = _mm512_sub_ps(lim, d2);
+    acc = _mm512_mask_add_ps(acc, hit, acc, _mm512_mul_ps(_mm512_mul_ps(w, w), w));
+    const __m256i slots = _mm256_add_epi32(_mm256_set1_epi32(t), iota);
+    const auto hit_a = static_cast<__mmask8>(hit), hit_b = static_cast<__mmask8>(hit >> 8u);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list_a + count_a), _mm256_maskz_compress_epi32(hit_a, slots));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list_b + count_b), _mm256_maskz_compress_epi32(hit_b, slots));
+    count_a += static_cast<std::uint32_t>(__builtin_popcount(hit_a));
+    count_b += static_cast<std::uint32_t>(__builtin_popcount(hit_b));
+  };
+  constexpr auto width = static_cast<std::int32_t>(lanes);
+  for (std::size_t r = 0; r < range_count; ++r) {
+    const auto begin = static_cast<std::int32_t>(ranges[r].begin), end = static_cast<std::int32_t>(ranges[r].end);
+    std::int32_t t = begin;
+    for (; t + width <= end; t += width) group(t, 0xffffu);
+    if (t < end) {
+      const auto lanes_in = static_cast<unsigned>((1u << static_cast<unsigned>(end - t)) - 1u);
+      group(t, static_cast<__mmask16>(lanes_in | (lanes_in << 8u)));
     }
   }
-  const f8 sums = lane_sums8(pax, pay, paz, vax, vay, vaz, cax, cay);
-  return ForceSums{{sums[0], sums[1], sums[2]}, {sums[3], sums[4], sums[5]}, {sums[6], sums[7], lane_sum(caz)}};
+  f16 sums;
+  std::memcpy(&sums, &acc, sizeof sums);
+  out[0] = ScanResult{count_a, lane_sum(low(sums))};
+  out[1] = ScanResult{count_b, lane_sum(high(sums))};
 }
+
+// load_transposed for two particles' groups at once: field k of a's records in the low half of
+// out[k], of b's in the high half. The shuffles are the same ladder within each 256-bit half.
+[[gnu::always_inline]] inline void load_transposed2(const ForceRecord* records, const std::uint32_t* ia,
+                                                    const std::uint32_t* ib, f16 out[8]) {
+  typedef float f8_alias __attribute__((vector_size(32), may_alias));
+  f16 r[8];
+  for (int l = 0; l < 8; ++l)
+    r[l] = join(*reinterpret_cast<const f8_alias*>(&records[ia[l]]), *reinterpret_cast<const f8_alias*>(&records[ib[l]]));
+  f16 t[8], u[8];
+  for (int q = 0; q < 4; ++q) {
+    t[2 * q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29);
+    t[2 * q + 1] =
+        __builtin_shufflevector(r[2 * q], r[2 * q + 1], 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31);
+  }
+  for (int q = 0; q < 2; ++q) {
+    const int a = 4 * q;
+    u[a + 0] = __builtin_shufflevector(t[a + 0], t[a + 2], 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29);
+    u[a + 1] = __builtin_shufflevector(t[a + 0], t[a + 2], 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31);
+    u[a + 2] = __builtin_shufflevector(t[a + 1], t[a + 3], 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29);
+    u[a + 3] = __builtin_shufflevector(t[a + 1], t[a + 3], 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31);
+  }
+  for (int k = 0; k < 4; ++k) {
+    out[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27);
+    out[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31);
+  }
+}
+
+void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
+                     std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]) {
+  const ForceRecord &ra = in.records[a], &rb = in.records[b];
+  const ForceSelf<f16> self{halves(ra.x, rb.x),   halves(ra.y, rb.y),   halves(ra.z, rb.z),
+                            halves(ra.vx, rb.vx), halves(ra.vy, rb.vy), halves(ra.vz, rb.vz),
+                            halves(in.pressure[a], in.pressure[b]), halves(in.rho[a], in.rho[b])};
+  const f16 h = halves(in.h, in.h), tail = halves(in.coh_tail, in.coh_tail);
+  f16 acc[9];
+  for (f16& v : acc) v = f16{};
+  // The shorter list runs on against the particle itself, which adds exactly zero (as its padding
+  // does), so each half ends with its own call's sums.
+  const std::uint32_t self_a[lanes] = {a, a, a, a, a, a, a, a}, self_b[lanes] = {b, b, b, b, b, b, b, b};
+  const std::size_t n = n_a > n_b ? n_a : n_b;
+  for (std::size_t t = 0; t < n; t += lanes) {
+    const std::uint32_t* ja = t < n_a ? list_a + t : self_a;
+    const std::uint32_t* jb = t < n_b ? list_b + t : self_b;
+    f16 f[8];
+    load_transposed2(in.records, ja, jb, f);
+    const f16 rho_j = in.cohesion ? join(gather8(in.rho, ja), gather8(in.rho, jb)) : h;
+    force_terms<f16, i16>(self, f, rho_j, h, tail, in.cohesion, acc);
+  }
+  f8 lo[9], hi[9];
+  for (int c = 0; c < 9; ++c) {
+    lo[c] = low(acc[c]);
+    hi[c] = high(acc[c]);
+  }
+  out[0] = to_sums(lo);
+  out[1] = to_sums(hi);
+}
+#endif
 
 }  // namespace
 
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums};
+#if defined(XF_SIMD_WIDE)
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_pair, &force_sums_pair};
+#else
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr};
+#endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

@@ -7,5 +7,6 @@ namespace xf::fluid::detail {
 const SimdKernels& baseline_kernels() { return baseline::kernels; }
 #if !defined(XF_FLUID_HAVE_AVX2)
 const SimdKernels* avx2_kernels() { return nullptr; }
+const SimdKernels* avx512_kernels() { return nullptr; }
 #endif
 }  // namespace xf::fluid::detail

@@ -46,8 +46,12 @@ void SphSolver::set_params(const SphParams& params) {
 }
 
 void SphSolver::set_simd(SimdLevel level) {
-  const detail::SimdKernels* best = detail::avx2_kernels();
-  simd_ = level == SimdLevel::best && best != nullptr ? best : &detail::baseline_kernels();
+  const detail::SimdKernels* wide = detail::avx512_kernels();
+  const detail::SimdKernels* avx2 = detail::avx2_kernels();
+  simd_ = &detail::baseline_kernels();
+  if (level == SimdLevel::baseline) return;
+  if (avx2 != nullptr) simd_ = avx2;
+  if (level != SimdLevel::avx2 && wide != nullptr) simd_ = wide;
 }
 
 const char* SphSolver::simd_name() const { return simd_->name; }
@@ -118,9 +122,6 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const float h2 = kernels_.h2;
-  const float mass_poly6 = params_.particle_mass * kernels_.poly6;
-  const float k_stiff = params_.stiffness, rho0 = params_.rest_density;
-  const bool clamp = params_.clamp_negative_pressure;
   // The block's fill level is kept in a local and stored once at the end: neighbouring blocks'
   // bookkeeping shares cache lines, and two threads updating it per particle would fight over them.
   NeighbourBlock& blk = blocks_[begin / block_size];
@@ -130,8 +131,18 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
   std::array<std::int32_t, 3> cached{std::numeric_limits<std::int32_t>::min(), 0, 0};
+  // List capacity for one particle: every candidate plus one group of overshoot, then the padding.
+  auto reserve = [&](std::size_t particles) {
+    // Grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
+    // working set, which counts in the memory per particle, and they stop growing after warm-up.
+    if (const std::size_t need = used + particles * (candidates + 2 * lanes); need > blk.data.size()) {
+      blk.data.reserve(need + need / 8);
+      blk.data.resize(need + need / 8);
+    }
+  };
+  const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
 
-  for (std::size_t k = begin; k < end; ++k) {
+  for (std::size_t k = begin; k < end;) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
     const auto cell = grid_.cell_of(k);
     if (cell != cached) {
@@ -140,94 +151,135 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       candidates = 0;
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
     }
-    examined += candidates;
-    // List capacity: every candidate plus one group of overshoot, then the padding. Grown by an
-    // eighth, not doubled (vector's own growth): the lists are a large part of the working set,
-    // which counts in the memory per particle, and they stop growing after warm-up.
-    if (const std::size_t need = used + candidates + 2 * lanes; need > blk.data.size()) {
-      blk.data.reserve(need + need / 8);
-      blk.data.resize(need + need / 8);
+    // Each list holds the neighbours (r < h, the particle itself included) in candidate order; the
+    // scan also sums the density terms of the same test.
+    if (candidates == 1) {
+      // A particle alone in its 27 cells (a lone drop on a face) is its own only candidate: the
+      // scan's answer is known — itself, and its own (h² − 0)³ in the sum, computed as the scan
+      // computes it (the other lanes add exact zeros), so skipping the call changes no bit.
+      reserve(1);
+      used += finish_density(k, detail::ScanResult{1u, h2 * h2 * h2}, blk.data.data() + used, used);
+      examined += 1;
+      ++k;
+      continue;
     }
-
-    // The neighbour list (r < h, the particle itself included) in candidate order, and the
-    // density sum of the same test.
+    if (simd_->scan_pair != nullptr && k + 1 < end && grid_.cell_of(k + 1) == cell) {
+      // Two particles of the cell at once (the AVX-512 copy does them side by side). The second
+      // list is written past the first's room and moved down to follow the first's padded end.
+      reserve(2);
+      std::uint32_t* list_a = blk.data.data() + used;
+      std::uint32_t* list_b = list_a + candidates + 2 * lanes;
+      const std::array<float, 3> a = position(k), b = position(k + 1);
+      detail::ScanResult found[2];
+      simd_->scan_pair(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, a.data(), b.data(), h2, list_a,
+                       list_b, found);
+      used += finish_density(k, found[0], list_a, used);
+      std::memmove(blk.data.data() + used, list_b, found[1].count * sizeof(std::uint32_t));
+      used += finish_density(k + 1, found[1], blk.data.data() + used, used);
+      pairs += found[0].count + found[1].count - 2;
+      examined += 2 * candidates;
+      k += 2;
+      continue;
+    }
+    reserve(1);
     std::uint32_t* list = blk.data.data() + used;
-    const auto self = static_cast<std::uint32_t>(k);
-    // A particle alone in its 27 cells (a lone drop on a face) is its own only candidate: the
-    // scan's answer is known — itself, and its own (h² − 0)³ in the sum, computed as the scan
-    // computes it (the other lanes add exact zeros), so skipping the call changes no bit.
     const detail::ScanResult found =
-        candidates == 1 ? detail::ScanResult{1u, h2 * h2 * h2}
-                        : simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k],
-                                      h2, list);
-    // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
-    // A particle with no neighbour keeps no list (the force pass skips it).
-    const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
-    // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
-    const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
-    std::memcpy(list + found.count, pad.data(), sizeof pad);
-    nb_offset_[k] = static_cast<std::uint32_t>(used);
-    nb_count_[k] = found.count - 1;  // neighbours other than itself
+        simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k], h2, list);
+    used += finish_density(k, found, list, used);
     pairs += found.count - 1;
-    used += padded;
-
-    // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
-    const float rho = mass_poly6 * found.poly6_sum;
-    float p = k_stiff * (rho - rho0);
-    if (clamp) p = std::max(p, 0.0f);
-    rho_[k] = rho;
-    p_[k] = p;
-    const float inv_rho = 1.0f / rho;
-    records_[k].inv_rho = inv_rho;
-    records_[k].p_over_rho = p * inv_rho;
+    examined += candidates;
+    ++k;
   }
   blk.used = used;
   blk.pairs = pairs;
   blk.candidates = examined;
 }
 
+std::uint32_t SphSolver::finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
+                                        std::size_t list_offset) {
+  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
+  // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
+  // A particle with no neighbour keeps no list (the force pass skips it).
+  const auto self = static_cast<std::uint32_t>(k);
+  const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
+  // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
+  const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
+  std::memcpy(list + found.count, pad.data(), sizeof pad);
+  nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
+  nb_count_[k] = found.count - 1;  // neighbours other than itself
+
+  // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
+  const float rho = params_.particle_mass * kernels_.poly6 * found.poly6_sum;
+  float p = params_.stiffness * (rho - params_.rest_density);
+  if (params_.clamp_negative_pressure) p = std::max(p, 0.0f);
+  rho_[k] = rho;
+  p_[k] = p;
+  const float inv_rho = 1.0f / rho;
+  records_[k].inv_rho = inv_rho;
+  records_[k].p_over_rho = p * inv_rho;
+  return padded;
+}
+
 void SphSolver::forces(std::size_t begin, std::size_t end) {
   constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
-  const float m = params_.particle_mass;
-  const float a_max = params_.max_acceleration;
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
                                kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
-  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
-  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
-  for (std::size_t k = begin; k < end; ++k) {
+  const auto padded = [&](std::size_t k) { return (nb_count_[k] + 1 + lanes - 1) / lanes * lanes; };
+  const auto list = [&](std::size_t k) { return blk.data.data() + nb_offset_[k]; };
+  for (std::size_t k = begin; k < end;) {
     // A particle alone in its sphere (most drops on a face) feels no SPH force: its sums would be
     // exactly +0 (its own list entry contributes 0), so skipping them changes no bit.
     if (nb_count_[k] == 0) {
-      ax[k] = 0.0f + params_.gravity[0];
-      ay[k] = 0.0f + params_.gravity[1];
-      az[k] = 0.0f + params_.gravity[2];
+      finish_forces(k, detail::ForceSums{});
+      ++k;
       continue;
     }
-    const std::uint32_t padded = (nb_count_[k] + 1 + lanes - 1) / lanes * lanes;
-    const detail::ForceSums s =
-        simd_->force_sums(in, static_cast<std::uint32_t>(k), blk.data.data() + nb_offset_[k], padded);
-    const float inv_rhoi = records_[k].inv_rho;
-    // a_i = f_i / ρ_i with the kernel constants folded back in:
-    //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
-    //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
-    //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
-    const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
-    const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
-    const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
-    float a[3];
-    for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
-    if (a_max > 0.0f) {
-      const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-      if (a2 > a_max * a_max) {
-        const float scale = a_max / std::sqrt(a2);
-        for (float& v : a) v *= scale;
-      }
+    const auto i = static_cast<std::uint32_t>(k);
+    if (simd_->force_sums_pair != nullptr && k + 1 < end && nb_count_[k + 1] != 0) {
+      detail::ForceSums s[2];
+      simd_->force_sums_pair(in, i, list(k), padded(k), i + 1, list(k + 1), padded(k + 1), s);
+      finish_forces(k, s[0]);
+      finish_forces(k + 1, s[1]);
+      k += 2;
+      continue;
     }
-    ax[k] = a[0] + params_.gravity[0];
-    ay[k] = a[1] + params_.gravity[1];
-    az[k] = a[2] + params_.gravity[2];
+    finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
+    ++k;
   }
+}
+
+void SphSolver::finish_forces(std::size_t k, const detail::ForceSums& s) {
+  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
+  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
+  if (nb_count_[k] == 0) {
+    ax[k] = 0.0f + params_.gravity[0];
+    ay[k] = 0.0f + params_.gravity[1];
+    az[k] = 0.0f + params_.gravity[2];
+    return;
+  }
+  const float m = params_.particle_mass;
+  const float a_max = params_.max_acceleration;
+  const float inv_rhoi = records_[k].inv_rho;
+  // a_i = f_i / ρ_i with the kernel constants folded back in:
+  //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
+  //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
+  //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
+  const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
+  const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
+  const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
+  float a[3];
+  for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
+  if (a_max > 0.0f) {
+    const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if (a2 > a_max * a_max) {
+      const float scale = a_max / std::sqrt(a2);
+      for (float& v : a) v *= scale;
+    }
+  }
+  ax[k] = a[0] + params_.gravity[0];
+  ay[k] = a[1] + params_.gravity[1];
+  az[k] = a[2] + params_.gravity[2];
 }
 
 std::size_t SphSolver::scratch_bytes() const {

@@ -40,10 +40,11 @@ struct DamBreak {
   }
 };
 
-void BM_S1_DamBreak(benchmark::State& state) {
-  const auto threads = static_cast<unsigned>(state.range(0));
+void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level) {
   WorkerPool pool(threads);
   auto scene = std::make_unique<DamBreak>();
+  scene->solver.set_simd(level);
+  state.SetLabel(scene->solver.simd_name());
   const int warmup = static_cast<int>(0.15f / scene->dt);
   for (int i = 0; i < warmup; ++i) scene->step(&pool);
   std::uint64_t pairs = 0, candidates = 0;
@@ -63,9 +64,18 @@ void BM_S1_DamBreak(benchmark::State& state) {
                                                      benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
 }
+void BM_S1_DamBreak(benchmark::State& state) {
+  run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best);
+}
+// One thread with each compiled copy of the hot loops (0 baseline, 1 AVX2, 2 AVX-512; the label
+// says which ran: a copy the CPU lacks falls back to a narrower one).
+void BM_S1_DamBreakByCopy(benchmark::State& state) {
+  run_dam_break(state, 1, static_cast<SimdLevel>(state.range(0)));
+}
 // A fixed number of steps, so that every run (1 or 2 threads, every repetition) times the same
 // stretch of the same flow: the neighbour counts, and so the cost, change as the column collapses.
 BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
+BENCHMARK(BM_S1_DamBreakByCopy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 
 }  // namespace
 

@@ -111,9 +111,24 @@ void BM_S2_FaceScene(benchmark::State& state) {
   const auto n = static_cast<double>(scene->world.storage<Particle>().size());
   state.counters["particles"] = n;
   state.counters["particles_per_face"] = n / 8.0;
-  std::size_t falling = 0;
-  for (const Particle& p : scene->world.storage<Particle>().values()) falling += p.state == ParticleState::free_fall ? 1 : 0;
+  std::size_t falling = 0, attached = 0;
+  for (const Particle& p : scene->world.storage<Particle>().values()) {
+    falling += p.state == ParticleState::free_fall ? 1 : 0;
+    attached += p.state == ParticleState::attached ? 1 : 0;
+  }
   state.counters["falling"] = static_cast<double>(falling);  // each tested against its face by the collider
+  state.counters["attached"] = static_cast<double>(attached);  // held on the skin (the rest slide)
+  // The neighbourhoods the SPH stage works on: one solve of the first face's particles as they are.
+  {
+    fluid::ParticleArrays a;
+    for (const Particle& p : scene->world.storage<Particle>().values())
+      if (p.face == scene->faces.front()) a.push(p.position.x, p.position.y, p.position.z);
+    fluid::SphSolver solver(sph_params(FluidSettings{}));
+    solver.compute(a.particles(), a.forces());
+    const double m = a.size() > 0 ? static_cast<double>(a.size()) : 1.0;
+    state.counters["neighbours"] = static_cast<double>(solver.last_pair_count()) / m;
+    state.counters["candidates"] = static_cast<double>(solver.last_candidate_count()) / m;
+  }
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
   // The SPH working sets (one per thread, each sized for the largest face it solved): the

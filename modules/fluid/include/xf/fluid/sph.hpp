@@ -79,6 +79,8 @@ struct SphForces {
 
 namespace detail {
 struct SimdKernels;
+struct ScanResult;
+struct ForceSums;
 // What the force sums read of a neighbour, one 32-byte record per particle in sorted order: a group
 // of eight neighbours is eight aligned loads and an 8×8 transpose instead of 64 scalar gathers from
 // eight arrays.
@@ -88,9 +90,10 @@ struct alignas(32) ForceRecord {
 };
 }  // namespace detail
 
-// Which compiled copy of the hot loops runs (both give the same bits; `best` is AVX2 where the CPU
-// has it). For tests and for measuring; games keep the default.
-enum class SimdLevel { baseline, best };
+// Which compiled copy of the hot loops runs (all give the same bits; `best` is the widest the CPU
+// has). A level the CPU (or the build) lacks gives the widest one below it. For tests and for
+// measuring; games keep the default.
+enum class SimdLevel { baseline, avx2, avx512, best };
 
 class SphSolver {
  public:
@@ -123,6 +126,12 @@ class SphSolver {
     std::uint64_t pairs = 0, candidates = 0;  // of this block's particles
   };
   void neighbours_and_density(std::size_t begin, std::size_t end);
+  // After the scan of sorted particle k (its list at `list`, found.count entries): padding, list
+  // bookkeeping, density and pressure. Returns the list's padded length.
+  std::uint32_t finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
+                               std::size_t list_offset);
+  // After the force sums of sorted particle k: its acceleration.
+  void finish_forces(std::size_t k, const detail::ForceSums& s);
   void forces(std::size_t begin, std::size_t end);
 
   const detail::SimdKernels* simd_ = nullptr;
