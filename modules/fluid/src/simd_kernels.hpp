@@ -15,6 +15,8 @@
 namespace xf::fluid::detail {
 
 inline constexpr std::size_t lanes = 8;
+// Most particles one scan_cell call takes (the AVX-512 copy: four registers of two).
+inline constexpr std::size_t cell_batch = 8;
 
 // compact.offsets[m] lists the set bits of the 8-bit mask m in ascending order (then zeros), so a
 // group's hits are written with one vector store: base + compact.offsets[m]; compact.popcount[m]
@@ -62,15 +64,16 @@ struct SimdKernels {
   // Pressure, viscosity and cohesion sums of particle i over list[0, n), n a multiple of 8 (padded
   // with i itself, which contributes exactly zero).
   ForceSums (*force_sums)(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n);
-  // Two particles at once, each with exactly the bits of its own call above. scan_pair: two
-  // particles of one cell (they share the candidate ranges), a's hits to list_a, b's to list_b
-  // (each with the room scan needs). force_sums_pair: particles a and b with their own lists.
-  // The AVX-512 copy puts a in the low eight lanes of a 16-lane register and b in the high eight,
-  // so every lane does what it does in the 8-lane code. Null in the 8-lane copies (the solver then
-  // calls the single versions: two calls would only add the pair path's list shuffling).
-  void (*scan_pair)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
-                    std::size_t range_count, const float* a_xyz, const float* b_xyz, float h2, std::uint32_t* list_a,
-                    std::uint32_t* list_b, ScanResult out[2]);
+  // Several particles at once, each with exactly the bits of its own call above. scan_cell: m
+  // particles (1 to cell_batch) of one cell, which share the candidate ranges: particle q at
+  // xyz[q], its hits to lists[q] (each with the room scan needs). force_sums_pair: particles a and
+  // b with their own lists. The AVX-512 copy puts two particles side by side in a 16-lane register
+  // (one in the low eight lanes, one in the high eight), so every lane does what it does in the
+  // 8-lane code. Null in the 8-lane copies (the solver then calls the single versions: more calls
+  // would only add the batch's list shuffling).
+  void (*scan_cell)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                    std::size_t range_count, const float* const* xyz, std::size_t m, float h2,
+                    std::uint32_t* const* lists, ScanResult* out);
   void (*force_sums_pair)(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
                           std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]);
 };

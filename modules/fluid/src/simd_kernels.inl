@@ -240,41 +240,57 @@ typedef std::int32_t i16 __attribute__((vector_size(64)));
   return out;
 }
 
+// Up to eight particles of one cell against the cell's candidates, two particles per register
+// (R registers), so that each group of candidates is loaded and broadcast once for all of them.
 // Written with AVX-512 intrinsics rather than the generic vectors: the hit mask stays in a mask
 // register, the density terms are a masked add (a skipped lane adds nothing, the 8-lane code adds
 // +0: the same bits, as every sum here is ≥ +0), and the hits are packed by vpcompressd instead of
 // the lane-offset table. Per lane the arithmetic is the 8-lane scan's.
-void scan_pair(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
-               const float* a, const float* b, float h2, std::uint32_t* list_a, std::uint32_t* list_b,
-               ScanResult out[2]) {
-  const __m512 px = _mm512_insertf32x8(_mm512_set1_ps(a[0]), _mm256_set1_ps(b[0]), 1);
-  const __m512 py = _mm512_insertf32x8(_mm512_set1_ps(a[1]), _mm256_set1_ps(b[1]), 1);
-  const __m512 pz = _mm512_insertf32x8(_mm512_set1_ps(a[2]), _mm256_set1_ps(b[2]), 1);
+template <int R>
+void scan_cell_regs(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                    std::size_t range_count, const float* const* xyz, std::size_t m, float h2,
+                    std::uint32_t* const* lists, ScanResult* out) {
+  __m512 px[R], py[R], pz[R], acc[R];
+  __mmask16 present[R];  // an odd m leaves the last register's high half empty
+  std::uint32_t* list[2 * R];
+  std::uint32_t count[2 * R];
+  std::uint32_t spare[lanes];  // where the empty half's (always empty) hits go
+  for (int r = 0; r < R; ++r) {
+    const std::size_t a = 2 * static_cast<std::size_t>(r), b = a + 1 < m ? a + 1 : a;
+    px[r] = _mm512_insertf32x8(_mm512_set1_ps(xyz[a][0]), _mm256_set1_ps(xyz[b][0]), 1);
+    py[r] = _mm512_insertf32x8(_mm512_set1_ps(xyz[a][1]), _mm256_set1_ps(xyz[b][1]), 1);
+    pz[r] = _mm512_insertf32x8(_mm512_set1_ps(xyz[a][2]), _mm256_set1_ps(xyz[b][2]), 1);
+    acc[r] = _mm512_setzero_ps();
+    present[r] = a + 1 < m ? 0xffffu : 0x00ffu;
+    list[2 * r] = lists[a];
+    list[2 * r + 1] = a + 1 < m ? lists[a + 1] : spare;
+    count[2 * r] = count[2 * r + 1] = 0;
+  }
   const __m512 lim = _mm512_set1_ps(h2);
   const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  __m512 acc = _mm512_setzero_ps();
-  std::uint32_t count_a = 0, count_b = 0;
-  // The eight candidates of slot t, against both particles; `valid`: the lanes inside the range.
+  // The eight candidates of slot t against every particle; `valid`: the lanes inside the range.
   auto group = [&](std::int32_t t, __mmask16 valid) {
     const auto at = static_cast<std::size_t>(t);
-    const __m512 cx = wide(load8(xs + at));
-    const __m512 cy = wide(load8(ys + at));
-    const __m512 cz = wide(load8(zs + at));
-    const __m512 dx = _mm512_sub_ps(px, cx), dy = _mm512_sub_ps(py, cy), dz = _mm512_sub_ps(pz, cz);
-    const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
-    const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, lim, _CMP_LT_OQ);
-    const __m512 w = _mm512_sub_ps(lim, d2);
-    acc = _mm512_mask_add_ps(acc, hit, acc, _mm512_mul_ps(_mm512_mul_ps(w, w), w));
+    const __m512 cx = wide(load8(xs + at)), cy = wide(load8(ys + at)), cz = wide(load8(zs + at));
     const __m256i slots = _mm256_add_epi32(_mm256_set1_epi32(t), iota);
-    const auto hit_a = static_cast<__mmask8>(hit), hit_b = static_cast<__mmask8>(hit >> 8u);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list_a + count_a), _mm256_maskz_compress_epi32(hit_a, slots));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(list_b + count_b), _mm256_maskz_compress_epi32(hit_b, slots));
-    count_a += static_cast<std::uint32_t>(__builtin_popcount(hit_a));
-    count_b += static_cast<std::uint32_t>(__builtin_popcount(hit_b));
+    for (int r = 0; r < R; ++r) {
+      const __m512 dx = _mm512_sub_ps(px[r], cx), dy = _mm512_sub_ps(py[r], cy), dz = _mm512_sub_ps(pz[r], cz);
+      const __m512 d2 =
+          _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
+      const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid & present[r], d2, lim, _CMP_LT_OQ);
+      const __m512 w = _mm512_sub_ps(lim, d2);
+      acc[r] = _mm512_mask_add_ps(acc[r], hit, acc[r], _mm512_mul_ps(_mm512_mul_ps(w, w), w));
+      for (int half = 0; half < 2; ++half) {
+        const auto bits = static_cast<__mmask8>(hit >> (8u * static_cast<unsigned>(half)));
+        std::uint32_t& c = count[2 * r + half];
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(list[2 * r + half] + c), _mm256_maskz_compress_epi32(bits, slots));
+        c += static_cast<std::uint32_t>(__builtin_popcount(bits));
+      }
+    }
   };
   constexpr auto width = static_cast<std::int32_t>(lanes);
-  for (std::size_t r = 0; r < range_count; ++r) {
-    const auto begin = static_cast<std::int32_t>(ranges[r].begin), end = static_cast<std::int32_t>(ranges[r].end);
+  for (std::size_t g = 0; g < range_count; ++g) {
+    const auto begin = static_cast<std::int32_t>(ranges[g].begin), end = static_cast<std::int32_t>(ranges[g].end);
     std::int32_t t = begin;
     for (; t + width <= end; t += width) group(t, 0xffffu);
     if (t < end) {
@@ -282,10 +298,23 @@ void scan_pair(const float* xs, const float* ys, const float* zs, const IndexRan
       group(t, static_cast<__mmask16>(lanes_in | (lanes_in << 8u)));
     }
   }
-  f16 sums;
-  std::memcpy(&sums, &acc, sizeof sums);
-  out[0] = ScanResult{count_a, lane_sum(low(sums))};
-  out[1] = ScanResult{count_b, lane_sum(high(sums))};
+  for (int r = 0; r < R; ++r) {
+    f16 sums;
+    std::memcpy(&sums, &acc[r], sizeof sums);
+    const std::size_t a = 2 * static_cast<std::size_t>(r);
+    out[a] = ScanResult{count[2 * r], lane_sum(low(sums))};
+    if (a + 1 < m) out[a + 1] = ScanResult{count[2 * r + 1], lane_sum(high(sums))};
+  }
+}
+
+void scan_cell(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
+               const float* const* xyz, std::size_t m, float h2, std::uint32_t* const* lists, ScanResult* out) {
+  switch ((m + 1) / 2) {
+    case 1: scan_cell_regs<1>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
+    case 2: scan_cell_regs<2>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
+    case 3: scan_cell_regs<3>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
+    default: scan_cell_regs<4>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
+  }
 }
 
 // load_transposed for two particles' groups at once: field k of a's records in the low half of
@@ -349,7 +378,7 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
 }  // namespace
 
 #if defined(XF_SIMD_WIDE)
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_pair, &force_sums_pair};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair};
 #else
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr};
 #endif

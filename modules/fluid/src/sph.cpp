@@ -163,22 +163,37 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       ++k;
       continue;
     }
-    if (simd_->scan_pair != nullptr && k + 1 < end && grid_.cell_of(k + 1) == cell) {
-      // Two particles of the cell at once (the AVX-512 copy does them side by side). The second
-      // list is written past the first's room and moved down to follow the first's padded end.
-      reserve(2);
-      std::uint32_t* list_a = blk.data.data() + used;
-      std::uint32_t* list_b = list_a + candidates + 2 * lanes;
-      const std::array<float, 3> a = position(k), b = position(k + 1);
-      detail::ScanResult found[2];
-      simd_->scan_pair(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, a.data(), b.data(), h2, list_a,
-                       list_b, found);
-      used += finish_density(k, found[0], list_a, used);
-      std::memmove(blk.data.data() + used, list_b, found[1].count * sizeof(std::uint32_t));
-      used += finish_density(k + 1, found[1], blk.data.data() + used, used);
-      pairs += found[0].count + found[1].count - 2;
-      examined += 2 * candidates;
-      k += 2;
+    std::size_t batch = 1;
+    if (simd_->scan_cell != nullptr)
+      while (batch < detail::cell_batch && k + batch < end && grid_.cell_of(k + batch) == cell) ++batch;
+    if (batch > 1) {
+      // The cell's particles together (the AVX-512 copy runs them side by side). Particle q's list
+      // is written at its own room and then moved down to follow the previous one's padded end.
+      reserve(batch);
+      const std::size_t room = candidates + 2 * lanes;
+      std::array<std::array<float, 3>, detail::cell_batch> xyz{};
+      std::array<const float*, detail::cell_batch> xyz_of{};
+      std::array<std::uint32_t*, detail::cell_batch> lists{};
+      for (std::size_t q = 0; q < batch; ++q) {
+        xyz[q] = position(k + q);
+        xyz_of[q] = xyz[q].data();
+        lists[q] = blk.data.data() + used + q * room;
+      }
+      std::array<detail::ScanResult, detail::cell_batch> found{};
+      simd_->scan_cell(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, xyz_of.data(), batch, h2,
+                       lists.data(), found.data());
+      for (std::size_t q = 0; q < batch; ++q) {
+        std::uint32_t* to = blk.data.data() + used;
+        // Forward, a group at a time (the source lies above the destination, and both have a
+        // group of room past the entries).
+        if (to != lists[q])
+          for (std::uint32_t e = 0; e < found[q].count; e += lanes)
+            std::memcpy(to + e, lists[q] + e, lanes * sizeof(std::uint32_t));
+        used += finish_density(k + q, found[q], to, used);
+        pairs += found[q].count - 1;
+      }
+      examined += batch * candidates;
+      k += batch;
       continue;
     }
     reserve(1);
