@@ -155,7 +155,10 @@ void BM_S2_FaceScene(benchmark::State& state) {
   for (const FluidFaceScratch& s : scratch.per_thread) solver_bytes += static_cast<double>(s.solver.scratch_bytes());
   state.counters["solver_bytes_per_particle"] = n > 0 ? solver_bytes / n : 0.0;  // and the SPH core's own scratch
 }
-BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// A fixed number of ticks (6 s of game time after the 6 s fill), so that every run times the same
+// stretch of the scene: the faces keep filling and dripping, and with a minimum time instead a
+// faster build would time a longer, different stretch.
+BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(360);
 
 }  // namespace
 
