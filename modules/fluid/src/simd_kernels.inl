@@ -365,13 +365,21 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
     const f16 rho_j = in.cohesion ? join(gather8(in.rho, ja), gather8(in.rho, jb)) : h;
     force_terms<f16, i16>(self, f, rho_j, h, tail, in.cohesion, acc);
   }
-  f8 lo[9], hi[9];
-  for (int c = 0; c < 9; ++c) {
-    lo[c] = low(acc[c]);
-    hi[c] = high(acc[c]);
+  // lane_sums8 of both particles' accumulators at once: the same tree in each 256-bit half.
+  const auto pair_sums2 = [](f16 x, f16 y) {
+    return __builtin_shufflevector(x, y, 0, 2, 4, 6, 16, 18, 20, 22, 8, 10, 12, 14, 24, 26, 28, 30) +
+           __builtin_shufflevector(x, y, 1, 3, 5, 7, 17, 19, 21, 23, 9, 11, 13, 15, 25, 27, 29, 31);
+  };
+  const f16 s01 = pair_sums2(acc[0], acc[1]), s23 = pair_sums2(acc[2], acc[3]);
+  const f16 s45 = pair_sums2(acc[4], acc[5]), s67 = pair_sums2(acc[6], acc[7]);
+  const f16 sums = pair_sums2(pair_sums2(s01, s23), pair_sums2(s45, s67));
+  for (int half = 0; half < 2; ++half) {
+    const int o = 8 * half;
+    const float cz = lane_sum(half == 0 ? low(acc[8]) : high(acc[8]));
+    out[half] = ForceSums{{sums[o + 0], sums[o + 1], sums[o + 2]},
+                          {sums[o + 3], sums[o + 4], sums[o + 5]},
+                          {sums[o + 6], sums[o + 7], cz}};
   }
-  out[0] = to_sums(lo);
-  out[1] = to_sums(hi);
 }
 #endif
 
