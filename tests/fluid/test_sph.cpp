@@ -102,7 +102,8 @@ TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
   // Every particle's own cell is inside one of its neighbour ranges.
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   for (std::size_t k = 0; k < grid.size(); ++k) {
-    const auto c = grid.cell_of(k);
+    const std::uint32_t i = grid.order()[k];
+    const auto c = grid.cell_of(p.x[i], p.y[i], p.z[i]);
     const std::size_t n = grid.neighbour_ranges(c[0], c[1], c[2], ranges);
     bool found = false;
     for (std::size_t r = 0; r < n; ++r) found |= (k >= ranges[r].begin && k < ranges[r].end);

@@ -8,9 +8,6 @@
 namespace xf::fluid {
 
 namespace {
-// Cell coordinate, clamped so that far-away particles (a drop that fell a long way) cannot overflow
-// the integer arithmetic; clamped particles share an edge cell and still pass the distance test.
-constexpr float coord_limit = 1.0e8f;
 
 // Whether any two of the ranges overlap. Bitwise, not short-circuit: the answer is almost always
 // "no", and a branch on each pair costs more than the comparisons themselves.
@@ -21,10 +18,6 @@ bool any_overlap(const IndexRange* r, std::size_t n) {
       overlap |= static_cast<unsigned>(r[i].begin < r[j].end) & static_cast<unsigned>(r[j].begin < r[i].end);
   return overlap != 0;
 }
-std::int32_t cell_coord(float v, float inv_cell) {
-  const float c = std::floor(v * inv_cell);
-  return static_cast<std::int32_t>(std::clamp(c, -coord_limit, coord_limit));
-}
 }  // namespace
 
 void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell,
@@ -33,40 +26,30 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 1, 0);
-  for (auto* v : {&bucket_, &order_, &rank_}) v->resize(n);
-  for (auto* v : {&cx_, &cy_, &cz_}) v->resize(n);
+  for (auto* v : {&order_, &rank_}) v->resize(n);
+  inv_cell_ = 1.0f / cell;
 
-  const float inv_cell = 1.0f / cell;
-  const auto bucket_of = [&](std::size_t i) {
-    return (row(cell_coord(y[i], inv_cell), cell_coord(z[i], inv_cell)) +
-            static_cast<std::uint32_t>(cell_coord(x[i], inv_cell))) &
-           mask_;
-  };
-  // Pass 1: bucket of every particle (independent per particle).
+  // Pass 1: bucket of every particle (independent per particle), kept in rank_ until pass 3.
+  std::uint32_t* bucket = rank_.data();
   for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) bucket_[i] = bucket_of(i);
+    for (std::size_t i = b; i < e; ++i) {
+      const std::array<std::int32_t, 3> c = cell_of(x[i], y[i], z[i]);
+      bucket[i] = (row(c[1], c[2]) + static_cast<std::uint32_t>(c[0])) & mask_;
+    }
   });
   // Pass 2: counts, prefix sum -> first slot of each bucket.
-  for (std::size_t i = 0; i < n; ++i) ++start_[bucket_[i] + 1];
+  for (std::size_t i = 0; i < n; ++i) ++start_[bucket[i] + 1];
   for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
   // Pass 3: stable placement (input order inside a bucket), start_ itself serving as the cursors:
-  // afterwards start_[b] is where bucket b + 1 begins, so it is shifted back by one entry.
+  // afterwards start_[b] is where bucket b + 1 begins, so it is shifted back by one entry. Each
+  // particle's bucket is read before its rank overwrites it.
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = start_[bucket_[i]]++;
+    const std::uint32_t k = start_[bucket[i]]++;
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
   for (std::size_t b = buckets; b > 0; --b) start_[b] = start_[b - 1];
   start_[0] = 0;
-  // Pass 4: cells in sorted order (recomputed: cheaper than keeping a copy in input order).
-  for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) {
-      const std::uint32_t i = order_[k];
-      cx_[k] = cell_coord(x[i], inv_cell);
-      cy_[k] = cell_coord(y[i], inv_cell);
-      cz_[k] = cell_coord(z[i], inv_cell);
-    }
-  });
 }
 
 void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,

@@ -144,7 +144,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 
   for (std::size_t k = begin; k < end;) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
-    const auto cell = grid_.cell_of(k);
+    const auto cell = grid_.cell_of(x_[k], y_[k], z_[k]);
     if (cell != cached) {
       range_count = grid_.neighbour_ranges(cell[0], cell[1], cell[2], ranges);
       cached = cell;
@@ -165,7 +165,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     }
     std::size_t batch = 1;
     if (simd_->scan_cell != nullptr)
-      while (batch < detail::cell_batch && k + batch < end && grid_.cell_of(k + batch) == cell) ++batch;
+      while (batch < detail::cell_batch && k + batch < end && grid_.cell_of(x_[k + batch], y_[k + batch], z_[k + batch]) == cell)
+        ++batch;
     if (batch > 1) {
       // The cell's particles together (the AVX-512 copy runs them side by side). Particle q's list
       // is written at its own room and then moved down to follow the previous one's padded end.

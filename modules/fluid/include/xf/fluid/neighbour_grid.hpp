@@ -48,8 +48,13 @@ class NeighbourGrid {
   // into the caller's order through it, so each thread writes a contiguous stretch of the output
   // (scattering through order() would have two threads writing the same cache lines).
   [[nodiscard]] const std::vector<std::uint32_t>& rank() const { return rank_; }
-  // Integer cell coordinates of sorted slot k.
-  [[nodiscard]] std::array<std::int32_t, 3> cell_of(std::size_t k) const { return {cx_[k], cy_[k], cz_[k]}; }
+  // Integer cell coordinates of a point (of the last build's cell size): floor(v / cell), clamped so
+  // that far-away particles (a drop that fell a long way) cannot overflow the integer arithmetic;
+  // clamped particles share an edge cell and still pass the distance test. Computed from a
+  // particle's coordinates when needed rather than stored per particle (12 bytes each).
+  [[nodiscard]] std::array<std::int32_t, 3> cell_of(float x, float y, float z) const {
+    return {cell_coord(x), cell_coord(y), cell_coord(z)};
+  }
 
   // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many.
   std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
@@ -57,11 +62,15 @@ class NeighbourGrid {
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return (start_.capacity() + order_.capacity() + rank_.capacity() + bucket_.capacity()) * sizeof(std::uint32_t) +
-           (cx_.capacity() + cy_.capacity() + cz_.capacity()) * sizeof(std::int32_t);
+    return (start_.capacity() + order_.capacity() + rank_.capacity()) * sizeof(std::uint32_t);
   }
 
  private:
+  static constexpr float coord_limit = 1.0e8f;
+  [[nodiscard]] std::int32_t cell_coord(float v) const {
+    const float c = __builtin_floorf(v * inv_cell_);
+    return static_cast<std::int32_t>(c < -coord_limit ? -coord_limit : (c > coord_limit ? coord_limit : c));
+  }
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const {
     // Teschner et al. 2003 spatial-hash primes on the row coordinates only.
     const std::uint32_t a = static_cast<std::uint32_t>(cy) * 19349663u;
@@ -73,10 +82,9 @@ class NeighbourGrid {
                   std::size_t& n) const;
 
   std::uint32_t mask_ = 0;
+  float inv_cell_ = 1.0f;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
-  std::vector<std::uint32_t> order_, rank_;
-  std::vector<std::int32_t> cx_, cy_, cz_;  // cell of each sorted slot
-  std::vector<std::uint32_t> bucket_;  // scratch: bucket per input particle
+  std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting
 };
 
 }  // namespace xf::fluid
