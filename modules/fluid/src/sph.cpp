@@ -131,7 +131,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
   std::array<std::int32_t, 3> cached{std::numeric_limits<std::int32_t>::min(), 0, 0};
-  // List capacity for one particle: every candidate plus one group of overshoot, then the padding.
+  // List capacity for `particles` particles of the current cell: each needs room for every
+  // candidate plus one group of overshoot, then the padding.
   auto reserve = [&](std::size_t particles) {
     // Grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
     // working set, which counts in the memory per particle, and they stop growing after warm-up.
@@ -164,9 +165,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       continue;
     }
     std::size_t batch = 1;
+    const auto same_cell = [&](std::size_t q) { return grid_.cell_of(x_[q], y_[q], z_[q]) == cell; };
     if (simd_->scan_cell != nullptr)
-      while (batch < detail::cell_batch && k + batch < end && grid_.cell_of(x_[k + batch], y_[k + batch], z_[k + batch]) == cell)
-        ++batch;
+      while (batch < detail::cell_batch && k + batch < end && same_cell(k + batch)) ++batch;
     if (batch > 1) {
       // The cell's particles together (the AVX-512 copy runs them side by side). Particle q's list
       // is written at its own room and then moved down to follow the previous one's padded end.
@@ -252,12 +253,20 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
       continue;
     }
     const auto i = static_cast<std::uint32_t>(k);
-    if (simd_->force_sums_pair != nullptr && k + 1 < end && nb_count_[k + 1] != 0) {
-      detail::ForceSums s[2];
-      simd_->force_sums_pair(in, i, list(k), padded(k), i + 1, list(k + 1), padded(k + 1), s);
-      finish_forces(k, s[0]);
-      finish_forces(k + 1, s[1]);
-      k += 2;
+    if (simd_->force_sums_pair != nullptr) {
+      // Paired with the next particle that has neighbours (on a face, lone drops lie in between).
+      std::size_t j = k + 1;
+      for (; j < end && nb_count_[j] == 0; ++j) finish_forces(j, detail::ForceSums{});
+      if (j < end) {
+        detail::ForceSums s[2];
+        simd_->force_sums_pair(in, i, list(k), padded(k), static_cast<std::uint32_t>(j), list(j), padded(j), s);
+        finish_forces(k, s[0]);
+        finish_forces(j, s[1]);
+        k = j + 1;
+        continue;
+      }
+      finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
+      k = j;
       continue;
     }
     finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
