@@ -143,9 +143,13 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   };
   const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
 
+  // The block's cells, worked out once per particle (the loop below compares neighbours' cells).
+  std::array<std::array<std::int32_t, 3>, block_size> cells;
+  for (std::size_t k = begin; k < end; ++k) cells[k - begin] = grid_.cell_of(x_[k], y_[k], z_[k]);
+
   for (std::size_t k = begin; k < end;) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
-    const auto cell = grid_.cell_of(x_[k], y_[k], z_[k]);
+    const auto cell = cells[k - begin];
     if (cell != cached) {
       range_count = grid_.neighbour_ranges(cell[0], cell[1], cell[2], ranges);
       cached = cell;
@@ -165,7 +169,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       continue;
     }
     std::size_t batch = 1;
-    const auto same_cell = [&](std::size_t q) { return grid_.cell_of(x_[q], y_[q], z_[q]) == cell; };
+    const auto same_cell = [&](std::size_t q) { return cells[q - begin] == cell; };
     if (simd_->scan_cell != nullptr)
       while (batch < detail::cell_batch && k + batch < end && same_cell(k + batch)) ++batch;
     if (batch > 1) {

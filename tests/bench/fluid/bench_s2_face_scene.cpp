@@ -83,7 +83,50 @@ struct FaceScene {
     world.apply_commands();
     ++clock(world).tick;
   }
+
+  void fill() {
+    for (int i = 0; i < 360; ++i) {  // 6 s to fill the faces
+      deform();
+      fluid_tick();
+    }
+  }
+  // One face's particles as SPH input (face space).
+  [[nodiscard]] fluid::ParticleArrays face_particles(Entity f) {
+    fluid::ParticleArrays a;
+    for (const Particle& p : world.storage<Particle>().values())
+      if (p.face == f) {
+        a.push(p.position.x, p.position.y, p.position.z);
+        a.vx.back() = p.velocity.x;
+        a.vy.back() = p.velocity.y;
+        a.vz.back() = p.velocity.z;
+      }
+    return a;
+  }
 };
+
+// The SPH core alone on one filled face's ~1,500 drops (one substep's compute(), 1 thread): what
+// the sph stage pays per particle and substep before the systems' own work.
+void BM_S2_OneFaceSolve(benchmark::State& state) {
+  auto scene = std::make_unique<FaceScene>(1);
+  if (!scene->mesh) {
+    state.SkipWithError("ICT head did not load");
+    return;
+  }
+  scene->fill();
+  fluid::ParticleArrays a = scene->face_particles(scene->faces.front());
+  fluid::SphSolver solver(sph_params(FluidSettings{}));
+  std::uint64_t pairs = 0;
+  for (auto _ : state) {
+    solver.compute(a.particles(), a.forces());
+    pairs += solver.last_pair_count();
+  }
+  const double n = static_cast<double>(a.size());
+  state.counters["particles"] = n;
+  state.counters["neighbours"] = static_cast<double>(pairs) / (static_cast<double>(state.iterations()) * n);
+  state.counters["ns_per_particle"] =
+      benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_S2_OneFaceSolve)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_S2_FaceScene(benchmark::State& state) {
   auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)));
@@ -91,10 +134,7 @@ void BM_S2_FaceScene(benchmark::State& state) {
     state.SkipWithError("ICT head did not load");
     return;
   }
-  for (int i = 0; i < 360; ++i) {  // 6 s to fill the faces
-    scene->deform();
-    scene->fluid_tick();
-  }
+  scene->fill();
   scene->world.resource<FluidTimings>() = FluidTimings{};
   for (auto _ : state) {
     state.PauseTiming();
@@ -120,9 +160,7 @@ void BM_S2_FaceScene(benchmark::State& state) {
   state.counters["attached"] = static_cast<double>(attached);  // held on the skin (the rest slide)
   // The neighbourhoods the SPH stage works on: one solve of the first face's particles as they are.
   {
-    fluid::ParticleArrays a;
-    for (const Particle& p : scene->world.storage<Particle>().values())
-      if (p.face == scene->faces.front()) a.push(p.position.x, p.position.y, p.position.z);
+    fluid::ParticleArrays a = scene->face_particles(scene->faces.front());
     fluid::SphSolver solver(sph_params(FluidSettings{}));
     solver.compute(a.particles(), a.forces());
     const double m = a.size() > 0 ? static_cast<double>(a.size()) : 1.0;
