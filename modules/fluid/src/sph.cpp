@@ -119,6 +119,66 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   }
 }
 
+// The per-particle ends of the two passes, inline in their callers (three call sites each; on a
+// face, where a particle has a handful of neighbours, a call per particle would show).
+inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
+                                        std::size_t list_offset) {
+  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
+  // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
+  // A particle with no neighbour keeps no list (the force pass skips it).
+  const auto self = static_cast<std::uint32_t>(k);
+  const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
+  // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
+  const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
+  std::memcpy(list + found.count, pad.data(), sizeof pad);
+  nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
+  nb_count_[k] = found.count - 1;  // neighbours other than itself
+
+  // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
+  const float rho = params_.particle_mass * kernels_.poly6 * found.poly6_sum;
+  float p = params_.stiffness * (rho - params_.rest_density);
+  if (params_.clamp_negative_pressure) p = std::max(p, 0.0f);
+  rho_[k] = rho;
+  p_[k] = p;
+  const float inv_rho = 1.0f / rho;
+  records_[k].inv_rho = inv_rho;
+  records_[k].p_over_rho = p * inv_rho;
+  return padded;
+}
+
+inline void SphSolver::finish_forces(std::size_t k, const detail::ForceSums& s) {
+  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
+  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
+  if (nb_count_[k] == 0) {
+    ax[k] = 0.0f + params_.gravity[0];
+    ay[k] = 0.0f + params_.gravity[1];
+    az[k] = 0.0f + params_.gravity[2];
+    return;
+  }
+  const float m = params_.particle_mass;
+  const float a_max = params_.max_acceleration;
+  const float inv_rhoi = records_[k].inv_rho;
+  // a_i = f_i / ρ_i with the kernel constants folded back in:
+  //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
+  //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
+  //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
+  const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
+  const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
+  const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
+  float a[3];
+  for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
+  if (a_max > 0.0f) {
+    const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if (a2 > a_max * a_max) {
+      const float scale = a_max / std::sqrt(a2);
+      for (float& v : a) v *= scale;
+    }
+  }
+  ax[k] = a[0] + params_.gravity[0];
+  ay[k] = a[1] + params_.gravity[1];
+  az[k] = a[2] + params_.gravity[2];
+}
+
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const float h2 = kernels_.h2;
@@ -216,31 +276,6 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   blk.candidates = examined;
 }
 
-std::uint32_t SphSolver::finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
-                                        std::size_t list_offset) {
-  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
-  // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
-  // A particle with no neighbour keeps no list (the force pass skips it).
-  const auto self = static_cast<std::uint32_t>(k);
-  const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
-  // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
-  const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
-  std::memcpy(list + found.count, pad.data(), sizeof pad);
-  nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
-  nb_count_[k] = found.count - 1;  // neighbours other than itself
-
-  // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
-  const float rho = params_.particle_mass * kernels_.poly6 * found.poly6_sum;
-  float p = params_.stiffness * (rho - params_.rest_density);
-  if (params_.clamp_negative_pressure) p = std::max(p, 0.0f);
-  rho_[k] = rho;
-  p_[k] = p;
-  const float inv_rho = 1.0f / rho;
-  records_[k].inv_rho = inv_rho;
-  records_[k].p_over_rho = p * inv_rho;
-  return padded;
-}
-
 void SphSolver::forces(std::size_t begin, std::size_t end) {
   constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
@@ -276,39 +311,6 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
     ++k;
   }
-}
-
-void SphSolver::finish_forces(std::size_t k, const detail::ForceSums& s) {
-  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
-  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
-  if (nb_count_[k] == 0) {
-    ax[k] = 0.0f + params_.gravity[0];
-    ay[k] = 0.0f + params_.gravity[1];
-    az[k] = 0.0f + params_.gravity[2];
-    return;
-  }
-  const float m = params_.particle_mass;
-  const float a_max = params_.max_acceleration;
-  const float inv_rhoi = records_[k].inv_rho;
-  // a_i = f_i / ρ_i with the kernel constants folded back in:
-  //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
-  //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
-  //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
-  const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
-  const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
-  const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
-  float a[3];
-  for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
-  if (a_max > 0.0f) {
-    const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    if (a2 > a_max * a_max) {
-      const float scale = a_max / std::sqrt(a2);
-      for (float& v : a) v *= scale;
-    }
-  }
-  ax[k] = a[0] + params_.gravity[0];
-  ay[k] = a[1] + params_.gravity[1];
-  az[k] = a[2] + params_.gravity[2];
 }
 
 std::size_t SphSolver::scratch_bytes() const {
