@@ -6,8 +6,10 @@ set(xf_fluid_sources src/neighbour_grid.cpp src/sph.cpp src/parallel.cpp src/sim
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   list(APPEND xf_fluid_sources src/simd_kernels_avx2.cpp src/simd_kernels_avx512.cpp)
   set_source_files_properties(src/simd_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  # No -mno-fma here: Clang treats AVX-512 as implying FMA and would turn it off. -ffp-contract=off
+  # (every simulation file has it) is what keeps a * b + c two roundings, in every copy.
   set_source_files_properties(src/simd_kernels_avx512.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mpopcnt;-mno-fma")
+                              COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mpopcnt")
   set(xf_fluid_avx2 ON)
 endif()
 xf_add_library(fluid SOURCES ${xf_fluid_sources} DEPS Threads::Threads)
