@@ -110,19 +110,31 @@ template <class F, class I>
   append_hits(t, mask_bits(hit), list, count);
 }
 
+// The candidate ranges in groups of eight slots: full(t) for a whole group starting at slot t,
+// partial(t, n) for a range's last n < 8 slots (the lanes past n belong to other cells).
+template <class Full, class Partial>
+[[gnu::always_inline]] inline void for_each_group(const IndexRange* ranges, std::size_t range_count, Full full,
+                                                  Partial partial) {
+  constexpr auto width = static_cast<std::int32_t>(lanes);
+  for (std::size_t r = 0; r < range_count; ++r) {
+    const auto b = static_cast<std::int32_t>(ranges[r].begin), e = static_cast<std::int32_t>(ranges[r].end);
+    std::int32_t t = b;
+    for (; t + width <= e; t += width) full(t);
+    if (t < e) partial(t, e - t);
+  }
+}
+
 ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
                 float xi, float yi, float zi, float h2, std::uint32_t* list) {
   const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
   const i8 iota{0, 1, 2, 3, 4, 5, 6, 7}, all = splati(-1);
-  constexpr auto width = static_cast<std::int32_t>(lanes);
   f8 acc = splat(0.0f);
   std::uint32_t count = 0;
-  for (std::size_t r = 0; r < range_count; ++r) {
-    const auto b = static_cast<std::int32_t>(ranges[r].begin), e = static_cast<std::int32_t>(ranges[r].end);
-    std::int32_t t = b;
-    for (; t + width <= e; t += width) scan_group(xs, ys, zs, t, all, px, py, pz, lim, acc, list, count);
-    if (t < e) scan_group(xs, ys, zs, t, iota < splati(e - t), px, py, pz, lim, acc, list, count);
-  }
+  for_each_group(
+      ranges, range_count, [&](std::int32_t t) { scan_group(xs, ys, zs, t, all, px, py, pz, lim, acc, list, count); },
+      [&](std::int32_t t, std::int32_t n) {
+        scan_group(xs, ys, zs, t, iota < splati(n), px, py, pz, lim, acc, list, count);
+      });
   return ScanResult{count, lane_sum(acc)};
 }
 
@@ -288,16 +300,12 @@ void scan_cell_regs(const float* xs, const float* ys, const float* zs, const Ind
       }
     }
   };
-  constexpr auto width = static_cast<std::int32_t>(lanes);
-  for (std::size_t g = 0; g < range_count; ++g) {
-    const auto begin = static_cast<std::int32_t>(ranges[g].begin), end = static_cast<std::int32_t>(ranges[g].end);
-    std::int32_t t = begin;
-    for (; t + width <= end; t += width) group(t, 0xffffu);
-    if (t < end) {
-      const auto lanes_in = static_cast<unsigned>((1u << static_cast<unsigned>(end - t)) - 1u);
-      group(t, static_cast<__mmask16>(lanes_in | (lanes_in << 8u)));
-    }
-  }
+  for_each_group(
+      ranges, range_count, [&](std::int32_t t) { group(t, 0xffffu); },
+      [&](std::int32_t t, std::int32_t n) {
+        const auto lanes_in = static_cast<unsigned>((1u << static_cast<unsigned>(n)) - 1u);
+        group(t, static_cast<__mmask16>(lanes_in | (lanes_in << 8u)));
+      });
   for (int r = 0; r < R; ++r) {
     f16 sums;
     std::memcpy(&sums, &acc[r], sizeof sums);

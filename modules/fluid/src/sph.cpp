@@ -96,6 +96,10 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
 
   // --- 3+4. non-pressure forces and pressure, in sorted order ...
+  const float m = params_.particle_mass;
+  scales_.pressure = 0.5f * m * kernels_.spiky_grad;
+  scales_.viscosity = params_.viscosity * m * kernels_.visc_lap;
+  scales_.cohesion = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
 
   // ... gathered back into the caller's order (contiguous writes per thread).
@@ -155,16 +159,15 @@ inline void SphSolver::finish_forces(std::size_t k, const detail::ForceSums& s) 
     az[k] = 0.0f + params_.gravity[2];
     return;
   }
-  const float m = params_.particle_mass;
   const float a_max = params_.max_acceleration;
   const float inv_rhoi = records_[k].inv_rho;
-  // a_i = f_i / ρ_i with the kernel constants folded back in:
+  // a_i = f_i / ρ_i with the kernel constants folded back in (scales_):
   //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
   //   viscosity μ m visc_lap Σ (v_j − v_i)/ρ_j (h − r)
   //   cohesion  −γ m 2ρ0 C Σ C(r)/(ρ_i+ρ_j) r̂   (Akinci's force over m_i)
-  const float ps = 0.5f * m * kernels_.spiky_grad * inv_rhoi;
-  const float vs = params_.viscosity * m * kernels_.visc_lap * inv_rhoi;
-  const float cs = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
+  const float ps = scales_.pressure * inv_rhoi;
+  const float vs = scales_.viscosity * inv_rhoi;
+  const float cs = scales_.cohesion;
   float a[3];
   for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
   if (a_max > 0.0f) {

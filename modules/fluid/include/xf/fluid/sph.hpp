@@ -132,6 +132,14 @@ class SphSolver {
                                std::size_t list_offset);
   // After the force sums of sorted particle k: its acceleration.
   void finish_forces(std::size_t k, const detail::ForceSums& s);
+  // The kernel constants of the accelerations, worked out once per compute() (in the order the
+  // per-particle products use them, so the bits are those of multiplying it all out each time).
+  struct ForceScales {
+    float pressure = 0.0f;   // (m/2) spiky_grad, times 1/ρ_i per particle
+    float viscosity = 0.0f;  // μ m visc_lap, times 1/ρ_i per particle
+    float cohesion = 0.0f;   // −γ m 2ρ0 C
+  };
+  ForceScales scales_;
   void forces(std::size_t begin, std::size_t end);
 
   const detail::SimdKernels* simd_ = nullptr;
