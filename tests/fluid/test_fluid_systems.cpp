@@ -300,25 +300,27 @@ TEST(FluidFace, TwoThreadsHashTheSameAsOne) {
   EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
 }
 
+// The busy scene with a second face beside the first (same mesh), crying hard.
+std::pair<std::unique_ptr<FluidScene>, Entity> two_face_scene(unsigned threads) {
+  auto s = busy_scene(threads);
+  Face second = s->world.get<Face>(s->face);  // same mesh, standing beside the first
+  second.face_to_world[3] = glm::vec4(0.4f, 0.0f, 0.0f, 1.0f);
+  const Entity f = s->world.create();
+  s->world.add<Face>(f, std::move(second));
+  FluidEmitter tears = make_tear_emitter(f, FaceSide::left);
+  tears.manual_drive = 1.0f;
+  tears.rise_time = 0.05f;
+  tears.rate = 200.0f;  // crying hard: enough particles for drops to meet
+  s->add_emitter(tears);
+  return std::pair{std::move(s), f};
+}
+
 // With several faces the SPH stage hands whole faces to the threads (sph_step_system.cpp): the
 // hash must not depend on that either.
 TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
   REQUIRE_HEAD();
-  auto make = [](unsigned threads) {
-    auto s = busy_scene(threads);
-    Face second = s->world.get<Face>(s->face);  // same mesh, standing beside the first
-    second.face_to_world[3] = glm::vec4(0.4f, 0.0f, 0.0f, 1.0f);
-    const Entity f = s->world.create();
-    s->world.add<Face>(f, std::move(second));
-    FluidEmitter tears = make_tear_emitter(f, FaceSide::left);
-    tears.manual_drive = 1.0f;
-    tears.rise_time = 0.05f;
-    tears.rate = 200.0f;  // crying hard: enough particles for drops to meet
-    s->add_emitter(tears);
-    return std::pair{std::move(s), f};
-  };
-  auto [a, second_a] = make(1);
-  auto [b, second_b] = make(2);
+  auto [a, second_a] = two_face_scene(1);
+  auto [b, second_b] = two_face_scene(2);
   a->tick(240);
   b->tick(240);
   std::size_t on_first = 0, on_second = 0;
@@ -330,6 +332,20 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
   EXPECT_GT(on_second, 10u);
   EXPECT_EQ(second_a, second_b);
   EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+}
+
+// The golden state hash of the two-face scene after 4 s (240 ticks) on 2 threads: emission, SPH,
+// drops landing and detaching, the surface walk, wetness, removals, all in one number. A change
+// that is meant to leave the fluid's results alone (speed, memory) must leave it alone; one that
+// means to change them updates it and says why in its commit. (GCC 12, Debian 12; every copy of
+// the SPH hot loops gives the same bits.)
+TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
+  REQUIRE_HEAD();
+  constexpr std::uint64_t golden = 0x6c2857ecd8077161ULL;
+  auto [s, second] = two_face_scene(2);
+  s->tick(240);
+  EXPECT_GT(s->world.storage<Particle>().size(), 100u);
+  EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {
