@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "xf/fluid/fit.hpp"
 #include "xf/fluid/parallel.hpp"
 
 namespace xf::fluid {
@@ -26,7 +27,7 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 1, 0);
-  for (auto* v : {&order_, &rank_}) v->resize(n);
+  for (auto* v : {&order_, &rank_}) fit(*v, n);
   inv_cell_ = 1.0f / cell;
 
   // Pass 1: bucket of every particle (independent per particle), kept in rank_ until pass 3.

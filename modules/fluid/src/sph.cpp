@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "xf/fluid/fit.hpp"
+
 namespace xf::fluid {
 
 float mass_for_spacing(float rest_density, float spacing) { return rest_density * spacing * spacing * spacing; }
@@ -68,12 +70,12 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
   grid_.build(in.x, in.y, in.z, n, kernels_.h, pool);
-  for (auto* v : {&x_, &y_, &z_, &rho_, &p_}) v->resize(n);
-  records_.resize(n);
-  // Eight readable floats past the end: the candidate loop reads whole groups of eight.
-  for (auto* v : {&x_, &y_, &z_}) v->resize(n + detail::lanes, 0.0f);
-  nb_offset_.resize(n);
-  nb_count_.resize(n);
+  // Eight readable floats past the end: the candidate loop reads whole groups of eight (the
+  // slots past n are never written, so they keep the zeros a first resize gives them).
+  for (auto* v : {&x_, &y_, &z_}) fit(*v, n + detail::lanes);
+  for (auto* v : {&rho_, &p_}) fit(*v, n);
+  fit(records_, n);
+  fit(nb_offset_, n);
   blocks_.resize((n + block_size - 1) / block_size);
   const std::uint32_t* order = grid_.order().data();
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) {
@@ -102,19 +104,22 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   scales_.cohesion = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
 
-  // ... gathered back into the caller's order (contiguous writes per thread).
-  const std::uint32_t* rank = grid_.rank().data();
-  const float *ax_sorted = x_.data(), *ay_sorted = y_.data(), *az_sorted = z_.data();  // see sph.hpp
-  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const std::uint32_t k = rank[i];
-      out.ax[i] = ax_sorted[k];
-      out.ay[i] = ay_sorted[k];
-      out.az[i] = az_sorted[k];
-      if (out.density != nullptr) out.density[i] = rho_[k];
-      if (out.pressure != nullptr) out.pressure[i] = p_[k];
-    }
-  });
+  // ... gathered back into the caller's order (contiguous writes per thread), where the caller
+  // gave arrays for them (otherwise result() reads them where they are).
+  if (out.ax != nullptr && out.ay != nullptr && out.az != nullptr) {
+    const std::uint32_t* rank = grid_.rank().data();
+    const float *ax_sorted = x_.data(), *ay_sorted = y_.data(), *az_sorted = z_.data();  // see sph.hpp
+    for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const std::uint32_t k = rank[i];
+        out.ax[i] = ax_sorted[k];
+        out.ay[i] = ay_sorted[k];
+        out.az[i] = az_sorted[k];
+        if (out.density != nullptr) out.density[i] = rho_[k];
+        if (out.pressure != nullptr) out.pressure[i] = p_[k];
+      }
+    });
+  }
 
   candidates_ = 0;
   for (const NeighbourBlock& blk : blocks_) {
@@ -136,7 +141,6 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
   std::memcpy(list + found.count, pad.data(), sizeof pad);
   nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
-  nb_count_[k] = found.count - 1;  // neighbours other than itself
 
   // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
   const float rho = params_.particle_mass * kernels_.poly6 * found.poly6_sum;
@@ -150,10 +154,10 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   return padded;
 }
 
-inline void SphSolver::finish_forces(std::size_t k, const detail::ForceSums& s) {
+inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::ForceSums& s) {
   // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
   float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
-  if (nb_count_[k] == 0) {
+  if (alone) {
     ax[k] = 0.0f + params_.gravity[0];
     ay[k] = 0.0f + params_.gravity[1];
     az[k] = 0.0f + params_.gravity[2];
@@ -280,17 +284,21 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 }
 
 void SphSolver::forces(std::size_t begin, std::size_t end) {
-  constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
                                kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
-  const auto padded = [&](std::size_t k) { return (nb_count_[k] + 1 + lanes - 1) / lanes * lanes; };
+  // A block's lists follow each other, so a list's padded length is where the next one starts
+  // (the block's fill level after its last particle); a particle with no neighbour has none.
+  const auto padded = [&](std::size_t k) {
+    return (k + 1 < end ? nb_offset_[k + 1] : static_cast<std::uint32_t>(blk.used)) - nb_offset_[k];
+  };
   const auto list = [&](std::size_t k) { return blk.data.data() + nb_offset_[k]; };
   for (std::size_t k = begin; k < end;) {
     // A particle alone in its sphere (most drops on a face) feels no SPH force: its sums would be
     // exactly +0 (its own list entry contributes 0), so skipping them changes no bit.
-    if (nb_count_[k] == 0) {
-      finish_forces(k, detail::ForceSums{});
+    const std::uint32_t n_k = padded(k);
+    if (n_k == 0) {
+      finish_forces(k, true, detail::ForceSums{});
       ++k;
       continue;
     }
@@ -298,20 +306,21 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     if (simd_->force_sums_pair != nullptr) {
       // Paired with the next particle that has neighbours (on a face, lone drops lie in between).
       std::size_t j = k + 1;
-      for (; j < end && nb_count_[j] == 0; ++j) finish_forces(j, detail::ForceSums{});
+      std::uint32_t n_j = 0;
+      for (; j < end && (n_j = padded(j)) == 0; ++j) finish_forces(j, true, detail::ForceSums{});
       if (j < end) {
         detail::ForceSums s[2];
-        simd_->force_sums_pair(in, i, list(k), padded(k), static_cast<std::uint32_t>(j), list(j), padded(j), s);
-        finish_forces(k, s[0]);
-        finish_forces(j, s[1]);
+        simd_->force_sums_pair(in, i, list(k), n_k, static_cast<std::uint32_t>(j), list(j), n_j, s);
+        finish_forces(k, false, s[0]);
+        finish_forces(j, false, s[1]);
         k = j + 1;
         continue;
       }
-      finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
+      finish_forces(k, false, simd_->force_sums(in, i, list(k), n_k));
       k = j;
       continue;
     }
-    finish_forces(k, simd_->force_sums(in, i, list(k), padded(k)));
+    finish_forces(k, false, simd_->force_sums(in, i, list(k), n_k));
     ++k;
   }
 }
@@ -320,7 +329,7 @@ std::size_t SphSolver::scratch_bytes() const {
   std::size_t bytes = 0;
   for (const auto* v : {&x_, &y_, &z_, &rho_, &p_}) bytes += v->capacity() * sizeof(float);
   bytes += records_.capacity() * sizeof(detail::ForceRecord);
-  bytes += (nb_offset_.capacity() + nb_count_.capacity()) * sizeof(std::uint32_t);
+  bytes += nb_offset_.capacity() * sizeof(std::uint32_t);
   for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t);
   return bytes + grid_.scratch_bytes();
 }

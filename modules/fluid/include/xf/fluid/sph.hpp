@@ -69,12 +69,20 @@ struct SphParticles {
   const float* vz = nullptr;
   std::size_t n = 0;
 };
+// Where compute() writes its results in the caller's order. Every pointer may be null: without
+// ax/ay/az nothing is written (not density or pressure either), and the caller reads the results
+// through SphSolver::result() instead, which saves the arrays and the pass that fills them.
 struct SphForces {
   float* ax = nullptr;  // total acceleration: SPH (capped) + gravity
   float* ay = nullptr;
   float* az = nullptr;
   float* density = nullptr;
   float* pressure = nullptr;
+};
+// One particle's results of the last compute().
+struct SphResult {
+  float ax = 0.0f, ay = 0.0f, az = 0.0f;  // total acceleration: SPH (capped) + gravity
+  float density = 0.0f;
 };
 
 namespace detail {
@@ -110,6 +118,13 @@ class SphSolver {
   // Stages 1–4: neighbours, density, pressure, forces -> accelerations in the caller's order.
   void compute(const SphParticles& in, const SphForces& out, WorkerPool* pool = nullptr);
 
+  // The results of input particle i (the caller's order) of the last compute(), read where the
+  // solver keeps them (in its sorted order); the same values compute() writes into SphForces.
+  [[nodiscard]] SphResult result(std::size_t i) const {
+    const std::uint32_t k = grid_.rank()[i];
+    return {x_[k], y_[k], z_[k], rho_[k]};  // the accelerations are kept in x_, y_, z_ (see below)
+  }
+
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
   // Candidates the distance test examined in the last compute() (27 cells of side h around each).
@@ -130,8 +145,9 @@ class SphSolver {
   // bookkeeping, density and pressure. Returns the list's padded length.
   std::uint32_t finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
                                std::size_t list_offset);
-  // After the force sums of sorted particle k: its acceleration.
-  void finish_forces(std::size_t k, const detail::ForceSums& s);
+  // After the force sums of sorted particle k (`alone`: it has no neighbour, s is zero): its
+  // acceleration.
+  void finish_forces(std::size_t k, bool alone, const detail::ForceSums& s);
   // The kernel constants of the accelerations, worked out once per compute() (in the order the
   // per-particle products use them, so the bits are those of multiplying it all out each time).
   struct ForceScales {
@@ -152,7 +168,9 @@ class SphSolver {
   // which are then gathered back into the caller's order: one working set fewer per particle.
   std::vector<float> x_, y_, z_, rho_, p_;
   std::vector<detail::ForceRecord> records_;  // what the force sums read of each neighbour
-  std::vector<std::uint32_t> nb_offset_, nb_count_;
+  // Where each particle's list starts in its block's lists; its padded length is where the next
+  // one starts (no count is stored: a particle with no neighbour has an empty list).
+  std::vector<std::uint32_t> nb_offset_;
   std::vector<NeighbourBlock> blocks_;
   std::uint64_t pairs_ = 0, candidates_ = 0;
 };
