@@ -126,13 +126,16 @@ struct FaceMesh;
 // One thread's SPH working set: a face is solved entirely by one thread in one of these, so its
 // size follows the largest face, not the whole world.
 struct FluidFaceScratch {
-  fluid::SphSolver solver;
-  fluid::ParticleArrays arrays;
+  fluid::SphSolver solver;  // its results (accelerations, densities) are read where it keeps them
+  std::vector<float> x, y, z, vx, vy, vz;  // the face's particles through the substeps (face space)
   std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
   std::vector<ParticleState> state;  // the particles' states through the substeps
   std::vector<surface::Box> collider_boxes;  // the collider's node boxes for the face being solved,
   const surface::FaceCollider* posed_collider = nullptr;  // posed for this collider and these weights
   std::vector<float> posed_weights;
+
+  // Bytes of working memory held (the arrays' capacities, the posed boxes, the solver's own).
+  [[nodiscard]] std::size_t bytes() const;
 };
 
 // One face's share of the SPH stage (a group of particles solved by one thread): what it found,

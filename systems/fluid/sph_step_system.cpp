@@ -39,11 +39,19 @@
 
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/fluid/fit.hpp>
 
 #include "systems/fluid/fluid.hpp"
 #include "systems/fluid/surface.hpp"
 
 namespace xf {
+
+std::size_t FluidFaceScratch::bytes() const {
+  std::size_t b = 0;
+  for (const std::vector<float>* v : {&x, &y, &z, &vx, &vy, &vz, &nx, &ny, &nz}) b += v->capacity() * sizeof(float);
+  return b + state.capacity() * sizeof(ParticleState) + collider_boxes.capacity() * sizeof(surface::Box) +
+         posed_weights.capacity() * sizeof(float) + solver.scratch_bytes();
+}
 
 float particle_mass(const FluidSettings& s) {
   return fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
@@ -73,14 +81,6 @@ glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
   const float det = glm::determinant(linear);
   if (!(std::abs(det) > 1e-12f)) return g;
   return glm::inverse(linear) * g;
-}
-
-// Sized to n; when it does not fit it grows to n plus 1/16 instead of doubling, so the working set
-// follows the largest face, not up to twice it (it counts in S2's bytes per particle).
-template <class Vector>
-void fit(Vector& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 16);
-  v.resize(n);
 }
 
 // A free drop whose path met the face (see the top of this file).
@@ -118,15 +118,9 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const Face* face = group.face;
   const FaceMesh* mesh = group.mesh;
   const std::size_t n = members.size();
-  fluid::ParticleArrays& a = scratch.arrays;
-  // As fit(), through ParticleArrays' own resize (from empty, a resize allocates exactly).
-  if (n > a.x.capacity()) {
-    a.resize(0);
-    a.resize(n + n / 16);
-  }
-  a.resize(n);
-  for (std::vector<float>* v : {&scratch.nx, &scratch.ny, &scratch.nz}) fit(*v, n);
-  fit(scratch.state, n);
+  FluidFaceScratch& a = scratch;
+  for (std::vector<float>* v : {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz, &a.nx, &a.ny, &a.nz}) fluid::fit(*v, n);
+  fluid::fit(a.state, n);
   const std::vector<glm::vec3>* surface_positions = nullptr;
   if (face != nullptr && mesh != nullptr)
     surface_positions = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
@@ -155,11 +149,13 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);
 
+  const fluid::SphParticles in{a.x.data(), a.y.data(), a.z.data(), a.vx.data(), a.vy.data(), a.vz.data(), n};
   for (std::uint32_t s = 0; s < substeps; ++s) {
-    scratch.solver.compute(a.particles(), a.forces(), pool);
+    scratch.solver.compute(in, fluid::SphForces{}, pool);  // results stay in the solver: result(k)
     for (std::size_t k = 0; k < n; ++k) {
       ParticleState& state = scratch.state[k];
-      glm::vec3 acc(a.ax[k], a.ay[k], a.az[k]);
+      const fluid::SphResult r = scratch.solver.result(k);
+      glm::vec3 acc(r.ax, r.ay, r.az);
       glm::vec3 vel(a.vx[k], a.vy[k], a.vz[k]);
       const glm::vec3 nrm(scratch.nx[k], scratch.ny[k], scratch.nz[k]);
       if (state == ParticleState::free_fall || nrm == glm::vec3(0.0f)) {
@@ -167,7 +163,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
       } else {
         const glm::vec3 a_t = acc - glm::dot(acc, nrm) * nrm;
         vel -= glm::dot(vel, nrm) * nrm;
-        const float size = std::max(a.density[k] / unit_density, 1.0f);
+        const float size = std::max(r.density / unit_density, 1.0f);
         const float hold = settings.pinning / size;
         const float pull = glm::length(a_t);
         if (state == ParticleState::attached && pull < hold) {
@@ -194,7 +190,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
     const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
-    p.density = a.density[k];
+    p.density = scratch.solver.result(k).density;
     p.state = scratch.state[k];
     if (collide && p.state == ParticleState::free_fall) {
       // The collider's boxes for this face's pose, only when a drop is falling; kept for the next

@@ -249,6 +249,35 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   return hash_arrays(p);
 }
 
+// Without output arrays compute() leaves its results in place: result(i) reads exactly what it
+// writes into SphForces otherwise (a dam break partway, with lone particles and dense ones).
+TEST(Sph, ResultReadsWhatComputeWritesOut) {
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  params.cohesion = 1.0f;
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+  p.push(0.3f, 0.3f, 0.05f);  // alone: gravity only
+  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  SphSolver solver(params);
+  for (int s = 0; s < 20; ++s) {
+    solver.compute(p.particles(), p.forces());
+    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data());
+  }
+  solver.compute(p.particles(), p.forces());
+  SphSolver in_place(params);
+  in_place.compute(p.particles(), SphForces{});
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const SphResult r = in_place.result(i);
+    ASSERT_EQ(r.ax, p.ax[i]) << i;
+    ASSERT_EQ(r.ay, p.ay[i]) << i;
+    ASSERT_EQ(r.az, p.az[i]) << i;
+    ASSERT_EQ(r.density, p.density[i]) << i;
+  }
+  EXPECT_EQ(p.ay.back(), params.gravity[1]);
+}
+
 // The baseline, AVX2 and AVX-512 copies of the hot loops give the same bits, so a replay does not
 // depend on the CPU it runs on. A copy this CPU lacks falls back to a narrower one, which then has
 // nothing to compare against: it is reported, and the test fails only if even AVX2 cannot run where

@@ -173,16 +173,11 @@ void BM_S2_FaceScene(benchmark::State& state) {
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
   // The SPH working sets (one per thread, each sized for the largest face it solved): the
-  // arrays, the normals, the collider's posed boxes and the solver's own sorted copies and
-  // neighbour lists.
+  // positions, velocities, normals and states, the collider's posed boxes and the solver's own
+  // sorted copies, neighbour lists and grid.
   const auto& scratch = scene->world.resource<FluidScratch>();
   double scratch_bytes = 0.0;
-  for (const FluidFaceScratch& s : scratch.per_thread)
-    scratch_bytes += static_cast<double>(s.arrays.x.capacity()) * 11.0 * sizeof(float) +
-                     static_cast<double>(s.nx.capacity()) * 3.0 * sizeof(float) +
-                     static_cast<double>(s.state.capacity() * sizeof(ParticleState)) +
-                     static_cast<double>(s.collider_boxes.capacity() * sizeof(surface::Box)) +
-                     static_cast<double>(s.solver.scratch_bytes());
+  for (const FluidFaceScratch& s : scratch.per_thread) scratch_bytes += static_cast<double>(s.bytes());
   // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
   // on its own, not per particle.
   double collider_bytes = 0.0;
