@@ -21,8 +21,21 @@ bool any_overlap(const IndexRange* r, std::size_t n) {
 }
 }  // namespace
 
+void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords,
+                             std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) const {
+  if (coords != nullptr) {
+    coords(x, y, z, n, inv_cell_, coord_limit, cx, cy, cz);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    cx[i] = cell_coord(x[i]);
+    cy[i] = cell_coord(y[i]);
+    cz[i] = cell_coord(z[i]);
+  }
+}
+
 void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell,
-                          WorkerPool* pool) {
+                          WorkerPool* pool, CellCoordsFn coords) {
   std::size_t buckets = 64;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
@@ -33,9 +46,12 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   // Pass 1: bucket of every particle (independent per particle), kept in rank_ until pass 3.
   std::uint32_t* bucket = rank_.data();
   for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const std::array<std::int32_t, 3> c = cell_of(x[i], y[i], z[i]);
-      bucket[i] = (row(c[1], c[2]) + static_cast<std::uint32_t>(c[0])) & mask_;
+    constexpr std::size_t chunk = 256;
+    std::array<std::int32_t, chunk> cx, cy, cz;
+    for (std::size_t s = b; s < e; s += chunk) {
+      const std::size_t m = std::min(chunk, e - s);
+      cells_of(x + s, y + s, z + s, m, coords, cx.data(), cy.data(), cz.data());
+      for (std::size_t q = 0; q < m; ++q) bucket[s + q] = (row(cy[q], cz[q]) + static_cast<std::uint32_t>(cx[q])) & mask_;
     }
   });
   // Pass 2: counts, prefix sum -> first slot of each bucket.

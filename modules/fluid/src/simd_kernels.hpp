@@ -76,6 +76,8 @@ struct SimdKernels {
                     std::uint32_t* const* lists, ScanResult* out);
   void (*force_sums_pair)(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
                           std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]);
+  // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.
+  CellCoordsFn cell_coords;
 };
 
 const SimdKernels& baseline_kernels();

@@ -233,6 +233,49 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
   return to_sums(acc);
 }
 
+// floor(v · inv_cell), clamped to ±limit, as an integer (NeighbourGrid::cell_coord's arithmetic:
+// floor, min and max are exact, so the vector forms give the scalar's integers).
+void cell_coords(const float* x, const float* y, const float* z, std::size_t n, float inv_cell, float limit,
+                 std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) {
+  std::size_t i = 0;
+#if defined(__AVX512F__)
+  const __m512 scale = _mm512_set1_ps(inv_cell), lo = _mm512_set1_ps(-limit), hi = _mm512_set1_ps(limit);
+  // The zero-masking forms with every lane on: the plain ones pass GCC 12 an "undefined" source
+  // that -Wmaybe-uninitialized reports.
+  constexpr __mmask16 all = 0xffffu;
+  const auto coords16 = [&](const float* v, std::int32_t* out) {
+    const __m512 c = _mm512_maskz_roundscale_ps(all, _mm512_mul_ps(_mm512_loadu_ps(v + i), scale),
+                                                _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    _mm512_storeu_si512(out + i, _mm512_maskz_cvttps_epi32(all, _mm512_maskz_min_ps(all, _mm512_maskz_max_ps(all, c, lo), hi)));
+  };
+  for (; i + 16 <= n; i += 16) {
+    coords16(x, cx);
+    coords16(y, cy);
+    coords16(z, cz);
+  }
+#elif defined(__AVX2__)
+  const __m256 scale = _mm256_set1_ps(inv_cell), lo = _mm256_set1_ps(-limit), hi = _mm256_set1_ps(limit);
+  const auto coords8 = [&](const float* v, std::int32_t* out) {
+    const __m256 c = _mm256_floor_ps(_mm256_mul_ps(_mm256_loadu_ps(v + i), scale));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(c, lo), hi)));
+  };
+  for (; i + 8 <= n; i += 8) {
+    coords8(x, cx);
+    coords8(y, cy);
+    coords8(z, cz);
+  }
+#endif
+  const auto coord = [&](float v) {
+    const float c = __builtin_floorf(v * inv_cell);
+    return static_cast<std::int32_t>(c < -limit ? -limit : (c > limit ? limit : c));
+  };
+  for (; i < n; ++i) {
+    cx[i] = coord(x[i]);
+    cy[i] = coord(y[i]);
+    cz[i] = coord(z[i]);
+  }
+}
+
 #if defined(XF_SIMD_WIDE)
 // --- Two particles per register (the AVX-512 copy): particle a in lanes 0–7, b in lanes 8–15. ---
 typedef float f16 __attribute__((vector_size(64)));
@@ -394,9 +437,9 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
 }  // namespace
 
 #if defined(XF_SIMD_WIDE)
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &cell_coords};
 #else
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, &cell_coords};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

@@ -69,7 +69,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
-  grid_.build(in.x, in.y, in.z, n, kernels_.h, pool);
+  grid_.build(in.x, in.y, in.z, n, kernels_.h, pool, simd_->cell_coords);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight (the
   // slots past n are never written, so they keep the zeros a first resize gives them).
   for (auto* v : {&x_, &y_, &z_}) fit(*v, n + detail::lanes);
@@ -197,7 +197,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
-  std::array<std::int32_t, 3> cached{std::numeric_limits<std::int32_t>::min(), 0, 0};
+  std::int32_t cached_x = std::numeric_limits<std::int32_t>::min(), cached_y = 0, cached_z = 0;
   // List capacity for `particles` particles of the current cell: each needs room for every
   // candidate plus one group of overshoot, then the padding.
   auto reserve = [&](std::size_t particles) {
@@ -211,15 +211,18 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
 
   // The block's cells, worked out once per particle (the loop below compares neighbours' cells).
-  std::array<std::array<std::int32_t, 3>, block_size> cells;
-  for (std::size_t k = begin; k < end; ++k) cells[k - begin] = grid_.cell_of(x_[k], y_[k], z_[k]);
+  std::array<std::int32_t, block_size> cx, cy, cz;
+  grid_.cells_of(x_.data() + begin, y_.data() + begin, z_.data() + begin, end - begin, simd_->cell_coords, cx.data(),
+                 cy.data(), cz.data());
 
   for (std::size_t k = begin; k < end;) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
-    const auto cell = cells[k - begin];
-    if (cell != cached) {
-      range_count = grid_.neighbour_ranges(cell[0], cell[1], cell[2], ranges);
-      cached = cell;
+    const std::size_t c = k - begin;
+    if (cx[c] != cached_x || cy[c] != cached_y || cz[c] != cached_z) {
+      range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges);
+      cached_x = cx[c];
+      cached_y = cy[c];
+      cached_z = cz[c];
       candidates = 0;
       for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
     }
@@ -236,7 +239,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       continue;
     }
     std::size_t batch = 1;
-    const auto same_cell = [&](std::size_t q) { return cells[q - begin] == cell; };
+    const auto same_cell = [&](std::size_t q) {
+      return cx[q - begin] == cx[c] && cy[q - begin] == cy[c] && cz[q - begin] == cz[c];
+    };
     if (simd_->scan_cell != nullptr)
       while (batch < detail::cell_batch && k + batch < end && same_cell(k + batch)) ++batch;
     if (batch > 1) {

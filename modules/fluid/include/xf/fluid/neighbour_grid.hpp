@@ -32,6 +32,12 @@ struct IndexRange {
   std::uint32_t begin = 0, end = 0;  // [begin, end) in sorted order
 };
 
+// Integer cell coordinates of n points, floor(v · inv_cell) clamped to ±limit: NeighbourGrid's
+// arithmetic in a compiled copy of the SPH hot loops (the same exact operations, so the same
+// integers; 16 points per instruction in the AVX-512 copy instead of one).
+using CellCoordsFn = void (*)(const float* x, const float* y, const float* z, std::size_t n, float inv_cell,
+                              float limit, std::int32_t* cx, std::int32_t* cy, std::int32_t* cz);
+
 class NeighbourGrid {
  public:
   static constexpr std::size_t max_ranges = 18;
@@ -39,7 +45,9 @@ class NeighbourGrid {
   // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
   // With a pool, the per-particle passes run on its threads (the counting itself stays serial: it is
   // one increment and one store per particle); the result does not depend on the thread count.
-  void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr);
+  // `coords` works out the cells (null: cell_of(), one particle at a time).
+  void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr,
+             CellCoordsFn coords = nullptr);
 
   [[nodiscard]] std::size_t size() const { return order_.size(); }
   // order()[k] = input index of the particle in sorted slot k.
@@ -55,6 +63,9 @@ class NeighbourGrid {
   [[nodiscard]] std::array<std::int32_t, 3> cell_of(float x, float y, float z) const {
     return {cell_coord(x), cell_coord(y), cell_coord(z)};
   }
+  // cell_of() of n points at once, into three arrays, through `coords` (null: cell_of()).
+  void cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords, std::int32_t* cx,
+                std::int32_t* cy, std::int32_t* cz) const;
 
   // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many.
   std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
