@@ -363,24 +363,26 @@ void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> 
 
 void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
                       float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool) {
-  auto axis = [&](float& pos, float& vel, float acc, float lo, float hi) {
-    vel += dt * acc;
-    pos += dt * vel;
-    if (!(pos >= lo)) {  // also catches NaN
-      pos = lo;
-      vel = vel < 0.0f ? -box.restitution * vel : vel;
-    } else if (pos > hi) {
-      pos = hi;
-      vel = vel > 0.0f ? -box.restitution * vel : vel;
+  // One axis of particles [b, e) at a time, written as selects rather than branches so that the
+  // compiler vectorises it (the walls are hit in no pattern a branch predictor learns).
+  const float restitution = box.restitution;
+  auto axis = [dt, restitution](std::size_t b, std::size_t e, float* pos, float* vel, const float* acc, float lo,
+                                float hi) {
+    for (std::size_t i = b; i < e; ++i) {
+      const float v = vel[i] + dt * acc[i];
+      const float p = pos[i] + dt * v;
+      const bool below = !(p >= lo);  // also catches NaN
+      const bool above = p > hi;
+      const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
+      const float bounced = toward_wall ? -restitution * v : v;
+      pos[i] = below ? lo : (above ? hi : p);
+      vel[i] = std::isfinite(bounced) ? bounced : 0.0f;
     }
-    if (!std::isfinite(vel)) vel = 0.0f;
   };
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      axis(x[i], vx[i], ax[i], box.lo[0], box.hi[0]);
-      axis(y[i], vy[i], ay[i], box.lo[1], box.hi[1]);
-      axis(z[i], vz[i], az[i], box.lo[2], box.hi[2]);
-    }
+    axis(b, e, x, vx, ax, box.lo[0], box.hi[0]);
+    axis(b, e, y, vy, ay, box.lo[1], box.hi[1]);
+    axis(b, e, z, vz, az, box.lo[2], box.hi[2]);
   });
 }
 
