@@ -424,9 +424,16 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
   const f16 s01 = pair_sums2(acc[0], acc[1]), s23 = pair_sums2(acc[2], acc[3]);
   const f16 s45 = pair_sums2(acc[4], acc[5]), s67 = pair_sums2(acc[6], acc[7]);
   const f16 sums = pair_sums2(pair_sums2(s01, s23), pair_sums2(s45, s67));
+  // The ninth accumulator's two lane sums as the same tree, three vector steps instead of fourteen
+  // scalar adds: (0+1), (2+3), ... then their pairs, then the whole, in each half.
+  typedef float f4 __attribute__((vector_size(16)));
+  const f8 c1 = __builtin_shufflevector(acc[8], acc[8], 0, 2, 4, 6, 8, 10, 12, 14) +
+                __builtin_shufflevector(acc[8], acc[8], 1, 3, 5, 7, 9, 11, 13, 15);
+  const f4 c2 = __builtin_shufflevector(c1, c1, 0, 2, 4, 6) + __builtin_shufflevector(c1, c1, 1, 3, 5, 7);
+  const float cohesion_z[2] = {c2[0] + c2[1], c2[2] + c2[3]};
   for (int half = 0; half < 2; ++half) {
     const int o = 8 * half;
-    const float cz = lane_sum(half == 0 ? low(acc[8]) : high(acc[8]));
+    const float cz = cohesion_z[half];
     out[half] = ForceSums{{sums[o + 0], sums[o + 1], sums[o + 2]},
                           {sums[o + 3], sums[o + 4], sums[o + 5]},
                           {sums[o + 6], sums[o + 7], cz}};
