@@ -395,6 +395,32 @@ void scan_cell(const float* xs, const float* ys, const float* zs, const IndexRan
   }
 }
 
+// The group loop of force_sums_pair, with cohesion on or off at compile time: with it off, the
+// neighbour indices are needed only for the record loads, and without the run-time test and the
+// per-group choice of list GCC 12 kept all sixteen indices and addresses on the stack.
+template <bool Cohesion>
+[[gnu::always_inline]] inline void force_groups_pair(const ForceInputs& in, const ForceSelf<f16>& self, f16 h, f16 tail,
+                                                     const std::uint32_t* list_a, std::size_t n_a,
+                                                     const std::uint32_t* self_a, const std::uint32_t* list_b,
+                                                     std::size_t n_b, const std::uint32_t* self_b, f16 acc[9]) {
+  const auto group = [&](const std::uint32_t* ja, const std::uint32_t* jb) {
+    f16 f[8];
+    load_transposed2(in.records, ja, jb, f);
+    if constexpr (Cohesion) {
+      force_terms<f16, i16>(self, f, join(gather8(in.rho, ja), gather8(in.rho, jb)), h, tail, true, acc);
+    } else {
+      force_terms<f16, i16>(self, f, h, h, tail, false, acc);
+    }
+  };
+  // Both lists side by side; then the longer one alone, the other half against the particle
+  // itself, which adds exactly zero (as its padding does): each half ends with its own call's sums.
+  const std::size_t both = n_a < n_b ? n_a : n_b;
+  std::size_t t = 0;
+  for (; t < both; t += lanes) group(list_a + t, list_b + t);
+  for (; t < n_a; t += lanes) group(list_a + t, self_b);
+  for (; t < n_b; t += lanes) group(self_a, list_b + t);
+}
+
 void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
                      std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]) {
   const ForceRecord &ra = in.records[a], &rb = in.records[b];
@@ -404,18 +430,11 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
   const f16 h = halves(in.h, in.h), tail = halves(in.coh_tail, in.coh_tail);
   f16 acc[9];
   for (f16& v : acc) v = f16{};
-  // The shorter list runs on against the particle itself, which adds exactly zero (as its padding
-  // does), so each half ends with its own call's sums.
   const std::uint32_t self_a[lanes] = {a, a, a, a, a, a, a, a}, self_b[lanes] = {b, b, b, b, b, b, b, b};
-  const std::size_t n = n_a > n_b ? n_a : n_b;
-  for (std::size_t t = 0; t < n; t += lanes) {
-    const std::uint32_t* ja = t < n_a ? list_a + t : self_a;
-    const std::uint32_t* jb = t < n_b ? list_b + t : self_b;
-    f16 f[8];
-    load_transposed2(in.records, ja, jb, f);
-    const f16 rho_j = in.cohesion ? join(gather8(in.rho, ja), gather8(in.rho, jb)) : h;
-    force_terms<f16, i16>(self, f, rho_j, h, tail, in.cohesion, acc);
-  }
+  if (in.cohesion)
+    force_groups_pair<true>(in, self, h, tail, list_a, n_a, self_a, list_b, n_b, self_b, acc);
+  else
+    force_groups_pair<false>(in, self, h, tail, list_a, n_a, self_a, list_b, n_b, self_b, acc);
   // lane_sums8 of both particles' accumulators at once: the same tree in each 256-bit half.
   const auto pair_sums2 = [](f16 x, f16 y) {
     return __builtin_shufflevector(x, y, 0, 2, 4, 6, 16, 18, 20, 22, 8, 10, 12, 14, 24, 26, 28, 30) +
