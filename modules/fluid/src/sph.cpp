@@ -203,7 +203,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   auto reserve = [&](std::size_t particles) {
     // Grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
     // working set, which counts in the memory per particle, and they stop growing after warm-up.
-    if (const std::size_t need = used + particles * (candidates + 2 * lanes); need > blk.data.size()) {
+    if (const std::size_t need = used + particles * (candidates + 3 * lanes); need > blk.data.size()) {
       blk.data.reserve(need + need / 8);
       blk.data.resize(need + need / 8);
     }
@@ -248,7 +248,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       // The cell's particles together (the AVX-512 copy runs them side by side). Particle q's list
       // is written at its own room and then moved down to follow the previous one's padded end.
       reserve(batch);
-      const std::size_t room = candidates + 2 * lanes;
+      const std::size_t room = candidates + 3 * lanes;
       std::array<std::array<float, 3>, detail::cell_batch> xyz{};
       std::array<const float*, detail::cell_batch> xyz_of{};
       std::array<std::uint32_t*, detail::cell_batch> lists{};
@@ -265,8 +265,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
         // Forward, a group at a time (the source lies above the destination, and both have a
         // group of room past the entries).
         if (to != lists[q])
-          for (std::uint32_t e = 0; e < found[q].count; e += lanes)
-            std::memcpy(to + e, lists[q] + e, lanes * sizeof(std::uint32_t));
+          for (std::uint32_t e = 0; e < found[q].count; e += 2 * lanes)  // two groups per copy
+            std::memcpy(to + e, lists[q] + e, 2 * lanes * sizeof(std::uint32_t));
         used += finish_density(k + q, found[q], to, used);
         pairs += found[q].count - 1;
       }
