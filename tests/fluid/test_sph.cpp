@@ -114,6 +114,30 @@ TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
   }
 }
 
+// Keeping a row's "windows apart" answer from cell to cell (as the scan does) gives exactly the
+// ranges of asking afresh, on a grid small enough (few buckets) that rows often share buckets.
+TEST(Grid, RowsApartGivesTheSameRangesAsAskingAfresh) {
+  ParticleArrays p = random_cloud(40, 0.3f, 5);  // 128 buckets for cells across 15 cells a side
+  NeighbourGrid grid;
+  grid.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);
+  std::array<IndexRange, NeighbourGrid::max_ranges> fresh{}, kept{};
+  NeighbourGrid::RowsApart rows;
+  int merged = 0;
+  for (std::int32_t cz = -1; cz <= 16; ++cz)
+    for (std::int32_t cy = -1; cy <= 16; ++cy)
+      for (std::int32_t cx = -1; cx <= 16; ++cx) {  // along a row, as the sorted order mostly goes
+        const std::size_t n = grid.neighbour_ranges(cx, cy, cz, fresh);
+        const std::size_t m = grid.neighbour_ranges(cx, cy, cz, kept, &rows);
+        ASSERT_EQ(n, m);
+        for (std::size_t r = 0; r < n; ++r) {
+          ASSERT_EQ(fresh[r].begin, kept[r].begin);
+          ASSERT_EQ(fresh[r].end, kept[r].end);
+        }
+        merged += rows.apart ? 0 : 1;
+      }
+  EXPECT_GT(merged, 0);  // some rows did share buckets
+}
+
 void expect_momentum_conserved(const SphParams& params) {
   ParticleArrays p = random_cloud(2000, 0.12f, 3);
   SphSolver solver(params);

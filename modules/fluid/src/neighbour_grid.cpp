@@ -89,15 +89,35 @@ void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::ar
 }
 
 std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                                            std::array<IndexRange, max_ranges>& out) const {
+                                            std::array<IndexRange, max_ranges>& out, RowsApart* rows) const {
   std::size_t count = 0;
   // The nine rows' three-bucket windows, in row order. Empty ones are dropped at once: on a face
   // most are empty.
-  for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy)
-      add_window((row(cy + dy, cz + dz) + static_cast<std::uint32_t>(cx) - 1u) & mask_, 3u, out, count);
+  std::array<std::uint32_t, 9> row_hash;
+  for (std::int32_t dz = -1, r = 0; dz <= 1; ++dz)
+    for (std::int32_t dy = -1; dy <= 1; ++dy, ++r) {
+      row_hash[static_cast<std::size_t>(r)] = row(cy + dy, cz + dz);
+      add_window((row_hash[static_cast<std::size_t>(r)] + static_cast<std::uint32_t>(cx) - 1u) & mask_, 3u, out, count);
+    }
   // A candidate would be visited twice only where two rows hash onto a shared, non-empty bucket,
-  // i.e. where two of these slot ranges overlap. The common case: none do.
+  // i.e. where two of these slot ranges overlap. The common case: none do. Two windows of three
+  // buckets share none when their starts differ by 3 or more (mod B); the difference of two
+  // starts is that of the rows' hashes, the same for every cell of the row. Windows apart means
+  // ranges apart (the buckets' slots are in bucket order); windows that meet may still give
+  // ranges that do not (the shared buckets empty), so then the ranges themselves decide, as
+  // without `rows`: the answer, and so the candidate order, is the same either way.
+  if (rows != nullptr) {
+    if (!rows->known || rows->cy != cy || rows->cz != cz) {
+      unsigned meet = 0;
+      for (std::size_t i = 0; i < row_hash.size(); ++i)
+        for (std::size_t j = i + 1; j < row_hash.size(); ++j) {
+          // Within 2 either way, mod B: (a − b + 2) mod B < 5.
+          meet |= static_cast<unsigned>(((row_hash[i] - row_hash[j] + 2u) & mask_) < 5u);
+        }
+      *rows = RowsApart{cy, cz, true, meet == 0};
+    }
+    if (rows->apart) return count;
+  }
   if (!any_overlap(out.data(), count)) return count;
   // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
   // sort: at most 18 entries.

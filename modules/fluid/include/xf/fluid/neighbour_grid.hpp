@@ -67,9 +67,17 @@ class NeighbourGrid {
   void cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords, std::int32_t* cx,
                 std::int32_t* cy, std::int32_t* cz) const;
 
-  // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many.
+  // Whether the nine rows around (cy, cz) hash onto bucket windows that lie apart: cx cancels out
+  // of that, so a caller that goes from cell to cell along a row (the sorted order does) can keep
+  // the answer for the row instead of testing the ranges of every cell for overlaps.
+  struct RowsApart {
+    std::int32_t cy = 0, cz = 0;
+    bool known = false, apart = false;
+  };
+  // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many. With
+  // `rows`, the rows' answer is kept there and reused while (cy, cz) stays the same.
   std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                               std::array<IndexRange, max_ranges>& out) const;
+                               std::array<IndexRange, max_ranges>& out, RowsApart* rows = nullptr) const;
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
