@@ -95,6 +95,8 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   });
 
   // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
+  density_ = {params_.particle_mass * kernels_.poly6, params_.stiffness, params_.rest_density,
+              params_.clamp_negative_pressure};
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
 
   // --- 3+4. non-pressure forces and pressure, in sorted order ...
@@ -143,9 +145,9 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
 
   // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
-  const float rho = params_.particle_mass * kernels_.poly6 * found.poly6_sum;
-  float p = params_.stiffness * (rho - params_.rest_density);
-  if (params_.clamp_negative_pressure) p = std::max(p, 0.0f);
+  const float rho = density_.mass_poly6 * found.poly6_sum;
+  float p = density_.stiffness * (rho - density_.rest_density);
+  if (density_.clamp) p = std::max(p, 0.0f);
   rho_[k] = rho;
   p_[k] = p;
   const float inv_rho = 1.0f / rho;

@@ -156,6 +156,14 @@ class SphSolver {
     float cohesion = 0.0f;   // −γ m 2ρ0 C
   };
   ForceScales scales_;
+  // The equation of state's constants for finish_density, read once per compute() (m·poly6 in the
+  // order the product m·poly6·Σ is evaluated, so the bits are the same): read through params_,
+  // every store to the arrays made the compiler load them again.
+  struct DensityTerms {
+    float mass_poly6 = 0.0f, stiffness = 0.0f, rest_density = 0.0f;
+    bool clamp = true;
+  };
+  DensityTerms density_;
   void forces(std::size_t begin, std::size_t end);
 
   const detail::SimdKernels* simd_ = nullptr;
