@@ -39,7 +39,7 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   std::size_t buckets = 64;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
-  start_.assign(buckets + 1, 0);
+  start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
   for (auto* v : {&order_, &rank_}) fit(*v, n);
   inv_cell_ = 1.0f / cell;
 
@@ -54,19 +54,19 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
       for (std::size_t q = 0; q < m; ++q) bucket[s + q] = (row(cy[q], cz[q]) + static_cast<std::uint32_t>(cx[q])) & mask_;
     }
   });
-  // Pass 2: counts, prefix sum -> first slot of each bucket.
-  for (std::size_t i = 0; i < n; ++i) ++start_[bucket[i] + 1];
-  for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
-  // Pass 3: stable placement (input order inside a bucket), start_ itself serving as the cursors:
-  // afterwards start_[b] is where bucket b + 1 begins, so it is shifted back by one entry. Each
-  // particle's bucket is read before its rank overwrites it.
+  // Pass 2: counts, one entry up, and their prefix sum: start_[b + 1] = first slot of bucket b.
+  for (std::size_t i = 0; i < n; ++i) ++start_[bucket[i] + 2];
+  for (std::size_t b = 2; b <= buckets; ++b) start_[b] += start_[b - 1];
+  // Pass 3: stable placement (input order inside a bucket), start_[b + 1] serving as bucket b's
+  // cursor: once b is placed it holds where bucket b + 1 begins, so afterwards start_[b] is the
+  // first slot of bucket b for every b (start_[0] = 0, start_[B] = n) with no pass to shift it
+  // (the counting is the serial part of the build). Each particle's bucket is read before its
+  // rank overwrites it.
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = start_[bucket[i]]++;
+    const std::uint32_t k = start_[bucket[i] + 1]++;
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
-  for (std::size_t b = buckets; b > 0; --b) start_[b] = start_[b - 1];
-  start_[0] = 0;
 }
 
 void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,

@@ -102,7 +102,7 @@ class NeighbourGrid {
 
   std::uint32_t mask_ = 0;
   float inv_cell_ = 1.0f;
-  std::vector<std::uint32_t> start_;  // bucket -> first sorted slot; B + 1 entries
+  std::vector<std::uint32_t> start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
   std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting
 };
 
