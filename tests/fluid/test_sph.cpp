@@ -138,6 +138,30 @@ TEST(Grid, RowsApartGivesTheSameRangesAsAskingAfresh) {
   EXPECT_GT(merged, 0);  // some rows did share buckets
 }
 
+// The SIMD copies work out cells 8 or 16 at a time (floor, clamp): at cell edges, below zero and
+// far away (clamped) they must sort the particles exactly as cell_of() does one at a time.
+TEST(Grid, CellsAreTheSameInEveryCopyAtCellEdgesAndFarAway) {
+  const float h = 0.02f;
+  const float edges[] = {-0.04f, -0.02f, -0.0200001f, -1e-9f, 0.0f, 1e-9f, 0.02f, 0.0399999f, 0.04f,
+                         0.5f,   -0.5f,  3.0e9f,      -3.0e9f, 1.0e38f, -1.0e38f, 0.06f};
+  ParticleArrays p;
+  xf::Pcg32 rng = xf::Pcg32::seeded(9);
+  for (int i = 0; i < 203; ++i) {  // not a multiple of 8 or 16: the scalar tails run too
+    const auto pick = [&] { return edges[rng.next_u32() % (sizeof edges / sizeof edges[0])]; };
+    p.push(pick(), pick(), pick());
+  }
+  NeighbourGrid scalar;
+  scalar.build(p.x.data(), p.y.data(), p.z.data(), p.size(), h);  // cell_of(), one at a time
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    SphSolver solver(test_params());
+    solver.set_simd(level);
+    solver.compute(p.particles(), p.forces());
+    SCOPED_TRACE(solver.simd_name());
+    ASSERT_EQ(solver.grid().order(), scalar.order());
+    ASSERT_EQ(solver.grid().rank(), scalar.rank());
+  }
+}
+
 void expect_momentum_conserved(const SphParams& params) {
   ParticleArrays p = random_cloud(2000, 0.12f, 3);
   SphSolver solver(params);
