@@ -366,8 +366,9 @@ void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> 
 
 void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
                       float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool) {
-  // One axis of particles [b, e) at a time, written as selects rather than branches so that the
-  // compiler vectorises it (the walls are hit in no pattern a branch predictor learns).
+  // One axis of particles [b, e) at a time: three short loops over contiguous arrays instead of
+  // one over all three (measured faster on S1). GCC does not vectorise them: under the default
+  // -ftrapping-math it will not speculate the float selects.
   const float restitution = box.restitution;
   auto axis = [dt, restitution](std::size_t b, std::size_t e, float* pos, float* vel, const float* acc, float lo,
                                 float hi) {
