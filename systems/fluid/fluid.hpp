@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -147,10 +148,10 @@ struct FluidFaceGroup {
   std::uint64_t landed = 0, ever_inside = 0;
 };
 
-// A face's particles: dense indices in the Particle storage, in storage order.
+// A face's particles: FluidScratch::members[begin, end), dense indices in the Particle storage.
 struct FluidParticleGroup {
   Entity face{};
-  std::vector<std::uint32_t> members;
+  std::uint32_t begin = 0, end = 0;
 };
 
 // One face's share of the surface constraint: what it decided, applied and merged into FluidStats
@@ -172,15 +173,26 @@ struct FluidScratch {
   std::vector<FluidFaceScratch> per_thread;  // one per pool thread
   std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
   std::size_t group_count = 0;
+  std::vector<std::uint32_t> members;        // every particle's dense index, face after face
   std::vector<std::pair<Entity, std::uint32_t>> group_index;  // (grouping's own)
+
+  [[nodiscard]] std::span<const std::uint32_t> members_of(std::size_t g) const {
+    return std::span<const std::uint32_t>(members).subspan(groups[g].begin, groups[g].end - groups[g].begin);
+  }
   std::vector<FluidFaceGroup> faces;         // the SPH stage's view of each group
   std::vector<FluidSurfaceGroup> surface;    // the surface constraint's results per group
   std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
 };
 
 // Groups the Particle storage by face into scratch.groups[0, group_count): faces in ascending
-// entity order, storage order inside a face (what a stable sort by face gives), in one pass.
+// entity order, storage order inside a face (what a stable sort by face gives), in two passes.
 void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch);
+// The same, after first putting the storage itself in that order (Storage::reorder), so that each
+// face's particles are contiguous: a thread working on one face then never writes a cache line
+// another thread's face shares (but at the two ends), and a face's particles are read as a stream.
+// Nothing moves when the storage is in that order already. The order is a function of the state
+// only, so it is as deterministic as the rest.
+void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch);
 
 // The stages (free functions, one per stage).
 void emit_system(World& world);

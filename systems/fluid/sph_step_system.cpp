@@ -231,8 +231,8 @@ void sph_step_system(World& world) {
   const auto* library = world.try_resource<FaceLibrary>();
 
   // Group by face (faces never interact): ascending face entity, storage order inside a face — a
-  // deterministic order that depends on the state only.
-  group_particles_by_face(particles, scratch);
+  // deterministic order that depends on the state only — and keep the storage in that order.
+  sort_particles_by_face(storage, scratch);
   const std::size_t groups = scratch.group_count;
 
   fluid::WorkerPool* pool = scratch.pool.get();
@@ -252,7 +252,7 @@ void sph_step_system(World& world) {
     group.collider = collider_for(scratch, mesh);
   }
   auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
-    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.groups[g].members, particles);
+    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.members_of(g), particles);
   };
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face

@@ -208,7 +208,7 @@ void surface_constraint_system(World& world) {
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
   auto solve = [&](std::size_t g) {
-    constrain_face(constants, faces[g], scratch.groups[g].members, particles, storage.entities(), scratch.surface[g]);
+    constrain_face(constants, faces[g], scratch.members_of(g), particles, storage.entities(), scratch.surface[g]);
   };
   fluid::WorkerPool* pool = scratch.pool.get();
   if (pool != nullptr && pool->threads() > 1 && groups > 1)

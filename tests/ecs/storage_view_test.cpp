@@ -200,3 +200,54 @@ TEST_F(Registered, StorageCannotJoinTwoGroups) {
   (void)w.group<A, B>();
   EXPECT_THROW((void)(w.group<B, C>()), std::logic_error);
 }
+
+TEST_F(Registered, ReorderPutsComponentsInTheGivenOrderAndKeepsLookupsRight) {
+  xf::Pcg32 rng = xf::Pcg32::seeded(11);
+  std::vector<xf::Entity> es;
+  for (int i = 0; i < 500; ++i) {
+    es.push_back(w.create());
+    w.add<A>(es.back(), i);
+  }
+  for (int i = 0; i < 100; ++i) w.destroy(es[rng.below(static_cast<std::uint32_t>(es.size()))]);
+  auto& s = w.storage<A>();
+  const std::vector<xf::Entity> before = s.entities();
+  // Sorted by value, descending: long cycles and fixed points both occur.
+  std::vector<std::uint32_t> order(s.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return s.values()[a].v > s.values()[b].v; });
+  std::vector<int> wanted;
+  for (std::uint32_t k : order) wanted.push_back(s.values()[k].v);
+  ASSERT_TRUE(s.reorder(order));
+  std::vector<int> now;
+  w.view<const A>().each([&](const A& a) { now.push_back(a.v); });
+  EXPECT_EQ(now, wanted);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(s.entities()[k], before[order[k]]);
+    EXPECT_EQ(w.get<A>(before[order[k]]).v, wanted[k]) << "the sparse lookup follows the component";
+  }
+}
+
+TEST_F(Registered, ReorderRefusesWhatIsNotAPermutationAndMovesNothing) {
+  for (int i = 0; i < 4; ++i) w.add<A>(w.create(), i);
+  auto& s = w.storage<A>();
+  const std::vector<xf::Entity> before = s.entities();
+  const std::vector<std::uint32_t> twice{0, 1, 1, 3}, outside{0, 1, 2, 4}, short_one{0, 1, 2};
+  EXPECT_FALSE(s.reorder(twice));
+  EXPECT_FALSE(s.reorder(outside));
+  EXPECT_FALSE(s.reorder(short_one));
+  EXPECT_EQ(s.entities(), before);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(s.values()[static_cast<std::size_t>(i)].v, i);
+}
+
+TEST_F(Registered, ReorderIsRefusedForAStorageAnOwningGroupKeepsInOrder) {
+  auto group = w.group<A, B>();
+  for (int i = 0; i < 3; ++i) {
+    const auto e = w.create();
+    w.add<A>(e, i);
+    w.add<B>(e, static_cast<float>(i));
+  }
+  const std::vector<std::uint32_t> reversed{2, 1, 0};
+  EXPECT_FALSE(w.storage<A>().reorder(reversed));
+  EXPECT_EQ(group.size(), 3u);
+  EXPECT_EQ(w.storage<A>().values()[0].v, 0);
+}

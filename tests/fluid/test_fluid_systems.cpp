@@ -341,11 +341,37 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // the SPH hot loops gives the same bits.)
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0x6c2857ecd8077161ULL;
+  constexpr std::uint64_t golden = 0x8d1e76d5d0f21644ULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);
   EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
+}
+
+// The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): ascending
+// face, and inside a face the order the storage had (a stable sort), so that the threads' faces
+// do not share cache lines. Here the storage is first put in reverse, which mixes the faces.
+TEST(FluidFace, SphStageLeavesEachFacesParticlesTogetherInStorageOrder) {
+  REQUIRE_HEAD();
+  auto [s, second] = two_face_scene(2);
+  s->tick(240);
+  s->world.apply_commands();
+  auto& storage = s->world.storage<Particle>();
+  std::vector<std::uint32_t> reversed(storage.size());
+  for (std::uint32_t i = 0; i < reversed.size(); ++i) reversed[i] = static_cast<std::uint32_t>(reversed.size()) - 1 - i;
+  ASSERT_TRUE(storage.reorder(reversed));
+  std::vector<Entity> first_face, second_face;
+  for (std::size_t i = 0; i < storage.size(); ++i)
+    (storage.values()[i].face == s->face ? first_face : second_face).push_back(storage.entities()[i]);
+  ASSERT_GT(first_face.size(), 10u);
+  ASSERT_GT(second_face.size(), 10u);
+  sph_step_system(s->world);
+  std::vector<Entity> wanted = s->face < second ? first_face : second_face;
+  const std::vector<Entity>& then = s->face < second ? second_face : first_face;
+  wanted.insert(wanted.end(), then.begin(), then.end());
+  EXPECT_EQ(storage.entities(), wanted);
+  for (std::size_t i = 0; i < storage.size(); ++i)
+    EXPECT_EQ(&storage.values()[i], &s->world.get<Particle>(storage.entities()[i])) << "lookups follow the move";
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {
