@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "systems/fluid/surface.hpp"
@@ -156,34 +157,115 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
     }
     c.shift_offsets_[k + 1] = static_cast<std::uint32_t>(c.shifts_.size());
   }
+  c.reach_.assign(mesh.morph_targets.size(), glm::vec3(0.0f));
+  for (std::size_t k = 0; k < mesh.morph_targets.size(); ++k)
+    for (std::uint32_t i = c.shift_offsets_[k]; i < c.shift_offsets_[k + 1]; ++i)
+      c.reach_[k] = glm::max(c.reach_[k], glm::max(glm::abs(c.shifts_[i].lo), glm::abs(c.shifts_[i].hi)));
   return c;
 }
 
-void FaceCollider::pose(const std::vector<float>& weights, std::vector<Box>& boxes) const {
-  boxes.assign(rest_boxes_.begin(), rest_boxes_.end());
-  bool moved = false;
+namespace {
+// The frame of a pose: `usable` steps across the box every node can reach, and `margin` steps
+// beyond each side for the outward rounding (at most one step per term added: the rest box and one
+// per morph target, far fewer than the margin).
+constexpr float frame_steps = 60000.0f;
+constexpr float frame_margin = 2000.0f;
+
+// floor and ceil without a libm call (baseline x86-64 has no rounding instruction), of a value
+// first held to ±2^20 (NaN to the low end): far outside the frame either way.
+float held(float v) { return v > -1048576.0f ? (v < 1048576.0f ? v : 1048576.0f) : -1048576.0f; }
+int floor_int(float v) {
+  const float h = held(v);
+  const int i = static_cast<int>(h);
+  return i - static_cast<int>(h < static_cast<float>(i));
+}
+int ceil_int(float v) {
+  const float h = held(v);
+  const int i = static_cast<int>(h);
+  return i + static_cast<int>(h > static_cast<float>(i));
+}
+std::uint16_t steps_clamped(int s) { return static_cast<std::uint16_t>(std::clamp(s, 0, 65535)); }
+// A coordinate in steps of the frame, rounded outwards by one step more than the arithmetic could
+// be off (the product's rounding is a few millionths of a step).
+std::uint16_t lower_step(const PosedBoxes& f, int axis, float v) {
+  return steps_clamped(floor_int((v - f.origin[axis]) * f.inv_step[axis]) - 1);
+}
+std::uint16_t upper_step(const PosedBoxes& f, int axis, float v) {
+  return steps_clamped(ceil_int((v - f.origin[axis]) * f.inv_step[axis]) + 1);
+}
+}  // namespace
+
+void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) const {
+  boxes.nodes.resize(nodes_.size());
+  boxes.unbounded = false;
+  if (nodes_.empty()) return;
   const std::size_t targets = std::min(weights.size(), shift_offsets_.empty() ? 0 : shift_offsets_.size() - 1);
+  auto active = [&](std::size_t k) { return weights[k] != 0.0f && std::isfinite(weights[k]); };  // as apply_morph_targets
+  // The frame: the rest pose's root box grown by every active target's reach.
+  glm::vec3 grow(0.0f);
+  for (std::size_t k = 0; k < targets; ++k)
+    if (active(k)) grow += std::abs(weights[k]) * reach_[k];
+  const glm::vec3 lo = rest_boxes_[0].lo - grow, extent = rest_boxes_[0].hi + grow - lo;
+  for (int a = 0; a < 3; ++a) {
+    boxes.step[a] = std::max(extent[a], 1.0e-6f) / frame_steps;
+    boxes.inv_step[a] = 1.0f / boxes.step[a];
+    boxes.origin[a] = lo[a] - frame_margin * boxes.step[a];
+  }
+  const bool finite = std::isfinite(boxes.origin.x + boxes.origin.y + boxes.origin.z) &&
+                      std::isfinite(boxes.inv_step.x + boxes.inv_step.y + boxes.inv_step.z) &&
+                      boxes.inv_step.x > 0.0f && boxes.inv_step.y > 0.0f && boxes.inv_step.z > 0.0f;
+  if (!finite) {
+    boxes.unbounded = true;
+    return;
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i)  // leaves (the parents are their unions, below)
+    for (int a = 0; nodes_[i].count > 0 && a < 3; ++a) {
+      boxes.nodes[i].lo[a] = lower_step(boxes, a, rest_boxes_[i].lo[a]);
+      boxes.nodes[i].hi[a] = upper_step(boxes, a, rest_boxes_[i].hi[a]);
+    }
+  // Each active target moves its leaves by its interval times the weight, in whole steps outwards.
   for (std::size_t k = 0; k < targets; ++k) {
+    if (!active(k)) continue;
     const float w = weights[k];
-    if (w == 0.0f || !std::isfinite(w)) continue;  // as apply_morph_targets
-    moved = true;
     for (std::uint32_t i = shift_offsets_[k]; i < shift_offsets_[k + 1]; ++i) {
       const Shift& s = shifts_[i];
       const glm::vec3 a = w * s.lo, b = w * s.hi;
-      boxes[s.node].lo += glm::min(a, b);
-      boxes[s.node].hi += glm::max(a, b);
+      PosedBoxes::Node& node = boxes.nodes[s.node];
+      for (int c = 0; c < 3; ++c) {
+        const int down = floor_int(std::min(a[c], b[c]) * boxes.inv_step[c]) - 1;
+        const int up = ceil_int(std::max(a[c], b[c]) * boxes.inv_step[c]) + 1;
+        node.lo[c] = steps_clamped(node.lo[c] + down);
+        node.hi[c] = steps_clamped(node.hi[c] + up);
+      }
     }
   }
-  if (!moved) return;
   for (std::size_t i = nodes_.size(); i-- > 0;)
-    if (nodes_[i].count == 0) boxes[i] = merge(boxes[i + 1], boxes[nodes_[i].first]);
+    if (nodes_[i].count == 0) {
+      const PosedBoxes::Node &l = boxes.nodes[i + 1], &r = boxes.nodes[nodes_[i].first];
+      for (int c = 0; c < 3; ++c) {
+        boxes.nodes[i].lo[c] = std::min(l.lo[c], r.lo[c]);
+        boxes.nodes[i].hi[c] = std::max(l.hi[c], r.hi[c]);
+      }
+    }
 }
 
-Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::span<const Box> boxes,
+Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                               glm::vec3 from, glm::vec3 to, float guard) const {
   Contact out;
-  if (nodes_.empty() || boxes.size() != nodes_.size() || positions.size() != vertex_count_) return out;
+  if (nodes_.empty() || boxes.nodes.size() != nodes_.size() || positions.size() != vertex_count_) return out;
   const Box query{glm::min(from, to) - glm::vec3(guard), glm::max(from, to) + glm::vec3(guard)};
+  // The query in the frame's steps, rounded outwards like the boxes.
+  PosedBoxes::Node in_steps;
+  for (int a = 0; a < 3; ++a) {
+    in_steps.lo[a] = boxes.unbounded ? std::uint16_t{0} : lower_step(boxes, a, query.lo[a]);
+    in_steps.hi[a] = boxes.unbounded ? std::uint16_t{65535} : upper_step(boxes, a, query.hi[a]);
+  }
+  auto node_meets_query = [&](std::uint32_t i) {
+    if (boxes.unbounded) return true;
+    const PosedBoxes::Node &b = boxes.nodes[i], &q = in_steps;
+    return b.lo[0] <= q.hi[0] && q.lo[0] <= b.hi[0] && b.lo[1] <= q.hi[1] && q.lo[1] <= b.hi[1] &&
+           b.lo[2] <= q.hi[2] && q.lo[2] <= b.hi[2];
+  };
   const glm::vec3 dir = to - from;
 
   float best_t = 2.0f;
@@ -211,7 +293,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
   stack[top++] = 0;
   while (top > 0) {
     const std::uint32_t i = stack[--top];
-    if (!overlaps(boxes[i], query)) continue;
+    if (!node_meets_query(i)) continue;
     const Node& node = nodes_[i];
     if (node.count == 0) {
       if (top + 2 > 64) continue;  // cannot happen for a balanced tree of < 2^60 leaves
@@ -220,10 +302,11 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
       continue;
     }
     // The leaf's shift this tick (posed − rest) bounds every one of its triangles' moves too.
-    const glm::vec3 shift_lo = boxes[i].lo - rest_boxes_[i].lo, shift_hi = boxes[i].hi - rest_boxes_[i].hi;
+    const Box posed = node_box(boxes, i);
+    const glm::vec3 shift_lo = posed.lo - rest_boxes_[i].lo, shift_hi = posed.hi - rest_boxes_[i].hi;
     for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
       const Box& rb = triangle_rest_boxes_[j];
-      if (!overlaps({rb.lo + shift_lo, rb.hi + shift_hi}, query)) continue;
+      if (!boxes.unbounded && !overlaps({rb.lo + shift_lo, rb.hi + shift_hi}, query)) continue;
       const std::uint32_t t = order_[j];
       const auto& k = mesh.triangles[t];
       const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
@@ -279,11 +362,29 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
   return out;
 }
 
+Box FaceCollider::node_box(const PosedBoxes& boxes, std::size_t node) const {
+  if (boxes.unbounded || node >= boxes.nodes.size()) {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    return {glm::vec3(-inf), glm::vec3(inf)};
+  }
+  Box b;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = boxes.origin[a] + static_cast<float>(boxes.nodes[node].lo[a]) * boxes.step[a];
+    b.hi[a] = boxes.origin[a] + static_cast<float>(boxes.nodes[node].hi[a]) * boxes.step[a];
+  }
+  return b;
+}
+
+std::span<const std::uint32_t> FaceCollider::leaf_triangles(std::size_t node) const {
+  if (node >= nodes_.size() || nodes_[node].count == 0) return {};
+  return std::span<const std::uint32_t>(order_).subspan(nodes_[node].first, nodes_[node].count);
+}
+
 std::size_t FaceCollider::memory_bytes() const {
   return nodes_.capacity() * sizeof(Node) + rest_boxes_.capacity() * sizeof(Box) +
          order_.capacity() * sizeof(std::uint32_t) + triangle_rest_boxes_.capacity() * sizeof(Box) +
-         shift_offsets_.capacity() * sizeof(std::uint32_t) +
-         shifts_.capacity() * sizeof(Shift);
+         shift_offsets_.capacity() * sizeof(std::uint32_t) + shifts_.capacity() * sizeof(Shift) +
+         reach_.capacity() * sizeof(glm::vec3);
 }
 
 }  // namespace xf::surface

@@ -9,8 +9,8 @@
 // its rest box translated and grown by that interval — exact for any weights (negative or above 1
 // too), and per tick it costs one pass over the sparse (target, leaf) intervals of the targets
 // whose weight is not zero, plus a bottom-up union of the internal nodes: 4k boxes for the ICT
-// head's 52k triangles (96 KiB, one set per thread), done only for a face with a falling drop and
-// skipped when the thread's last face had the same mesh and weights. (A bound by Σ_k |δ_k| at
+// head's 52k triangles (48 KiB in 16-bit steps, see PosedBoxes; one set per thread), done only for
+// a face with a falling drop and skipped when the thread's last face had the same mesh and weights. (A bound by Σ_k |δ_k| at
 // weight 1 is valid for weights in [0, 1] but is up to 20 cm on the ICT mouth, which would put the
 // whole head in every query.) Inside a leaf, each triangle's rest box moved by the leaf's shift
 // rejects most triangles before their scattered vertices are read.
@@ -32,6 +32,21 @@ struct Box {
   glm::vec3 lo{0.0f}, hi{0.0f};
 };
 
+// The node boxes of one posed face, as 16-bit steps of a frame that holds every box the pose can
+// have: 12 bytes a node instead of 24 (these are per thread, and count in the memory per
+// particle). Every rounding is outwards, so a box only ever holds more than the exact one: the
+// boxes only decide which triangles get the exact tests, and every triangle whose own box meets a
+// query still gets them — the results are those of exact float boxes, bit for bit.
+struct PosedBoxes {
+  struct Node {
+    std::array<std::uint16_t, 3> lo{}, hi{};
+  };
+  glm::vec3 origin{0.0f}, step{1.0f}, inv_step{1.0f};
+  bool unbounded = false;  // weights too large to frame (not finite sums): every box is everything
+  std::vector<Node> nodes;
+  [[nodiscard]] std::size_t bytes() const { return nodes.capacity() * sizeof(Node); }
+};
+
 // What a free drop's path did against the face this tick.
 struct Contact {
   enum class Kind : std::uint8_t {
@@ -51,8 +66,8 @@ class FaceCollider {
 
   static FaceCollider build(const FaceMesh& mesh);
 
-  // Current node boxes of a face posed with `weights` (size = node_count()).
-  void pose(const std::vector<float>& weights, std::vector<Box>& boxes) const;
+  // Current node boxes of a face posed with `weights` (node_count() of them).
+  void pose(const std::vector<float>& weights, PosedBoxes& boxes) const;
 
   // The path of a drop from `from` to `to` (face space, this tick) against the face whose current
   // vertices are `positions` (and node boxes `boxes` from pose()): the earliest front-side crossing
@@ -60,10 +75,14 @@ class FaceCollider {
   // did not leave through a back side — an end point lying behind the nearest triangle within
   // `guard` of it (a drop released just off the skin that the moving skin overtook, or one that
   // slipped through a crack), `to` before `from`.
-  [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::span<const Box> boxes,
+  [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                                 glm::vec3 from, glm::vec3 to, float guard) const;
 
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
+  // What a node's posed box holds, in metres (everything when the pose is unbounded); the
+  // triangles of a leaf node (none for an internal one). For tests and for drawing the tree.
+  [[nodiscard]] Box node_box(const PosedBoxes& boxes, std::size_t node) const;
+  [[nodiscard]] std::span<const std::uint32_t> leaf_triangles(std::size_t node) const;
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
@@ -84,6 +103,7 @@ class FaceCollider {
                                             // the (scattered) vertices
   std::vector<std::uint32_t> shift_offsets_;  // CSR per morph target into shifts_
   std::vector<Shift> shifts_;
+  std::vector<glm::vec3> reach_;  // per target, the largest |shift| of any leaf at weight 1 (pose()'s frame)
   std::uint32_t triangle_count_ = 0;
   std::uint32_t vertex_count_ = 0;
 };

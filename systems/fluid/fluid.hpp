@@ -131,7 +131,7 @@ struct FluidFaceScratch {
   std::vector<float> x, y, z, vx, vy, vz;  // the face's particles through the substeps (face space)
   std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
   std::vector<ParticleState> state;  // the particles' states through the substeps
-  std::vector<surface::Box> collider_boxes;  // the collider's node boxes for the face being solved,
+  surface::PosedBoxes collider_boxes;  // the collider's node boxes for the face being solved,
   const surface::FaceCollider* posed_collider = nullptr;  // posed for this collider and these weights
   std::vector<float> posed_weights;
 

@@ -49,7 +49,7 @@ namespace xf {
 std::size_t FluidFaceScratch::bytes() const {
   std::size_t b = 0;
   for (const std::vector<float>* v : {&x, &y, &z, &vx, &vy, &vz, &nx, &ny, &nz}) b += v->capacity() * sizeof(float);
-  return b + state.capacity() * sizeof(ParticleState) + collider_boxes.capacity() * sizeof(surface::Box) +
+  return b + state.capacity() * sizeof(ParticleState) + collider_boxes.bytes() +
          posed_weights.capacity() * sizeof(float) + solver.scratch_bytes();
 }
 

@@ -4,6 +4,8 @@
 // the eye is absorbed; a drop from the chin with nothing below still falls and is removed.
 #include <gtest/gtest.h>
 
+#include <span>
+
 #include <algorithm>
 #include <cmath>
 
@@ -50,19 +52,17 @@ std::optional<std::pair<std::uint32_t, float>> brute_first_crossing(const FaceMe
   return best;
 }
 
-// Segments through the face region on a face posed with weights inside and outside [0, 1]: the
-// collider's boxes (moved by the weights, not rebuilt) must never hide the first crossing.
-TEST(FaceCollider, FindsTheBruteForceFirstCrossingOnAPosedFace) {
-  REQUIRE_HEAD();
+// Random segments through the face region on a face posed with `weights`: the collider's boxes
+// (moved by the weights, not rebuilt, and kept in 16-bit steps) must never hide the first
+// crossing. Returns how many segments crossed the face.
+int expect_brute_force_crossings(const std::vector<float>& weights) {
   const auto mesh = xf::test::ict_head();
   const auto collider = surface::FaceCollider::build(*mesh);
-  const std::vector<float> weights =
-      xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}, {"cheekPuff_L", 0.7f}});
   std::vector<glm::vec3> pos;
   apply_morph_targets(*mesh, weights, pos);
-  std::vector<surface::Box> boxes;
+  surface::PosedBoxes boxes;
   collider.pose(weights, boxes);
-  ASSERT_EQ(boxes.size(), collider.node_count());
+  EXPECT_EQ(boxes.nodes.size(), collider.node_count());
   Pcg32 rng = Pcg32::seeded(5);
   int crossings = 0;
   for (int i = 0; i < 120; ++i) {
@@ -79,19 +79,66 @@ TEST(FaceCollider, FindsTheBruteForceFirstCrossingOnAPosedFace) {
       continue;
     }
     ++crossings;
-    ASSERT_EQ(got.kind, surface::Contact::Kind::crossed);
+    EXPECT_EQ(got.kind, surface::Contact::Kind::crossed);
+    if (got.kind != surface::Contact::Kind::crossed) continue;
     // The same triangle, or one meeting the path at the same point (a shared edge).
     const glm::vec3 hit = surface::point_on(*mesh, pos, got.triangle, got.barycentric);
     EXPECT_LT(glm::length(hit - (from + expected->second * (to - from))), 1e-5f);
   }
-  EXPECT_GT(crossings, 40);
+  return crossings;
+}
+
+// Weights inside and outside [0, 1].
+TEST(FaceCollider, FindsTheBruteForceFirstCrossingOnAPosedFace) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  EXPECT_GT(expect_brute_force_crossings(xf::test::morph(
+                *mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}, {"cheekPuff_L", 0.7f}})),
+            40);
+}
+
+// The 16-bit boxes of a pose hold every triangle of their leaf as the weights deform it: with
+// ordinary weights (steps of a few µm), with a weight of 10^5 that throws part of the mouth
+// hundreds of metres off (the frame grows with it, each step is centimetres), and with every
+// weight near the float maximum (a frame of ~10^37 m: the boxes hold, if uselessly).
+TEST(FaceCollider, PosedBoxesHoldEveryTriangleOfTheirLeaf) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  const auto collider = surface::FaceCollider::build(*mesh);
+  const std::vector<std::vector<float>> poses = {
+      xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}}),
+      xf::test::morph(*mesh, {{"browInnerUp_L", 1.0f}, {"mouthPucker", 1.0e5f}}),
+      std::vector<float>(mesh->morph_targets.size(), 3.0e38f)};
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    SCOPED_TRACE("pose " + std::to_string(k));
+    std::vector<glm::vec3> pos;
+    apply_morph_targets(*mesh, poses[k], pos);
+    surface::PosedBoxes boxes;
+    collider.pose(poses[k], boxes);
+    std::size_t leaves = 0, checked = 0;
+    for (std::size_t node = 0; node < collider.node_count(); ++node) {
+      const std::span<const std::uint32_t> triangles = collider.leaf_triangles(node);
+      if (triangles.empty()) continue;
+      ++leaves;
+      const surface::Box box = collider.node_box(boxes, node);
+      for (std::uint32_t t : triangles)
+        for (std::uint32_t v : mesh->triangles[t]) {
+          if (!std::isfinite(pos[v].x + pos[v].y + pos[v].z)) continue;
+          ++checked;
+          ASSERT_TRUE(glm::all(glm::lessThanEqual(box.lo, pos[v])) && glm::all(glm::lessThanEqual(pos[v], box.hi)))
+              << "leaf " << node << " vertex " << v;
+        }
+    }
+    EXPECT_GT(leaves, 1000u);
+    EXPECT_GT(checked, 3 * mesh->triangles.size() / 2);
+  }
 }
 
 TEST(FaceCollider, RestPoseBoxesHoldEveryTriangle) {
   REQUIRE_HEAD();
   const auto mesh = xf::test::ict_head();
   const auto collider = surface::FaceCollider::build(*mesh);
-  std::vector<surface::Box> boxes;
+  surface::PosedBoxes boxes;
   collider.pose({}, boxes);
   // A zero-length path at each triangle's centroid, nudged behind it: found inside, on it.
   int found = 0, tried = 0;
