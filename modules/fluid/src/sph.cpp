@@ -77,6 +77,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   fit(records_, n);
   fit(nb_offset_, n);
   blocks_.resize((n + block_size - 1) / block_size);
+  shared_lists_ = runs_serially(pool, n, block_size);
   const std::uint32_t* order = grid_.order().data();
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
@@ -194,7 +195,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   // The block's fill level is kept in a local and stored once at the end: neighbouring blocks'
   // bookkeeping shares cache lines, and two threads updating it per particle would fight over them.
   NeighbourBlock& blk = blocks_[begin / block_size];
-  std::size_t used = 0;
+  std::vector<std::uint32_t>& data = lists_of(begin / block_size);
+  // Shared lists: this block's follow the previous block's (the blocks run in order).
+  std::size_t used = shared_lists_ && begin > 0 ? blocks_[begin / block_size - 1].used : 0;
   std::uint64_t pairs = 0, examined = 0;
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
@@ -206,9 +209,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   auto reserve = [&](std::size_t particles) {
     // Grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
     // working set, which counts in the memory per particle, and they stop growing after warm-up.
-    if (const std::size_t need = used + particles * (candidates + 3 * lanes); need > blk.data.size()) {
-      blk.data.reserve(need + need / 8);
-      blk.data.resize(need + need / 8);
+    if (const std::size_t need = used + particles * (candidates + 3 * lanes); need > data.size()) {
+      data.reserve(need + need / 8);
+      data.resize(need + need / 8);
     }
   };
   const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
@@ -236,7 +239,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       // scan's answer is known — itself, and its own (h² − 0)³ in the sum, computed as the scan
       // computes it (the other lanes add exact zeros), so skipping the call changes no bit.
       reserve(1);
-      used += finish_density(k, detail::ScanResult{1u, h2 * h2 * h2}, blk.data.data() + used, used);
+      used += finish_density(k, detail::ScanResult{1u, h2 * h2 * h2}, data.data() + used, used);
       examined += 1;
       ++k;
       continue;
@@ -258,13 +261,13 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       for (std::size_t q = 0; q < batch; ++q) {
         xyz[q] = position(k + q);
         xyz_of[q] = xyz[q].data();
-        lists[q] = blk.data.data() + used + q * room;
+        lists[q] = data.data() + used + q * room;
       }
       std::array<detail::ScanResult, detail::cell_batch> found{};
       simd_->scan_cell(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, xyz_of.data(), batch, h2,
                        lists.data(), found.data());
       for (std::size_t q = 0; q < batch; ++q) {
-        std::uint32_t* to = blk.data.data() + used;
+        std::uint32_t* to = data.data() + used;
         // Forward, a group at a time (the source lies above the destination, and both have a
         // group of room past the entries).
         if (to != lists[q])
@@ -278,7 +281,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       continue;
     }
     reserve(1);
-    std::uint32_t* list = blk.data.data() + used;
+    std::uint32_t* list = data.data() + used;
     const detail::ScanResult found =
         simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k], h2, list);
     used += finish_density(k, found, list, used);
@@ -295,12 +298,13 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
                                kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
+  const std::uint32_t* data = lists_of(begin / block_size).data();
   // A block's lists follow each other, so a list's padded length is where the next one starts
   // (the block's fill level after its last particle); a particle with no neighbour has none.
   const auto padded = [&](std::size_t k) {
     return (k + 1 < end ? nb_offset_[k + 1] : static_cast<std::uint32_t>(blk.used)) - nb_offset_[k];
   };
-  const auto list = [&](std::size_t k) { return blk.data.data() + nb_offset_[k]; };
+  const auto list = [&](std::size_t k) { return data + nb_offset_[k]; };
   for (std::size_t k = begin; k < end;) {
     // A particle alone in its sphere (most drops on a face) feels no SPH force: its sums would be
     // exactly +0 (its own list entry contributes 0), so skipping them changes no bit.

@@ -58,11 +58,17 @@ class WorkerPool {
   std::size_t count_ = 0, block_ = 1, blocks_ = 0;
 };
 
+// Whether for_blocks(pool, count, block, ...) runs its blocks on the caller, one after the other
+// in order (no pool, one thread, or a single block: not worth waking a worker for, e.g. a face
+// with a few dozen drops).
+inline bool runs_serially(const WorkerPool* pool, std::size_t count, std::size_t block) {
+  return pool == nullptr || pool->threads() <= 1 || count <= block;
+}
+
 // Serial fallback when no pool is given.
 inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
                        const std::function<void(std::size_t, std::size_t)>& fn) {
-  // One block is not worth waking a worker for (a face with a few dozen drops).
-  if (pool != nullptr && pool->threads() > 1 && count > block) {
+  if (!runs_serially(pool, count, block)) {
     pool->for_blocks(count, block, fn);
     return;
   }

@@ -135,11 +135,18 @@ class SphSolver {
 
  private:
   static constexpr std::size_t block_size = 256;
+  // A block's neighbour lists. On threads each block writes a buffer of its own; when the blocks
+  // run one after the other (a face solved on one thread) they all append to the first block's,
+  // so the buffer's slack for growth and for the last particle's room is held once, not per block.
   struct NeighbourBlock {
-    std::vector<std::uint32_t> data;  // capacity; `used` entries are valid
+    std::vector<std::uint32_t> data;  // capacity; this block's lists end at `used`
     std::size_t used = 0;
     std::uint64_t pairs = 0, candidates = 0;  // of this block's particles
   };
+  [[nodiscard]] std::vector<std::uint32_t>& lists_of(std::size_t block) {
+    return blocks_[shared_lists_ ? 0 : block].data;
+  }
+  bool shared_lists_ = false;  // this compute()'s blocks run in order on one thread
   void neighbours_and_density(std::size_t begin, std::size_t end);
   // After the scan of sorted particle k (its list at `list`, found.count entries): padding, list
   // bookkeeping, density and pressure. Returns the list's padded length.
