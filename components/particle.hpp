@@ -1,8 +1,9 @@
 #pragma once
 // Particle: one droplet particle of sweat or tears — an entity of its own (as DESIGN says), so a
-// game can inspect, tag or destroy single drops. The SPH step gathers these into float
-// structure-of-arrays scratch each tick (systems/fluid/sph_step_system.cpp explains why) and writes
-// the results back, so this plain struct is the one truth that is hashed and snapshotted.
+// game can inspect, tag or destroy single drops. The SPH step keeps the storage grouped by face
+// and moves these in place (its solver reads them through a stride; see
+// systems/fluid/sph_step_system.cpp), so this plain struct is the one truth that is hashed and
+// snapshotted.
 //
 // One component, 72 bytes: the hot fields (position, velocity, state) and the cold ones (age,
 // emitter) are used by the same two systems in the same tick, so splitting them would only add a

@@ -62,7 +62,7 @@ struct Contact {
 
 class FaceCollider {
  public:
-  static constexpr std::uint32_t leaf_size = 32;  // triangles per leaf at most
+  static constexpr std::uint32_t leaf_size = 64;  // triangles per leaf at most
 
   static FaceCollider build(const FaceMesh& mesh);
 

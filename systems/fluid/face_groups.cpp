@@ -1,65 +1,113 @@
 // Grouping the particles by face, shared by the SPH and surface-constraint stages (faces never
 // interact, so each face is one unit of work for a thread), and keeping the storage in that order.
 #include <algorithm>
-#include <numeric>
 
 #include "systems/fluid/fluid.hpp"
 
 namespace xf {
 
-void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch) {
-  // A counting sort by face in two passes over the storage. The faces are found through a short
-  // sorted index (a handful of faces; the last one is remembered, since particles of one face come
-  // in runs: the whole face once the storage is sorted by face).
-  std::vector<FluidParticleGroup>& groups = scratch.groups;
-  std::vector<std::pair<Entity, std::uint32_t>>& index = scratch.group_index;  // face -> count, then next slot
-  index.clear();
-  auto entry = [&index](Entity f) -> std::uint32_t& {
-    auto it = std::lower_bound(index.begin(), index.end(), f,
+namespace {
+
+// The face index of the grouping (group_index, ascending faces): slot of face f. A handful of
+// faces; the caller remembers the last one, since particles of one face come in runs.
+class FaceSlots {
+ public:
+  explicit FaceSlots(std::vector<std::pair<Entity, std::uint32_t>>& index) : index_(index) {}
+  // The entry of face f (inserted with count 0 when new).
+  std::pair<Entity, std::uint32_t>& entry(Entity f) {
+    auto it = std::lower_bound(index_.begin(), index_.end(), f,
                                [](const std::pair<Entity, std::uint32_t>& e, Entity key) { return e.first < key; });
-    if (it == index.end() || it->first != f) it = index.insert(it, {f, 0u});
-    return it->second;
-  };
-  Entity last = null_entity;
-  std::uint32_t* slot = nullptr;
-  for (const Particle& p : particles) {
-    if (slot == nullptr || p.face != last) {
-      last = p.face;
-      slot = &entry(p.face);  // (an insert moves the entries: the pointer is only kept along a run)
-    }
-    ++*slot;
+    if (it == index_.end() || it->first != f) it = index_.insert(it, {f, 0u});
+    return *it;
   }
-  // Ascending face order (a deterministic order that depends on the state only), storage order
-  // inside a face: what a stable sort by face gives.
+  std::uint32_t slot(Entity f) {
+    if (f != last_ || !known_) {
+      last_slot_ = static_cast<std::uint32_t>(&entry(f) - index_.data());
+      last_ = f;
+      known_ = true;
+    }
+    return last_slot_;
+  }
+
+ private:
+  std::vector<std::pair<Entity, std::uint32_t>>& index_;
+  Entity last_ = null_entity;
+  std::uint32_t last_slot_ = 0;
+  bool known_ = false;
+};
+
+// Pass 1: counts per face into scratch.group_index and the groups' ranges (in ascending face
+// order); returns whether the storage is grouped by face already.
+bool count_by_face(const std::vector<Particle>& particles, FluidScratch& scratch) {
+  std::vector<std::pair<Entity, std::uint32_t>>& index = scratch.group_index;
+  index.clear();
+  FaceSlots slots(index);
+  bool grouped = true;
+  Entity last = null_entity;
+  std::uint32_t* count = nullptr;
+  for (const Particle& p : particles) {
+    if (count == nullptr || p.face != last) {
+      grouped = grouped && (count == nullptr || last < p.face);  // a new run, of a later face
+      last = p.face;
+      count = &slots.entry(p.face).second;  // (an insert moves the entries: kept along a run only)
+    }
+    ++*count;
+  }
+  std::vector<FluidParticleGroup>& groups = scratch.groups;
   if (groups.size() < index.size()) groups.resize(index.size());
   std::uint32_t begin = 0;
   for (std::size_t g = 0; g < index.size(); ++g) {
-    const std::uint32_t count = index[g].second;
-    groups[g] = {index[g].first, begin, begin + count};
-    index[g].second = begin;  // from here on: where the face's next particle goes
-    begin += count;
-  }
-  scratch.members.resize(particles.size());
-  last = null_entity;
-  slot = nullptr;
-  for (std::uint32_t i = 0; i < particles.size(); ++i) {
-    if (slot == nullptr || particles[i].face != last) {
-      last = particles[i].face;
-      slot = &entry(last);
-    }
-    scratch.members[(*slot)++] = i;
+    groups[g] = {index[g].first, begin, begin + index[g].second};
+    begin += index[g].second;
   }
   scratch.group_count = index.size();
+  return grouped;
+}
+
+// Pass 2 for a storage that is not grouped: every particle's index, face after face.
+void index_by_face(const std::vector<Particle>& particles, FluidScratch& scratch) {
+  std::vector<std::pair<Entity, std::uint32_t>>& index = scratch.group_index;
+  for (std::size_t g = 0; g < scratch.group_count; ++g) index[g].second = scratch.groups[g].begin;  // next slot
+  scratch.members.resize(particles.size());
+  FaceSlots slots(index);
+  for (std::uint32_t i = 0; i < particles.size(); ++i) scratch.members[index[slots.slot(particles[i].face)].second++] = i;
+}
+
+}  // namespace
+
+void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch) {
+  scratch.grouped = count_by_face(particles, scratch);
+  if (!scratch.grouped) index_by_face(particles, scratch);
 }
 
 void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch) {
-  group_particles_by_face(storage.values(), scratch);
-  std::vector<std::uint32_t>& members = scratch.members;
-  bool in_order = true;
-  for (std::uint32_t k = 0; k < members.size() && in_order; ++k) in_order = members[k] == k;
-  // The grouping is the order wanted; a storage an owning group keeps in order refuses it, and the
-  // grouping above then stands as it is.
-  if (!in_order && storage.reorder(members)) std::iota(members.begin(), members.end(), 0u);
+  const std::vector<Particle>& particles = storage.values();
+  scratch.grouped = count_by_face(particles, scratch);
+  if (scratch.grouped) return;
+  if (storage.owner_group != nullptr) {  // an owning group decides this storage's order
+    index_by_face(particles, scratch);
+    return;
+  }
+  // In place, face by face (American flag sort): the particle at a face's next unfilled position,
+  // when it belongs to another face, is swapped to that face's next position that does not hold
+  // one of its own, which is then filled.
+  std::vector<std::pair<Entity, std::uint32_t>>& index = scratch.group_index;
+  for (std::size_t g = 0; g < scratch.group_count; ++g) index[g].second = scratch.groups[g].begin;  // next unfilled
+  FaceSlots slots(index);
+  for (std::size_t g = 0; g < scratch.group_count; ++g) {
+    std::uint32_t& next = index[g].second;
+    while (next < scratch.groups[g].end) {
+      const std::uint32_t owner = slots.slot(particles[next].face);
+      if (owner == g) {
+        ++next;
+        continue;
+      }
+      std::uint32_t& there = index[owner].second;
+      while (slots.slot(particles[there].face) == owner) ++there;
+      storage.swap_dense(next, there++);
+    }
+  }
+  scratch.grouped = true;
 }
 
 }  // namespace xf

@@ -128,9 +128,10 @@ struct FaceMesh;
 // size follows the largest face, not the whole world.
 struct FluidFaceScratch {
   fluid::SphSolver solver;  // its results (accelerations, densities) are read where it keeps them
-  std::vector<float> x, y, z, vx, vy, vz;  // the face's particles through the substeps (face space)
+  // The substeps move the face's Particle components in place; per particle of the face:
   std::vector<float> nx, ny, nz;  // triangle normal of on-skin particles
   std::vector<ParticleState> state;  // the particles' states through the substeps
+  std::vector<glm::vec3> falling_from;  // where each free-falling one started the tick, in face order
   surface::PosedBoxes collider_boxes;  // the collider's node boxes for the face being solved,
   const surface::FaceCollider* posed_collider = nullptr;  // posed for this collider and these weights
   std::vector<float> posed_weights;
@@ -148,10 +149,20 @@ struct FluidFaceGroup {
   std::uint64_t landed = 0, ever_inside = 0;
 };
 
-// A face's particles: FluidScratch::members[begin, end), dense indices in the Particle storage.
+// A face's particles in the Particle storage: positions first .. first + count − 1 when the
+// storage is grouped by face (as the SPH stage keeps it), else index[0 .. count − 1].
+struct FaceParticles {
+  const std::uint32_t* index = nullptr;
+  std::uint32_t first = 0, count = 0;
+  [[nodiscard]] std::uint32_t operator[](std::size_t k) const {
+    return index != nullptr ? index[k] : first + static_cast<std::uint32_t>(k);
+  }
+  [[nodiscard]] std::size_t size() const { return count; }
+};
+
 struct FluidParticleGroup {
   Entity face{};
-  std::uint32_t begin = 0, end = 0;
+  std::uint32_t begin = 0, end = 0;  // storage positions, or positions in FluidScratch::members
 };
 
 // One face's share of the surface constraint: what it decided, applied and merged into FluidStats
@@ -173,11 +184,13 @@ struct FluidScratch {
   std::vector<FluidFaceScratch> per_thread;  // one per pool thread
   std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
   std::size_t group_count = 0;
-  std::vector<std::uint32_t> members;        // every particle's dense index, face after face
+  bool grouped = false;                      // the storage itself is grouped: no index needed
+  std::vector<std::uint32_t> members;        // otherwise every particle's dense index, face after face
   std::vector<std::pair<Entity, std::uint32_t>> group_index;  // (grouping's own)
 
-  [[nodiscard]] std::span<const std::uint32_t> members_of(std::size_t g) const {
-    return std::span<const std::uint32_t>(members).subspan(groups[g].begin, groups[g].end - groups[g].begin);
+  [[nodiscard]] FaceParticles particles_of(std::size_t g) const {
+    const FluidParticleGroup& r = groups[g];
+    return {grouped ? nullptr : members.data() + r.begin, grouped ? r.begin : 0u, r.end - r.begin};
   }
   std::vector<FluidFaceGroup> faces;         // the SPH stage's view of each group
   std::vector<FluidSurfaceGroup> surface;    // the surface constraint's results per group
@@ -185,13 +198,17 @@ struct FluidScratch {
 };
 
 // Groups the Particle storage by face into scratch.groups[0, group_count): faces in ascending
-// entity order, storage order inside a face (what a stable sort by face gives), in two passes.
+// entity order, storage order inside a face. One pass when the storage is grouped by face already
+// (each face's particles a run, the runs by ascending face): then the groups are storage ranges;
+// otherwise a second pass writes every particle's index into scratch.members.
 void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch);
-// The same, after first putting the storage itself in that order (Storage::reorder), so that each
-// face's particles are contiguous: a thread working on one face then never writes a cache line
-// another thread's face shares (but at the two ends), and a face's particles are read as a stream.
-// Nothing moves when the storage is in that order already. The order is a function of the state
-// only, so it is as deterministic as the rest.
+// The same, after first grouping the storage itself by face, in place, so that each face's
+// particles are contiguous: a thread working on one face then never writes a cache line another
+// thread's face shares (but at the two ends), a face's particles are read as a stream, and no
+// index of them is needed. Only particles outside their face's range move (each swapped straight
+// into it), so a storage that emission and removal have only touched moves little; the order that
+// results is a function of the state alone, as deterministic as the rest. A storage an owning
+// group keeps in order is left as it is (and grouped through scratch.members).
 void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch);
 
 // The stages (free functions, one per stage).

@@ -1,9 +1,11 @@
 // sph_step: SPH (xf::fluid, Müller 2003 + Akinci 2013 cohesion) on each face's particles, in fixed
-// substeps. Particles are entities (one Particle component each); each tick this stage gathers a
-// face's particles from the component storage into float structure-of-arrays scratch (a transient
-// resource), runs every substep on those arrays, and writes the results back once. Gathering costs
-// a few ns per particle per tick against hundreds per substep for the SPH itself, and keeps the
-// component the single hashed, snapshotted truth (no second copy of state to keep in sync).
+// substeps. Particles are entities (one Particle component each). The stage first groups the
+// component storage by face (sort_particles_by_face: each face's particles contiguous, so the
+// threads' faces share no cache lines), then each face's substeps move its Particle components
+// where they are: the solver reads positions and velocities through a stride, and copies them
+// into its own sorted order anyway. The component stays the single hashed, snapshotted truth, and
+// the per-thread working set holds only what it does not (normals, states through the substeps,
+// the falling drops' start points).
 //
 // Integration per substep, by particle state:
 //   free_fall  symplectic Euler under SPH + gravity;
@@ -48,8 +50,9 @@ namespace xf {
 
 std::size_t FluidFaceScratch::bytes() const {
   std::size_t b = 0;
-  for (const std::vector<float>* v : {&x, &y, &z, &vx, &vy, &vz, &nx, &ny, &nz}) b += v->capacity() * sizeof(float);
-  return b + state.capacity() * sizeof(ParticleState) + collider_boxes.bytes() +
+  for (const std::vector<float>* v : {&nx, &ny, &nz}) b += v->capacity() * sizeof(float);
+  return b + state.capacity() * sizeof(ParticleState) + falling_from.capacity() * sizeof(glm::vec3) +
+         collider_boxes.bytes() +
          posed_weights.capacity() * sizeof(float) + solver.scratch_bytes();
 }
 
@@ -114,24 +117,22 @@ void resolve_contact(Particle& p, const surface::Contact& c, glm::vec3 velocity,
 }
 
 void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool, const FluidSettings& settings,
-               FluidFaceGroup& group, std::span<const std::uint32_t> members, std::vector<Particle>& particles) {
+               FluidFaceGroup& group, FaceParticles members, std::vector<Particle>& particles) {
   const Face* face = group.face;
   const FaceMesh* mesh = group.mesh;
   const std::size_t n = members.size();
-  FluidFaceScratch& a = scratch;
-  for (std::vector<float>* v : {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz, &a.nx, &a.ny, &a.nz}) fluid::fit(*v, n);
-  fluid::fit(a.state, n);
+  if (n == 0) return;
+  // The substeps move the Particle components where they are (the solver reads them in place);
+  // the working set holds only what the components do not: the skin's normal under each on-skin
+  // particle, the states through the substeps, and where each falling drop started this tick.
+  for (std::vector<float>* v : {&scratch.nx, &scratch.ny, &scratch.nz}) fluid::fit(*v, n);
+  fluid::fit(scratch.state, n);
+  scratch.falling_from.clear();
   const std::vector<glm::vec3>* surface_positions = nullptr;
   if (face != nullptr && mesh != nullptr)
     surface_positions = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
   for (std::size_t k = 0; k < n; ++k) {
     const Particle& p = particles[members[k]];
-    a.x[k] = p.position.x;
-    a.y[k] = p.position.y;
-    a.z[k] = p.position.z;
-    a.vx[k] = p.velocity.x;
-    a.vy[k] = p.velocity.y;
-    a.vz[k] = p.velocity.z;
     glm::vec3 nrm(0.0f);
     if (p.state != ParticleState::free_fall && surface_positions != nullptr && p.triangle < mesh->triangles.size())
       nrm = surface::triangle_normal(*mesh, *surface_positions, p.triangle);
@@ -139,6 +140,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     scratch.ny[k] = nrm.y;
     scratch.nz[k] = nrm.z;
     scratch.state[k] = p.state;
+    if (p.state == ParticleState::free_fall) scratch.falling_from.push_back(p.position);
   }
 
   fluid::SphParams params = sph_params(settings);
@@ -149,14 +151,17 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);
 
-  const fluid::SphParticles in{a.x.data(), a.y.data(), a.z.data(), a.vx.data(), a.vy.data(), a.vz.data(), n};
+  Particle& first = particles[members.index != nullptr ? 0 : members.first];
+  const fluid::SphParticles in{&first.position.x, &first.position.y, &first.position.z, &first.velocity.x,
+                               &first.velocity.y, &first.velocity.z, n, sizeof(Particle), members.index};
   for (std::uint32_t s = 0; s < substeps; ++s) {
     scratch.solver.compute(in, fluid::SphForces{}, pool);  // results stay in the solver: result(k)
     for (std::size_t k = 0; k < n; ++k) {
+      Particle& p = particles[members[k]];
       ParticleState& state = scratch.state[k];
       const fluid::SphResult r = scratch.solver.result(k);
       glm::vec3 acc(r.ax, r.ay, r.az);
-      glm::vec3 vel(a.vx[k], a.vy[k], a.vz[k]);
+      glm::vec3 vel = p.velocity;
       const glm::vec3 nrm(scratch.nx[k], scratch.ny[k], scratch.nz[k]);
       if (state == ParticleState::free_fall || nrm == glm::vec3(0.0f)) {
         vel += acc * dt;
@@ -177,38 +182,29 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
           }
         }
       }
-      a.vx[k] = vel.x;
-      a.vy[k] = vel.y;
-      a.vz[k] = vel.z;
-      a.x[k] += vel.x * dt;
-      a.y[k] += vel.y * dt;
-      a.z[k] += vel.z * dt;
+      p.velocity = vel;
+      p.position += vel * dt;
     }
   }
   const bool collide = group.collider != nullptr && face->positions.size() == mesh->rest_positions.size();
   const float guard = 0.5f * settings.spacing, release_offset = 0.25f * settings.spacing;
+  std::size_t falling = 0;  // the next of falling_from (the substeps never change who is falling)
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
-    const glm::vec3 to(a.x[k], a.y[k], a.z[k]), vel(a.vx[k], a.vy[k], a.vz[k]);
     p.density = scratch.solver.result(k).density;
     p.state = scratch.state[k];
-    if (collide && p.state == ParticleState::free_fall) {
-      // The collider's boxes for this face's pose, only when a drop is falling; kept for the next
-      // face this thread solves when that one wears the same mesh with the same weights.
-      if (scratch.posed_collider != group.collider || scratch.posed_weights != face->morph_weights) {
-        group.collider->pose(face->morph_weights, scratch.collider_boxes);
-        scratch.posed_collider = group.collider;
-        scratch.posed_weights = face->morph_weights;
-      }
-      const surface::Contact c =
-          group.collider->collide(*mesh, face->positions, scratch.collider_boxes, p.position, to, guard);
-      if (c.kind != surface::Contact::Kind::none) {
-        resolve_contact(p, c, vel, tick_dt, release_offset, *face, *mesh, group);
-        continue;
-      }
+    if (p.state != ParticleState::free_fall) continue;
+    const glm::vec3 from = scratch.falling_from[falling++];
+    if (!collide) continue;
+    // The collider's boxes for this face's pose, only when a drop is falling; kept for the next
+    // face this thread solves when that one wears the same mesh with the same weights.
+    if (scratch.posed_collider != group.collider || scratch.posed_weights != face->morph_weights) {
+      group.collider->pose(face->morph_weights, scratch.collider_boxes);
+      scratch.posed_collider = group.collider;
+      scratch.posed_weights = face->morph_weights;
     }
-    p.position = to;
-    p.velocity = vel;
+    const surface::Contact c = group.collider->collide(*mesh, face->positions, scratch.collider_boxes, from, p.position, guard);
+    if (c.kind != surface::Contact::Kind::none) resolve_contact(p, c, p.velocity, tick_dt, release_offset, *face, *mesh, group);
   }
 }
 
@@ -252,7 +248,7 @@ void sph_step_system(World& world) {
     group.collider = collider_for(scratch, mesh);
   }
   auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
-    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.members_of(g), particles);
+    step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.particles_of(g), particles);
   };
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face

@@ -71,7 +71,7 @@ float lowest_height(const Face& face, glm::vec3 down) {
   return lowest;
 }
 
-void constrain_face(const Constants& k, const SurfaceFace& sf, std::span<const std::uint32_t> members,
+void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles members,
                     std::vector<Particle>& particles, const std::vector<Entity>& entities, FluidSurfaceGroup& out) {
   out.removals.clear();
   out.detached = out.ever_inside = 0;
@@ -93,7 +93,8 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, std::span<const s
   if (face != nullptr)
     before = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
 
-  for (const std::uint32_t i : members) {
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const std::uint32_t i = members[m];
     Particle& p = particles[i];
     auto remove = [&](Removal why) { out.removals.emplace_back(entities[i], why); };
     p.age += k.dt;
@@ -208,7 +209,7 @@ void surface_constraint_system(World& world) {
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
   auto solve = [&](std::size_t g) {
-    constrain_face(constants, faces[g], scratch.members_of(g), particles, storage.entities(), scratch.surface[g]);
+    constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(), scratch.surface[g]);
   };
   fluid::WorkerPool* pool = scratch.pool.get();
   if (pool != nullptr && pool->threads() > 1 && groups > 1)

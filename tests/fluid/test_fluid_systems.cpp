@@ -341,37 +341,77 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // the SPH hot loops gives the same bits.)
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0x8d1e76d5d0f21644ULL;
+  constexpr std::uint64_t golden = 0x502e84c9cff32699ULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);
   EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
 }
 
-// The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): ascending
-// face, and inside a face the order the storage had (a stable sort), so that the threads' faces
-// do not share cache lines. Here the storage is first put in reverse, which mixes the faces.
-TEST(FluidFace, SphStageLeavesEachFacesParticlesTogetherInStorageOrder) {
+// The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): each face's
+// particles one run, the runs by ascending face, every particle still found through its entity.
+// Here the storage is first reversed, which mixes the faces; a storage already grouped is left
+// exactly as it is.
+TEST(FluidFace, SphStageGroupsTheStorageByFaceAndLeavesAGroupedOneAlone) {
   REQUIRE_HEAD();
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   s->world.apply_commands();
   auto& storage = s->world.storage<Particle>();
-  std::vector<std::uint32_t> reversed(storage.size());
-  for (std::uint32_t i = 0; i < reversed.size(); ++i) reversed[i] = static_cast<std::uint32_t>(reversed.size()) - 1 - i;
-  ASSERT_TRUE(storage.reorder(reversed));
+  const auto n = static_cast<std::uint32_t>(storage.size());
+  for (std::uint32_t i = 0; i < n / 2; ++i) storage.swap_dense(i, n - 1 - i);
   std::vector<Entity> first_face, second_face;
   for (std::size_t i = 0; i < storage.size(); ++i)
     (storage.values()[i].face == s->face ? first_face : second_face).push_back(storage.entities()[i]);
   ASSERT_GT(first_face.size(), 10u);
   ASSERT_GT(second_face.size(), 10u);
   sph_step_system(s->world);
-  std::vector<Entity> wanted = s->face < second ? first_face : second_face;
-  const std::vector<Entity>& then = s->face < second ? second_face : first_face;
-  wanted.insert(wanted.end(), then.begin(), then.end());
-  EXPECT_EQ(storage.entities(), wanted);
-  for (std::size_t i = 0; i < storage.size(); ++i)
+  ASSERT_EQ(storage.size(), n);
+  const Entity low = std::min(s->face, second);
+  const std::size_t low_count = (low == s->face ? first_face : second_face).size();
+  for (std::size_t i = 0; i < storage.size(); ++i) {
+    EXPECT_EQ(storage.values()[i].face == low, i < low_count) << "position " << i;
     EXPECT_EQ(&storage.values()[i], &s->world.get<Particle>(storage.entities()[i])) << "lookups follow the move";
+  }
+  auto sorted = [](std::vector<Entity> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  std::vector<Entity> now_low(storage.entities().begin(), storage.entities().begin() + static_cast<std::ptrdiff_t>(low_count));
+  EXPECT_EQ(sorted(now_low), sorted(low == s->face ? first_face : second_face));
+  const std::vector<Entity> grouped = storage.entities();
+  sph_step_system(s->world);
+  EXPECT_EQ(storage.entities(), grouped);
+}
+
+// A game may give the Particle storage to an owning group of its own; the SPH stage then leaves
+// its order alone and works through an index of each face's particles instead: the same results
+// on 1 and 2 threads, the counts balanced, nothing moved by the stage.
+struct GameTag {
+  int v = 0;
+};
+constexpr auto xf_fields(const GameTag*) { return std::tuple{&GameTag::v}; }
+
+TEST(FluidFace, AParticleStorageAnOwningGroupKeepsInOrderIsLeftInItsOrder) {
+  REQUIRE_HEAD();
+  std::uint64_t hashes[2] = {};
+  for (unsigned threads : {1u, 2u}) {
+    auto [s, second] = two_face_scene(threads);
+    s->world.register_component<GameTag>("GameTag");
+    (void)s->world.group<Particle, GameTag>();
+    s->tick(240);
+    s->world.apply_commands();
+    const auto& storage = s->world.storage<Particle>();
+    ASSERT_NE(storage.owner_group, nullptr);
+    ASSERT_GT(storage.size(), 100u);
+    const FluidStats& st = s->world.resource<FluidStats>();
+    EXPECT_EQ(st.emitted, storage.size() + st.removed);
+    const std::vector<Entity> before = storage.entities();
+    sph_step_system(s->world);
+    EXPECT_EQ(storage.entities(), before);
+    hashes[threads - 1] = s->world.hash_state();
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {

@@ -1,6 +1,5 @@
 #include "xf/ecs/world.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <string>
 
@@ -30,37 +29,6 @@ void StorageBase::swap_dense(std::uint32_t a, std::uint32_t b) {
   swap_values(a, b);
   set_sparse(entities_[a].index, a);
   set_sparse(entities_[b].index, b);
-}
-
-bool StorageBase::reorder(std::span<const std::uint32_t> order) {
-  const std::size_t n = entities_.size();
-  if (owner_group != nullptr || order.size() != n) return false;
-  std::vector<std::uint8_t> done(n, 0);  // first: seen in `order`; then: put in place
-  for (const std::uint32_t from : order) {
-    if (from >= n || done[from] != 0) return false;
-    done[from] = 1;
-  }
-  std::fill(done.begin(), done.end(), std::uint8_t{0});
-  // Cycle by cycle: hold the first value of a cycle aside, pull each next one into place.
-  for (std::uint32_t start = 0; start < n; ++start) {
-    if (done[start] != 0 || order[start] == start) continue;
-    const Entity first = entities_[start];
-    hold_value(start);
-    std::uint32_t k = start;
-    while (order[k] != start) {
-      const std::uint32_t from = order[k];
-      entities_[k] = entities_[from];
-      move_value(k, from);
-      set_sparse(entities_[k].index, k);
-      done[k] = 1;
-      k = from;
-    }
-    entities_[k] = first;
-    place_held_value(k);
-    set_sparse(first.index, k);
-    done[k] = 1;
-  }
-  return true;
 }
 
 bool StorageBase::remove(Entity e) {

@@ -34,8 +34,7 @@ void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std
   }
 }
 
-void NeighbourGrid::build(const float* x, const float* y, const float* z, std::size_t n, float cell,
-                          WorkerPool* pool, CellCoordsFn coords) {
+void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool, CellCoordsFn coords) {
   std::size_t buckets = 64;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
@@ -48,9 +47,19 @@ void NeighbourGrid::build(const float* x, const float* y, const float* z, std::s
   for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
     constexpr std::size_t chunk = 256;
     std::array<std::int32_t, chunk> cx, cy, cz;
+    std::array<float, chunk> px, py, pz;  // a chunk of points that are not packed, gathered
     for (std::size_t s = b; s < e; s += chunk) {
       const std::size_t m = std::min(chunk, e - s);
-      cells_of(x + s, y + s, z + s, m, coords, cx.data(), cy.data(), cz.data());
+      if (points.packed()) {
+        cells_of(points.x + s, points.y + s, points.z + s, m, coords, cx.data(), cy.data(), cz.data());
+      } else {
+        for (std::size_t q = 0; q < m; ++q) {
+          px[q] = points.read(points.x, s + q);
+          py[q] = points.read(points.y, s + q);
+          pz[q] = points.read(points.z, s + q);
+        }
+        cells_of(px.data(), py.data(), pz.data(), m, coords, cx.data(), cy.data(), cz.data());
+      }
       for (std::size_t q = 0; q < m; ++q) bucket[s + q] = (row(cy[q], cz[q]) + static_cast<std::uint32_t>(cx[q])) & mask_;
     }
   });

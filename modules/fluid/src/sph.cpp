@@ -69,7 +69,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
-  grid_.build(in.x, in.y, in.z, n, kernels_.h, pool, simd_->cell_coords);
+  grid_.build(in.positions(), n, kernels_.h, pool, simd_->cell_coords);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight (the
   // slots past n are never written, so they keep the zeros a first resize gives them).
   for (auto* v : {&x_, &y_, &z_}) fit(*v, n + detail::lanes);
@@ -79,19 +79,30 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   blocks_.resize((n + block_size - 1) / block_size);
   shared_lists_ = runs_serially(pool, n, block_size);
   const std::uint32_t* order = grid_.order().data();
+  const PointArrays at = in.positions(), velocity = in.velocities();
+  const bool packed = at.packed();
   for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const std::uint32_t i = order[k];
-      x_[k] = in.x[i];
-      y_[k] = in.y[i];
-      z_[k] = in.z[i];
       detail::ForceRecord& rec = records_[k];
-      rec.x = in.x[i];
-      rec.y = in.y[i];
-      rec.z = in.z[i];
-      rec.vx = in.vx[i];
-      rec.vy = in.vy[i];
-      rec.vz = in.vz[i];
+      if (packed) {
+        rec.x = in.x[i];
+        rec.y = in.y[i];
+        rec.z = in.z[i];
+        rec.vx = in.vx[i];
+        rec.vy = in.vy[i];
+        rec.vz = in.vz[i];
+      } else {
+        rec.x = at.read(at.x, i);
+        rec.y = at.read(at.y, i);
+        rec.z = at.read(at.z, i);
+        rec.vx = velocity.read(velocity.x, i);
+        rec.vy = velocity.read(velocity.y, i);
+        rec.vz = velocity.read(velocity.z, i);
+      }
+      x_[k] = rec.x;
+      y_[k] = rec.y;
+      z_[k] = rec.z;
     }
   });
 

@@ -172,12 +172,16 @@ void BM_S2_FaceScene(benchmark::State& state) {
   }
   state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
                                                                benchmark::Counter::kInvert);
-  // The SPH working sets (one per thread, each sized for the largest face it solved): the
-  // positions, velocities, normals and states, the collider's posed boxes and the solver's own
-  // sorted copies, neighbour lists and grid.
+  // The SPH working sets (one per thread, each sized for the largest face it solved): the normals
+  // and states of the face's particles through the substeps (the substeps move the Particle
+  // components in place), the collider's posed boxes and the solver's own sorted copies,
+  // neighbour lists and grid.
   const auto& scratch = scene->world.resource<FluidScratch>();
   double scratch_bytes = 0.0;
   for (const FluidFaceScratch& s : scratch.per_thread) scratch_bytes += static_cast<double>(s.bytes());
+  // The grouping's index of particles (none while the storage is grouped by face, as the SPH stage
+  // keeps it; one entry per particle when a game's owning group decides the storage's order).
+  scratch_bytes += static_cast<double>(scratch.members.capacity() * sizeof(std::uint32_t));
   // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
   // on its own, not per particle.
   double collider_bytes = 0.0;

@@ -9,7 +9,6 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,15 +56,9 @@ class StorageBase {
   virtual void save(WriteArchive& ar) const = 0;
   virtual void load(ReadArchive& ar) = 0;
 
-  // Swap two dense positions (used by owning groups to keep their members packed at the front).
+  // Swap two dense positions: owning groups keep their members packed at the front with it, and a
+  // system may lay out a storage no group owns (owner_group == nullptr) in an order of its own.
   void swap_dense(std::uint32_t a, std::uint32_t b);
-
-  // Puts the storage in a new iteration order: dense position k gets what was at order[k]. For
-  // systems that want their components in a layout of their own (e.g. grouped by a key, so that
-  // the threads working on different groups never share a cache line). In place (no second copy
-  // of the components), O(n). Refused (false, nothing moved) when `order` is not a permutation of
-  // 0 .. size()-1, or when an owning group keeps this storage's order.
-  bool reorder(std::span<const std::uint32_t> order);
 
   GroupBase* owner_group = nullptr;
 
@@ -73,9 +66,6 @@ class StorageBase {
   void set_sparse(std::uint32_t entity_index, std::uint32_t pos);
   virtual void swap_values(std::uint32_t a, std::uint32_t b) = 0;
   virtual void pop_value_into(std::uint32_t pos) = 0;  // move last value to pos, then pop
-  virtual void hold_value(std::uint32_t pos) = 0;      // move value pos aside (one at a time)
-  virtual void move_value(std::uint32_t to, std::uint32_t from) = 0;
-  virtual void place_held_value(std::uint32_t pos) = 0;
 
   std::string name_;
   bool persistent_;
@@ -154,9 +144,6 @@ class Storage final : public StorageBase {
     if (pos + 1 != values_.size()) values_[pos] = std::move(values_.back());
     values_.pop_back();
   }
-  void hold_value(std::uint32_t pos) override { held_ = std::move(values_[pos]); }
-  void move_value(std::uint32_t to, std::uint32_t from) override { values_[to] = std::move(values_[from]); }
-  void place_held_value(std::uint32_t pos) override { values_[pos] = std::move(held_); }
   T& push(Entity e, T&& value) {
     set_sparse(e.index, static_cast<std::uint32_t>(entities_.size()));
     entities_.push_back(e);
@@ -165,7 +152,6 @@ class Storage final : public StorageBase {
   }
 
   std::vector<T> values_;
-  T held_{};  // reorder()'s one value in flight
 };
 
 }  // namespace xf

@@ -38,6 +38,24 @@ struct IndexRange {
 using CellCoordsFn = void (*)(const float* x, const float* y, const float* z, std::size_t n, float inv_cell,
                               float limit, std::int32_t* cx, std::int32_t* cy, std::int32_t* cz);
 
+// Where n points' coordinates are: point i's x is the float `stride` bytes times element(i) past
+// `x` (likewise y, z), element(i) = index[i], or i without an index. Packed float arrays have
+// stride sizeof(float) (or 0) and no index; an array of structures, or a subset of one (a face's
+// particles among the world's Particle components), is read where it is.
+struct PointArrays {
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const float* z = nullptr;
+  std::size_t stride = 0;  // bytes; 0: sizeof(float)
+  const std::uint32_t* index = nullptr;
+
+  [[nodiscard]] bool packed() const { return (stride == 0 || stride == sizeof(float)) && index == nullptr; }
+  [[nodiscard]] float read(const float* base, std::size_t i) const {
+    const std::size_t e = index != nullptr ? index[i] : i;
+    return *reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + e * (stride == 0 ? sizeof(float) : stride));
+  }
+};
+
 class NeighbourGrid {
  public:
   static constexpr std::size_t max_ranges = 18;
@@ -46,8 +64,13 @@ class NeighbourGrid {
   // With a pool, the per-particle passes run on its threads (the counting itself stays serial: it is
   // one increment and one store per particle); the result does not depend on the thread count.
   // `coords` works out the cells (null: cell_of(), one particle at a time).
-  void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr,
+  void build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool = nullptr,
              CellCoordsFn coords = nullptr);
+  // The same for packed float arrays.
+  void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr,
+             CellCoordsFn coords = nullptr) {
+    build(PointArrays{x, y, z}, n, cell, pool, coords);
+  }
 
   [[nodiscard]] std::size_t size() const { return order_.size(); }
   // order()[k] = input index of the particle in sorted slot k.

@@ -59,7 +59,9 @@ struct SphParams {
 // Largest substep meeting the stability conditions above for speeds up to max_speed.
 [[nodiscard]] float stable_substep(const SphParams& params, float max_speed);
 
-// Input (caller's order, unchanged) and output arrays; all of length n.
+// Input (caller's order, unchanged): n particles. Packed float arrays by default; with `stride`
+// and `index` the same layouts PointArrays reads (e.g. one face's Particle components, where they
+// are: no copy of them into arrays first).
 struct SphParticles {
   const float* x = nullptr;
   const float* y = nullptr;
@@ -68,6 +70,11 @@ struct SphParticles {
   const float* vy = nullptr;
   const float* vz = nullptr;
   std::size_t n = 0;
+  std::size_t stride = 0;  // bytes between consecutive elements; 0: sizeof(float)
+  const std::uint32_t* index = nullptr;  // particle i is element index[i] (null: element i)
+
+  [[nodiscard]] PointArrays positions() const { return {x, y, z, stride, index}; }
+  [[nodiscard]] PointArrays velocities() const { return {vx, vy, vz, stride, index}; }
 };
 // Where compute() writes its results in the caller's order. Every pointer may be null: without
 // ax/ay/az nothing is written (not density or pressure either), and the caller reads the results
