@@ -83,7 +83,7 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
 
   // Rest boxes: leaves from their vertices, then parents from children (children come later).
   c.rest_boxes_.resize(c.nodes_.size());
-  c.triangle_rest_boxes_.resize(c.triangle_count_);
+  for (std::vector<float>& bound : c.triangle_rest_bounds_) bound.resize(c.triangle_count_);
   for (std::size_t i = c.nodes_.size(); i-- > 0;) {
     const Node& n = c.nodes_[i];
     if (n.count == 0) {
@@ -97,7 +97,10 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
       grow(tb, rest[k[1]]);
       grow(tb, rest[k[2]]);
       box = merge(box, tb);
-      c.triangle_rest_boxes_[j] = {tb.lo - glm::vec3(box_pad), tb.hi + glm::vec3(box_pad)};
+      for (int a = 0; a < 3; ++a) {
+        c.triangle_rest_bounds_[static_cast<std::size_t>(a)][j] = tb.lo[a] - box_pad;
+        c.triangle_rest_bounds_[static_cast<std::size_t>(a) + 3][j] = tb.hi[a] + box_pad;
+      }
     }
     box.lo -= glm::vec3(box_pad);
     box.hi += glm::vec3(box_pad);
@@ -304,9 +307,22 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     // The leaf's shift this tick (posed − rest) bounds every one of its triangles' moves too.
     const Box posed = node_box(boxes, i);
     const glm::vec3 shift_lo = posed.lo - rest_boxes_[i].lo, shift_hi = posed.hi - rest_boxes_[i].hi;
+    // Which of the leaf's triangles may meet the query, all of them at once (no branch per
+    // triangle: a loop the compiler runs several lanes wide); then the exact tests on those.
+    std::array<std::uint8_t, leaf_size> may_meet;
+    {
+      const std::uint32_t f = node.first;
+      const std::array<const float*, 6> r = {
+          triangle_rest_bounds_[0].data() + f, triangle_rest_bounds_[1].data() + f, triangle_rest_bounds_[2].data() + f,
+          triangle_rest_bounds_[3].data() + f, triangle_rest_bounds_[4].data() + f, triangle_rest_bounds_[5].data() + f};
+      for (std::uint32_t q = 0; q < node.count; ++q)
+        may_meet[q] = static_cast<std::uint8_t>(
+            static_cast<unsigned>(r[0][q] + shift_lo.x <= query.hi.x) & static_cast<unsigned>(query.lo.x <= r[3][q] + shift_hi.x) &
+            static_cast<unsigned>(r[1][q] + shift_lo.y <= query.hi.y) & static_cast<unsigned>(query.lo.y <= r[4][q] + shift_hi.y) &
+            static_cast<unsigned>(r[2][q] + shift_lo.z <= query.hi.z) & static_cast<unsigned>(query.lo.z <= r[5][q] + shift_hi.z));
+    }
     for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
-      const Box& rb = triangle_rest_boxes_[j];
-      if (!boxes.unbounded && !overlaps({rb.lo + shift_lo, rb.hi + shift_hi}, query)) continue;
+      if (!boxes.unbounded && may_meet[j - node.first] == 0) continue;
       const std::uint32_t t = order_[j];
       const auto& k = mesh.triangles[t];
       const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
@@ -382,7 +398,7 @@ std::span<const std::uint32_t> FaceCollider::leaf_triangles(std::size_t node) co
 
 std::size_t FaceCollider::memory_bytes() const {
   return nodes_.capacity() * sizeof(Node) + rest_boxes_.capacity() * sizeof(Box) +
-         order_.capacity() * sizeof(std::uint32_t) + triangle_rest_boxes_.capacity() * sizeof(Box) +
+         order_.capacity() * sizeof(std::uint32_t) + triangle_rest_bounds_[0].capacity() * 6 * sizeof(float) +
          shift_offsets_.capacity() * sizeof(std::uint32_t) + shifts_.capacity() * sizeof(Shift) +
          reach_.capacity() * sizeof(glm::vec3);
 }

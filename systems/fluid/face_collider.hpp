@@ -98,9 +98,10 @@ class FaceCollider {
   std::vector<Node> nodes_;                 // depth-first: a parent before its children
   std::vector<Box> rest_boxes_;             // per node, padded
   std::vector<std::uint32_t> order_;        // triangle indices, leaf by leaf
-  std::vector<Box> triangle_rest_boxes_;    // per entry of order_, padded: moved with their leaf's
-                                            // shift, they reject most of a leaf without touching
-                                            // the (scattered) vertices
+  // Per entry of order_, padded, one array per bound (lo x, y, z, hi x, y, z: a leaf's triangles
+  // are tested against a query several at a time): moved with their leaf's
+  // shift, they reject most of a leaf without touching the (scattered) vertices.
+  std::array<std::vector<float>, 6> triangle_rest_bounds_;
   std::vector<std::uint32_t> shift_offsets_;  // CSR per morph target into shifts_
   std::vector<Shift> shifts_;
   std::vector<glm::vec3> reach_;  // per target, the largest |shift| of any leaf at weight 1 (pose()'s frame)
