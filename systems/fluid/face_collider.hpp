@@ -8,12 +8,14 @@
 // in Σ_k [min_v w_k δ_kv, max_v w_k δ_kv] over the leaf's vertices v, so the leaf's current box is
 // its rest box translated and grown by that interval — exact for any weights (negative or above 1
 // too), and per tick it costs one pass over the sparse (target, leaf) intervals of the targets
-// whose weight is not zero, plus a bottom-up union of the internal nodes: 4k boxes for the ICT
-// head's 52k triangles (48 KiB in 16-bit steps, see PosedBoxes; one set per thread), done only for
-// a face with a falling drop and skipped when the thread's last face had the same mesh and weights. (A bound by Σ_k |δ_k| at
-// weight 1 is valid for weights in [0, 1] but is up to 20 cm on the ICT mouth, which would put the
-// whole head in every query.) Inside a leaf, each triangle's rest box moved by the leaf's shift
-// rejects most triangles before their scattered vertices are read.
+// whose weight is not zero, plus a bottom-up union of the internal nodes: 2k boxes for the ICT
+// head's 52k triangles in leaves of up to 64 (24 KiB in 16-bit steps, see PosedBoxes; one set per
+// thread), done only for a face with a falling drop and skipped when the thread's last face had the
+// same mesh and weights. (A bound by Σ_k |δ_k| at weight 1 is valid for weights in [0, 1] but is up
+// to 20 cm on the ICT mouth, which would put the whole head in every query.) Inside a leaf, each
+// triangle's rest box moved by the leaf's shift rejects most triangles before their scattered
+// vertices are read; a leaf's 64 are tested at once, without a branch each, so leaves of 64 cost
+// no more than leaves of 32 did and halve the per-thread boxes.
 //
 // Contract: Face::positions must be the morph of Face::morph_weights (missing or non-finite
 // weights count as zero), as the expression stage writes them. The boxes carry a 10 µm pad for
@@ -62,7 +64,7 @@ struct Contact {
 
 class FaceCollider {
  public:
-  static constexpr std::uint32_t leaf_size = 64;  // triangles per leaf at most
+  static constexpr std::uint32_t leaf_size = 64;  // triangles per leaf at most (see the top of this file)
 
   static FaceCollider build(const FaceMesh& mesh);
 
