@@ -168,9 +168,11 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
 }
 
 namespace {
-// The frame of a pose: `usable` steps across the box every node can reach, and `margin` steps
-// beyond each side for the outward rounding (at most one step per term added: the rest box and one
-// per morph target, far fewer than the margin).
+// The frame of a pose: `frame_steps` steps across the box every node can reach, and
+// `frame_margin` steps beyond each side for the outward rounding (at most two steps per term
+// added — the rest box, and one term per morph target — far fewer than the margin). Metres come
+// back as origin + steps · step, whose own rounding the one extra step covers while the face's
+// coordinates stay within ~100× its size of face-space zero (a face is modelled around it).
 constexpr float frame_steps = 60000.0f;
 constexpr float frame_margin = 2000.0f;
 

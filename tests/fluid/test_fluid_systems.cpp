@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <systems/fluid/surface.hpp>
+#include <xf/math/rng.hpp>
 
 #include "test_face_fixture.hpp"
 
@@ -350,35 +352,50 @@ TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
 
 // The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): each face's
 // particles one run, the runs by ascending face, every particle still found through its entity.
-// Here the storage is first reversed, which mixes the faces; a storage already grouped is left
-// exactly as it is.
+// Three faces, the storage first shuffled (interleaved runs of all three, so particles travel in
+// chains between the faces' ranges); a storage already grouped is left exactly as it is.
 TEST(FluidFace, SphStageGroupsTheStorageByFaceAndLeavesAGroupedOneAlone) {
   REQUIRE_HEAD();
   auto [s, second] = two_face_scene(2);
+  Face third_face = s->world.get<Face>(s->face);
+  third_face.face_to_world[3] = glm::vec4(0.8f, 0.0f, 0.0f, 1.0f);
+  const Entity third = s->world.create();
+  s->world.add<Face>(third, std::move(third_face));
+  FluidEmitter tears = make_tear_emitter(third, FaceSide::right);
+  tears.manual_drive = 1.0f;
+  tears.rise_time = 0.05f;
+  tears.rate = 200.0f;
+  s->add_emitter(tears);
   s->tick(240);
   s->world.apply_commands();
   auto& storage = s->world.storage<Particle>();
   const auto n = static_cast<std::uint32_t>(storage.size());
-  for (std::uint32_t i = 0; i < n / 2; ++i) storage.swap_dense(i, n - 1 - i);
-  std::vector<Entity> first_face, second_face;
-  for (std::size_t i = 0; i < storage.size(); ++i)
-    (storage.values()[i].face == s->face ? first_face : second_face).push_back(storage.entities()[i]);
-  ASSERT_GT(first_face.size(), 10u);
-  ASSERT_GT(second_face.size(), 10u);
+  Pcg32 rng = Pcg32::seeded(9);
+  for (std::uint32_t i = n; i > 1; --i) storage.swap_dense(i - 1, rng.below(i));  // Fisher–Yates
+  std::map<Entity, std::vector<Entity>> by_face;  // each face's particles, as a set
+  std::size_t runs = 1;
+  for (std::size_t i = 0; i < storage.size(); ++i) {
+    by_face[storage.values()[i].face].push_back(storage.entities()[i]);
+    runs += i > 0 && storage.values()[i].face != storage.values()[i - 1].face ? 1 : 0;
+  }
+  ASSERT_EQ(by_face.size(), 3u);
+  for (const auto& [face, members] : by_face) ASSERT_GT(members.size(), 10u);
+  ASSERT_GT(runs, 20u) << "the shuffle should have interleaved the faces";
   sph_step_system(s->world);
   ASSERT_EQ(storage.size(), n);
-  const Entity low = std::min(s->face, second);
-  const std::size_t low_count = (low == s->face ? first_face : second_face).size();
-  for (std::size_t i = 0; i < storage.size(); ++i) {
-    EXPECT_EQ(storage.values()[i].face == low, i < low_count) << "position " << i;
-    EXPECT_EQ(&storage.values()[i], &s->world.get<Particle>(storage.entities()[i])) << "lookups follow the move";
+  EXPECT_TRUE(s->world.resource<FluidScratch>().grouped);
+  std::size_t at = 0;
+  for (auto& [face, members] : by_face) {  // ascending face entity
+    std::vector<Entity> run(storage.entities().begin() + static_cast<std::ptrdiff_t>(at),
+                            storage.entities().begin() + static_cast<std::ptrdiff_t>(at + members.size()));
+    for (std::size_t i = at; i < at + members.size(); ++i) EXPECT_EQ(storage.values()[i].face, face) << "position " << i;
+    std::sort(run.begin(), run.end());
+    std::sort(members.begin(), members.end());
+    EXPECT_EQ(run, members);
+    at += members.size();
   }
-  auto sorted = [](std::vector<Entity> v) {
-    std::sort(v.begin(), v.end());
-    return v;
-  };
-  std::vector<Entity> now_low(storage.entities().begin(), storage.entities().begin() + static_cast<std::ptrdiff_t>(low_count));
-  EXPECT_EQ(sorted(now_low), sorted(low == s->face ? first_face : second_face));
+  for (std::size_t i = 0; i < storage.size(); ++i)
+    EXPECT_EQ(&storage.values()[i], &s->world.get<Particle>(storage.entities()[i])) << "lookups follow the move";
   const std::vector<Entity> grouped = storage.entities();
   sph_step_system(s->world);
   EXPECT_EQ(storage.entities(), grouped);
@@ -406,8 +423,13 @@ TEST(FluidFace, AParticleStorageAnOwningGroupKeepsInOrderIsLeftInItsOrder) {
     ASSERT_GT(storage.size(), 100u);
     const FluidStats& st = s->world.resource<FluidStats>();
     EXPECT_EQ(st.emitted, storage.size() + st.removed);
+    // Emission interleaves the faces and nothing groups them: the stage has to use the index.
+    bool mixed = false;
+    for (std::size_t i = 1; i < storage.size(); ++i) mixed = mixed || storage.values()[i].face < storage.values()[i - 1].face;
+    ASSERT_TRUE(mixed);
     const std::vector<Entity> before = storage.entities();
     sph_step_system(s->world);
+    EXPECT_FALSE(s->world.resource<FluidScratch>().grouped);
     EXPECT_EQ(storage.entities(), before);
     hashes[threads - 1] = s->world.hash_state();
   }

@@ -221,6 +221,11 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     // Grown by an eighth, not doubled (vector's own growth): the lists are a large part of the
     // working set, which counts in the memory per particle, and they stop growing after warm-up.
     if (const std::size_t need = used + particles * (candidates + 3 * lanes); need > data.size()) {
+      // List offsets are 32-bit: particles piled into a few cells (every pair a neighbour) could
+      // need more entries than that long before a solve runs out of particles.
+      if (need > std::numeric_limits<std::uint32_t>::max() - need / 8)
+        throw std::length_error("SphSolver::compute: neighbour lists of more than 2^32 entries (" + std::to_string(need) +
+                                "): the particles are packed far denser than the rest spacing");
       data.reserve(need + need / 8);
       data.resize(need + need / 8);
     }
