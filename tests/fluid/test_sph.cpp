@@ -277,8 +277,11 @@ std::uint64_t hash_arrays(const ParticleArrays& p) {
 }
 
 // The scene of the determinism tests: a small dam break with cohesion, `steps` steps; returns the
-// hash of the particle state and the name of the copy of the hot loops that ran.
-std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std::string& simd_name) {
+// hash of the particle state and the name of the copy of the hot loops that ran. `from_solver`:
+// integrated from the accelerations where the solver keeps them (what S1 times), instead of from
+// output arrays.
+std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std::string& simd_name,
+                              bool from_solver = false) {
   SphParams params = test_params();
   params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
@@ -290,6 +293,13 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   simd_name = solver.simd_name();
   WorkerPool pool(threads);
   for (int s = 0; s < steps; ++s) {
+    if (from_solver) {
+      solver.compute(p.particles(), SphForces{}, &pool);
+      integrate_in_box(5e-4f, box, solver, p.size(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                       p.vz.data(), &pool);
+      for (std::size_t i = 0; i < p.size(); ++i) p.density[i] = solver.result(i).density;
+      continue;
+    }
     solver.compute(p.particles(), p.forces(), &pool);
     integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
                      p.vx.data(), p.vy.data(), p.vz.data(), &pool);
@@ -369,6 +379,10 @@ TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
     const std::uint64_t actual = small_dam_break(60, level, 2, name);
     EXPECT_EQ(actual, golden) << std::hex << name << ": actual 0x" << actual;
   }
+  // Integrating from where the solver keeps the accelerations (as S1 does) gives the same bits.
+  std::string name;
+  const std::uint64_t from_solver = small_dam_break(60, SimdLevel::best, 2, name, true);
+  EXPECT_EQ(from_solver, golden) << std::hex << name << " from the solver: actual 0x" << from_solver;
 }
 
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {

@@ -384,16 +384,19 @@ void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> 
                lo[2] + (static_cast<float>(k) + 0.5f) * spacing);
 }
 
-void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
-                      float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool) {
-  // One axis of particles [b, e) at a time: three short loops over contiguous arrays instead of
-  // one over all three (measured faster on S1). GCC does not vectorise them: under the default
-  // -ftrapping-math it will not speculate the float selects.
+namespace {
+// Symplectic Euler in the box for particles [0, n), the acceleration of particle i on axis a read
+// by acc(a, i): one axis of a block at a time, three short loops over contiguous arrays instead of
+// one over all three (measured faster on S1). GCC does not vectorise them: under the default
+// -ftrapping-math it will not speculate the float selects.
+template <class Acceleration>
+void integrate_box(float dt, const Box& box, std::size_t n, Acceleration acc, float* x, float* y, float* z, float* vx,
+                   float* vy, float* vz, WorkerPool* pool) {
   const float restitution = box.restitution;
-  auto axis = [dt, restitution](std::size_t b, std::size_t e, float* pos, float* vel, const float* acc, float lo,
-                                float hi) {
+  auto axis = [&](std::size_t b, std::size_t e, int a, float* pos, float* vel) {
+    const float lo = box.lo[static_cast<std::size_t>(a)], hi = box.hi[static_cast<std::size_t>(a)];
     for (std::size_t i = b; i < e; ++i) {
-      const float v = vel[i] + dt * acc[i];
+      const float v = vel[i] + dt * acc(a, i);
       const float p = pos[i] + dt * v;
       const bool below = !(p >= lo);  // also catches NaN
       const bool above = p > hi;
@@ -404,10 +407,24 @@ void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, 
     }
   };
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
-    axis(b, e, x, vx, ax, box.lo[0], box.hi[0]);
-    axis(b, e, y, vy, ay, box.lo[1], box.hi[1]);
-    axis(b, e, z, vz, az, box.lo[2], box.hi[2]);
+    axis(b, e, 0, x, vx);
+    axis(b, e, 1, y, vy);
+    axis(b, e, 2, z, vz);
   });
+}
+}  // namespace
+
+void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
+                      float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool) {
+  const std::array<const float*, 3> a{ax, ay, az};
+  integrate_box(dt, box, n, [&a](int axis, std::size_t i) { return a[static_cast<std::size_t>(axis)][i]; }, x, y, z, vx,
+                vy, vz, pool);
+}
+
+void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::size_t n, float* x, float* y, float* z,
+                      float* vx, float* vy, float* vz, WorkerPool* pool) {
+  integrate_box(dt, box, n, [&solver](int axis, std::size_t i) { return solver.acceleration(axis, i); }, x, y, z, vx,
+                vy, vz, pool);
 }
 
 }  // namespace xf::fluid

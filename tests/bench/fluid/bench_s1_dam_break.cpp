@@ -34,9 +34,9 @@ struct DamBreak {
     dt = stable_substep(params, 3.0f);
   }
   void step(WorkerPool* pool) {
-    solver.compute(p.particles(), p.forces(), pool);
-    integrate_in_box(dt, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
-                     p.vx.data(), p.vy.data(), p.vz.data(), pool);
+    solver.compute(p.particles(), SphForces{}, pool);  // the accelerations stay in the solver
+    integrate_in_box(dt, box, solver, p.size(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                     p.vz.data(), pool);
   }
 };
 

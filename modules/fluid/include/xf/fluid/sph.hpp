@@ -132,6 +132,12 @@ class SphSolver {
     return {x_[k], y_[k], z_[k], rho_[k]};  // the accelerations are kept in x_, y_, z_ (see below)
   }
 
+  // Component `axis` (0 x, 1 y, 2 z) of result(i)'s acceleration alone.
+  [[nodiscard]] float acceleration(int axis, std::size_t i) const {
+    const std::uint32_t k = grid_.rank()[i];
+    return (axis == 0 ? x_ : axis == 1 ? y_ : z_)[k];
+  }
+
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
   // Candidates the distance test examined in the last compute() (27 cells of side h around each).
@@ -217,5 +223,10 @@ struct Box {
 };
 void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
                       float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool = nullptr);
+// The same with the accelerations read where `solver` keeps them after a compute() without output
+// arrays (SphSolver::result): the same bits, one pass over the particles (and one hand-off to the
+// threads) fewer per step.
+void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::size_t n, float* x, float* y, float* z,
+                      float* vx, float* vy, float* vz, WorkerPool* pool = nullptr);
 
 }  // namespace xf::fluid
