@@ -302,18 +302,24 @@ TEST(FluidFace, TwoThreadsHashTheSameAsOne) {
   EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
 }
 
-// The busy scene with a second face beside the first (same mesh), crying hard.
-std::pair<std::unique_ptr<FluidScene>, Entity> two_face_scene(unsigned threads) {
-  auto s = busy_scene(threads);
-  Face second = s->world.get<Face>(s->face);  // same mesh, standing beside the first
-  second.face_to_world[3] = glm::vec4(0.4f, 0.0f, 0.0f, 1.0f);
-  const Entity f = s->world.create();
-  s->world.add<Face>(f, std::move(second));
-  FluidEmitter tears = make_tear_emitter(f, FaceSide::left);
+// Another face of the scene's mesh standing `x` metres beside the first, crying hard from one eye.
+Entity add_crying_face(FluidScene& s, float x, FaceSide side) {
+  Face face = s.world.get<Face>(s.face);
+  face.face_to_world[3] = glm::vec4(x, 0.0f, 0.0f, 1.0f);
+  const Entity f = s.world.create();
+  s.world.add<Face>(f, std::move(face));
+  FluidEmitter tears = make_tear_emitter(f, side);
   tears.manual_drive = 1.0f;
   tears.rise_time = 0.05f;
   tears.rate = 200.0f;  // crying hard: enough particles for drops to meet
-  s->add_emitter(tears);
+  s.add_emitter(tears);
+  return f;
+}
+
+// The busy scene with a second face beside the first (same mesh), crying hard.
+std::pair<std::unique_ptr<FluidScene>, Entity> two_face_scene(unsigned threads) {
+  auto s = busy_scene(threads);
+  const Entity f = add_crying_face(*s, 0.4f, FaceSide::left);
   return std::pair{std::move(s), f};
 }
 
@@ -357,15 +363,7 @@ TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
 TEST(FluidFace, SphStageGroupsTheStorageByFaceAndLeavesAGroupedOneAlone) {
   REQUIRE_HEAD();
   auto [s, second] = two_face_scene(2);
-  Face third_face = s->world.get<Face>(s->face);
-  third_face.face_to_world[3] = glm::vec4(0.8f, 0.0f, 0.0f, 1.0f);
-  const Entity third = s->world.create();
-  s->world.add<Face>(third, std::move(third_face));
-  FluidEmitter tears = make_tear_emitter(third, FaceSide::right);
-  tears.manual_drive = 1.0f;
-  tears.rise_time = 0.05f;
-  tears.rate = 200.0f;
-  s->add_emitter(tears);
+  (void)add_crying_face(*s, 0.8f, FaceSide::right);
   s->tick(240);
   s->world.apply_commands();
   auto& storage = s->world.storage<Particle>();
