@@ -226,8 +226,8 @@ void sph_step_system(World& world) {
   std::vector<Particle>& particles = storage.values();
   const auto* library = world.try_resource<FaceLibrary>();
 
-  // Group by face (faces never interact): ascending face entity, storage order inside a face — a
-  // deterministic order that depends on the state only — and keep the storage in that order.
+  // Group the storage by face (faces never interact): each face's particles one run, by ascending
+  // face entity, in an order that depends on the state only (see sort_particles_by_face).
   sort_particles_by_face(storage, scratch);
   const std::size_t groups = scratch.group_count;
 
