@@ -120,24 +120,10 @@ void emit_system(World& world) {
   const double particle_volume_ul = double(settings.spacing) * settings.spacing * settings.spacing * 1e9;
   const float mass = particle_mass(settings);
   std::size_t alive = world.storage<Particle>().size();
-  // Alive particles per face (a handful of faces: a short list, in first-seen storage order).
+  // Alive particles per face, kept up to date as this stage emits (by ascending face).
   std::vector<std::pair<Entity, std::uint32_t>> per_face;
-  const auto face_count = [&](Entity f) -> std::uint32_t& {
-    for (auto& [entity, count] : per_face)
-      if (entity == f) return count;
-    return per_face.emplace_back(f, 0u).second;
-  };
-  if (settings.max_particles_per_face > 0) {
-    Entity last = null_entity;
-    std::uint32_t* count = nullptr;
-    for (const Particle& p : world.storage<Particle>().values()) {
-      if (count == nullptr || p.face != last) {
-        last = p.face;
-        count = &face_count(p.face);
-      }
-      ++*count;
-    }
-  }
+  if (settings.max_particles_per_face > 0) (void)count_particles_by_face(world.storage<Particle>().values(), per_face);
+  const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return face_entry(per_face, f).second; };
 
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
     const Face* face = world.try_get<Face>(em.face);

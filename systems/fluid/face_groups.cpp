@@ -6,6 +6,29 @@
 
 namespace xf {
 
+std::pair<Entity, std::uint32_t>& face_entry(std::vector<std::pair<Entity, std::uint32_t>>& by_face, Entity f) {
+  auto it = std::lower_bound(by_face.begin(), by_face.end(), f,
+                             [](const std::pair<Entity, std::uint32_t>& e, Entity key) { return e.first < key; });
+  if (it == by_face.end() || it->first != f) it = by_face.insert(it, {f, 0u});
+  return *it;
+}
+
+bool count_particles_by_face(const std::vector<Particle>& particles, std::vector<std::pair<Entity, std::uint32_t>>& counts) {
+  counts.clear();
+  bool grouped = true;
+  Entity last = null_entity;
+  std::uint32_t* count = nullptr;
+  for (const Particle& p : particles) {
+    if (count == nullptr || p.face != last) {
+      grouped = grouped && (count == nullptr || last < p.face);  // a new run, of a later face
+      last = p.face;
+      count = &face_entry(counts, p.face).second;  // (an insert moves the entries: kept along a run only)
+    }
+    ++*count;
+  }
+  return grouped;
+}
+
 namespace {
 
 // The face index of the grouping (group_index, ascending faces): slot of face f. A handful of
@@ -13,16 +36,9 @@ namespace {
 class FaceSlots {
  public:
   explicit FaceSlots(std::vector<std::pair<Entity, std::uint32_t>>& index) : index_(index) {}
-  // The entry of face f (inserted with count 0 when new).
-  std::pair<Entity, std::uint32_t>& entry(Entity f) {
-    auto it = std::lower_bound(index_.begin(), index_.end(), f,
-                               [](const std::pair<Entity, std::uint32_t>& e, Entity key) { return e.first < key; });
-    if (it == index_.end() || it->first != f) it = index_.insert(it, {f, 0u});
-    return *it;
-  }
   std::uint32_t slot(Entity f) {
     if (f != last_ || !known_) {
-      last_slot_ = static_cast<std::uint32_t>(&entry(f) - index_.data());
+      last_slot_ = static_cast<std::uint32_t>(&face_entry(index_, f) - index_.data());
       last_ = f;
       known_ = true;
     }
@@ -40,19 +56,7 @@ class FaceSlots {
 // order); returns whether the storage is grouped by face already.
 bool count_by_face(const std::vector<Particle>& particles, FluidScratch& scratch) {
   std::vector<std::pair<Entity, std::uint32_t>>& index = scratch.group_index;
-  index.clear();
-  FaceSlots slots(index);
-  bool grouped = true;
-  Entity last = null_entity;
-  std::uint32_t* count = nullptr;
-  for (const Particle& p : particles) {
-    if (count == nullptr || p.face != last) {
-      grouped = grouped && (count == nullptr || last < p.face);  // a new run, of a later face
-      last = p.face;
-      count = &slots.entry(p.face).second;  // (an insert moves the entries: kept along a run only)
-    }
-    ++*count;
-  }
+  const bool grouped = count_particles_by_face(particles, index);
   std::vector<FluidParticleGroup>& groups = scratch.groups;
   if (groups.size() < index.size()) groups.resize(index.size());
   std::uint32_t begin = 0;

@@ -197,6 +197,12 @@ struct FluidScratch {
   std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
 };
 
+// The entry of face f in a (face, value) list kept by ascending face, inserted with 0 when new (a
+// handful of faces: a sorted vector).
+std::pair<Entity, std::uint32_t>& face_entry(std::vector<std::pair<Entity, std::uint32_t>>& by_face, Entity f);
+// Alive particles per face into `counts`, by ascending face, in one pass; returns whether the
+// storage is grouped by face (each face's particles one run, the runs by ascending face).
+bool count_particles_by_face(const std::vector<Particle>& particles, std::vector<std::pair<Entity, std::uint32_t>>& counts);
 // Groups the Particle storage by face into scratch.groups[0, group_count): faces in ascending
 // entity order, storage order inside a face. One pass when the storage is grouped by face already
 // (each face's particles a run, the runs by ascending face): then the groups are storage ranges;

@@ -200,4 +200,3 @@ TEST_F(Registered, StorageCannotJoinTwoGroups) {
   (void)w.group<A, B>();
   EXPECT_THROW((void)(w.group<B, C>()), std::logic_error);
 }
-

@@ -79,32 +79,29 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   blocks_.resize((n + block_size - 1) / block_size);
   shared_lists_ = runs_serially(pool, n, block_size);
   const std::uint32_t* order = grid_.order().data();
-  const PointArrays at = in.positions(), velocity = in.velocities();
-  const bool packed = at.packed();
-  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) {
-      const std::uint32_t i = order[k];
-      detail::ForceRecord& rec = records_[k];
-      if (packed) {
-        rec.x = in.x[i];
-        rec.y = in.y[i];
-        rec.z = in.z[i];
-        rec.vx = in.vx[i];
-        rec.vy = in.vy[i];
-        rec.vz = in.vz[i];
-      } else {
-        rec.x = at.read(at.x, i);
-        rec.y = at.read(at.y, i);
-        rec.z = at.read(at.z, i);
-        rec.vx = velocity.read(velocity.x, i);
-        rec.vy = velocity.read(velocity.y, i);
-        rec.vz = velocity.read(velocity.z, i);
+  // read(base, i): the value of input particle i in the array at `base` (positions and velocities
+  // share one layout); packed arrays are indexed directly, the hot case of a free-fluid solve.
+  const auto copy_sorted = [&](auto read) {
+    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) {
+        const std::uint32_t i = order[k];
+        detail::ForceRecord& rec = records_[k];
+        rec.x = read(in.x, i);
+        rec.y = read(in.y, i);
+        rec.z = read(in.z, i);
+        rec.vx = read(in.vx, i);
+        rec.vy = read(in.vy, i);
+        rec.vz = read(in.vz, i);
+        x_[k] = rec.x;
+        y_[k] = rec.y;
+        z_[k] = rec.z;
       }
-      x_[k] = rec.x;
-      y_[k] = rec.y;
-      z_[k] = rec.z;
-    }
-  });
+    });
+  };
+  if (const PointArrays layout = in.positions(); layout.packed())
+    copy_sorted([](const float* base, std::uint32_t i) { return base[i]; });
+  else
+    copy_sorted([&layout](const float* base, std::uint32_t i) { return layout.read(base, i); });
 
   // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
   density_ = {params_.particle_mass * kernels_.poly6, params_.stiffness, params_.rest_density,

@@ -74,7 +74,6 @@ struct SphParticles {
   const std::uint32_t* index = nullptr;  // particle i is element index[i] (null: element i)
 
   [[nodiscard]] PointArrays positions() const { return {x, y, z, stride, index}; }
-  [[nodiscard]] PointArrays velocities() const { return {vx, vy, vz, stride, index}; }
 };
 // Where compute() writes its results in the caller's order. Every pointer may be null: without
 // ax/ay/az nothing is written (not density or pressure either), and the caller reads the results
