@@ -349,7 +349,7 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // the SPH hot loops gives the same bits.)
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0x502e84c9cff32699ULL;
+  constexpr std::uint64_t golden = 0xae485e07d9def5c8ULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);

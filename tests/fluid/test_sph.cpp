@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "xf/fluid/sph.hpp"
 #include "xf/math/hash.hpp"
@@ -114,28 +116,42 @@ TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
   }
 }
 
-// Keeping a row's "windows apart" answer from cell to cell (as the scan does) gives exactly the
-// ranges of asking afresh, on a grid small enough (few buckets) that rows often share buckets.
-TEST(Grid, RowsApartGivesTheSameRangesAsAskingAfresh) {
+// On a grid small enough (the fewest buckets) that far rows often share buckets, every cell's
+// ranges hold every particle of its 27 cells and are pairwise disjoint (no candidate twice).
+TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
   ParticleArrays p = random_cloud(40, 0.3f, 5);  // 128 buckets for cells across 15 cells a side
   NeighbourGrid grid;
   grid.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);
-  std::array<IndexRange, NeighbourGrid::max_ranges> fresh{}, kept{};
-  NeighbourGrid::RowsApart rows;
-  int merged = 0;
+  ASSERT_EQ(grid.bucket_count(), NeighbourGrid::min_buckets);
+  std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
+  std::size_t far_candidates = 0;
   for (std::int32_t cz = -1; cz <= 16; ++cz)
     for (std::int32_t cy = -1; cy <= 16; ++cy)
-      for (std::int32_t cx = -1; cx <= 16; ++cx) {  // along a row, as the sorted order mostly goes
-        const std::size_t n = grid.neighbour_ranges(cx, cy, cz, fresh);
-        const std::size_t m = grid.neighbour_ranges(cx, cy, cz, kept, &rows);
-        ASSERT_EQ(n, m);
-        for (std::size_t r = 0; r < n; ++r) {
-          ASSERT_EQ(fresh[r].begin, kept[r].begin);
-          ASSERT_EQ(fresh[r].end, kept[r].end);
+      for (std::int32_t cx = -1; cx <= 16; ++cx) {
+        const std::size_t n = grid.neighbour_ranges(cx, cy, cz, ranges);
+        std::vector<int> seen(grid.size(), 0);
+        for (std::size_t r = 0; r < n; ++r)
+          for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) ++seen[k];
+        for (std::size_t k = 0; k < grid.size(); ++k) {
+          ASSERT_LE(seen[k], 1) << "slot " << k << " twice for cell " << cx << "," << cy << "," << cz;
+          const std::uint32_t i = grid.order()[k];
+          const auto c = grid.cell_of(p.x[i], p.y[i], p.z[i]);
+          const bool near = std::abs(c[0] - cx) <= 1 && std::abs(c[1] - cy) <= 1 && std::abs(c[2] - cz) <= 1;
+          if (near) {
+            ASSERT_EQ(seen[k], 1) << "slot " << k << " missing for cell " << cx << "," << cy << "," << cz;
+          }
+          far_candidates += static_cast<std::size_t>(!near && seen[k] == 1);
         }
-        merged += rows.apart ? 0 : 1;
       }
-  EXPECT_GT(merged, 0);  // some rows did share buckets
+  EXPECT_GT(far_candidates, 0u);  // far rows did share buckets: the test saw the hash collide
+}
+
+// The row hash keeps the nine rows around a cell apart in every table size a grid may have, and
+// not in one smaller than the minimum (where the check would have to be made per cell).
+TEST(Grid, NineRowsLieApartInEveryTableSize) {
+  for (std::uint64_t b = NeighbourGrid::min_buckets; b <= (std::uint64_t{1} << 31); b *= 2)
+    EXPECT_TRUE(NeighbourGrid::rows_lie_apart(b)) << b << " buckets";
+  EXPECT_FALSE(NeighbourGrid::rows_lie_apart(NeighbourGrid::min_buckets / 2));
 }
 
 // The SIMD copies work out cells 8 or 16 at a time (floor, clamp): at cell edges, below zero and
@@ -373,7 +389,7 @@ TEST(Sph, SimdLevelNamesTheCopyThatRuns) {
 // with either copy of the hot loops and any thread count. A change to the SPH numerics changes it
 // on purpose; update it then, and say so in the commit.
 TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
-  constexpr std::uint64_t golden = 0xc801cc3db4817cbaULL;
+  constexpr std::uint64_t golden = 0xd623c53624fe90caULL;
   for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     std::string name;
     const std::uint64_t actual = small_dam_break(60, level, 2, name);

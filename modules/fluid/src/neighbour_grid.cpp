@@ -8,19 +8,6 @@
 
 namespace xf::fluid {
 
-namespace {
-
-// Whether any two of the ranges overlap. Bitwise, not short-circuit: the answer is almost always
-// "no", and a branch on each pair costs more than the comparisons themselves.
-bool any_overlap(const IndexRange* r, std::size_t n) {
-  unsigned overlap = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      overlap |= static_cast<unsigned>(r[i].begin < r[j].end) & static_cast<unsigned>(r[j].begin < r[i].end);
-  return overlap != 0;
-}
-}  // namespace
-
 void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords,
                              std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) const {
   if (coords != nullptr) {
@@ -35,7 +22,7 @@ void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std
 }
 
 void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool, CellCoordsFn coords) {
-  std::size_t buckets = 64;
+  std::size_t buckets = min_buckets;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
@@ -98,56 +85,17 @@ void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::ar
 }
 
 std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                                            std::array<IndexRange, max_ranges>& out, RowsApart* rows) const {
+                                            std::array<IndexRange, max_ranges>& out) const {
   std::size_t count = 0;
-  // The nine rows' three-bucket windows, in row order. Empty ones are dropped at once: on a face
-  // most are empty.
-  std::array<std::uint32_t, 9> row_hash;
-  for (std::int32_t dz = -1, r = 0; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy, ++r) {
-      row_hash[static_cast<std::size_t>(r)] = row(cy + dy, cz + dz);
-      add_window((row_hash[static_cast<std::size_t>(r)] + static_cast<std::uint32_t>(cx) - 1u) & mask_, 3u, out, count);
+  // The nine rows' three-bucket windows, in row order; they lie apart (rows_lie_apart), so the
+  // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
+  const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
+  for (std::int32_t dz = -1; dz <= 1; ++dz)
+    for (std::int32_t dy = -1; dy <= 1; ++dy) {
+      const std::uint32_t offset = static_cast<std::uint32_t>(dy) * row_prime_y + static_cast<std::uint32_t>(dz) * row_prime_z;
+      add_window((first + offset) & mask_, 3u, out, count);
     }
-  // A candidate would be visited twice only where two rows hash onto a shared, non-empty bucket,
-  // i.e. where two of these slot ranges overlap. The common case: none do. Two windows of three
-  // buckets share none when their starts differ by 3 or more (mod B); the difference of two
-  // starts is that of the rows' hashes, the same for every cell of the row. Windows apart means
-  // ranges apart (the buckets' slots are in bucket order); windows that meet may still give
-  // ranges that do not (the shared buckets empty), so then the ranges themselves decide, as
-  // without `rows`: the answer, and so the candidate order, is the same either way.
-  if (rows != nullptr) {
-    if (!rows->known || rows->cy != cy || rows->cz != cz) {
-      unsigned meet = 0;
-      for (std::size_t i = 0; i < row_hash.size(); ++i)
-        for (std::size_t j = i + 1; j < row_hash.size(); ++j) {
-          // Within 2 either way, mod B: (a − b + 2) mod B < 5.
-          meet |= static_cast<unsigned>(((row_hash[i] - row_hash[j] + 2u) & mask_) < 5u);
-        }
-      *rows = RowsApart{cy, cz, true, meet == 0};
-    }
-    if (rows->apart) return count;
-  }
-  if (!any_overlap(out.data(), count)) return count;
-  // Merge overlaps (rows that hash onto shared buckets) so no candidate is visited twice. Insertion
-  // sort: at most 18 entries.
-  for (std::size_t i = 1; i < count; ++i) {
-    const IndexRange r = out[i];
-    std::size_t j = i;
-    while (j > 0 && out[j - 1].begin > r.begin) {
-      out[j] = out[j - 1];
-      --j;
-    }
-    out[j] = r;
-  }
-  std::size_t merged = 0;
-  for (std::size_t i = 1; i < count; ++i) {
-    if (out[i].begin <= out[merged].end) {
-      out[merged].end = std::max(out[merged].end, out[i].end);
-    } else {
-      out[++merged] = out[i];
-    }
-  }
-  return merged + 1;
+  return count;
 }
 
 }  // namespace xf::fluid

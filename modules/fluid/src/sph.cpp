@@ -211,7 +211,6 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
   std::size_t range_count = 0, candidates = 0;
   std::int32_t cached_x = std::numeric_limits<std::int32_t>::min(), cached_y = 0, cached_z = 0;
-  NeighbourGrid::RowsApart rows;  // the current row's windows (see neighbour_ranges)
   // List capacity for `particles` particles of the current cell: each needs room for every
   // candidate plus one group of overshoot, then the padding.
   auto reserve = [&](std::size_t particles) {
@@ -238,7 +237,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
     const std::size_t c = k - begin;
     if (cx[c] != cached_x || cy[c] != cached_y || cz[c] != cached_z) {
-      range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges, &rows);
+      range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges);
       cached_x = cx[c];
       cached_y = cy[c];
       cached_z = cz[c];

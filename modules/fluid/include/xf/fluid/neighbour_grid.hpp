@@ -2,19 +2,24 @@
 // Uniform neighbour grid built by a counting sort (no hash-map iteration order anywhere).
 //
 // Cells are cubes of side `cell` (= the SPH support radius h), addressed by integer coordinates
-// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= 2n buckets as
-//     bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B,
+// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= max(2n, 128) buckets as
+//     bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B,   row(cy, cz) = (P cy + Q cz) mod B,
 // so the three cells cx−1, cx, cx+1 of one row are three *consecutive* buckets: after the counting
 // sort the candidates of a whole row are one contiguous range of the sorted arrays, and a particle's
 // 27-cell neighbourhood is at most 9 ranges (a few more where a row wraps around the table). Rows of
-// different (cy, cz) may share buckets (it is a hash); overlapping ranges are merged, so a candidate
-// is never visited twice, and candidates from far cells fail the distance test. Unlike a dense
-// bounding-box grid, memory is O(n) however far the particles spread (drops falling off a face).
+// far-apart (cy, cz) may share buckets (it is a hash): their candidates fail the distance test.
+// The nine rows around one cell never do: the row hash is linear, so two of them differ by
+// (Δy P + Δz Q) mod B with |Δy|, |Δz| <= 2 whatever the cell, and for P, Q (Teschner et al.
+// 2003's primes) and every table size that is at least 3 buckets either way (checked at compile
+// time below): their windows are disjoint, and no candidate is ever visited twice with no test for
+// it per cell. (The xor-ed hash this replaced needed a 36-pair test per row of cells, a tenth of a
+// face's solve, and collided more: S1 examined 213 candidates per particle with it, 175 now.) Unlike a dense bounding-box grid, memory is O(n) however far the particles spread
+// (drops falling off a face).
 //
 // Measured and rejected (S1 dam break): trimming each particle's rows to the part of its sphere
 // they can reach (with half-width cells in x: 25 % fewer candidates) cost more per particle in
 // range arithmetic than the vectorised distance test saved; half-width cells in x alone, with the
-// windows still per cell, examined more candidates, not fewer (222 against 213 per particle). As
+// windows still per cell, examined more candidates, not fewer (222 against 213 per particle, with the xor-ed hash). As
 // it is, the ranges are worked out once per cell and shared by its ~7 particles.
 //
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
@@ -90,17 +95,26 @@ class NeighbourGrid {
   void cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords, std::int32_t* cx,
                 std::int32_t* cy, std::int32_t* cz) const;
 
-  // Whether the nine rows around (cy, cz) hash onto bucket windows that lie apart: cx cancels out
-  // of that, so a caller that goes from cell to cell along a row (the sorted order does) can keep
-  // the answer for the row instead of testing the ranges of every cell for overlaps.
-  struct RowsApart {
-    std::int32_t cy = 0, cz = 0;
-    bool known = false, apart = false;
-  };
-  // The merged candidate ranges of the 27 cells around cell (cx, cy, cz); returns how many. With
-  // `rows`, the rows' answer is kept there and reused while (cy, cz) stays the same.
+  // The candidate ranges of the 27 cells around cell (cx, cy, cz), pairwise disjoint, in row
+  // order; returns how many.
   std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                               std::array<IndexRange, max_ranges>& out, RowsApart* rows = nullptr) const;
+                               std::array<IndexRange, max_ranges>& out) const;
+
+  // Fewest buckets a grid has: the smallest table for which the nine rows around every cell lie
+  // apart (see the top of this file).
+  static constexpr std::size_t min_buckets = 128;
+  // Whether the windows of the nine rows around any cell are disjoint in a table of `buckets`
+  // (a power of two) buckets: every difference (Δy P + Δz Q) mod B is 3 or more either way.
+  [[nodiscard]] static constexpr bool rows_lie_apart(std::uint64_t buckets) {
+    const auto mask = static_cast<std::uint32_t>(buckets - 1);
+    for (std::int32_t dz = -2; dz <= 2; ++dz)
+      for (std::int32_t dy = -2; dy <= 2; ++dy) {
+        if (dy == 0 && dz == 0) continue;
+        const std::uint32_t d = static_cast<std::uint32_t>(dy) * row_prime_y + static_cast<std::uint32_t>(dz) * row_prime_z;
+        if (((d + 2u) & mask) < 5u) return false;  // within 2 either way, mod B
+      }
+    return true;
+  }
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
@@ -113,11 +127,11 @@ class NeighbourGrid {
     const float c = __builtin_floorf(v * inv_cell_);
     return static_cast<std::int32_t>(c < -coord_limit ? -coord_limit : (c > coord_limit ? coord_limit : c));
   }
+  // Teschner et al. 2003's spatial-hash primes, summed instead of xor-ed: linear, so the nine rows
+  // around a cell are a fixed pattern of offsets (rows_lie_apart).
+  static constexpr std::uint32_t row_prime_y = 19349663u, row_prime_z = 83492791u;
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const {
-    // Teschner et al. 2003 spatial-hash primes on the row coordinates only.
-    const std::uint32_t a = static_cast<std::uint32_t>(cy) * 19349663u;
-    const std::uint32_t b = static_cast<std::uint32_t>(cz) * 83492791u;
-    return (a ^ b) & mask_;
+    return (static_cast<std::uint32_t>(cy) * row_prime_y + static_cast<std::uint32_t>(cz) * row_prime_z) & mask_;
   }
 
   void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
@@ -128,5 +142,14 @@ class NeighbourGrid {
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
   std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting
 };
+
+// Every table a grid can have (128 buckets up to 2^31, for SphSolver::max_particles): the nine rows
+// around a cell lie apart, so neighbour_ranges() never needs to merge ranges.
+constexpr bool rows_lie_apart_in_every_table() {
+  for (std::uint64_t buckets = NeighbourGrid::min_buckets; buckets <= (std::uint64_t{1} << 31); buckets *= 2)
+    if (!NeighbourGrid::rows_lie_apart(buckets)) return false;
+  return true;
+}
+static_assert(rows_lie_apart_in_every_table(), "the row primes must keep the nine rows around a cell apart");
 
 }  // namespace xf::fluid
