@@ -380,6 +380,47 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
   return out;
 }
 
+float FaceCollider::lowest_along(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
+                                 glm::vec3 down) const {
+  float lowest = -std::numeric_limits<float>::infinity();
+  auto leaf = [&](const Node& node) {
+    for (std::uint32_t j = node.first; j < node.first + node.count; ++j)
+      for (const std::uint32_t v : mesh.triangles[order_[j]]) lowest = std::max(lowest, glm::dot(positions[v], down));
+  };
+  if (nodes_.empty() || positions.size() != vertex_count_) return lowest;
+  if (boxes.unbounded || boxes.nodes.size() != nodes_.size()) {  // no boxes to prune with: every leaf
+    for (const Node& node : nodes_)
+      if (node.count > 0) leaf(node);
+    return lowest;
+  }
+  // How low a node's box reaches: its corner furthest along `down`. The boxes hold their triangles
+  // with at least a step (micrometres) to spare, far more than the rounding of these dot products.
+  auto reach = [&](std::uint32_t i) {
+    const Box b = node_box(boxes, i);
+    float r = 0.0f;
+    for (int a = 0; a < 3; ++a) r += std::max(b.lo[a] * down[a], b.hi[a] * down[a]);
+    return r;
+  };
+  std::pair<std::uint32_t, float> stack[64];  // node, its reach
+  int top = 0;
+  stack[top++] = {0u, reach(0)};
+  while (top > 0) {
+    const auto [i, r] = stack[--top];
+    if (r < lowest) continue;  // nothing in it lies lower than what was found
+    const Node& node = nodes_[i];
+    if (node.count > 0) {
+      leaf(node);
+      continue;
+    }
+    if (top + 2 > 64) continue;  // cannot happen for a balanced tree of < 2^60 leaves
+    std::pair<std::uint32_t, float> left{i + 1, reach(i + 1)}, right{node.first, reach(node.first)};
+    if (left.second > right.second) std::swap(left, right);
+    stack[top++] = left;  // the child reaching lower on top: searched first, so that more is pruned
+    stack[top++] = right;
+  }
+  return lowest;
+}
+
 Box FaceCollider::node_box(const PosedBoxes& boxes, std::size_t node) const {
   if (boxes.unbounded || node >= boxes.nodes.size()) {
     constexpr float inf = std::numeric_limits<float>::infinity();

@@ -80,6 +80,13 @@ class FaceCollider {
   [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                                 glm::vec3 from, glm::vec3 to, float guard) const;
 
+  // The lowest point of the posed face along the unit vector `down`: the largest dot(v, down) over
+  // the corners v of its triangles (`positions` and `boxes` as for collide()). A search of the
+  // boxes that reads only the vertices of leaves whose box reaches below the best corner found so
+  // far (a few leaves, instead of every vertex of the face); the same float as the full pass.
+  [[nodiscard]] float lowest_along(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
+                                   glm::vec3 down) const;
+
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
   // What a node's posed box holds, in metres (everything when the pose is unbounded); the
   // triangles of a leaf node (none for an internal one). For tests and for drawing the tree.

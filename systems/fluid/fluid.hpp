@@ -138,6 +138,10 @@ struct FluidFaceScratch {
 
   // Bytes of working memory held (the arrays' capacities, the posed boxes, the solver's own).
   [[nodiscard]] std::size_t bytes() const;
+  // The collider's node boxes for a face posed with `weights` (both stages use them: falling drops'
+  // paths, the lowest point of the face), posed again only when this working set's last pose was
+  // of another collider or other weights (faces wearing the same mesh in the same pose share it).
+  const surface::PosedBoxes& posed_boxes(const surface::FaceCollider& collider, const std::vector<float>& weights);
 };
 
 // One face's share of the SPH stage (a group of particles solved by one thread): what it found,
@@ -216,6 +220,10 @@ void group_particles_by_face(const std::vector<Particle>& particles, FluidScratc
 // results is a function of the state alone, as deterministic as the rest. A storage an owning
 // group keeps in order is left as it is (and grouped through scratch.members).
 void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch);
+
+// The collider of a face mesh, built the first time a face wears it and kept in the scratch (call
+// before the threads start: it may add one).
+const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh);
 
 // The stages (free functions, one per stage).
 void emit_system(World& world);

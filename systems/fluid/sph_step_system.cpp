@@ -56,6 +56,23 @@ std::size_t FluidFaceScratch::bytes() const {
          posed_weights.capacity() * sizeof(float) + solver.scratch_bytes();
 }
 
+const surface::PosedBoxes& FluidFaceScratch::posed_boxes(const surface::FaceCollider& collider,
+                                                         const std::vector<float>& weights) {
+  if (posed_collider != &collider || posed_weights != weights) {
+    collider.pose(weights, collider_boxes);
+    posed_collider = &collider;
+    posed_weights = weights;
+  }
+  return collider_boxes;
+}
+
+const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh) {
+  for (const auto& [m, c] : scratch.colliders)
+    if (m == mesh) return c.get();
+  scratch.colliders.emplace_back(mesh, std::make_shared<const surface::FaceCollider>(surface::FaceCollider::build(*mesh)));
+  return scratch.colliders.back().second.get();
+}
+
 float particle_mass(const FluidSettings& s) {
   return fluid::mass_for_lattice(s.rest_density, s.spacing, s.support_radius);
 }
@@ -196,24 +213,11 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     if (p.state != ParticleState::free_fall) continue;
     const glm::vec3 from = scratch.falling_from[falling++];
     if (!collide) continue;
-    // The collider's boxes for this face's pose, only when a drop is falling; kept for the next
-    // face this thread solves when that one wears the same mesh with the same weights.
-    if (scratch.posed_collider != group.collider || scratch.posed_weights != face->morph_weights) {
-      group.collider->pose(face->morph_weights, scratch.collider_boxes);
-      scratch.posed_collider = group.collider;
-      scratch.posed_weights = face->morph_weights;
-    }
-    const surface::Contact c = group.collider->collide(*mesh, face->positions, scratch.collider_boxes, from, p.position, guard);
+    // The collider's boxes for this face's pose, only when a drop is falling.
+    const surface::PosedBoxes& boxes = scratch.posed_boxes(*group.collider, face->morph_weights);
+    const surface::Contact c = group.collider->collide(*mesh, face->positions, boxes, from, p.position, guard);
     if (c.kind != surface::Contact::Kind::none) resolve_contact(p, c, p.velocity, tick_dt, release_offset, *face, *mesh, group);
   }
-}
-
-// The collider of a face mesh, built the first time a face wears it and kept in the scratch.
-const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh) {
-  for (const auto& [m, c] : scratch.colliders)
-    if (m == mesh) return c.get();
-  scratch.colliders.emplace_back(mesh, std::make_shared<const surface::FaceCollider>(surface::FaceCollider::build(*mesh)));
-  return scratch.colliders.back().second.get();
 }
 
 }  // namespace

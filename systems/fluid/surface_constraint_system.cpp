@@ -55,6 +55,7 @@ void count_left_region(Names& names, std::vector<std::uint64_t>& counts, std::st
 struct SurfaceFace {
   Face* face = nullptr;  // null: no usable face (its particles are removed as invalid)
   const FaceMesh* mesh = nullptr;
+  const surface::FaceCollider* collider = nullptr;  // its mesh's: finds the face's lowest point
   Wetness* wet = nullptr;
 };
 
@@ -64,15 +65,8 @@ struct Constants {
   float self_density;  // a particle's own SPH density: the unit of a drop's size
 };
 
-// Lowest point of the mesh along gravity, in face space (the height below which drops are gone).
-float lowest_height(const Face& face, glm::vec3 down) {
-  float lowest = -1e30f;
-  for (const glm::vec3& p : face.positions) lowest = std::max(lowest, glm::dot(p, down));
-  return lowest;
-}
-
-void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles members,
-                    std::vector<Particle>& particles, const std::vector<Entity>& entities, FluidSurfaceGroup& out) {
+void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles members, std::vector<Particle>& particles,
+                    const std::vector<Entity>& entities, FluidFaceScratch& scratch, FluidSurfaceGroup& out) {
   out.removals.clear();
   out.detached = out.ever_inside = 0;
   out.left_region_names.clear();
@@ -116,7 +110,10 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
         continue;
       }
       if (!have_floor) {
-        floor_height = lowest_height(*face, down) + settings.remove_below;
+        // The lowest point of the face's surface along gravity, found through the collider's
+        // boxes (the SPH stage posed them for this pose when a drop was falling).
+        const surface::PosedBoxes& boxes = scratch.posed_boxes(*sf.collider, face->morph_weights);
+        floor_height = sf.collider->lowest_along(*mesh, face->positions, boxes, down) + settings.remove_below;
         have_floor = true;
       }
       if (glm::dot(p.position, down) > floor_height) remove(Removal::below);
@@ -201,21 +198,25 @@ void surface_constraint_system(World& world) {
     const Entity f = scratch.groups[g].face;
     Face* fc = world.try_get<Face>(f);
     if (fc == nullptr || library == nullptr || fc->mesh >= library->meshes.size()) continue;
-    const FaceMesh* m = &library->get(fc->mesh);
-    if (fc->positions.size() != m->rest_positions.size()) continue;
+    const std::shared_ptr<const FaceMesh>& mesh = library->meshes[fc->mesh];
+    if (!mesh || fc->positions.size() != mesh->rest_positions.size()) continue;
     Wetness* wet = world.try_get<Wetness>(f);
     if (wet != nullptr && wet->value.size() != fc->positions.size()) wet->value.assign(fc->positions.size(), 0.0f);
-    faces[g] = {fc, m, wet};
+    faces[g] = {fc, mesh.get(), collider_for(scratch, mesh), wet};
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
-  auto solve = [&](std::size_t g) {
-    constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(), scratch.surface[g]);
-  };
   fluid::WorkerPool* pool = scratch.pool.get();
-  if (pool != nullptr && pool->threads() > 1 && groups > 1)
-    pool->for_items(groups, [&](std::size_t g, unsigned) { solve(g); });
+  const unsigned threads = pool != nullptr ? pool->threads() : 1u;
+  if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
+  // The SPH stage's working sets are free now; a face uses its thread's one for the posed boxes.
+  auto solve = [&](std::size_t g, unsigned thread) {
+    constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(), scratch.per_thread[thread],
+                   scratch.surface[g]);
+  };
+  if (threads > 1 && groups > 1)
+    pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread); });
   else
-    for (std::size_t g = 0; g < groups; ++g) solve(g);
+    for (std::size_t g = 0; g < groups; ++g) solve(g, 0);
 
   // What the faces decided, in face order.
   for (std::size_t g = 0; g < groups; ++g) {

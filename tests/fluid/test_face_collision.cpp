@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <systems/fluid/face_collider.hpp>
 #include <systems/fluid/surface.hpp>
@@ -131,6 +132,37 @@ TEST(FaceCollider, PosedBoxesHoldEveryTriangleOfTheirLeaf) {
     }
     EXPECT_GT(leaves, 1000u);
     EXPECT_GT(checked, 3 * mesh->triangles.size() / 2);
+  }
+}
+
+// The lowest point of a posed face along gravity, found through the boxes, is exactly the largest
+// dot(corner, down) over every triangle corner: upright and tilted heads (gravity in face space
+// then leans), the rest pose, a posed one and one with every weight near the float maximum (boxes
+// of ~10^37 m), and with no posed boxes at all (nothing to prune with: every leaf is read).
+TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  const auto collider = surface::FaceCollider::build(*mesh);
+  const std::vector<std::vector<float>> poses = {
+      std::vector<float>(mesh->morph_targets.size(), 0.0f),
+      xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}}),
+      std::vector<float>(mesh->morph_targets.size(), 3.0e38f)};
+  const glm::vec3 downs[] = {{0.0f, -1.0f, 0.0f}, glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f)),
+                             glm::normalize(glm::vec3(-0.6f, -0.4f, -0.7f)), {0.0f, 0.0f, 1.0f}};
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    std::vector<glm::vec3> pos;
+    apply_morph_targets(*mesh, poses[k], pos);
+    surface::PosedBoxes boxes;
+    collider.pose(poses[k], boxes);
+    for (const glm::vec3 down : downs) {
+      float expected = -std::numeric_limits<float>::infinity();
+      for (const auto& tri : mesh->triangles)
+        for (const std::uint32_t v : tri) expected = std::max(expected, glm::dot(pos[v], down));
+      SCOPED_TRACE("pose " + std::to_string(k) + " down " + std::to_string(down.x) + "," + std::to_string(down.y) + "," +
+                   std::to_string(down.z));
+      EXPECT_EQ(collider.lowest_along(*mesh, pos, boxes, down), expected);
+      EXPECT_EQ(collider.lowest_along(*mesh, pos, surface::PosedBoxes{}, down), expected);
+    }
   }
 }
 
