@@ -147,8 +147,14 @@ TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
       std::vector<float>(mesh->morph_targets.size(), 0.0f),
       xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.5f}, {"mouthSmile_R", -0.5f}}),
       std::vector<float>(mesh->morph_targets.size(), 3.0e38f)};
-  const glm::vec3 downs[] = {{0.0f, -1.0f, 0.0f}, glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f)),
-                             glm::normalize(glm::vec3(-0.6f, -0.4f, -0.7f)), {0.0f, 0.0f, 1.0f}};
+  // Straight down, and directions all round (a box's corner leads the search where the mesh's
+  // lowest corner lies in another leaf's box).
+  std::vector<glm::vec3> downs = {{0.0f, -1.0f, 0.0f}};
+  Pcg32 rng = Pcg32::seeded(17);
+  while (downs.size() < 48) {
+    const glm::vec3 d(rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f));
+    if (glm::length(d) > 0.1f) downs.push_back(glm::normalize(d));
+  }
   for (std::size_t k = 0; k < poses.size(); ++k) {
     std::vector<glm::vec3> pos;
     apply_morph_targets(*mesh, poses[k], pos);
