@@ -237,8 +237,8 @@ void surface_constraint_system(World& world) {
       count_left_region(stats.left_region_names, stats.left_region_counts, r.left_region_names[i], r.left_region_counts[i]);
   }
 
-  // Drying: each face's wetness relaxes towards 0 with its e-folding time (a pass over its
-  // vertices: per face on the threads too); faces without a Wetness get one (from the next tick on).
+  // Drying: each face's wetness relaxes towards 0 with its e-folding time, and is 0 below
+  // Wetness::dry_below (a pass over its vertices: per face on the threads too); faces without a Wetness get one (from the next tick on).
   std::vector<Wetness*> drying;
   world.view<Face>().each([&](Entity f, Face& fc) {
     Wetness* w = world.try_get<Wetness>(f);
@@ -254,7 +254,10 @@ void surface_constraint_system(World& world) {
   auto dry = [&](std::size_t i) {
     Wetness& w = *drying[i];
     const float keep = w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f;
-    for (float& v : w.value) v *= keep;
+    for (float& v : w.value) {
+      v *= keep;
+      if (v < Wetness::dry_below) v = 0.0f;
+    }
   };
   if (pool != nullptr && pool->threads() > 1 && drying.size() > 1)
     pool->for_items(drying.size(), [&](std::size_t i, unsigned) { dry(i); });

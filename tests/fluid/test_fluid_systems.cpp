@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include <components/wetness.hpp>
 #include <systems/fluid/surface.hpp>
 #include <xf/math/rng.hpp>
 
@@ -82,6 +83,49 @@ TEST(FluidFace, DropOnTheForeheadRunsDownhillAndStaysOnTheSkin) {
   EXPECT_LT(end, start - 3e-3) << "the drop should have run at least 3 mm down";
   EXPECT_LE(worst, 0.5e-3f);
   EXPECT_EQ(s.world.resource<FluidStats>().ever_inside, 0u);
+}
+
+// Wetness: a drop running down the forehead wets the skin it crosses (a value per vertex of the
+// face, none far from its path); once the drop is gone the skin dries with its e-folding time, and
+// it ends exactly dry (0) instead of lingering in ever smaller floats.
+TEST(FluidFace, ARunningDropWetsTheSkinItCrossesAndTheSkinDries) {
+  REQUIRE_HEAD();
+  FluidScene s;
+  const glm::vec3 centre = xf::test::region_centre(*s.mesh, region_names::forehead_middle);
+  const auto drop = s.place_drop(centre, 24);
+  std::vector<glm::vec3> path;  // where the drop's particles were, tick by tick
+  for (int t = 0; t < 60; ++t) {
+    s.tick();
+    for (Entity e : drop)
+      if (const Particle* p = s.world.try_get<Particle>(e)) path.push_back(p->position);
+  }
+  const Wetness* wet = s.world.try_get<Wetness>(s.face);
+  ASSERT_NE(wet, nullptr);
+  const auto& pos = s.face_component().positions;
+  ASSERT_EQ(wet->value.size(), pos.size());
+  std::size_t wet_vertices = 0;
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    if (wet->value[v] == 0.0f) continue;
+    ++wet_vertices;
+    EXPECT_LE(wet->value[v], 1.0f);
+    float nearest = 1e9f;  // to the path (a wet vertex is a corner of a triangle a particle ran on)
+    for (const glm::vec3& q : path) nearest = std::min(nearest, glm::length(pos[v] - q));
+    EXPECT_LT(nearest, 0.01f) << "vertex " << v << " wet far from the drop's path";
+  }
+  EXPECT_GT(wet_vertices, 10u);
+
+  for (Entity e : drop) s.world.destroy(e);
+  const std::vector<float> before = wet->value;
+  const Wetness& w = s.world.get<Wetness>(s.face);
+  s.tick(60);  // one second without drops
+  const float keep = std::exp(-1.0f / w.drying_time);
+  for (std::size_t v = 0; v < pos.size(); ++v)
+    if (before[v] * keep >= 10.0f * Wetness::dry_below) {  // (below that, the last tick may round it to 0)
+      EXPECT_NEAR(w.value[v], before[v] * keep, 1e-4f * before[v]) << "vertex " << v;
+    }
+  s.world.get<Wetness>(s.face).drying_time = 0.05f;
+  s.tick(60);  // a second at 20 e-foldings: 2e-9 of what was left
+  EXPECT_TRUE(std::all_of(w.value.begin(), w.value.end(), [](float v) { return v == 0.0f; }));
 }
 
 TEST(FluidFace, TearsFromTheLeftEyeRunDownTheLeftCheek) {
@@ -349,7 +393,7 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // the SPH hot loops gives the same bits.)
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0xae485e07d9def5c8ULL;
+  constexpr std::uint64_t golden = 0x099a366201d2228fULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);
