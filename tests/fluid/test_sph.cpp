@@ -370,6 +370,46 @@ TEST(Sph, SimdLevelsAreBitIdentical) {
   if (compared == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: only the baseline copy runs";
 }
 
+// Drops of one to six particles, far apart (a face's sweat): most lists are short, which the
+// AVX-512 copy sums four particles at a time (force_sums_quad) and the others one or two at a
+// time. Every copy gives every particle the same bits, with cohesion on and off.
+TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
+  ParticleArrays p;
+  xf::Pcg32 rng = xf::Pcg32::seeded(21);
+  const float h = test_params().support_radius;
+  std::size_t short_lists = 0;  // particles of drops of two to four: one to three neighbours
+  for (int d = 0; d < 400; ++d) {
+    const float cx = static_cast<float>(d % 20) * 5.0f * h, cy = static_cast<float>(d / 20) * 5.0f * h;
+    const int size = 1 + static_cast<int>(rng.next_u32() % 6);
+    short_lists += size >= 2 && size <= 4 ? static_cast<std::size_t>(size) : 0u;
+    for (int q = 0; q < size; ++q) {
+      p.push(cx + rng.uniform(-0.3f, 0.3f) * h, cy + rng.uniform(-0.3f, 0.3f) * h, rng.uniform(-0.3f, 0.3f) * h);
+      p.vx.back() = rng.uniform(-0.1f, 0.1f);
+      p.vy.back() = rng.uniform(-0.1f, 0.1f);
+      p.vz.back() = rng.uniform(-0.1f, 0.1f);
+    }
+  }
+  ASSERT_GT(short_lists, 200u);
+  for (const float cohesion : {0.0f, 2.0f}) {
+    SphParams params = test_params();
+    params.cohesion = cohesion;
+    params.rest_density = 50.0f;  // below a small drop's density: its pressure pushes too
+    ParticleArrays reference = p;
+    SphSolver baseline(params);
+    baseline.set_simd(SimdLevel::baseline);
+    baseline.compute(reference.particles(), reference.forces());
+    for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
+      ParticleArrays out = p;
+      SphSolver solver(params);
+      solver.set_simd(level);
+      solver.compute(out.particles(), out.forces());
+      SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : ""));
+      for (const auto field : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
+        ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
+    }
+  }
+}
+
 // Each copy names itself, and a level the CPU lacks falls back to a narrower copy, never a wider.
 TEST(Sph, SimdLevelNamesTheCopyThatRuns) {
   SphSolver solver;

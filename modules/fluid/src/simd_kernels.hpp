@@ -76,6 +76,14 @@ struct SimdKernels {
                     std::uint32_t* const* lists, ScanResult* out);
   void (*force_sums_pair)(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
                           std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]);
+  // Four particles whose lists are one group with at most four entries that are not the particle
+  // itself, all in the first four (a drop of a few particles on a face): particle q's four in lanes
+  // 4q to 4q + 3 of a 16-lane register, its other four (itself) skipped. Each gets the bits of its
+  // own force_sums call: every lane does what it does there, and the skipped lanes' terms are
+  // exactly +0, so their place in the lane sum, ((0+1)+(2+3)) + ((4+5)+(6+7)), adds +0 to a sum
+  // that is never −0 (each lane is +0 plus its terms). Null in the 8-lane copies.
+  void (*force_sums_quad)(const ForceInputs& in, const std::uint32_t* particles, const std::uint32_t* const* lists,
+                          ForceSums out[4]);
   // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.
   CellCoordsFn cell_coords;
 };

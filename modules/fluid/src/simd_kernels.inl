@@ -458,14 +458,58 @@ void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t
                           {sums[o + 6], sums[o + 7], cz}};
   }
 }
+
+// Four particles with short lists (see SimdKernels::force_sums_quad): particle q's first four
+// list entries in lanes 4q .. 4q + 3, loaded and transposed as load_transposed2 does two groups.
+void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, const std::uint32_t* const* lists,
+                     ForceSums out[4]) {
+  const std::uint32_t lo[lanes] = {lists[0][0], lists[0][1], lists[0][2], lists[0][3],
+                                   lists[1][0], lists[1][1], lists[1][2], lists[1][3]};
+  const std::uint32_t hi[lanes] = {lists[2][0], lists[2][1], lists[2][2], lists[2][3],
+                                   lists[3][0], lists[3][1], lists[3][2], lists[3][3]};
+  // A value of each particle in its own four lanes.
+  const auto quarters = [&](auto field) {
+    const float a = field(particles[0]), b = field(particles[1]), c = field(particles[2]), d = field(particles[3]);
+    return f16{a, a, a, a, b, b, b, b, c, c, c, c, d, d, d, d};
+  };
+  const ForceRecord* rec = in.records;
+  const ForceSelf<f16> self{quarters([&](std::uint32_t i) { return rec[i].x; }),
+                            quarters([&](std::uint32_t i) { return rec[i].y; }),
+                            quarters([&](std::uint32_t i) { return rec[i].z; }),
+                            quarters([&](std::uint32_t i) { return rec[i].vx; }),
+                            quarters([&](std::uint32_t i) { return rec[i].vy; }),
+                            quarters([&](std::uint32_t i) { return rec[i].vz; }),
+                            quarters([&](std::uint32_t i) { return in.pressure[i]; }),
+                            quarters([&](std::uint32_t i) { return in.rho[i]; })};
+  const f16 h = halves(in.h, in.h), tail = halves(in.coh_tail, in.coh_tail);
+  f16 acc[9];
+  for (f16& v : acc) v = f16{};
+  f16 f[8];
+  load_transposed2(in.records, lo, hi, f);
+  if (in.cohesion)
+    force_terms<f16, i16>(self, f, join(gather8(in.rho, lo), gather8(in.rho, hi)), h, tail, true, acc);
+  else
+    force_terms<f16, i16>(self, f, h, h, tail, false, acc);
+  // Adjacent lanes of two vectors summed: x's eight pairs, then y's.
+  const auto pairs = [](f16 x, f16 y) {
+    return __builtin_shufflevector(x, y, 0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30) +
+           __builtin_shufflevector(x, y, 1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+  };
+  // Two levels: each accumulator's four quarter sums (0+1)+(2+3), four accumulators per vector.
+  const f16 s0 = pairs(pairs(acc[0], acc[1]), pairs(acc[2], acc[3]));
+  const f16 s1 = pairs(pairs(acc[4], acc[5]), pairs(acc[6], acc[7]));
+  const f16 s2 = pairs(pairs(acc[8], acc[8]), pairs(acc[8], acc[8]));
+  for (int q = 0; q < 4; ++q)
+    out[q] = ForceSums{{s0[q], s0[4 + q], s0[8 + q]}, {s0[12 + q], s1[q], s1[4 + q]}, {s1[8 + q], s1[12 + q], s2[q]}};
+}
 #endif
 
 }  // namespace
 
 #if defined(XF_SIMD_WIDE)
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &cell_coords};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords};
 #else
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, &cell_coords};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

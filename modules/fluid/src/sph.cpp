@@ -317,36 +317,52 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     return (k + 1 < end ? nb_offset_[k + 1] : static_cast<std::uint32_t>(blk.used)) - nb_offset_[k];
   };
   const auto list = [&](std::size_t k) { return data + nb_offset_[k]; };
-  for (std::size_t k = begin; k < end;) {
-    // A particle alone in its sphere (most drops on a face) feels no SPH force: its sums would be
-    // exactly +0 (its own list entry contributes 0), so skipping them changes no bit.
+  // Each particle's sums go through whichever kernel fits (all give it the bits of its own
+  // force_sums call): a particle alone in its sphere (its sums would be exactly +0: its own list
+  // entry contributes 0) skips them; where the copy has them, a short list (one group whose last
+  // four entries are the particle itself: a drop of a few on a face) waits for three more, and any
+  // other list for one more (force_sums_quad, force_sums_pair).
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::array<std::uint32_t, 4> quad{};
+  std::size_t quads = 0;
+  std::uint32_t waiting = none;  // a particle waiting for a partner in force_sums_pair
+  const auto single_or_pair = [&](std::uint32_t k) {
+    if (simd_->force_sums_pair == nullptr) {
+      finish_forces(k, false, simd_->force_sums(in, k, list(k), padded(k)));
+    } else if (waiting == none) {
+      waiting = k;
+    } else {
+      detail::ForceSums s[2];
+      simd_->force_sums_pair(in, waiting, list(waiting), padded(waiting), k, list(k), padded(k), s);
+      finish_forces(waiting, false, s[0]);
+      finish_forces(k, false, s[1]);
+      waiting = none;
+    }
+  };
+  const auto is_short = [&](std::size_t k, std::uint32_t n) {
+    const std::uint32_t* l = list(k);
+    return n == detail::lanes && l[4] == k && l[5] == k && l[6] == k && l[7] == k;
+  };
+  for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t n_k = padded(k);
+    const auto i = static_cast<std::uint32_t>(k);
     if (n_k == 0) {
       finish_forces(k, true, detail::ForceSums{});
-      ++k;
-      continue;
-    }
-    const auto i = static_cast<std::uint32_t>(k);
-    if (simd_->force_sums_pair != nullptr) {
-      // Paired with the next particle that has neighbours (on a face, lone drops lie in between).
-      std::size_t j = k + 1;
-      std::uint32_t n_j = 0;
-      for (; j < end && (n_j = padded(j)) == 0; ++j) finish_forces(j, true, detail::ForceSums{});
-      if (j < end) {
-        detail::ForceSums s[2];
-        simd_->force_sums_pair(in, i, list(k), n_k, static_cast<std::uint32_t>(j), list(j), n_j, s);
-        finish_forces(k, false, s[0]);
-        finish_forces(j, false, s[1]);
-        k = j + 1;
-        continue;
+    } else if (simd_->force_sums_quad != nullptr && is_short(k, n_k)) {
+      quad[quads++] = i;
+      if (quads == quad.size()) {
+        const std::array<const std::uint32_t*, 4> lists{list(quad[0]), list(quad[1]), list(quad[2]), list(quad[3])};
+        detail::ForceSums s[4];
+        simd_->force_sums_quad(in, quad.data(), lists.data(), s);
+        for (std::size_t q = 0; q < quad.size(); ++q) finish_forces(quad[q], false, s[q]);
+        quads = 0;
       }
-      finish_forces(k, false, simd_->force_sums(in, i, list(k), n_k));
-      k = j;
-      continue;
+    } else {
+      single_or_pair(i);
     }
-    finish_forces(k, false, simd_->force_sums(in, i, list(k), n_k));
-    ++k;
   }
+  for (std::size_t q = 0; q < quads; ++q) single_or_pair(quad[q]);  // the last few short ones
+  if (waiting != none) finish_forces(waiting, false, simd_->force_sums(in, waiting, list(waiting), padded(waiting)));
 }
 
 std::size_t SphSolver::scratch_bytes() const {
