@@ -117,7 +117,8 @@ TEST(Grid, SortedOrderIsAPermutationGroupedByCell) {
 }
 
 // On a grid small enough (the fewest buckets) that far rows often share buckets, every cell's
-// ranges hold every particle of its 27 cells and are pairwise disjoint (no candidate twice).
+// ranges hold every particle of its 27 cells and are pairwise disjoint (no candidate twice), and
+// the count of their slots is what neighbour_ranges reports.
 TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
   ParticleArrays p = random_cloud(40, 0.3f, 5);  // 128 buckets for cells across 15 cells a side
   NeighbourGrid grid;
@@ -128,10 +129,13 @@ TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
   for (std::int32_t cz = -1; cz <= 16; ++cz)
     for (std::int32_t cy = -1; cy <= 16; ++cy)
       for (std::int32_t cx = -1; cx <= 16; ++cx) {
-        const std::size_t n = grid.neighbour_ranges(cx, cy, cz, ranges);
+        std::uint32_t candidates = 0;
+        const std::size_t n = grid.neighbour_ranges(cx, cy, cz, ranges, &candidates);
         std::vector<int> seen(grid.size(), 0);
+        std::uint32_t slots = 0;
         for (std::size_t r = 0; r < n; ++r)
-          for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) ++seen[k];
+          for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k, ++slots) ++seen[k];
+        ASSERT_EQ(candidates, slots);
         for (std::size_t k = 0; k < grid.size(); ++k) {
           ASSERT_LE(seen[k], 1) << "slot " << k << " twice for cell " << cx << "," << cy << "," << cz;
           const std::uint32_t i = grid.order()[k];

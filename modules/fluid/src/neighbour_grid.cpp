@@ -66,7 +66,7 @@ void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, 
 }
 
 void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
-                               std::size_t& n) const {
+                               std::size_t& n, std::uint32_t& slots) const {
   // Buckets [first, first + count) mod B: one range, or two where the window wraps around.
   const std::uint32_t buckets = mask_ + 1;
   // Written unconditionally, kept only if non-empty: on a face most rows are empty in a pattern no
@@ -75,6 +75,7 @@ void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::ar
     const std::uint32_t b = start_[b0], e = start_[b1];
     out[n] = IndexRange{b, e};
     n += static_cast<std::size_t>(b != e);
+    slots += e - b;
   };
   if (first + count <= buckets) {
     add(first, first + count);
@@ -85,16 +86,18 @@ void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::ar
 }
 
 std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                                            std::array<IndexRange, max_ranges>& out) const {
+                                            std::array<IndexRange, max_ranges>& out, std::uint32_t* candidates) const {
   std::size_t count = 0;
+  std::uint32_t slots = 0;
   // The nine rows' three-bucket windows, in row order; they lie apart (rows_lie_apart), so the
   // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
   const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
   for (std::int32_t dz = -1; dz <= 1; ++dz)
     for (std::int32_t dy = -1; dy <= 1; ++dy) {
       const std::uint32_t offset = static_cast<std::uint32_t>(dy) * row_prime_y + static_cast<std::uint32_t>(dz) * row_prime_z;
-      add_window((first + offset) & mask_, 3u, out, count);
+      add_window((first + offset) & mask_, 3u, out, count, slots);
     }
+  if (candidates != nullptr) *candidates = slots;
   return count;
 }
 

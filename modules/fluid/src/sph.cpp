@@ -3,6 +3,7 @@
 #include "simd_kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -209,8 +210,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   std::uint64_t pairs = 0, examined = 0;
 
   std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
-  std::size_t range_count = 0, candidates = 0;
-  std::int32_t cached_x = std::numeric_limits<std::int32_t>::min(), cached_y = 0, cached_z = 0;
+  std::size_t range_count = 0;
+  std::uint32_t candidates = 0;
   // List capacity for `particles` particles of the current cell: each needs room for every
   // candidate plus one group of overshoot, then the padding.
   auto reserve = [&](std::size_t particles) {
@@ -230,20 +231,34 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 
   // The block's cells, worked out once per particle (the loop below compares neighbours' cells).
   std::array<std::int32_t, block_size> cx, cy, cz;
-  grid_.cells_of(x_.data() + begin, y_.data() + begin, z_.data() + begin, end - begin, simd_->cell_coords, cx.data(),
+  const std::size_t count = end - begin;
+  grid_.cells_of(x_.data() + begin, y_.data() + begin, z_.data() + begin, count, simd_->cell_coords, cx.data(),
                  cy.data(), cz.data());
+  // Bit c of `same` (word c / 64): block particle c lies in the cell of particle c − 1. Particles of
+  // one cell are consecutive in sorted order and share the 27-cell ranges; on a face most cells
+  // hold one or two, and comparing cells particle by particle in the loop below was a branch the
+  // predictor kept missing. Two spare words of zeros: a run is read 8 bits at a time anywhere.
+  std::array<std::uint64_t, block_size / 64 + 2> same{};
+  for (std::size_t w = 0; w * 64 < count; ++w) {
+    std::uint64_t bits = 0;
+    for (std::size_t b = w == 0 ? 1 : 0; b < 64 && w * 64 + b < count; ++b) {
+      const std::size_t q = w * 64 + b;
+      bits |= static_cast<std::uint64_t>(cx[q] == cx[q - 1] && cy[q] == cy[q - 1] && cz[q] == cz[q - 1]) << b;
+    }
+    same[w] = bits;
+  }
+  // How many of the particles right after c share its cell (at most cell_batch − 1).
+  const auto following = [&](std::size_t c) {
+    const std::size_t q = c + 1, w = q / 64, shift = q % 64;
+    std::uint64_t bits = same[w] >> shift;
+    if (shift != 0) bits |= same[w + 1] << (64 - shift);
+    return static_cast<std::size_t>(std::countr_one(bits & ((std::uint64_t{1} << (detail::cell_batch - 1)) - 1)));
+  };
 
   for (std::size_t k = begin; k < end;) {
-    // Particles of one cell are consecutive in sorted order and share the 27-cell ranges.
     const std::size_t c = k - begin;
-    if (cx[c] != cached_x || cy[c] != cached_y || cz[c] != cached_z) {
-      range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges);
-      cached_x = cx[c];
-      cached_y = cy[c];
-      cached_z = cz[c];
-      candidates = 0;
-      for (std::size_t r = 0; r < range_count; ++r) candidates += ranges[r].end - ranges[r].begin;
-    }
+    if (((same[c / 64] >> (c % 64)) & 1u) == 0)  // a new cell: its ranges
+      range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges, &candidates);
     // Each list holds the neighbours (r < h, the particle itself included) in candidate order; the
     // scan also sums the density terms of the same test.
     if (candidates == 1) {
@@ -256,12 +271,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       ++k;
       continue;
     }
-    std::size_t batch = 1;
-    const auto same_cell = [&](std::size_t q) {
-      return cx[q - begin] == cx[c] && cy[q - begin] == cy[c] && cz[q - begin] == cz[c];
-    };
-    if (simd_->scan_cell != nullptr)
-      while (batch < detail::cell_batch && k + batch < end && same_cell(k + batch)) ++batch;
+    const std::size_t batch = simd_->scan_cell != nullptr ? 1 + following(c) : 1;
     if (batch > 1) {
       // The cell's particles together (the AVX-512 copy runs them side by side). Particle q's list
       // is written at its own room and then moved down to follow the previous one's padded end.

@@ -96,9 +96,9 @@ class NeighbourGrid {
                 std::int32_t* cy, std::int32_t* cz) const;
 
   // The candidate ranges of the 27 cells around cell (cx, cy, cz), pairwise disjoint, in row
-  // order; returns how many.
-  std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                               std::array<IndexRange, max_ranges>& out) const;
+  // order; returns how many. With `candidates`, the number of slots they hold is stored there.
+  std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz, std::array<IndexRange, max_ranges>& out,
+                               std::uint32_t* candidates = nullptr) const;
 
   // Fewest buckets a grid has: the smallest table for which the nine rows around every cell lie
   // apart (see the top of this file).
@@ -134,8 +134,8 @@ class NeighbourGrid {
     return (static_cast<std::uint32_t>(cy) * row_prime_y + static_cast<std::uint32_t>(cz) * row_prime_z) & mask_;
   }
 
-  void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
-                  std::size_t& n) const;
+  void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out, std::size_t& n,
+                  std::uint32_t& slots) const;
 
   std::uint32_t mask_ = 0;
   float inv_cell_ = 1.0f;
