@@ -387,7 +387,12 @@ float FaceCollider::lowest_along(const FaceMesh& mesh, const std::vector<glm::ve
     for (std::uint32_t j = node.first; j < node.first + node.count; ++j)
       for (const std::uint32_t v : mesh.triangles[order_[j]]) lowest = std::max(lowest, glm::dot(positions[v], down));
   };
-  if (nodes_.empty() || positions.size() != vertex_count_) return lowest;
+  // Without a tree for these positions (no triangles, another mesh's vertices): every vertex.
+  auto every_vertex = [&] {
+    for (const glm::vec3& p : positions) lowest = std::max(lowest, glm::dot(p, down));
+    return lowest;
+  };
+  if (nodes_.empty() || positions.size() != vertex_count_) return every_vertex();
   if (boxes.unbounded || boxes.nodes.size() != nodes_.size()) {  // no boxes to prune with: every leaf
     for (const Node& node : nodes_)
       if (node.count > 0) leaf(node);
@@ -412,7 +417,12 @@ float FaceCollider::lowest_along(const FaceMesh& mesh, const std::vector<glm::ve
       leaf(node);
       continue;
     }
-    if (top + 2 > 64) continue;  // cannot happen for a balanced tree of < 2^60 leaves
+    // Cannot happen for a balanced tree of < 2^60 leaves; skipping a subtree would give a wrong
+    // answer here (not only a slower one), so the whole face is read instead.
+    if (top + 2 > 64) {
+      lowest = -std::numeric_limits<float>::infinity();
+      return every_vertex();
+    }
     std::pair<std::uint32_t, float> left{i + 1, reach(i + 1)}, right{node.first, reach(node.first)};
     if (left.second > right.second) std::swap(left, right);
     stack[top++] = left;  // the child reaching lower on top: searched first, so that more is pruned

@@ -81,11 +81,14 @@ class FaceCollider {
                                 glm::vec3 from, glm::vec3 to, float guard) const;
 
   // The lowest point of the posed face along the unit vector `down`: the largest dot(v, down) over
-  // the corners v of its triangles (`positions` and `boxes` as for collide()). A search of the
-  // boxes that reads only the vertices of leaves whose box reaches below the best corner found so
-  // far (a few leaves, instead of every vertex of the face); the same float as the full pass.
-  [[nodiscard]] float lowest_along(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
-                                   glm::vec3 down) const;
+  // the corners v of its triangles (`positions` and `boxes` as for collide(), so the same contract:
+  // positions are the morph of the weights the boxes were posed with). A search of the boxes that
+  // reads only the vertices of leaves whose box reaches below the best corner found so far (a few
+  // leaves, instead of every vertex of the face); the same float as the full pass over the
+  // corners. Without a tree for `positions` (a mesh without triangles, another mesh's vertices)
+  // it is the full pass over every vertex.
+  [[nodiscard]] float lowest_along(const FaceMesh& mesh, const std::vector<glm::vec3>& positions,
+                                   const PosedBoxes& boxes, glm::vec3 down) const;
 
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
   // What a node's posed box holds, in metres (everything when the pose is unbounded); the

@@ -69,7 +69,8 @@ const surface::PosedBoxes& FluidFaceScratch::posed_boxes(const surface::FaceColl
 const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh) {
   for (const auto& [m, c] : scratch.colliders)
     if (m == mesh) return c.get();
-  scratch.colliders.emplace_back(mesh, std::make_shared<const surface::FaceCollider>(surface::FaceCollider::build(*mesh)));
+  scratch.colliders.emplace_back(mesh,
+                                 std::make_shared<const surface::FaceCollider>(surface::FaceCollider::build(*mesh)));
   return scratch.colliders.back().second.get();
 }
 

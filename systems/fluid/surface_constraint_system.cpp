@@ -82,7 +82,7 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
     if (gl > 0.0f) down = g / gl;
   }
   float floor_height = 0.0f;
-  bool have_floor = false;  // a pass over the face's vertices: only when a drop is falling
+  bool have_floor = false;  // found only when a drop is falling (a search of the collider's boxes)
   const std::vector<glm::vec3>* before = nullptr;
   if (face != nullptr)
     before = face->previous_positions.size() == face->positions.size() ? &face->previous_positions : &face->positions;
@@ -111,7 +111,10 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
       }
       if (!have_floor) {
         // The lowest point of the face's surface along gravity, found through the collider's
-        // boxes (the SPH stage posed them for this pose when a drop was falling).
+        // boxes. Like the drops' collision, this relies on Face::positions being the morph of
+        // Face::morph_weights (face_collider.hpp). The boxes are usually posed already: the SPH
+        // stage posed them in this thread's working set when this face (or the last one it
+        // solved, in the same pose) had a drop falling; otherwise they are posed here.
         const surface::PosedBoxes& boxes = scratch.posed_boxes(*sf.collider, face->morph_weights);
         floor_height = sf.collider->lowest_along(*mesh, face->positions, boxes, down) + settings.remove_below;
         have_floor = true;
@@ -210,8 +213,8 @@ void surface_constraint_system(World& world) {
   if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
   // The SPH stage's working sets are free now; a face uses its thread's one for the posed boxes.
   auto solve = [&](std::size_t g, unsigned thread) {
-    constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(), scratch.per_thread[thread],
-                   scratch.surface[g]);
+    constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(),
+                   scratch.per_thread[thread], scratch.surface[g]);
   };
   if (threads > 1 && groups > 1)
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread); });
@@ -238,7 +241,8 @@ void surface_constraint_system(World& world) {
   }
 
   // Drying: each face's wetness relaxes towards 0 with its e-folding time, and is 0 below
-  // Wetness::dry_below (a pass over its vertices: per face on the threads too); faces without a Wetness get one (from the next tick on).
+  // Wetness::dry_below (a pass over its vertices: per face on the threads too); faces without a
+  // Wetness get one (from the next tick on).
   std::vector<Wetness*> drying;
   world.view<Face>().each([&](Entity f, Face& fc) {
     Wetness* w = world.try_get<Wetness>(f);
@@ -259,7 +263,7 @@ void surface_constraint_system(World& world) {
       if (v < Wetness::dry_below) v = 0.0f;
     }
   };
-  if (pool != nullptr && pool->threads() > 1 && drying.size() > 1)
+  if (threads > 1 && drying.size() > 1)
     pool->for_items(drying.size(), [&](std::size_t i, unsigned) { dry(i); });
   else
     for (std::size_t i = 0; i < drying.size(); ++i) dry(i);

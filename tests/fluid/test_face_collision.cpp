@@ -164,8 +164,8 @@ TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
       float expected = -std::numeric_limits<float>::infinity();
       for (const auto& tri : mesh->triangles)
         for (const std::uint32_t v : tri) expected = std::max(expected, glm::dot(pos[v], down));
-      SCOPED_TRACE("pose " + std::to_string(k) + " down " + std::to_string(down.x) + "," + std::to_string(down.y) + "," +
-                   std::to_string(down.z));
+      SCOPED_TRACE("pose " + std::to_string(k) + " down " + std::to_string(down.x) + "," + std::to_string(down.y) +
+                   "," + std::to_string(down.z));
       EXPECT_EQ(collider.lowest_along(*mesh, pos, boxes, down), expected);
       EXPECT_EQ(collider.lowest_along(*mesh, pos, surface::PosedBoxes{}, down), expected);
     }

@@ -58,7 +58,8 @@ std::vector<double> brute_density(const ParticleArrays& p, const SphParams& para
 class GridTest : public ::testing::TestWithParam<float> {};
 
 TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
-  // Extent 0.1 m: dense; 5 m: sparse, so many rows share hash buckets and ranges must be merged.
+  // Extent 0.1 m: dense; 5 m: sparse, so many far rows share hash buckets (their candidates
+  // fail the distance test).
   ParticleArrays p = random_cloud(1500, GetParam(), 7);
   const SphParams params = test_params();
   SphSolver solver(params);
@@ -150,12 +151,16 @@ TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
   EXPECT_GT(far_candidates, 0u);  // far rows did share buckets: the test saw the hash collide
 }
 
-// The row hash keeps the nine rows around a cell apart in every table size a grid may have, and
-// not in one smaller than the minimum (where the check would have to be made per cell).
-TEST(Grid, NineRowsLieApartInEveryTableSize) {
-  for (std::uint64_t b = NeighbourGrid::min_buckets; b <= (std::uint64_t{1} << 31); b *= 2)
-    EXPECT_TRUE(NeighbourGrid::rows_lie_apart(b)) << b << " buckets";
+// The grid's smallest table is the smallest in which the row hash keeps the nine rows around a
+// cell apart (every larger one up to 2^31 is checked by a static_assert in neighbour_grid.hpp):
+// one half its size would need the overlap test per cell.
+TEST(Grid, TheSmallestTableIsTheSmallestWhoseNineRowsLieApart) {
+  EXPECT_TRUE(NeighbourGrid::rows_lie_apart(NeighbourGrid::min_buckets));
   EXPECT_FALSE(NeighbourGrid::rows_lie_apart(NeighbourGrid::min_buckets / 2));
+  NeighbourGrid grid;
+  const float one[] = {0.0f};
+  grid.build(one, one, one, 1, 0.02f);
+  EXPECT_EQ(grid.bucket_count(), NeighbourGrid::min_buckets);
 }
 
 // The SIMD copies work out cells 8 or 16 at a time (floor, clamp): at cell edges, below zero and
@@ -394,6 +399,7 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
     }
   }
   ASSERT_GT(short_lists, 200u);
+  bool compared_avx512 = false;
   for (const float cohesion : {0.0f, 2.0f}) {
     SphParams params = test_params();
     params.cohesion = cohesion;
@@ -408,10 +414,12 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
       solver.set_simd(level);
       solver.compute(out.particles(), out.forces());
       SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : ""));
+      compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
       for (const auto field : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
         ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
     }
   }
+  if (!compared_avx512) GTEST_SKIP() << "this CPU has no AVX-512: the four-particle sums did not run";
 }
 
 // Each copy names itself, and a level the CPU lacks falls back to a narrower copy, never a wider.

@@ -93,10 +93,7 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
   // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
   const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
   for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy) {
-      const std::uint32_t offset = static_cast<std::uint32_t>(dy) * row_prime_y + static_cast<std::uint32_t>(dz) * row_prime_z;
-      add_window((first + offset) & mask_, 3u, out, count, slots);
-    }
+    for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, dz)) & mask_, 3u, out, count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }

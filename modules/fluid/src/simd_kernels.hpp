@@ -3,8 +3,10 @@
 // x86-64 baseline (SSE2), with AVX2 and with AVX-512, the fastest one the CPU has picked at run
 // time. All are written on 8-lane GCC vector types with the same per-lane operations in the
 // same order, no FMA (-ffp-contract=off) and correctly rounded sqrt and division, and their lanes
-// are summed in one fixed order, so all give the same bits (Sph.SimdLevelsAreBitIdentical checks
-// it): a saved game replays identically on a machine with or without AVX2 or AVX-512.
+// are summed in one fixed order (the four-particle force sums leave out lanes that add exactly
+// +0), so all give the same bits (Sph.SimdLevelsAreBitIdentical and
+// Sph.SimdLevelsAreBitIdenticalForSmallDrops check it): a saved game replays identically on a
+// machine with or without AVX2 or AVX-512.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -81,7 +83,9 @@ struct SimdKernels {
   // 4q to 4q + 3 of a 16-lane register, its other four (itself) skipped. Each gets the bits of its
   // own force_sums call: every lane does what it does there, and the skipped lanes' terms are
   // exactly +0, so their place in the lane sum, ((0+1)+(2+3)) + ((4+5)+(6+7)), adds +0 to a sum
-  // that is never −0 (each lane is +0 plus its terms). Null in the 8-lane copies.
+  // that is never −0 (each lane is +0 plus its terms); for finite inputs, as the solver keeps
+  // them (a non-finite particle would make its own lanes NaN in the 8-lane code). Null in the
+  // 8-lane copies.
   void (*force_sums_quad)(const ForceInputs& in, const std::uint32_t* particles, const std::uint32_t* const* lists,
                           ForceSums out[4]);
   // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.

@@ -229,7 +229,7 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   };
   const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
 
-  // The block's cells, worked out once per particle (the loop below compares neighbours' cells).
+  // The block's cells, worked out once per particle.
   std::array<std::int32_t, block_size> cx, cy, cz;
   const std::size_t count = end - begin;
   grid_.cells_of(x_.data() + begin, y_.data() + begin, z_.data() + begin, count, simd_->cell_coords, cx.data(),
@@ -237,7 +237,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   // Bit c of `same` (word c / 64): block particle c lies in the cell of particle c − 1. Particles of
   // one cell are consecutive in sorted order and share the 27-cell ranges; on a face most cells
   // hold one or two, and comparing cells particle by particle in the loop below was a branch the
-  // predictor kept missing. Two spare words of zeros: a run is read 8 bits at a time anywhere.
+  // predictor kept missing. A spare word of zeros past the block: a run's cell_batch − 1 bits are
+  // read across a word boundary anywhere.
+  static_assert(detail::cell_batch >= 1 && detail::cell_batch <= 64);
   std::array<std::uint64_t, block_size / 64 + 2> same{};
   for (std::size_t w = 0; w * 64 < count; ++w) {
     std::uint64_t bits = 0;

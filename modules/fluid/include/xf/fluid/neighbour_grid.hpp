@@ -9,18 +9,20 @@
 // 27-cell neighbourhood is at most 9 ranges (a few more where a row wraps around the table). Rows of
 // far-apart (cy, cz) may share buckets (it is a hash): their candidates fail the distance test.
 // The nine rows around one cell never do: the row hash is linear, so two of them differ by
-// (Δy P + Δz Q) mod B with |Δy|, |Δz| <= 2 whatever the cell, and for P, Q (Teschner et al.
-// 2003's primes) and every table size that is at least 3 buckets either way (checked at compile
-// time below): their windows are disjoint, and no candidate is ever visited twice with no test for
-// it per cell. (The xor-ed hash this replaced needed a 36-pair test per row of cells, a tenth of a
-// face's solve, and collided more: S1 examined 213 candidates per particle with it, 175 now.) Unlike a dense bounding-box grid, memory is O(n) however far the particles spread
-// (drops falling off a face).
+// (Δy P + Δz Q) mod B with |Δy|, |Δz| <= 2 whatever the cell, and with P, Q Teschner et al.
+// 2003's primes every such difference is at least 3 buckets either way in every table of 128
+// buckets or more (checked at compile time below). So their windows are disjoint, and no
+// candidate is ever visited twice, with no test for it per cell. (The xor-ed hash this replaced
+// needed a 36-pair test per row of cells, a tenth of a face's solve, and collided more: S1
+// examined 213 candidates per particle with it, 175 now.) Unlike a dense bounding-box grid, memory
+// is O(n) however far the particles spread (drops falling off a face).
 //
 // Measured and rejected (S1 dam break): trimming each particle's rows to the part of its sphere
 // they can reach (with half-width cells in x: 25 % fewer candidates) cost more per particle in
 // range arithmetic than the vectorised distance test saved; half-width cells in x alone, with the
-// windows still per cell, examined more candidates, not fewer (222 against 213 per particle, with the xor-ed hash). As
-// it is, the ranges are worked out once per cell and shared by its ~7 particles.
+// windows still per cell, examined more candidates, not fewer (222 against 213 per particle, with
+// the xor-ed hash). As it is, the ranges are worked out once per cell and shared by its ~7
+// particles.
 //
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
 // every range are functions of the positions alone.
@@ -97,8 +99,8 @@ class NeighbourGrid {
 
   // The candidate ranges of the 27 cells around cell (cx, cy, cz), pairwise disjoint, in row
   // order; returns how many. With `candidates`, the number of slots they hold is stored there.
-  std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz, std::array<IndexRange, max_ranges>& out,
-                               std::uint32_t* candidates = nullptr) const;
+  std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                               std::array<IndexRange, max_ranges>& out, std::uint32_t* candidates = nullptr) const;
 
   // Fewest buckets a grid has: the smallest table for which the nine rows around every cell lie
   // apart (see the top of this file).
@@ -108,11 +110,9 @@ class NeighbourGrid {
   [[nodiscard]] static constexpr bool rows_lie_apart(std::uint64_t buckets) {
     const auto mask = static_cast<std::uint32_t>(buckets - 1);
     for (std::int32_t dz = -2; dz <= 2; ++dz)
-      for (std::int32_t dy = -2; dy <= 2; ++dy) {
-        if (dy == 0 && dz == 0) continue;
-        const std::uint32_t d = static_cast<std::uint32_t>(dy) * row_prime_y + static_cast<std::uint32_t>(dz) * row_prime_z;
-        if (((d + 2u) & mask) < 5u) return false;  // within 2 either way, mod B
-      }
+      for (std::int32_t dy = -2; dy <= 2; ++dy)
+        if ((dy != 0 || dz != 0) && ((row_offset(dy, dz) + 2u) & mask) < 5u)
+          return false;  // within 2 either way, mod B
     return true;
   }
 
@@ -130,9 +130,11 @@ class NeighbourGrid {
   // Teschner et al. 2003's spatial-hash primes, summed instead of xor-ed: linear, so the nine rows
   // around a cell are a fixed pattern of offsets (rows_lie_apart).
   static constexpr std::uint32_t row_prime_y = 19349663u, row_prime_z = 83492791u;
-  [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const {
-    return (static_cast<std::uint32_t>(cy) * row_prime_y + static_cast<std::uint32_t>(cz) * row_prime_z) & mask_;
+  // P y + Q z in the 32-bit arithmetic of the hash (wrapping, as unsigned does).
+  [[nodiscard]] static constexpr std::uint32_t row_offset(std::int32_t y, std::int32_t z) {
+    return static_cast<std::uint32_t>(y) * row_prime_y + static_cast<std::uint32_t>(z) * row_prime_z;
   }
+  [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return row_offset(cy, cz) & mask_; }
 
   void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out, std::size_t& n,
                   std::uint32_t& slots) const;
