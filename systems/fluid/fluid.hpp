@@ -199,6 +199,13 @@ struct FluidScratch {
   std::vector<FluidFaceGroup> faces;         // the SPH stage's view of each group
   std::vector<FluidSurfaceGroup> surface;    // the surface constraint's results per group
   std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
+
+  // The pool's thread count (1 without a pool), with a working set in per_thread for each.
+  unsigned prepare_threads() {
+    const unsigned threads = pool != nullptr ? pool->threads() : 1u;
+    if (per_thread.size() < threads) per_thread.resize(threads);
+    return threads;
+  }
 };
 
 // The entry of face f in a (face, value) list kept by ascending face, inserted with 0 when new (a

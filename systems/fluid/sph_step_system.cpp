@@ -237,8 +237,7 @@ void sph_step_system(World& world) {
   const std::size_t groups = scratch.group_count;
 
   fluid::WorkerPool* pool = scratch.pool.get();
-  const unsigned threads = pool != nullptr ? pool->threads() : 1u;
-  if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
+  scratch.prepare_threads();
   const float tick_dt = clock(world).dt();
   // The world is only read here, before any thread starts.
   scratch.faces.assign(groups, FluidFaceGroup{});
@@ -258,7 +257,7 @@ void sph_step_system(World& world) {
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face
   // instead of one per pass per substep); a single face is split into blocks inside the solver.
-  if (threads > 1 && groups > 1) {
+  if (!fluid::runs_serially(pool, groups, 1)) {
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
   } else {
     for (std::size_t g = 0; g < groups; ++g) solve(g, 0, pool);

@@ -209,17 +209,12 @@ void surface_constraint_system(World& world) {
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
   fluid::WorkerPool* pool = scratch.pool.get();
-  const unsigned threads = pool != nullptr ? pool->threads() : 1u;
-  if (scratch.per_thread.size() < threads) scratch.per_thread.resize(threads);
+  scratch.prepare_threads();
   // The SPH stage's working sets are free now; a face uses its thread's one for the posed boxes.
-  auto solve = [&](std::size_t g, unsigned thread) {
+  fluid::for_items(pool, groups, [&](std::size_t g, unsigned thread) {
     constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(),
                    scratch.per_thread[thread], scratch.surface[g]);
-  };
-  if (threads > 1 && groups > 1)
-    pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread); });
-  else
-    for (std::size_t g = 0; g < groups; ++g) solve(g, 0);
+  });
 
   // What the faces decided, in face order.
   for (std::size_t g = 0; g < groups; ++g) {
@@ -255,18 +250,14 @@ void surface_constraint_system(World& world) {
     if (w->value.size() != fc.positions.size()) w->value.assign(fc.positions.size(), 0.0f);
     drying.push_back(w);
   });
-  auto dry = [&](std::size_t i) {
+  fluid::for_items(pool, drying.size(), [&](std::size_t i, unsigned) {
     Wetness& w = *drying[i];
     const float keep = w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f;
     for (float& v : w.value) {
       v *= keep;
       if (v < Wetness::dry_below) v = 0.0f;
     }
-  };
-  if (threads > 1 && drying.size() > 1)
-    pool->for_items(drying.size(), [&](std::size_t i, unsigned) { dry(i); });
-  else
-    for (std::size_t i = 0; i < drying.size(); ++i) dry(i);
+  });
 
   record_stage_ms(world, started, &FluidTimings::surface_ms, &FluidTimings::total_surface_ms);
   if (auto* t = world.try_resource<FluidTimings>()) ++t->ticks;

@@ -75,4 +75,14 @@ inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
   for (std::size_t b = 0; b < count; b += block) fn(b, b + block < count ? b + block : count);
 }
 
+// WorkerPool::for_items, or every item in order on the caller (thread 0) when runs_serially()
+// says one item at a time is all there is to share.
+inline void for_items(WorkerPool* pool, std::size_t count, const std::function<void(std::size_t, unsigned)>& fn) {
+  if (!runs_serially(pool, count, 1)) {
+    pool->for_items(count, fn);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) fn(i, 0);
+}
+
 }  // namespace xf::fluid
