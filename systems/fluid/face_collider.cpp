@@ -1,7 +1,9 @@
 #include "systems/fluid/face_collider.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -80,6 +82,8 @@ FaceCollider FaceCollider::build(const FaceMesh& mesh) {
   b.build(0, c.triangle_count_);
   c.nodes_.resize(first.size());
   for (std::size_t i = 0; i < first.size(); ++i) c.nodes_[i] = {first[i], count[i]};
+  c.leaf_corners_.resize(c.triangle_count_);
+  for (std::uint32_t j = 0; j < c.triangle_count_; ++j) c.leaf_corners_[j] = mesh.triangles[c.order_[j]];
 
   // Rest boxes: leaves from their vertices, then parents from children (children come later).
   c.rest_boxes_.resize(c.nodes_.size());
@@ -257,7 +261,10 @@ void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) co
 Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                               glm::vec3 from, glm::vec3 to, float guard) const {
   Contact out;
-  if (nodes_.empty() || boxes.nodes.size() != nodes_.size() || positions.size() != vertex_count_) return out;
+  // The tree holds the corners of the mesh it was built for; another mesh gets no contact.
+  if (nodes_.empty() || boxes.nodes.size() != nodes_.size() || positions.size() != vertex_count_ ||
+      mesh.triangles.size() != triangle_count_)
+    return out;
   const Box query{glm::min(from, to) - glm::vec3(guard), glm::max(from, to) + glm::vec3(guard)};
   // The query in the frame's steps, rounded outwards like the boxes.
   PosedBoxes::Node in_steps;
@@ -311,7 +318,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     const glm::vec3 shift_lo = posed.lo - rest_boxes_[i].lo, shift_hi = posed.hi - rest_boxes_[i].hi;
     // Which of the leaf's triangles may meet the query, all of them at once (no branch per
     // triangle: a loop the compiler runs several lanes wide); then the exact tests on those.
-    std::array<std::uint8_t, leaf_size> may_meet;
+    std::array<std::uint8_t, leaf_size> may_meet{};
     {
       const std::uint32_t f = node.first;
       const std::array<const float*, 6> r = {
@@ -323,10 +330,18 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
             static_cast<unsigned>(r[1][q] + shift_lo.y <= query.hi.y) & static_cast<unsigned>(query.lo.y <= r[4][q] + shift_hi.y) &
             static_cast<unsigned>(r[2][q] + shift_lo.z <= query.hi.z) & static_cast<unsigned>(query.lo.z <= r[5][q] + shift_hi.z));
     }
-    for (std::uint32_t j = node.first; j < node.first + node.count; ++j) {
-      if (!boxes.unbounded && may_meet[j - node.first] == 0) continue;
-      const std::uint32_t t = order_[j];
-      const auto& k = mesh.triangles[t];
+    static_assert(leaf_size % 8 == 0 && leaf_size <= 64, "a leaf's flags fit one 64-bit mask, eight at a time");
+    // The flags as one bit each, so that only the (few) triangles that may meet are visited.
+    std::uint64_t candidates = 0;
+    for (std::size_t q = 0; q < leaf_size; q += 8) {
+      std::uint64_t eight;  // eight 0/1 bytes; the multiply gathers their low bits into the top byte
+      std::memcpy(&eight, may_meet.data() + q, sizeof eight);
+      candidates |= ((eight * 0x0102040810204080ull) >> 56) << q;
+    }
+    if (boxes.unbounded) candidates = node.count == 64 ? ~0ull : (1ull << node.count) - 1;
+    for (; candidates != 0; candidates &= candidates - 1) {
+      const std::uint32_t j = node.first + static_cast<std::uint32_t>(std::countr_zero(candidates));
+      const auto& k = leaf_corners_[j];
       const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
       const Box tb{glm::min(glm::min(a, b), c), glm::max(glm::max(a, b), c)};
       if (!overlaps(tb, query)) continue;
@@ -347,7 +362,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
               exited = true;
             } else if (t_hit < best_t) {
               best_t = t_hit;
-              hit_triangle = t;
+              hit_triangle = order_[j];
               hit_bc = {u, v};
             }
           }
@@ -355,8 +370,8 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
       }
       const glm::vec3 normal = glm::cross(e1, e2);
       const Box near_box{tb.lo - glm::vec3(guard), tb.hi + glm::vec3(guard)};
-      if (overlaps(point_box(to), near_box)) nearest(near_to, to, t, a, b, c, normal);
-      if (overlaps(point_box(from), near_box)) nearest(near_from, from, t, a, b, c, normal);
+      if (overlaps(point_box(to), near_box)) nearest(near_to, to, order_[j], a, b, c, normal);
+      if (overlaps(point_box(from), near_box)) nearest(near_from, from, order_[j], a, b, c, normal);
     }
   }
 
@@ -385,14 +400,15 @@ float FaceCollider::lowest_along(const FaceMesh& mesh, const std::vector<glm::ve
   float lowest = -std::numeric_limits<float>::infinity();
   auto leaf = [&](const Node& node) {
     for (std::uint32_t j = node.first; j < node.first + node.count; ++j)
-      for (const std::uint32_t v : mesh.triangles[order_[j]]) lowest = std::max(lowest, glm::dot(positions[v], down));
+      for (const std::uint32_t v : leaf_corners_[j]) lowest = std::max(lowest, glm::dot(positions[v], down));
   };
   // Without a tree for these positions (no triangles, another mesh's vertices): every vertex.
   auto every_vertex = [&] {
     for (const glm::vec3& p : positions) lowest = std::max(lowest, glm::dot(p, down));
     return lowest;
   };
-  if (nodes_.empty() || positions.size() != vertex_count_) return every_vertex();
+  if (nodes_.empty() || positions.size() != vertex_count_ || mesh.triangles.size() != triangle_count_)
+    return every_vertex();
   if (boxes.unbounded || boxes.nodes.size() != nodes_.size()) {  // no boxes to prune with: every leaf
     for (const Node& node : nodes_)
       if (node.count > 0) leaf(node);
@@ -451,9 +467,9 @@ std::span<const std::uint32_t> FaceCollider::leaf_triangles(std::size_t node) co
 
 std::size_t FaceCollider::memory_bytes() const {
   return nodes_.capacity() * sizeof(Node) + rest_boxes_.capacity() * sizeof(Box) +
-         order_.capacity() * sizeof(std::uint32_t) + triangle_rest_bounds_[0].capacity() * 6 * sizeof(float) +
-         shift_offsets_.capacity() * sizeof(std::uint32_t) + shifts_.capacity() * sizeof(Shift) +
-         reach_.capacity() * sizeof(glm::vec3);
+         order_.capacity() * sizeof(std::uint32_t) + leaf_corners_.capacity() * sizeof(leaf_corners_[0]) +
+         triangle_rest_bounds_[0].capacity() * 6 * sizeof(float) + shift_offsets_.capacity() * sizeof(std::uint32_t) +
+         shifts_.capacity() * sizeof(Shift) + reach_.capacity() * sizeof(glm::vec3);
 }
 
 }  // namespace xf::surface

@@ -76,7 +76,8 @@ class FaceCollider {
   // of any triangle (every material blocks: skin, eyeball, teeth, lashes...), else — when the path
   // did not leave through a back side — an end point lying behind the nearest triangle within
   // `guard` of it (a drop released just off the skin that the moving skin overtook, or one that
-  // slipped through a crack), `to` before `from`.
+  // slipped through a crack), `to` before `from`. The tree keeps the corners of the mesh it was
+  // built from: for another mesh (other vertex or triangle count) the answer is no contact.
   [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                                 glm::vec3 from, glm::vec3 to, float guard) const;
 
@@ -85,7 +86,7 @@ class FaceCollider {
   // positions are the morph of the weights the boxes were posed with). A search of the boxes that
   // reads only the vertices of leaves whose box reaches below the best corner found so far (a few
   // leaves, instead of every vertex of the face); the same float as the full pass over the
-  // corners. Without a tree for `positions` (a mesh without triangles, another mesh's vertices)
+  // corners. Without a tree for `positions` (a mesh without triangles, another mesh)
   // it is the full pass over every vertex.
   [[nodiscard]] float lowest_along(const FaceMesh& mesh, const std::vector<glm::vec3>& positions,
                                    const PosedBoxes& boxes, glm::vec3 down) const;
@@ -110,6 +111,9 @@ class FaceCollider {
   std::vector<Node> nodes_;                 // depth-first: a parent before its children
   std::vector<Box> rest_boxes_;             // per node, padded
   std::vector<std::uint32_t> order_;        // triangle indices, leaf by leaf
+  // Per entry of order_, that triangle's corners (the mesh's triangles in leaf order): the exact
+  // tests read a leaf's corners from here, one dependent load fewer than through order_.
+  std::vector<std::array<std::uint32_t, 3>> leaf_corners_;
   // Per entry of order_, padded, one array per bound (lo x, y, z, hi x, y, z: a leaf's triangles
   // are tested against a query several at a time): moved with their leaf's
   // shift, they reject most of a leaf without touching the (scattered) vertices.
