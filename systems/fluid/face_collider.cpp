@@ -342,7 +342,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     for (; candidates != 0; candidates &= candidates - 1) {
       const std::uint32_t j = node.first + static_cast<std::uint32_t>(std::countr_zero(candidates));
       const auto& k = leaf_corners_[j];
-      const glm::vec3 a = positions[k[0]], b = positions[k[1]], c = positions[k[2]];
+      const glm::vec3 &a = positions[k[0]], &b = positions[k[1]], &c = positions[k[2]];  // references: see surface.cpp
       const Box tb{glm::min(glm::min(a, b), c), glm::max(glm::max(a, b), c)};
       if (!overlaps(tb, query)) continue;
       const glm::vec3 e1 = b - a, e2 = c - a;

@@ -7,8 +7,11 @@
 namespace xf::surface {
 
 namespace {
+// References, not copies: GCC moves a copied 12-byte vec3 through integer registers and the stack,
+// and reading it back into vector registers then waits on store-to-load forwarding (most of the
+// time these small functions took). Same arithmetic, same bits.
 struct Corners {
-  glm::vec3 a, b, c;
+  const glm::vec3 &a, &b, &c;
 };
 Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
   const auto& tri = mesh.triangles[t];
