@@ -292,7 +292,8 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     bool behind = false;
   };
   Nearest near_to{guard * guard}, near_from{guard * guard};
-  auto nearest = [&](Nearest& n, glm::vec3 p, std::uint32_t t, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 normal) {
+  auto nearest = [&](Nearest& n, const glm::vec3& p, std::uint32_t t, const glm::vec3& a, const glm::vec3& b,
+                     const glm::vec3& c, const glm::vec3& normal) {
     const glm::vec2 bc = closest_barycentric(a, b, c, p);
     const glm::vec3 q = a * (1.0f - bc.x - bc.y) + b * bc.x + c * bc.y;
     const float d2 = glm::dot(p - q, p - q);

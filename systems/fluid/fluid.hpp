@@ -232,6 +232,10 @@ void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch);
 // before the threads start: it may add one).
 const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh);
 
+// World gravity in a face's own space (the inverse of face_to_world's linear part; `g` itself when
+// that part cannot be inverted). Both stages move and remove drops along it.
+glm::vec3 face_gravity(const Face& face, glm::vec3 g);
+
 // The stages (free functions, one per stage).
 void emit_system(World& world);
 void sph_step_system(World& world);

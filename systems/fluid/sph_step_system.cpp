@@ -37,6 +37,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include <components/face.hpp>
@@ -94,15 +95,14 @@ fluid::SphParams sph_params(const FluidSettings& s) {
   return p;
 }
 
-namespace {
-
-// World gravity in the face's own space (the inverse of face_to_world's linear part).
 glm::vec3 face_gravity(const Face& face, glm::vec3 g) {
   const glm::mat3 linear(face.face_to_world);
   const float det = glm::determinant(linear);
   if (!(std::abs(det) > 1e-12f)) return g;
   return glm::inverse(linear) * g;
 }
+
+namespace {
 
 // A free drop whose path met the face (see the top of this file).
 void resolve_contact(Particle& p, const surface::Contact& c, glm::vec3 velocity, float tick_dt, float release_offset,
@@ -206,6 +206,12 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   }
   const bool collide = group.collider != nullptr && face->positions.size() == mesh->rest_positions.size();
   const float guard = 0.5f * settings.spacing, release_offset = 0.25f * settings.spacing;
+  const float g_length = glm::length(g);
+  const glm::vec3 down = g_length > 0.0f ? g / g_length : glm::vec3(0.0f);
+  // A path lying wholly below the face's lowest point (along gravity) by more than the guard can
+  // neither cross a triangle nor end within the guard of one: such drops, on their way to removal
+  // below the head, skip the collider (its answer would be "none"). Found with the first drop.
+  float clear_below = std::numeric_limits<float>::infinity();
   std::size_t falling = 0;  // the next of falling_from (the substeps never change who is falling)
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
@@ -216,6 +222,9 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     if (!collide) continue;
     // The collider's boxes for this face's pose, only when a drop is falling.
     const surface::PosedBoxes& boxes = scratch.posed_boxes(*group.collider, face->morph_weights);
+    if (g_length > 0.0f && clear_below == std::numeric_limits<float>::infinity())
+      clear_below = group.collider->lowest_along(*mesh, face->positions, boxes, down) + 2.0f * guard;
+    if (glm::dot(from, down) > clear_below && glm::dot(p.position, down) > clear_below) continue;
     const surface::Contact c = group.collider->collide(*mesh, face->positions, boxes, from, p.position, guard);
     if (c.kind != surface::Contact::Kind::none) resolve_contact(p, c, p.velocity, tick_dt, release_offset, *face, *mesh, group);
   }

@@ -31,7 +31,7 @@ glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& po
   return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
 }
 
-glm::vec2 project_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p) {
+glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
   const glm::vec3 e0 = b - a, e1 = c - a, d = p - a;
   const float d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1);
   const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
@@ -40,7 +40,7 @@ glm::vec2 project_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p
   return {(d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den};
 }
 
-glm::vec2 closest_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p) {
+glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
   const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
   const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
   if (d1 <= 0.0f && d2 <= 0.0f) return {0.0f, 0.0f};

@@ -15,10 +15,10 @@ glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions
 // Unit geometric normal (b − a) × (c − a); +Z-ish for a face looking down +Z.
 glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t);
 // Barycentric (b, c) of p projected onto the plane of triangle (a, b, c); may lie outside it.
-glm::vec2 project_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p);
+glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
 // Barycentric (b, c) of the point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
 // Detection 5.1.5).
-glm::vec2 closest_barycentric(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p);
+glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
 
 // Whether a drop may stand on triangle t: skin only (never the eyeball, teeth, lashes, tear film).
 bool walkable(const FaceMesh& mesh, std::uint32_t t);

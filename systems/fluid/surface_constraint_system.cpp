@@ -74,13 +74,9 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
   const FluidSettings& settings = k.settings;
   Face* face = sf.face;
   const FaceMesh* mesh = sf.mesh;
-  glm::vec3 g = settings.gravity, down(0.0f, -1.0f, 0.0f);
-  if (face != nullptr) {
-    const glm::mat3 linear(face->face_to_world);
-    if (std::abs(glm::determinant(linear)) > 1e-12f) g = glm::inverse(linear) * settings.gravity;
-    const float gl = glm::length(g);
-    if (gl > 0.0f) down = g / gl;
-  }
+  const glm::vec3 g = face != nullptr ? face_gravity(*face, settings.gravity) : settings.gravity;
+  glm::vec3 down(0.0f, -1.0f, 0.0f);
+  if (const float gl = glm::length(g); gl > 0.0f) down = g / gl;
   float floor_height = 0.0f;
   bool have_floor = false;  // found only when a drop is falling (a search of the collider's boxes)
   const std::vector<glm::vec3>* before = nullptr;

@@ -172,6 +172,40 @@ TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
   }
 }
 
+// The SPH stage skips the collider for a falling drop whose path lies more than two guards below
+// the face's lowest point along gravity: the collider must answer "none" for every such path,
+// and the same paths raised into the face must meet it (or the check proves nothing).
+TEST(FaceCollider, PathsBelowTheLowestPointMeetNothing) {
+  REQUIRE_HEAD();
+  const auto mesh = xf::test::ict_head();
+  const auto collider = surface::FaceCollider::build(*mesh);
+  const std::vector<float> weights = xf::test::morph(*mesh, {{"jawOpen", 1.0f}, {"browInnerUp_L", 1.0f}});
+  std::vector<glm::vec3> pos;
+  apply_morph_targets(*mesh, weights, pos);
+  surface::PosedBoxes boxes;
+  collider.pose(weights, boxes);
+  const float guard = 5e-4f;
+  const glm::vec3 down(0.0f, -1.0f, 0.0f);
+  const float clear_below = collider.lowest_along(*mesh, pos, boxes, down) + 2.0f * guard;
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& v : pos) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  Pcg32 rng = Pcg32::seeded(29);
+  int raised_hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // A path of up to 4 cm (a fast drop's tick) anywhere under the head, within 1 mm below the line.
+    const glm::vec3 from(rng.uniform(lo.x, hi.x), -clear_below - rng.uniform(1e-6f, 1e-3f), rng.uniform(lo.z, hi.z));
+    const glm::vec3 to =
+        from + glm::vec3(rng.uniform(-0.01f, 0.01f), -rng.uniform(0.0f, 0.04f), rng.uniform(-0.01f, 0.01f));
+    ASSERT_GT(glm::dot(from, down), clear_below);
+    ASSERT_GT(glm::dot(to, down), clear_below);
+    EXPECT_EQ(collider.collide(*mesh, pos, boxes, from, to, guard).kind, surface::Contact::Kind::none);
+    // Raised to the height of a random vertex: from above the head's bottom to its top.
+    const glm::vec3 up(0.0f, pos[rng.next_u32() % pos.size()].y - from.y + 0.02f, 0.0f);
+    raised_hits += collider.collide(*mesh, pos, boxes, from + up, to + up, guard).kind != surface::Contact::Kind::none;
+  }
+  EXPECT_GT(raised_hits, 100);
+}
+
 TEST(FaceCollider, RestPoseBoxesHoldEveryTriangle) {
   REQUIRE_HEAD();
   const auto mesh = xf::test::ict_head();
