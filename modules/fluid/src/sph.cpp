@@ -149,9 +149,11 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   // A particle with no neighbour keeps no list (the force pass skips it).
   const auto self = static_cast<std::uint32_t>(k);
   const std::uint32_t padded = found.count == 1 ? 0u : (found.count + lanes - 1) / lanes * lanes;
-  // One fixed-size fill (the list has a group of room past its end) instead of a short loop.
-  const std::array<std::uint32_t, detail::lanes> pad{self, self, self, self, self, self, self, self};
-  std::memcpy(list + found.count, pad.data(), sizeof pad);
+  // One fixed-size fill (the list has a group of room past its end) instead of a short loop: a
+  // fixed count the compiler writes as one broadcast and whole-register stores (a copy from an
+  // array on the stack waited on the array's element-wise stores).
+  std::uint32_t* pad = list + found.count;
+  for (std::size_t e = 0; e < detail::lanes; ++e) pad[e] = self;
   nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
 
   // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
@@ -241,13 +243,10 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
   // read across a word boundary anywhere.
   static_assert(detail::cell_batch >= 1 && detail::cell_batch <= 64);
   std::array<std::uint64_t, block_size / 64 + 2> same{};
-  for (std::size_t w = 0; w * 64 < count; ++w) {
-    std::uint64_t bits = 0;
-    for (std::size_t b = w == 0 ? 1 : 0; b < 64 && w * 64 + b < count; ++b) {
-      const std::size_t q = w * 64 + b;
-      bits |= static_cast<std::uint64_t>(cx[q] == cx[q - 1] && cy[q] == cy[q - 1] && cz[q] == cz[q - 1]) << b;
-    }
-    same[w] = bits;
+  // (Without a branch per particle: `&&` here compiled to three, mispredicted on a face.)
+  for (std::size_t q = 1; q < count; ++q) {
+    const std::int32_t differ = (cx[q] ^ cx[q - 1]) | (cy[q] ^ cy[q - 1]) | (cz[q] ^ cz[q - 1]);
+    same[q / 64] |= static_cast<std::uint64_t>(differ == 0) << (q % 64);
   }
   // How many of the particles right after c share its cell (at most cell_batch − 1).
   const auto following = [&](std::size_t c) {
