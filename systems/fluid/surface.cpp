@@ -6,40 +6,6 @@
 
 namespace xf::surface {
 
-namespace {
-// References, not copies: GCC moves a copied 12-byte vec3 through integer registers and the stack,
-// and reading it back into vector registers then waits on store-to-load forwarding (most of the
-// time these small functions took). Same arithmetic, same bits.
-struct Corners {
-  const glm::vec3 &a, &b, &c;
-};
-Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
-  const auto& tri = mesh.triangles[t];
-  return {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
-}
-}  // namespace
-
-glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec2 bc) {
-  const Corners k = corners(mesh, positions, t);
-  return k.a * (1.0f - bc.x - bc.y) + k.b * bc.x + k.c * bc.y;
-}
-
-glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
-  const Corners k = corners(mesh, positions, t);
-  const glm::vec3 n = glm::cross(k.b - k.a, k.c - k.a);
-  const float len = glm::length(n);
-  return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
-}
-
-glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
-  const glm::vec3 e0 = b - a, e1 = c - a, d = p - a;
-  const float d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1);
-  const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
-  const float den = d00 * d11 - d01 * d01;
-  if (!(std::abs(den) > 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};  // degenerate triangle: its centre
-  return {(d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den};
-}
-
 glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
   const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
   const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);

@@ -1,6 +1,7 @@
 #pragma once
 // Geometry of drops on a triangle mesh: barycentric points, closest points, the walk across
 // triangle edges through FaceTopology, and the face region a triangle belongs to.
+#include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string_view>
@@ -10,12 +11,42 @@
 
 namespace xf::surface {
 
+// A triangle's corners, by reference, not copied: GCC moves a copied 12-byte vec3 through integer
+// registers and the stack, and reading it back into vector registers then waits on store-to-load
+// forwarding (most of the time these small functions took).
+struct Corners {
+  const glm::vec3 &a, &b, &c;
+};
+inline Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
+  const auto& tri = mesh.triangles[t];
+  return {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
+}
+
+// The three below are inline: called per particle and substep from the stages' loops, where a
+// call also moved each vec3 argument and result through the calling convention's registers.
+
 // Point of triangle t at barycentric (b, c) (corner a has weight 1 − b − c).
-glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec2 bc);
+inline glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t,
+                          glm::vec2 bc) {
+  const Corners k = corners(mesh, positions, t);
+  return k.a * (1.0f - bc.x - bc.y) + k.b * bc.x + k.c * bc.y;
+}
 // Unit geometric normal (b − a) × (c − a); +Z-ish for a face looking down +Z.
-glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t);
+inline glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t) {
+  const Corners k = corners(mesh, positions, t);
+  const glm::vec3 n = glm::cross(k.b - k.a, k.c - k.a);
+  const float len = glm::length(n);
+  return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+}
 // Barycentric (b, c) of p projected onto the plane of triangle (a, b, c); may lie outside it.
-glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
+inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
+  const glm::vec3 e0 = b - a, e1 = c - a, d = p - a;
+  const float d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1);
+  const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
+  const float den = d00 * d11 - d01 * d01;
+  if (!(std::abs(den) > 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};  // degenerate triangle: its centre
+  return {(d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den};
+}
 // Barycentric (b, c) of the point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
 // Detection 5.1.5).
 glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
