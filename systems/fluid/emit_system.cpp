@@ -163,7 +163,11 @@ void emit_system(World& world) {
       p.triangle = em.pore_triangles[pore];
       // A little spread around the pore (±1/4 of the triangle) so that particles of one bead never
       // coincide (coincident particles exert no pressure on each other: no direction).
-      glm::vec2 bc = em.pore_barycentrics[pore] + glm::vec2(rng.uniform(-0.25f, 0.25f), rng.uniform(-0.25f, 0.25f));
+      // (Drawn one statement each: the order in which a call's arguments are evaluated is up to the
+      // compiler, and the state must not be.)
+      const float spread_c = rng.uniform(-0.25f, 0.25f);
+      const float spread_b = rng.uniform(-0.25f, 0.25f);
+      glm::vec2 bc = em.pore_barycentrics[pore] + glm::vec2(spread_b, spread_c);
       bc = glm::clamp(bc, glm::vec2(0.0f), glm::vec2(1.0f));
       if (bc.x + bc.y > 1.0f) bc /= (bc.x + bc.y);
       p.barycentric = bc;

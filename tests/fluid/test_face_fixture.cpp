@@ -91,7 +91,9 @@ std::vector<Entity> FluidScene::place_drop(glm::vec3 centre, int count) {
   Pcg32 rng = Pcg32::seeded(99);
   for (int i = 0; i < count; ++i) {
     // Points within ~1.5 mm of the centre, snapped to the skin by the walk.
-    const glm::vec3 off(rng.uniform(-1.5e-3f, 1.5e-3f), rng.uniform(-1.5e-3f, 1.5e-3f), rng.uniform(-1.5e-3f, 1.5e-3f));
+    const float ox = rng.uniform(-1.5e-3f, 1.5e-3f), oy = rng.uniform(-1.5e-3f, 1.5e-3f),
+                oz = rng.uniform(-1.5e-3f, 1.5e-3f);
+    const glm::vec3 off(ox, oy, oz);
     const std::uint32_t start = nearest_skin_triangle(*mesh, pos, centre);
     const surface::WalkResult w = surface::walk(*mesh, pos, start, centre + off);
     out.push_back(place(w.triangle, w.barycentric));

@@ -22,7 +22,8 @@ ParticleArrays random_cloud(std::size_t n, float extent, std::uint64_t seed) {
   ParticleArrays p;
   xf::Pcg32 rng = xf::Pcg32::seeded(seed);
   for (std::size_t i = 0; i < n; ++i) {
-    p.push(rng.uniform(0.0f, extent), rng.uniform(0.0f, extent), rng.uniform(0.0f, extent));
+    const float x = rng.uniform(0.0f, extent), y = rng.uniform(0.0f, extent), z = rng.uniform(0.0f, extent);
+    p.push(x, y, z);  // drawn in a fixed order (a call's arguments are evaluated in the compiler's)
     p.vx.back() = rng.uniform(-1.0f, 1.0f);
     p.vy.back() = rng.uniform(-1.0f, 1.0f);
     p.vz.back() = rng.uniform(-1.0f, 1.0f);
@@ -392,7 +393,8 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
     const int size = 1 + static_cast<int>(rng.next_u32() % 6);
     short_lists += size >= 2 && size <= 4 ? static_cast<std::size_t>(size) : 0u;
     for (int q = 0; q < size; ++q) {
-      p.push(cx + rng.uniform(-0.3f, 0.3f) * h, cy + rng.uniform(-0.3f, 0.3f) * h, rng.uniform(-0.3f, 0.3f) * h);
+      const float dx = rng.uniform(-0.3f, 0.3f), dy = rng.uniform(-0.3f, 0.3f), dz = rng.uniform(-0.3f, 0.3f);
+      p.push(cx + dx * h, cy + dy * h, dz * h);
       p.vx.back() = rng.uniform(-0.1f, 0.1f);
       p.vy.back() = rng.uniform(-0.1f, 0.1f);
       p.vz.back() = rng.uniform(-0.1f, 0.1f);

@@ -65,9 +65,10 @@ Scene& scene() {
       sc.wetness[v] = p.y > f.brow_y ? 0.4f : 0.0f;
     }
     xf::Pcg32 rng = xf::Pcg32::seeded(1);
-    for (int i = 0; i < 600; ++i)
-      sc.droplets.push_back({f.forehead + glm::vec3(rng.uniform(-0.05f, 0.05f), rng.uniform(-0.02f, 0.03f), rng.uniform(-0.01f, 0.003f)),
-                             rng.uniform(0.0006f, 0.002f)});
+    for (int i = 0; i < 600; ++i)  // braces: their elements are evaluated in order, a call's arguments are not
+      sc.droplets.push_back(
+          {f.forehead + glm::vec3{rng.uniform(-0.05f, 0.05f), rng.uniform(-0.02f, 0.03f), rng.uniform(-0.01f, 0.003f)},
+           rng.uniform(0.0006f, 0.002f)});
     return sc;
   }();
   return s;
