@@ -332,6 +332,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
             static_cast<unsigned>(r[2][q] + shift_lo.z <= query.hi.z) & static_cast<unsigned>(query.lo.z <= r[5][q] + shift_hi.z));
     }
     static_assert(leaf_size % 8 == 0 && leaf_size <= 64, "a leaf's flags fit one 64-bit mask, eight at a time");
+    static_assert(std::endian::native == std::endian::little, "the multiply below reads byte q as bit q");
     // The flags as one bit each, so that only the (few) triangles that may meet are visited.
     std::uint64_t candidates = 0;
     for (std::size_t q = 0; q < leaf_size; q += 8) {
@@ -343,7 +344,7 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     for (; candidates != 0; candidates &= candidates - 1) {
       const std::uint32_t j = node.first + static_cast<std::uint32_t>(std::countr_zero(candidates));
       const auto& k = leaf_corners_[j];
-      const glm::vec3 &a = positions[k[0]], &b = positions[k[1]], &c = positions[k[2]];  // references: see surface.cpp
+      const glm::vec3 &a = positions[k[0]], &b = positions[k[1]], &c = positions[k[2]];  // references: see surface.hpp
       const Box tb{glm::min(glm::min(a, b), c), glm::max(glm::max(a, b), c)};
       if (!overlaps(tb, query)) continue;
       const glm::vec3 e1 = b - a, e2 = c - a;

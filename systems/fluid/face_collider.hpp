@@ -77,7 +77,8 @@ class FaceCollider {
   // did not leave through a back side — an end point lying behind the nearest triangle within
   // `guard` of it (a drop released just off the skin that the moving skin overtook, or one that
   // slipped through a crack), `to` before `from`. The tree keeps the corners of the mesh it was
-  // built from: for another mesh (other vertex or triangle count) the answer is no contact.
+  // built from, so `mesh` must be that one (collider_for keys colliders by mesh); another mesh is
+  // recognised only by its vertex or triangle count, and then the answer is no contact.
   [[nodiscard]] Contact collide(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const PosedBoxes& boxes,
                                 glm::vec3 from, glm::vec3 to, float guard) const;
 
@@ -112,7 +113,8 @@ class FaceCollider {
   std::vector<Box> rest_boxes_;             // per node, padded
   std::vector<std::uint32_t> order_;        // triangle indices, leaf by leaf
   // Per entry of order_, that triangle's corners (the mesh's triangles in leaf order): the exact
-  // tests read a leaf's corners from here, one dependent load fewer than through order_.
+  // tests and lowest_along() read a leaf's corners from here, one dependent load fewer than through
+  // order_.
   std::vector<std::array<std::uint32_t, 3>> leaf_corners_;
   // Per entry of order_, padded, one array per bound (lo x, y, z, hi x, y, z: a leaf's triangles
   // are tested against a query several at a time): moved with their leaf's

@@ -208,9 +208,12 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const float guard = 0.5f * settings.spacing, release_offset = 0.25f * settings.spacing;
   const float g_length = glm::length(g);
   const glm::vec3 down = g_length > 0.0f ? g / g_length : glm::vec3(0.0f);
-  // A path lying wholly below the face's lowest point (along gravity) by more than the guard can
-  // neither cross a triangle nor end within the guard of one: such drops, on their way to removal
-  // below the head, skip the collider (its answer would be "none"). Found with the first drop.
+  // A path lying wholly below the face's lowest point (along gravity) by more than two guards can
+  // neither cross a triangle nor end within the guard of one (the nearest-triangle test reaches
+  // one guard; the second is room for rounding): such drops, on their way to removal below the
+  // head, skip the collider. Its answer there is "none", unless rounding in the crossing test
+  // invents a hit on a path lying in a triangle's plane a millimetre below it. Found with the first
+  // drop; never with no gravity, or a guard that is not positive.
   float clear_below = std::numeric_limits<float>::infinity();
   std::size_t falling = 0;  // the next of falling_from (the substeps never change who is falling)
   for (std::size_t k = 0; k < n; ++k) {
@@ -222,7 +225,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     if (!collide) continue;
     // The collider's boxes for this face's pose, only when a drop is falling.
     const surface::PosedBoxes& boxes = scratch.posed_boxes(*group.collider, face->morph_weights);
-    if (g_length > 0.0f && clear_below == std::numeric_limits<float>::infinity())
+    if (g_length > 0.0f && guard > 0.0f && clear_below == std::numeric_limits<float>::infinity())
       clear_below = group.collider->lowest_along(*mesh, face->positions, boxes, down) + 2.0f * guard;
     if (glm::dot(from, down) > clear_below && glm::dot(p.position, down) > clear_below) continue;
     const surface::Contact c = group.collider->collide(*mesh, face->positions, boxes, from, p.position, guard);

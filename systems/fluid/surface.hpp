@@ -13,7 +13,8 @@ namespace xf::surface {
 
 // A triangle's corners, by reference, not copied: GCC moves a copied 12-byte vec3 through integer
 // registers and the stack, and reading it back into vector registers then waits on store-to-load
-// forwarding (most of the time these small functions took).
+// forwarding (most of the time these small functions took). The references live as long as
+// `positions`, which therefore cannot be a temporary.
 struct Corners {
   const glm::vec3 &a, &b, &c;
 };
@@ -21,6 +22,7 @@ inline Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& posit
   const auto& tri = mesh.triangles[t];
   return {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
 }
+Corners corners(const FaceMesh&, const std::vector<glm::vec3>&&, std::uint32_t) = delete;
 
 // The three below are inline: called per particle and substep from the stages' loops, where a
 // call also moved each vec3 argument and result through the calling convention's registers.

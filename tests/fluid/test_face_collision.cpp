@@ -68,8 +68,11 @@ int expect_brute_force_crossings(const std::vector<float>& weights) {
   int crossings = 0;
   for (int i = 0; i < 120; ++i) {
     // From in front of (or just under) the face towards points around it, 1–8 cm long.
-    const glm::vec3 target(rng.uniform(-0.07f, 0.07f), rng.uniform(-0.09f, 0.10f), rng.uniform(0.05f, 0.13f));
-    const glm::vec3 dir = glm::normalize(glm::vec3(rng.uniform(-0.5f, 0.5f), rng.uniform(-1.0f, 0.5f), rng.uniform(-1.0f, -0.2f)));
+    // (Each draw its own declarator: a call's arguments are evaluated in an order of the compiler's.)
+    const float tx = rng.uniform(-0.07f, 0.07f), ty = rng.uniform(-0.09f, 0.10f), tz = rng.uniform(0.05f, 0.13f);
+    const float dx = rng.uniform(-0.5f, 0.5f), dy = rng.uniform(-1.0f, 0.5f), dz = rng.uniform(-1.0f, -0.2f);
+    const glm::vec3 target(tx, ty, tz);
+    const glm::vec3 dir = glm::normalize(glm::vec3(dx, dy, dz));
     const float len = rng.uniform(0.01f, 0.08f);
     const glm::vec3 from = target - dir * (0.5f * len), to = target + dir * (0.5f * len);
     const auto expected = brute_first_crossing(*mesh, pos, from, to);
@@ -152,7 +155,8 @@ TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
   std::vector<glm::vec3> downs = {{0.0f, -1.0f, 0.0f}};
   Pcg32 rng = Pcg32::seeded(17);
   while (downs.size() < 48) {
-    const glm::vec3 d(rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f));
+    const float x = rng.uniform(-1.0f, 1.0f), y = rng.uniform(-1.0f, 1.0f), z = rng.uniform(-1.0f, 1.0f);
+    const glm::vec3 d(x, y, z);
     if (glm::length(d) > 0.1f) downs.push_back(glm::normalize(d));
   }
   for (std::size_t k = 0; k < poses.size(); ++k) {
@@ -173,8 +177,10 @@ TEST(FaceCollider, LowestPointAlongGravityIsTheBruteForceOne) {
 }
 
 // The SPH stage skips the collider for a falling drop whose path lies more than two guards below
-// the face's lowest point along gravity: the collider must answer "none" for every such path,
-// and the same paths raised into the face must meet it (or the check proves nothing).
+// the face's lowest point along gravity: the collider must answer "none" for such paths, along
+// gravity straight down and tilted (a character lying or leaning), falling, drifting sideways or
+// rising a little; and the same paths raised into the face must meet it (or the check proves
+// nothing).
 TEST(FaceCollider, PathsBelowTheLowestPointMeetNothing) {
   REQUIRE_HEAD();
   const auto mesh = xf::test::ict_head();
@@ -185,24 +191,45 @@ TEST(FaceCollider, PathsBelowTheLowestPointMeetNothing) {
   surface::PosedBoxes boxes;
   collider.pose(weights, boxes);
   const float guard = 5e-4f;
-  const glm::vec3 down(0.0f, -1.0f, 0.0f);
-  const float clear_below = collider.lowest_along(*mesh, pos, boxes, down) + 2.0f * guard;
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const glm::vec3& v : pos) lo = glm::min(lo, v), hi = glm::max(hi, v);
   Pcg32 rng = Pcg32::seeded(29);
-  int raised_hits = 0;
-  for (int i = 0; i < 2000; ++i) {
-    // A path of up to 4 cm (a fast drop's tick) anywhere under the head, within 1 mm below the line.
-    const glm::vec3 from(rng.uniform(lo.x, hi.x), -clear_below - rng.uniform(1e-6f, 1e-3f), rng.uniform(lo.z, hi.z));
-    const glm::vec3 to =
-        from + glm::vec3(rng.uniform(-0.01f, 0.01f), -rng.uniform(0.0f, 0.04f), rng.uniform(-0.01f, 0.01f));
-    ASSERT_GT(glm::dot(from, down), clear_below);
-    ASSERT_GT(glm::dot(to, down), clear_below);
-    EXPECT_EQ(collider.collide(*mesh, pos, boxes, from, to, guard).kind, surface::Contact::Kind::none);
-    // Raised to the height of a random vertex: from above the head's bottom to its top.
-    const glm::vec3 up(0.0f, pos[rng.next_u32() % pos.size()].y - from.y + 0.02f, 0.0f);
-    raised_hits += collider.collide(*mesh, pos, boxes, from + up, to + up, guard).kind != surface::Contact::Kind::none;
+  std::vector<glm::vec3> downs = {{0.0f, -1.0f, 0.0f}};
+  while (downs.size() < 12) {
+    const float x = rng.uniform(-1.0f, 1.0f), y = rng.uniform(-1.0f, 1.0f), z = rng.uniform(-1.0f, 1.0f);
+    if (const glm::vec3 d(x, y, z); glm::length(d) > 0.1f) downs.push_back(glm::normalize(d));
   }
+  int below = 0, raised_hits = 0;
+  for (const glm::vec3& down : downs) {
+    SCOPED_TRACE("down " + std::to_string(down.x) + "," + std::to_string(down.y) + "," + std::to_string(down.z));
+    const float clear_below = collider.lowest_along(*mesh, pos, boxes, down) + 2.0f * guard;
+    // Two directions across gravity, and how far the head reaches along them.
+    const glm::vec3 u =
+        glm::normalize(glm::cross(down, std::abs(down.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
+    const glm::vec3 w = glm::cross(down, u);
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : pos) {
+      const glm::vec2 across(glm::dot(v, u), glm::dot(v, w));
+      lo = glm::min(lo, across);
+      hi = glm::max(hi, across);
+    }
+    for (int i = 0; i < 170; ++i) {
+      // From up to 1 mm past the line, anywhere under the head; up to 4 cm on (a fast drop's tick),
+      // down or across, or back up by less than it started past the line.
+      const float a = rng.uniform(lo.x, hi.x), b = rng.uniform(lo.y, hi.y), past = rng.uniform(1e-6f, 1e-3f);
+      const float da = rng.uniform(-0.01f, 0.01f), db = rng.uniform(-0.01f, 0.01f);
+      const float dd = rng.uniform(-0.9f * past, 0.04f);
+      const glm::vec3 from = a * u + b * w + (clear_below + past) * down;
+      const glm::vec3 to = from + da * u + db * w + dd * down;
+      if (!(glm::dot(from, down) > clear_below && glm::dot(to, down) > clear_below)) continue;  // rounding at the line
+      ++below;
+      EXPECT_EQ(collider.collide(*mesh, pos, boxes, from, to, guard).kind, surface::Contact::Kind::none);
+      // The same path raised against gravity to 2 cm above a random vertex of the head.
+      const glm::vec3& v = pos[rng.below(static_cast<std::uint32_t>(pos.size()))];
+      const glm::vec3 up = -(glm::dot(from, down) - glm::dot(v, down) + 0.02f) * down;
+      raised_hits +=
+          collider.collide(*mesh, pos, boxes, from + up, to + up, guard).kind != surface::Contact::Kind::none;
+    }
+  }
+  EXPECT_GT(below, 1900);
   EXPECT_GT(raised_hits, 100);
 }
 
