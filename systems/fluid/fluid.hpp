@@ -135,6 +135,8 @@ struct FluidFaceScratch {
   surface::PosedBoxes collider_boxes;  // the collider's node boxes for the face being solved,
   const surface::FaceCollider* posed_collider = nullptr;  // posed for this collider and these weights
   std::vector<float> posed_weights;
+  glm::vec3 lowest_down{0.0f};  // the last lowest_along() of this pose: along this (0: none yet)
+  float lowest = 0.0f;
 
   // Bytes of working memory held (the arrays' capacities, the posed boxes, the solver's own).
   [[nodiscard]] std::size_t bytes() const;
@@ -142,6 +144,11 @@ struct FluidFaceScratch {
   // paths, the lowest point of the face), posed again only when this working set's last pose was
   // of another collider or other weights (faces wearing the same mesh in the same pose share it).
   const surface::PosedBoxes& posed_boxes(const surface::FaceCollider& collider, const std::vector<float>& weights);
+  // The collider's lowest_along(down) for that pose (the SPH stage's skip of drops below the face
+  // and the surface stage's removal floor both ask it): searched again only for another pose or
+  // another direction, so a face whose two stages ran on this thread searches once per tick.
+  float lowest_along(const surface::FaceCollider& collider, const FaceMesh& mesh,
+                     const std::vector<glm::vec3>& positions, const std::vector<float>& weights, glm::vec3 down);
 };
 
 // One face's share of the SPH stage (a group of particles solved by one thread): what it found,

@@ -63,8 +63,20 @@ const surface::PosedBoxes& FluidFaceScratch::posed_boxes(const surface::FaceColl
     collider.pose(weights, collider_boxes);
     posed_collider = &collider;
     posed_weights = weights;
+    lowest_down = glm::vec3(0.0f);
   }
   return collider_boxes;
+}
+
+float FluidFaceScratch::lowest_along(const surface::FaceCollider& collider, const FaceMesh& mesh,
+                                     const std::vector<glm::vec3>& positions, const std::vector<float>& weights,
+                                     glm::vec3 down) {
+  const surface::PosedBoxes& boxes = posed_boxes(collider, weights);
+  if (down != lowest_down || down == glm::vec3(0.0f)) {
+    lowest = collider.lowest_along(mesh, positions, boxes, down);
+    lowest_down = down;
+  }
+  return lowest;
 }
 
 const surface::FaceCollider* collider_for(FluidScratch& scratch, const std::shared_ptr<const FaceMesh>& mesh) {
@@ -226,7 +238,8 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     // The collider's boxes for this face's pose, only when a drop is falling.
     const surface::PosedBoxes& boxes = scratch.posed_boxes(*group.collider, face->morph_weights);
     if (g_length > 0.0f && guard > 0.0f && clear_below == std::numeric_limits<float>::infinity())
-      clear_below = group.collider->lowest_along(*mesh, face->positions, boxes, down) + 2.0f * guard;
+      clear_below =
+          scratch.lowest_along(*group.collider, *mesh, face->positions, face->morph_weights, down) + 2.0f * guard;
     if (glm::dot(from, down) > clear_below && glm::dot(p.position, down) > clear_below) continue;
     const surface::Contact c = group.collider->collide(*mesh, face->positions, boxes, from, p.position, guard);
     if (c.kind != surface::Contact::Kind::none) resolve_contact(p, c, p.velocity, tick_dt, release_offset, *face, *mesh, group);

@@ -108,11 +108,11 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
       if (!have_floor) {
         // The lowest point of the face's surface along gravity, found through the collider's
         // boxes. Like the drops' collision, this relies on Face::positions being the morph of
-        // Face::morph_weights (face_collider.hpp). The boxes are usually posed already: the SPH
-        // stage posed them in this thread's working set when this face (or the last one it
-        // solved, in the same pose) had a drop falling; otherwise they are posed here.
-        const surface::PosedBoxes& boxes = scratch.posed_boxes(*sf.collider, face->morph_weights);
-        floor_height = sf.collider->lowest_along(*mesh, face->positions, boxes, down) + settings.remove_below;
+        // Face::morph_weights (face_collider.hpp). Usually found already: the SPH stage searched
+        // it in this thread's working set when this face (or the last one it solved, in the same
+        // pose) had a drop falling; otherwise the boxes are posed and searched here.
+        floor_height = scratch.lowest_along(*sf.collider, *mesh, face->positions, face->morph_weights, down) +
+                       settings.remove_below;
         have_floor = true;
       }
       if (glm::dot(p.position, down) > floor_height) remove(Removal::below);
