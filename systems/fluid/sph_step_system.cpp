@@ -177,6 +177,8 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   const glm::vec3 g = face != nullptr ? face_gravity(*face, settings.gravity) : settings.gravity;
   params.gravity = {g.x, g.y, g.z};
   scratch.solver.set_params(params);
+  // Two or three neighbours per drop: each pair found and its terms worked out once (SphMethod).
+  scratch.solver.set_method(fluid::SphMethod::pairs);
   const float unit_density = self_density(params);
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);

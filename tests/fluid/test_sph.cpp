@@ -71,6 +71,24 @@ TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.density[i], rho[i], 1e-4 * rho[i]) << i;
 }
 
+// The same through SphMethod::pairs, which finds each pair once from the half of the cells ahead
+// (NeighbourGrid::forward_ranges): every neighbour pair, none twice, and the densities the pairs'
+// terms add up to. Sparse, the 128-bucket table of a few particles wraps around often (the +x
+// cell of the last bucket is bucket 0).
+TEST_P(GridTest, PairsFindExactlyTheBruteForceNeighbours) {
+  for (const std::size_t n : {1500u, 40u}) {
+    ParticleArrays p = random_cloud(n, GetParam(), 7);
+    const SphParams params = test_params();
+    SphSolver solver(params);
+    solver.set_method(SphMethod::pairs);
+    solver.compute(p.particles(), p.forces());
+    std::uint64_t pairs = 0;
+    const auto rho = brute_density(p, params, pairs);
+    EXPECT_EQ(solver.last_pair_count(), pairs) << n;
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.density[i], rho[i], 1e-4 * rho[i]) << n << ": " << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Extents, GridTest, ::testing::Values(0.1f, 0.4f, 5.0f));
 
 // Neighbours exactly at the edge of the sphere and of the cells are found: a lattice whose points
@@ -188,9 +206,11 @@ TEST(Grid, CellsAreTheSameInEveryCopyAtCellEdgesAndFarAway) {
   }
 }
 
-void expect_momentum_conserved(const SphParams& params) {
+void expect_momentum_conserved(const SphParams& params, SphMethod method) {
+  SCOPED_TRACE(method == SphMethod::pairs ? "pairs" : "neighbour lists");
   ParticleArrays p = random_cloud(2000, 0.12f, 3);
   SphSolver solver(params);
+  solver.set_method(method);
   solver.compute(p.particles(), p.forces());
   double sum[3] = {0, 0, 0}, mag = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -207,14 +227,14 @@ TEST(Sph, PressureForcesConserveMomentum) {
   SphParams params = test_params();
   params.viscosity = 0.0f;
   params.clamp_negative_pressure = false;  // both signs of pressure
-  expect_momentum_conserved(params);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, ViscosityForcesConserveMomentum) {
   SphParams params = test_params();
   params.stiffness = 0.0f;
   params.viscosity = 1.0f;
-  expect_momentum_conserved(params);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, CohesionForcesConserveMomentum) {
@@ -222,7 +242,7 @@ TEST(Sph, CohesionForcesConserveMomentum) {
   params.stiffness = 0.0f;
   params.viscosity = 0.0f;
   params.cohesion = 5.0f;
-  expect_momentum_conserved(params);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
@@ -307,7 +327,7 @@ std::uint64_t hash_arrays(const ParticleArrays& p) {
 // integrated from the accelerations where the solver keeps them (what S1 times), instead of from
 // output arrays.
 std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std::string& simd_name,
-                              bool from_solver = false) {
+                              bool from_solver = false, SphMethod method = SphMethod::neighbour_lists) {
   SphParams params = test_params();
   params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
@@ -316,6 +336,7 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
   SphSolver solver(params);
   solver.set_simd(level);
+  solver.set_method(method);
   simd_name = solver.simd_name();
   WorkerPool pool(threads);
   for (int s = 0; s < steps; ++s) {
@@ -406,19 +427,24 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
     SphParams params = test_params();
     params.cohesion = cohesion;
     params.rest_density = 50.0f;  // below a small drop's density: its pressure pushes too
+    for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
     ParticleArrays reference = p;
     SphSolver baseline(params);
     baseline.set_simd(SimdLevel::baseline);
+    baseline.set_method(method);
     baseline.compute(reference.particles(), reference.forces());
     for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
       ParticleArrays out = p;
       SphSolver solver(params);
       solver.set_simd(level);
+      solver.set_method(method);
       solver.compute(out.particles(), out.forces());
-      SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : ""));
+      SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : "") +
+                   (method == SphMethod::pairs ? ", pairs" : ""));
       compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
       for (const auto field : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
         ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
+    }
     }
   }
   if (!compared_avx512) GTEST_SKIP() << "this CPU has no AVX-512: the four-particle sums did not run";
@@ -458,6 +484,56 @@ TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {
   std::string name;
   EXPECT_EQ(small_dam_break(60, SimdLevel::best, 1, name), small_dam_break(60, SimdLevel::best, 2, name));
+}
+
+// SphMethod::pairs on the threads: its 2,000 particles are eight blocks, whose pairs are found
+// and whose forces are worked out on two threads and summed on one, in pair order: the same bits
+// as one thread, in every copy of the hot loops.
+TEST(Sph, PairsOnTwoThreadsAreBitIdenticalToOneInEveryCopy) {
+  std::string name;
+  const std::uint64_t one = small_dam_break(60, SimdLevel::baseline, 1, name, false, SphMethod::pairs);
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    EXPECT_EQ(small_dam_break(60, level, 2, name, false, SphMethod::pairs), one) << name;
+    EXPECT_EQ(small_dam_break(60, level, 1, name, true, SphMethod::pairs), one) << name << " from the solver";
+  }
+}
+
+// The two methods compute the same physics; only the order of the sums differs. On a dam break
+// partway (dense bulk, splashing surface, cohesion on, one particle alone) every density and
+// acceleration agrees to float rounding.
+TEST(Sph, PairsAgreeWithNeighbourLists) {
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  params.cohesion = 1.0f;
+  params.clamp_negative_pressure = false;
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+  p.push(0.3f, 0.3f, 0.05f);
+  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  SphSolver lists(params);
+  for (int s = 0; s < 40; ++s) {
+    lists.compute(p.particles(), p.forces());
+    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data());
+  }
+  ParticleArrays by_lists = p, by_pairs = p;
+  lists.compute(by_lists.particles(), by_lists.forces());
+  SphSolver pairs(params);
+  pairs.set_method(SphMethod::pairs);
+  pairs.compute(by_pairs.particles(), by_pairs.forces());
+  EXPECT_EQ(pairs.last_pair_count(), lists.last_pair_count());
+  double scale = 0.0;  // the typical SPH acceleration, gravity taken out
+  for (std::size_t i = 0; i < p.size(); ++i) scale = std::max(scale, std::abs(double(by_lists.ay[i]) + 9.81));
+  ASSERT_GT(scale, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_NEAR(by_pairs.density[i], by_lists.density[i], 1e-5f * by_lists.density[i]) << i;
+    // p = k (ρ − ρ0): the density's tolerance, times k
+    EXPECT_NEAR(by_pairs.pressure[i], by_lists.pressure[i], params.stiffness * 1e-5f * by_lists.density[i]) << i;
+    for (const auto a : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az})
+      EXPECT_NEAR((by_pairs.*a)[i], (by_lists.*a)[i], 1e-4 * scale) << i;
+  }
+  EXPECT_EQ(by_pairs.ay.back(), params.gravity[1]);  // alone: gravity only
+  EXPECT_EQ(by_pairs.ax.back(), 0.0f);
 }
 
 TEST(Sph, TooManyParticlesForOneSolveIsAClearError) {

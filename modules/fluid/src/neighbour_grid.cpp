@@ -65,12 +65,12 @@ void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, 
   }
 }
 
-void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out,
-                               std::size_t& n, std::uint32_t& slots) const {
+void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,
+                               std::uint32_t& slots) const {
   // Buckets [first, first + count) mod B: one range, or two where the window wraps around.
   const std::uint32_t buckets = mask_ + 1;
   // Written unconditionally, kept only if non-empty: on a face most rows are empty in a pattern no
-  // branch predictor learns (at most 17 earlier ranges, so the slot is always inside `out`).
+  // branch predictor learns (the callers' arrays have room for every window's two ranges).
   auto add = [&](std::uint32_t b0, std::uint32_t b1) {
     const std::uint32_t b = start_[b0], e = start_[b1];
     out[n] = IndexRange{b, e};
@@ -93,7 +93,28 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
   // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
   const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
   for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, dz)) & mask_, 3u, out, count, slots);
+    for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, dz)) & mask_, 3u, out.data(), count, slots);
+  if (candidates != nullptr) *candidates = slots;
+  return count;
+}
+
+std::size_t NeighbourGrid::forward_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                                          std::array<IndexRange, max_forward_ranges>& out, IndexRange& own,
+                                          std::uint32_t* candidates) const {
+  std::size_t count = 0;
+  std::uint32_t slots = 0;
+  const std::uint32_t bucket = (row(cy, cz) + static_cast<std::uint32_t>(cx)) & mask_;
+  // The cell at +x is the next bucket: the slots right after the own bucket's, unless the table
+  // wraps around there (then it is bucket 0, a range of its own).
+  if (bucket < mask_) {
+    own = IndexRange{start_[bucket], start_[bucket + 2]};
+  } else {
+    own = IndexRange{start_[bucket], start_[bucket + 1]};
+    add_window(0u, 1u, out.data(), count, slots);
+  }
+  const std::uint32_t first = bucket - 1u;                           // the row's cell at −x
+  add_window((first + row_offset(1, 0)) & mask_, 3u, out.data(), count, slots);
+  for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, 1)) & mask_, 3u, out.data(), count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }

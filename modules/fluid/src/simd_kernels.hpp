@@ -55,6 +55,15 @@ struct ForceInputs {
 struct ForceSums {
   float p[3], v[3], c[3];
 };
+// What pair_forces reads: the records and densities in sorted order, and the kernel constants
+// (SphSolver's ForceScales, the pressure one without its per-particle 1/ρ_i).
+struct PairForceInputs {
+  const ForceRecord* records;
+  const float* rho;
+  float h, coh_tail;
+  bool cohesion;
+  float pressure, viscosity, cohesion_scale;
+};
 
 struct SimdKernels {
   const char* name;
@@ -90,6 +99,17 @@ struct SimdKernels {
                           ForceSums out[4]);
   // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.
   CellCoordsFn cell_coords;
+  // SphMethod::pairs: every candidate of ranges[0, range_count) within h of (xi, yi, zi), its slot
+  // to js and its (h² − r²)³ to ws, in candidate order; returns how many. js and ws need room for
+  // every candidate plus 8; the coordinate arrays must be readable 8 floats past any range's end.
+  std::uint32_t (*scan_ahead)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                              std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* js,
+                              float* ws);
+  // SphMethod::pairs: the force on particle pi[q] of its pair with pj[q] (pj[q] gets the negative),
+  // into fx, fy, fz[q], for q < m. Whole groups of eight: pi and pj must be readable, and fx, fy,
+  // fz writable, up to m rounded up to a multiple of 8 (the extra lanes' values mean nothing).
+  void (*pair_forces)(const PairForceInputs& in, const std::uint32_t* pi, const std::uint32_t* pj, std::size_t m,
+                      float* fx, float* fy, float* fz);
 };
 
 const SimdKernels& baseline_kernels();

@@ -233,6 +233,73 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
   return to_sums(acc);
 }
 
+// SphMethod::pairs: the candidates ahead of a particle (see SimdKernels::scan_ahead), a group of
+// eight at a time as scan() takes them; each hit's slot and its (h² − r²)³, compacted with the
+// same table (the terms moved down to their slots' places by one permutation).
+std::uint32_t scan_ahead(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
+                         std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* js,
+                         float* ws) {
+  const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
+  const i8 iota{0, 1, 2, 3, 4, 5, 6, 7}, all = splati(-1);
+  std::uint32_t count = 0;
+  const auto group = [&](std::int32_t t, i8 valid) {
+    const auto at = static_cast<std::size_t>(t);
+    const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
+    const f8 d2 = dx * dx + dy * dy + dz * dz;
+    const i8 hit = (d2 < lim) & valid;
+    const f8 w = lim - d2;
+    const unsigned bits = mask_bits(hit);
+    const i8 offsets = load8i(compact.offsets[bits]);
+    const i8 slots = splati(t) + offsets;
+    const f8 terms = __builtin_shuffle(w * w * w, offsets);
+    std::memcpy(js + count, &slots, sizeof slots);
+    std::memcpy(ws + count, &terms, sizeof terms);
+    count += compact.popcount[bits];
+  };
+  for_each_group(
+      ranges, range_count, [&](std::int32_t t) { group(t, all); },
+      [&](std::int32_t t, std::int32_t n) { group(t, iota < splati(n)); });
+  return count;
+}
+
+// SphMethod::pairs: the force on i of each pair (i, j), eight pairs to the lanes (see
+// SimdKernels::pair_forces). Per pair, with the kernel constants folded in:
+//   pressure   P (p_i/(ρ_iρ_j) + p_j/(ρ_jρ_i)) (h − r)²/r (x_i − x_j)
+//   cohesion   C C(r)/r / (ρ_i + ρ_j) (x_i − x_j)
+//   viscosity  V (h − r)/(ρ_iρ_j) (v_j − v_i)
+// Each factor is symmetric in i and j bit for bit (sums and products of the two sides, which
+// commute), so the force on j is exactly the negative of this one: momentum is conserved to the
+// rounding of the sums alone.
+void pair_forces(const PairForceInputs& in, const std::uint32_t* first, const std::uint32_t* second, std::size_t m,
+                 float* fx, float* fy, float* fz) {
+  const f8 zero = splat(0.0f), one = splat(1.0f), two = splat(2.0f);
+  const f8 h = splat(in.h), tail = splat(in.coh_tail);
+  const f8 pressure = splat(in.pressure), viscosity = splat(in.viscosity), cohesion = splat(in.cohesion_scale);
+  for (std::size_t t = 0; t < m; t += lanes) {
+    f8 a[8], b[8];  // the fields of the records of i and of j (see load_transposed)
+    load_transposed(in.records, first + t, a);
+    load_transposed(in.records, second + t, b);
+    const f8 dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    const f8 r2 = dx * dx + dy * dy + dz * dz;
+    f8 r;
+    for (std::size_t l = 0; l < lanes; ++l) r[l] = __builtin_sqrtf(r2[l]);
+    const i8 positive = r > zero;
+    const f8 inv_r = select(positive, one / select(positive, r, one), zero);
+    const f8 hr = h - r;
+    f8 q = pressure * ((a[3] * b[7] + b[3] * a[7]) * (hr * hr) * inv_r);
+    if (in.cohesion) {
+      const f8 hr3 = hr * hr * hr, r3 = r2 * r;
+      const f8 c = select(two * r > h, hr3 * r3, two * hr3 * r3 - tail);
+      q = q + cohesion * (c * inv_r / (gather8(in.rho, first + t) + gather8(in.rho, second + t)));
+    }
+    const f8 qv = viscosity * ((a[7] * b[7]) * hr);
+    const f8 ox = q * dx + qv * (b[4] - a[4]), oy = q * dy + qv * (b[5] - a[5]), oz = q * dz + qv * (b[6] - a[6]);
+    std::memcpy(fx + t, &ox, sizeof ox);
+    std::memcpy(fy + t, &oy, sizeof oy);
+    std::memcpy(fz + t, &oz, sizeof oz);
+  }
+}
+
 // floor(v · inv_cell), clamped to ±limit, as an integer (NeighbourGrid::cell_coord's arithmetic:
 // floor, min and max are exact, so the vector forms give the scalar's integers).
 void cell_coords(const float* x, const float* y, const float* z, std::size_t n, float inv_cell, float limit,
@@ -507,9 +574,11 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
 }  // namespace
 
 #if defined(XF_SIMD_WIDE)
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords,
+                          &scan_ahead, &pair_forces};
 #else
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords, &scan_ahead,
+                          &pair_forces};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

@@ -76,9 +76,12 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   for (auto* v : {&x_, &y_, &z_}) fit(*v, n + detail::lanes);
   for (auto* v : {&rho_, &p_}) fit(*v, n);
   fit(records_, n);
-  fit(nb_offset_, n);
-  blocks_.resize((n + block_size - 1) / block_size);
-  shared_lists_ = runs_serially(pool, n, block_size);
+  const bool lists = method_ == SphMethod::neighbour_lists;
+  if (lists) {
+    fit(nb_offset_, n);
+    blocks_.resize((n + block_size - 1) / block_size);
+    shared_lists_ = runs_serially(pool, n, block_size);
+  }
   const std::uint32_t* order = grid_.order().data();
   // read(base, i): the value of input particle i in the array at `base` (positions and velocities
   // share one layout); packed arrays are indexed directly, the hot case of a free-fluid solve.
@@ -104,17 +107,25 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   else
     copy_sorted([&layout](const float* base, std::uint32_t i) { return layout.read(base, i); });
 
-  // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
   density_ = {params_.particle_mass * kernels_.poly6, params_.stiffness, params_.rest_density,
               params_.clamp_negative_pressure};
-  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
-
-  // --- 3+4. non-pressure forces and pressure, in sorted order ...
   const float m = params_.particle_mass;
   scales_.pressure = 0.5f * m * kernels_.spiky_grad;
   scales_.viscosity = params_.viscosity * m * kernels_.visc_lap;
   scales_.cohesion = -params_.cohesion * m * 2.0f * params_.rest_density * kernels_.cohesion;
-  for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
+  if (lists) {
+    // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
+    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
+    // --- 3+4. non-pressure forces and pressure, in sorted order ...
+    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
+    candidates_ = 0;
+    for (const NeighbourBlock& blk : blocks_) {
+      pairs_ += blk.pairs;
+      candidates_ += blk.candidates;
+    }
+  } else {
+    compute_pairs(pool);  // --- 1–4 pair by pair
+  }
 
   // ... gathered back into the caller's order (contiguous writes per thread), where the caller
   // gave arrays for them (otherwise result() reads them where they are).
@@ -131,12 +142,6 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
         if (out.pressure != nullptr) out.pressure[i] = p_[k];
       }
     });
-  }
-
-  candidates_ = 0;
-  for (const NeighbourBlock& blk : blocks_) {
-    pairs_ += blk.pairs;
-    candidates_ += blk.candidates;
   }
 }
 
@@ -155,9 +160,13 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   std::uint32_t* pad = list + found.count;
   for (std::size_t e = 0; e < detail::lanes; ++e) pad[e] = self;
   nb_offset_[k] = static_cast<std::uint32_t>(list_offset);
+  equation_of_state(k, found.poly6_sum);
+  return padded;
+}
 
+inline void SphSolver::equation_of_state(std::size_t k, float poly6_sum) {
   // ρ_i = m Σ_j W_poly6(r_ij), the particle's own W(0) among the terms.
-  const float rho = density_.mass_poly6 * found.poly6_sum;
+  const float rho = density_.mass_poly6 * poly6_sum;
   float p = density_.stiffness * (rho - density_.rest_density);
   if (density_.clamp) p = std::max(p, 0.0f);
   rho_[k] = rho;
@@ -165,7 +174,6 @@ inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::Scan
   const float inv_rho = 1.0f / rho;
   records_[k].inv_rho = inv_rho;
   records_[k].p_over_rho = p * inv_rho;
-  return padded;
 }
 
 inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::ForceSums& s) {
@@ -177,7 +185,6 @@ inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::Fo
     az[k] = 0.0f + params_.gravity[2];
     return;
   }
-  const float a_max = params_.max_acceleration;
   const float inv_rhoi = records_[k].inv_rho;
   // a_i = f_i / ρ_i with the kernel constants folded back in (scales_):
   //   pressure  −(m/2) Σ (...) ∇W_spiky = +(m/2) spiky_grad Σ (...)(h−r)²/r (x_i − x_j)
@@ -188,6 +195,13 @@ inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::Fo
   const float cs = scales_.cohesion;
   float a[3];
   for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
+  finish_acceleration(k, a);
+}
+
+inline void SphSolver::finish_acceleration(std::size_t k, const float sph[3]) {
+  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();  // see finish_forces
+  const float a_max = params_.max_acceleration;
+  float a[3] = {sph[0], sph[1], sph[2]};
   if (a_max > 0.0f) {
     const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
     if (a2 > a_max * a_max) {
@@ -376,12 +390,147 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
   if (waiting != none) finish_forces(waiting, false, simd_->force_sums(in, waiting, list(waiting), padded(waiting)));
 }
 
+void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
+  constexpr std::size_t lanes = detail::lanes;
+  const float h2 = kernels_.h2;
+  std::size_t used = 0;
+  std::uint64_t examined = 0;
+  // Room for `need` pairs, each array grown by an eighth (like the neighbour lists): the pair
+  // buffers stop growing once the faces are full.
+  auto reserve = [&](std::size_t need) {
+    if (need <= out.i.size()) return;
+    if (need > std::numeric_limits<std::uint32_t>::max() - need / 8)
+      throw std::length_error("SphSolver::compute: more than 2^32 neighbour pairs in one block (" + std::to_string(need) +
+                              "): the particles are packed far denser than the rest spacing");
+    for (auto* v : {&out.i, &out.j}) v->resize(need + need / 8);
+    for (auto* v : {&out.fx, &out.fy, &out.fz}) v->resize(need + need / 8);
+  };
+  std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
+  std::size_t range_count = 0;
+  std::uint32_t ahead = 0;  // the slots of `ranges`
+  IndexRange own{};
+  std::array<std::int32_t, 3> cell{};
+  std::array<std::int32_t, block_size> cx, cy, cz;
+  for (std::size_t chunk = begin; chunk < end; chunk += block_size) {
+    const std::size_t count = std::min(block_size, end - chunk);
+    grid_.cells_of(x_.data() + chunk, y_.data() + chunk, z_.data() + chunk, count, simd_->cell_coords, cx.data(),
+                   cy.data(), cz.data());
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::size_t k = chunk + q;
+      const std::array<std::int32_t, 3> c{cx[q], cy[q], cz[q]};
+      if (k == begin || c != cell) {  // a new cell (particles of one cell are consecutive)
+        range_count = grid_.forward_ranges(c[0], c[1], c[2], ranges, own, &ahead);
+        cell = c;
+      }
+      // The later slots of its own bucket (and the +x cell's), then the cells ahead: every
+      // candidate is a pair met once (see NeighbourGrid::forward_ranges).
+      const auto self = static_cast<std::uint32_t>(k);
+      const std::uint32_t later = own.end - (self + 1);
+      reserve(used + later + ahead + 2 * lanes);
+      std::array<IndexRange, NeighbourGrid::max_forward_ranges + 1> scan{};
+      std::size_t scans = 0;
+      if (later > 0) scan[scans++] = IndexRange{self + 1, own.end};
+      for (std::size_t r = 0; r < range_count; ++r) scan[scans++] = ranges[r];
+      const std::uint32_t found = simd_->scan_ahead(x_.data(), y_.data(), z_.data(), scan.data(), scans, x_[k], y_[k],
+                                                    z_[k], h2, out.j.data() + used, out.fx.data() + used);
+      // Whole groups of `self` (the arrays have a group of room past the hits).
+      std::uint32_t* first = out.i.data() + used;
+      for (std::uint32_t e = 0; e < found; e += lanes)
+        for (std::size_t l = 0; l < lanes; ++l) first[e + l] = self;
+      used += found;
+      examined += later + ahead;
+    }
+  }
+  // pair_forces reads and writes whole groups of eight: the slots past the last pair point at
+  // particle `begin` (any valid one: their values are never used).
+  reserve(used + lanes);
+  for (std::size_t q = used; q < used + lanes; ++q) out.i[q] = out.j[q] = static_cast<std::uint32_t>(begin);
+  out.used = used;
+  out.candidates = examined;
+}
+
+void SphSolver::compute_pairs(WorkerPool* pool) {
+  const std::size_t n = grid_.size();
+  // One block on one thread (a face's solve); on the threads one per block_size particles. The
+  // blocks' pairs follow each other in the order one block would have found them all.
+  const bool serial = runs_serially(pool, n, block_size);
+  const std::size_t blocks = serial ? 1 : (n + block_size - 1) / block_size;
+  if (pair_blocks_.size() < blocks) pair_blocks_.resize(blocks);
+  if (serial)
+    find_pairs(0, n, pair_blocks_[0]);
+  else
+    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { find_pairs(b, e, pair_blocks_[b / block_size]); });
+
+  // Densities: each particle's own h⁶, then every pair's term added to both, in pair order.
+  const float h2 = kernels_.h2;
+  float* sum = rho_.data();
+  std::fill(sum, sum + n, h2 * h2 * h2);
+  std::uint64_t pairs = 0, candidates = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const PairBlock& pb = pair_blocks_[b];
+    const std::uint32_t *first_of = pb.i.data(), *second_of = pb.j.data();
+    const float* w = pb.fx.data();
+    for (std::size_t q = 0; q < pb.used; ++q) {
+      sum[first_of[q]] += w[q];
+      sum[second_of[q]] += w[q];
+    }
+    pairs += pb.used;
+    candidates += pb.candidates;
+  }
+  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) equation_of_state(k, sum[k]);  // ρ_k replaces its sum
+  });
+
+  // The pairs' forces, block by block on the threads.
+  const detail::PairForceInputs in{records_.data(),     rho_.data(),         kernels_.h,
+                                   kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
+                                   params_.cohesion != 0.0f, scales_.pressure, scales_.viscosity,
+                                   scales_.cohesion};
+  for_items(pool, blocks, [&](std::size_t b, unsigned) {
+    PairBlock& pb = pair_blocks_[b];
+    simd_->pair_forces(in, pb.i.data(), pb.j.data(), pb.used, pb.fx.data(), pb.fy.data(), pb.fz.data());
+  });
+
+  // Their sums on one thread, in pair order, into the scan's coordinate arrays (free now: see
+  // sph.hpp); then each particle's cap and gravity.
+  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
+  std::fill(ax, ax + n, 0.0f);
+  std::fill(ay, ay + n, 0.0f);
+  std::fill(az, az + n, 0.0f);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const PairBlock& pb = pair_blocks_[b];
+    const std::uint32_t *first_of = pb.i.data(), *second_of = pb.j.data();
+    const float *fx = pb.fx.data(), *fy = pb.fy.data(), *fz = pb.fz.data();
+    for (std::size_t q = 0; q < pb.used; ++q) {
+      const std::uint32_t i = first_of[q], j = second_of[q];
+      ax[i] += fx[q];
+      ay[i] += fy[q];
+      az[i] += fz[q];
+      ax[j] -= fx[q];
+      ay[j] -= fy[q];
+      az[j] -= fz[q];
+    }
+  }
+  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const float a[3] = {ax[k], ay[k], az[k]};
+      finish_acceleration(k, a);
+    }
+  });
+  pairs_ = 2 * pairs;  // ordered pairs, as the neighbour lists count them
+  candidates_ = candidates;
+}
+
 std::size_t SphSolver::scratch_bytes() const {
   std::size_t bytes = 0;
   for (const auto* v : {&x_, &y_, &z_, &rho_, &p_}) bytes += v->capacity() * sizeof(float);
   bytes += records_.capacity() * sizeof(detail::ForceRecord);
   bytes += nb_offset_.capacity() * sizeof(std::uint32_t);
   for (const NeighbourBlock& b : blocks_) bytes += b.data.capacity() * sizeof(std::uint32_t);
+  for (const PairBlock& b : pair_blocks_) {
+    bytes += (b.i.capacity() + b.j.capacity()) * sizeof(std::uint32_t);
+    bytes += (b.fx.capacity() + b.fy.capacity() + b.fz.capacity()) * sizeof(float);
+  }
   return bytes + grid_.scratch_bytes();
 }
 

@@ -102,6 +102,20 @@ class NeighbourGrid {
   std::size_t neighbour_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
                                std::array<IndexRange, max_ranges>& out, std::uint32_t* candidates = nullptr) const;
 
+  // The half of the 27 cells that lie ahead of cell (cx, cy, cz) in (z, y, x) order — the cell at
+  // +x, the row of three at +y, the nine at +z — as candidate ranges (pairwise disjoint, at most
+  // max_forward_ranges), and in `own` the cell's own bucket followed by the +x cell's (the next
+  // bucket, so the next slots; where the table wraps around, `own` is the own bucket alone and the
+  // +x cell one of the ranges). Of two neighbouring cells exactly one lies ahead of the other, and
+  // no two of the 27 cells share a bucket (rows_lie_apart), so a particle that scans these ranges
+  // and the slots of `own` after its own meets each of its neighbours from one side only: every
+  // pair once (SphMethod::pairs). With `candidates`, the number of slots the ranges hold (`own`
+  // not counted) is stored there.
+  static constexpr std::size_t max_forward_ranges = 9;
+  std::size_t forward_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
+                             std::array<IndexRange, max_forward_ranges>& out, IndexRange& own,
+                             std::uint32_t* candidates = nullptr) const;
+
   // Fewest buckets a grid has: the smallest table for which the nine rows around every cell lie
   // apart (see the top of this file).
   static constexpr std::size_t min_buckets = 128;
@@ -136,8 +150,7 @@ class NeighbourGrid {
   }
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return row_offset(cy, cz) & mask_; }
 
-  void add_window(std::uint32_t first, std::uint32_t count, std::array<IndexRange, max_ranges>& out, std::size_t& n,
-                  std::uint32_t& slots) const;
+  void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n, std::uint32_t& slots) const;
 
   std::uint32_t mask_ = 0;
   float inv_cell_ = 1.0f;

@@ -104,6 +104,21 @@ struct alignas(32) ForceRecord {
 };
 }  // namespace detail
 
+// How compute() finds and sums the neighbours (the physics is the same; the bits are not, since the
+// sums run in different orders — a simulation picks one and keeps it):
+//   neighbour_lists  each particle lists its neighbours and sums over its own list, in SIMD lanes
+//                    (the dam break: ~28 neighbours fill them). Every distance test, density
+//                    term and force term is worked out twice, once from each side of a pair.
+//   pairs            each pair is found once, from the particle whose cell comes first
+//                    (NeighbourGrid::forward_ranges: half the candidates), its density term and its
+//                    force computed once, eight pairs to the lanes with no padding, and added to
+//                    both particles (the force with opposite signs) in the order the pairs were
+//                    found: for sparse drops on a face (2–3 neighbours each), where a particle's
+//                    own list would leave most of the lanes empty. The pairs are found and their
+//                    forces worked out block by block on the threads; adding them up runs on one,
+//                    in pair order, so any thread count gives the same bits.
+enum class SphMethod { neighbour_lists, pairs };
+
 // Which compiled copy of the hot loops runs (all give the same bits; `best` is the widest the CPU
 // has). A level the CPU (or the build) lacks gives the widest one below it. For tests and for
 // measuring; games keep the default.
@@ -116,6 +131,8 @@ class SphSolver {
 
   explicit SphSolver(const SphParams& params = {});
   void set_simd(SimdLevel level);
+  void set_method(SphMethod method) { method_ = method; }
+  [[nodiscard]] SphMethod method() const { return method_; }
   [[nodiscard]] const char* simd_name() const;
   void set_params(const SphParams& params);
   [[nodiscard]] const SphParams& params() const { return params_; }
@@ -184,6 +201,24 @@ class SphSolver {
   };
   DensityTerms density_;
   void forces(std::size_t begin, std::size_t end);
+  // The equation of state of sorted particle k from its Σ (h² − r²)³ (its own h⁶ included), into
+  // rho_, p_ and its record.
+  void equation_of_state(std::size_t k, float poly6_sum);
+  // The acceleration of sorted particle k from the SPH part a (capped, then gravity added).
+  void finish_acceleration(std::size_t k, const float a[3]);
+
+  // SphMethod::pairs. A block of sorted particles' pairs (i found j ahead of it), and then each
+  // pair's density term (w, replaced by the force's x) and force on i (j gets the negative).
+  struct PairBlock {
+    std::vector<std::uint32_t> i, j;
+    std::vector<float> fx, fy, fz;  // fx holds (h² − r²)³ until the densities are summed
+    std::size_t used = 0;
+    std::uint64_t candidates = 0;
+  };
+  void compute_pairs(WorkerPool* pool);
+  void find_pairs(std::size_t begin, std::size_t end, PairBlock& out);
+  SphMethod method_ = SphMethod::neighbour_lists;
+  std::vector<PairBlock> pair_blocks_;
 
   const detail::SimdKernels* simd_ = nullptr;
   SphParams params_;
