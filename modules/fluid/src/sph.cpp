@@ -403,7 +403,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       throw std::length_error("SphSolver::compute: more than 2^32 neighbour pairs in one block (" + std::to_string(need) +
                               "): the particles are packed far denser than the rest spacing");
     for (auto* v : {&out.i, &out.j}) v->resize(need + need / 8);
-    for (auto* v : {&out.fx, &out.fy, &out.fz}) v->resize(need + need / 8);
+    out.fx.resize(need + need / 8);  // fy, fz only where the forces are kept (see compute_pairs)
   };
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
@@ -481,27 +481,19 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
     for (std::size_t k = b; k < e; ++k) equation_of_state(k, sum[k]);  // ρ_k replaces its sum
   });
 
-  // The pairs' forces, block by block on the threads.
+  // The pairs' forces, added to both particles on one thread in pair order, into the scan's
+  // coordinate arrays (free now: see sph.hpp); then each particle's cap and gravity.
   const detail::PairForceInputs in{records_.data(),     rho_.data(),         kernels_.h,
                                    kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
                                    params_.cohesion != 0.0f, scales_.pressure, scales_.viscosity,
                                    scales_.cohesion};
-  for_items(pool, blocks, [&](std::size_t b, unsigned) {
-    PairBlock& pb = pair_blocks_[b];
-    simd_->pair_forces(in, pb.i.data(), pb.j.data(), pb.used, pb.fx.data(), pb.fy.data(), pb.fz.data());
-  });
-
-  // Their sums on one thread, in pair order, into the scan's coordinate arrays (free now: see
-  // sph.hpp); then each particle's cap and gravity.
   float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
   std::fill(ax, ax + n, 0.0f);
   std::fill(ay, ay + n, 0.0f);
   std::fill(az, az + n, 0.0f);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const PairBlock& pb = pair_blocks_[b];
-    const std::uint32_t *first_of = pb.i.data(), *second_of = pb.j.data();
-    const float *fx = pb.fx.data(), *fy = pb.fy.data(), *fz = pb.fz.data();
-    for (std::size_t q = 0; q < pb.used; ++q) {
+  const auto add_up = [&](const std::uint32_t* first_of, const std::uint32_t* second_of, const float* fx,
+                          const float* fy, const float* fz, std::size_t count) {
+    for (std::size_t q = 0; q < count; ++q) {
       const std::uint32_t i = first_of[q], j = second_of[q];
       ax[i] += fx[q];
       ay[i] += fy[q];
@@ -509,6 +501,30 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
       ax[j] -= fx[q];
       ay[j] -= fy[q];
       az[j] -= fz[q];
+    }
+  };
+  if (blocks == 1) {
+    // On one thread each run of pairs is added up as soon as its forces are worked out: no buffer
+    // of all the pairs' forces (a face's solve, where the working set counts per particle).
+    constexpr std::size_t run = 64;
+    alignas(32) std::array<float, run> fx{}, fy{}, fz{};
+    const PairBlock& pb = pair_blocks_[0];
+    for (std::size_t t = 0; t < pb.used; t += run) {
+      const std::size_t count = std::min(run, pb.used - t);
+      simd_->pair_forces(in, pb.i.data() + t, pb.j.data() + t, count, fx.data(), fy.data(), fz.data());
+      add_up(pb.i.data() + t, pb.j.data() + t, fx.data(), fy.data(), fz.data(), count);
+    }
+  } else {
+    // On the threads, block by block, kept; then added up in block order (the same pairs in the
+    // same order, each force the same bits: the result of one thread).
+    for_items(pool, blocks, [&](std::size_t b, unsigned) {
+      PairBlock& pb = pair_blocks_[b];
+      for (auto* v : {&pb.fy, &pb.fz}) fit(*v, pb.fx.size());
+      simd_->pair_forces(in, pb.i.data(), pb.j.data(), pb.used, pb.fx.data(), pb.fy.data(), pb.fz.data());
+    });
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const PairBlock& pb = pair_blocks_[b];
+      add_up(pb.i.data(), pb.j.data(), pb.fx.data(), pb.fy.data(), pb.fz.data(), pb.used);
     }
   }
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {

@@ -207,11 +207,12 @@ class SphSolver {
   // The acceleration of sorted particle k from the SPH part a (capped, then gravity added).
   void finish_acceleration(std::size_t k, const float a[3]);
 
-  // SphMethod::pairs. A block of sorted particles' pairs (i found j ahead of it), and then each
-  // pair's density term (w, replaced by the force's x) and force on i (j gets the negative).
+  // SphMethod::pairs. A block of sorted particles' pairs (i found j ahead of it): each pair's
+  // density term (h² − r²)³ in fx, and, where the blocks run on threads, then its force on i (j
+  // gets the negative) in fx, fy, fz (on one thread the forces are added up as they come).
   struct PairBlock {
     std::vector<std::uint32_t> i, j;
-    std::vector<float> fx, fy, fz;  // fx holds (h² − r²)³ until the densities are summed
+    std::vector<float> fx, fy, fz;
     std::size_t used = 0;
     std::uint64_t candidates = 0;
   };
