@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "test_face_fixture.hpp"
 
@@ -105,8 +106,9 @@ struct FaceScene {
 };
 
 // The SPH core alone on one filled face's ~1,500 drops (one substep's compute(), 1 thread): what
-// the sph stage pays per particle and substep before the systems' own work. Arg: the copy of the
-// hot loops (1 AVX2, 2 AVX-512, 3 the best the CPU has; the label names the one that ran).
+// the sph stage pays per particle and substep before the systems' own work. Args: the copy of the
+// hot loops (1 AVX2, 2 AVX-512, 3 the best the CPU has; the label names the one that ran), and the
+// method (0 neighbour lists, 1 pairs: what the sph stage uses).
 void BM_S2_OneFaceSolve(benchmark::State& state) {
   auto scene = std::make_unique<FaceScene>(1);
   if (!scene->mesh) {
@@ -117,7 +119,9 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
   fluid::ParticleArrays a = scene->face_particles(scene->faces.front());
   fluid::SphSolver solver(sph_params(FluidSettings{}));
   solver.set_simd(static_cast<fluid::SimdLevel>(state.range(0)));
-  state.SetLabel(solver.simd_name());
+  const bool by_pairs = state.range(1) != 0;
+  solver.set_method(by_pairs ? fluid::SphMethod::pairs : fluid::SphMethod::neighbour_lists);
+  state.SetLabel(std::string(solver.simd_name()) + (by_pairs ? " pairs" : " lists"));
   std::uint64_t pairs = 0;
   for (auto _ : state) {
     solver.compute(a.particles(), a.forces());
@@ -129,7 +133,10 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
   state.counters["ns_per_particle"] =
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_S2_OneFaceSolve)->DenseRange(1, 3)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_S2_OneFaceSolve)
+    ->ArgsProduct({{1, 2, 3}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 void BM_S2_FaceScene(benchmark::State& state) {
   auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)));
