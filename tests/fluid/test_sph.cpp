@@ -105,12 +105,35 @@ TEST(Grid, FindsNeighboursOnCellBoundaries) {
           for (int k = 0; k < 9; ++k)
             p.push(offset + static_cast<float>(i) * spacing, offset + static_cast<float>(j) * spacing,
                    offset + static_cast<float>(k) * spacing);
-      SphSolver solver(params);
-      solver.compute(p.particles(), p.forces());
       std::uint64_t pairs = 0;
       brute_density(p, params, pairs);
-      EXPECT_EQ(solver.last_pair_count(), pairs) << "offset " << offset << " spacing " << spacing;
+      for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
+        SphSolver solver(params);
+        solver.set_method(method);
+        solver.compute(p.particles(), p.forces());
+        EXPECT_EQ(solver.last_pair_count(), pairs) << "offset " << offset << " spacing " << spacing
+                                                   << (method == SphMethod::pairs ? " pairs" : " lists");
+      }
     }
+  }
+}
+
+// Two particles straddling x = 0 lie in cells (−1, 0, 0) and (0, 0, 0): the last bucket of the
+// table and bucket 0, where the +x cell of the one is found across the table's wrap-around. Alone,
+// and among far-off lone particles that make the table larger.
+TEST(Grid, PairsAreFoundAcrossTheTablesWrapAround) {
+  const SphParams params = test_params();
+  const float h = params.support_radius;
+  for (const int others : {0, 100, 1000}) {
+    ParticleArrays p;
+    p.push(-0.25f * h, 0.5f * h, 0.5f * h);
+    p.push(0.25f * h, 0.5f * h, 0.5f * h);
+    for (int e = 0; e < others; ++e) p.push(10.0f + 3.0f * h * static_cast<float>(e), 5.0f, 5.0f);
+    SphSolver solver(params);
+    solver.set_method(SphMethod::pairs);
+    solver.compute(p.particles(), p.forces());
+    EXPECT_EQ(solver.last_pair_count(), 2u) << others;
+    EXPECT_GT(p.density[0], p.density[2 % p.size()] * (others > 0 ? 1.0f : 0.0f)) << others;
   }
 }
 
@@ -534,6 +557,27 @@ TEST(Sph, PairsAgreeWithNeighbourLists) {
   }
   EXPECT_EQ(by_pairs.ay.back(), params.gravity[1]);  // alone: gravity only
   EXPECT_EQ(by_pairs.ax.back(), 0.0f);
+}
+
+// Particles piled onto one point (every pair a neighbour): with pairs, a particle that finds more
+// than max_pairs_per_particle is a clear error, on one thread and on two (raised on the caller's
+// thread, not on a worker), and the pairs kept until then stay within that bound.
+TEST(Sph, PairsOfParticlesPiledOntoOnePointAreAClearError) {
+  ParticleArrays p;
+  for (int i = 0; i < 3000; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
+  for (const unsigned threads : {1u, 2u}) {
+    SphSolver solver(test_params());
+    solver.set_method(SphMethod::pairs);
+    WorkerPool pool(threads);
+    try {
+      solver.compute(p.particles(), p.forces(), &pool);
+      ADD_FAILURE() << "no error on " << threads << " thread(s)";
+    } catch (const std::length_error& e) {
+      EXPECT_NE(std::string(e.what()).find("neighbours"), std::string::npos) << e.what();
+    }
+    // Bounded by the pairs each particle may keep (12 bytes each, and a ninth of slack), not n².
+    EXPECT_LT(solver.scratch_bytes(), p.size() * SphSolver::max_pairs_per_particle * 16) << threads;
+  }
 }
 
 TEST(Sph, TooManyParticlesForOneSolveIsAClearError) {

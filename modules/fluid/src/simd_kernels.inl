@@ -235,7 +235,7 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
 
 // SphMethod::pairs: the candidates ahead of a particle (see SimdKernels::scan_ahead), a group of
 // eight at a time as scan() takes them; each hit's slot and its (h² − r²)³, compacted with the
-// same table (the terms moved down to their slots' places by one permutation).
+// same table (the terms moved down to their slots' places by the same permutation).
 std::uint32_t scan_ahead(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
                          std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* js,
                          float* ws) {
@@ -251,7 +251,20 @@ std::uint32_t scan_ahead(const float* xs, const float* ys, const float* zs, cons
     const unsigned bits = mask_bits(hit);
     const i8 offsets = load8i(compact.offsets[bits]);
     const i8 slots = splati(t) + offsets;
-    const f8 terms = __builtin_shuffle(w * w * w, offsets);
+    // Lane l takes the term of hit lane offsets[l]: one permutation where the CPU has it (the
+    // lane loop, which GCC and Clang both compile, is not turned into one).
+    const f8 cube = w * w * w;
+    f8 terms;
+#if defined(__AVX2__)
+    __m256 v;
+    __m256i index;
+    std::memcpy(&v, &cube, sizeof v);
+    std::memcpy(&index, &offsets, sizeof index);
+    const __m256 moved = _mm256_permutevar8x32_ps(v, index);
+    std::memcpy(&terms, &moved, sizeof terms);
+#else
+    for (std::size_t l = 0; l < lanes; ++l) terms[l] = cube[offsets[l]];
+#endif
     std::memcpy(js + count, &slots, sizeof slots);
     std::memcpy(ws + count, &terms, sizeof terms);
     count += compact.popcount[bits];

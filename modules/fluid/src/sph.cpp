@@ -397,13 +397,18 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
   std::uint64_t examined = 0;
   // Room for `need` pairs, each array grown by an eighth (like the neighbour lists): the pair
   // buffers stop growing once the faces are full.
+  // (Bounded: each particle keeps at most max_pairs_per_particle pairs, and asks for room for its
+  // candidates, at most every particle, besides.)
   auto reserve = [&](std::size_t need) {
     if (need <= out.i.size()) return;
-    if (need > std::numeric_limits<std::uint32_t>::max() - need / 8)
-      throw std::length_error("SphSolver::compute: more than 2^32 neighbour pairs in one block (" + std::to_string(need) +
-                              "): the particles are packed far denser than the rest spacing");
-    for (auto* v : {&out.i, &out.j}) v->resize(need + need / 8);
-    out.fx.resize(need + need / 8);  // fy, fz only where the forces are kept (see compute_pairs)
+    const std::size_t room = need + need / 8;
+    // (reserve first: resize alone would at least double the capacity)
+    for (auto* v : {&out.i, &out.j}) {
+      v->reserve(room);
+      v->resize(room);
+    }
+    out.fx.reserve(room);  // fy, fz only where the forces are kept (see compute_pairs)
+    out.fx.resize(room);
   };
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
@@ -418,7 +423,9 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     for (std::size_t q = 0; q < count; ++q) {
       const std::size_t k = chunk + q;
       const std::array<std::int32_t, 3> c{cx[q], cy[q], cz[q]};
-      if (k == begin || c != cell) {  // a new cell (particles of one cell are consecutive)
+      // A new cell (a cell's particles are consecutive, unless a far cell shares its bucket: then
+      // the two interleave and their ranges are worked out afresh each time).
+      if (k == begin || c != cell) {
         range_count = grid_.forward_ranges(c[0], c[1], c[2], ranges, own, &ahead);
         cell = c;
       }
@@ -439,6 +446,12 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
         for (std::size_t l = 0; l < lanes; ++l) first[e + l] = self;
       used += found;
       examined += later + ahead;
+      if (found > max_pairs_per_particle) {  // reported by compute_pairs, on the caller's thread
+        out.overfull = self;
+        out.used = used;
+        out.candidates = examined;
+        return;
+      }
     }
   }
   // pair_forces reads and writes whole groups of eight: the slots past the last pair point at
@@ -447,6 +460,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
   for (std::size_t q = used; q < used + lanes; ++q) out.i[q] = out.j[q] = static_cast<std::uint32_t>(begin);
   out.used = used;
   out.candidates = examined;
+  out.overfull = no_particle;
 }
 
 void SphSolver::compute_pairs(WorkerPool* pool) {
@@ -460,6 +474,15 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
     find_pairs(0, n, pair_blocks_[0]);
   else
     for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { find_pairs(b, e, pair_blocks_[b / block_size]); });
+  // A particle with too many neighbours stopped its block's search (an exception on a worker
+  // thread would end the program): the first one in sorted order is reported here, whatever the
+  // thread count.
+  for (std::size_t b = 0; b < blocks; ++b)
+    if (const std::uint32_t k = pair_blocks_[b].overfull; k != no_particle)
+      throw std::length_error("SphSolver::compute: particle " + std::to_string(grid_.order()[k]) + " has more than " +
+                              std::to_string(max_pairs_per_particle) + " neighbours within h = " +
+                              std::to_string(kernels_.h) + " ahead of it: the particles are piled far denser than any "
+                              "rest spacing (no state was changed)");
 
   // Densities: each particle's own h⁶, then every pair's term added to both, in pair order.
   const float h2 = kernels_.h2;

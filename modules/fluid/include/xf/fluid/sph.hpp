@@ -20,8 +20,9 @@
 // μm²(v_j−v_i)/(ρ_iρ_j)∇²W — symmetric in i and j — so pairwise forces cancel exactly in exact
 // arithmetic (the tests check the sum to float round-off).
 //
-// Determinism: each particle's sums run over its neighbour list in a fixed order (grid order) and
-// are written only to its own slot, so 1 and 2 threads give bit-identical results.
+// Determinism: with neighbour lists each particle's sums run over its list in a fixed order (grid
+// order) and are written only to its own slot; with pairs (SphMethod) the pairs are summed on one
+// thread in the order they were found. Either way 1 and 2 threads give bit-identical results.
 //
 // Stability (what stable_substep() returns): the explicit step meets
 //   Δt ≤ 0.4 h / (c + v_max)   (CFL, c = sqrt(k) the speed of sound of p = k(ρ − ρ0)),
@@ -128,6 +129,10 @@ class SphSolver {
  public:
   // Most particles one compute() takes (std::length_error beyond).
   static constexpr std::size_t max_particles = std::size_t{1} << 30;
+  // SphMethod::pairs: most pairs one particle may find ahead of it (std::length_error beyond;
+  // ~15 in a bulk at rest spacing h/2, ~130 at h/4, 1–2 on a face), which bounds the pairs' memory
+  // to about 3.5 KB per particle whatever the input.
+  static constexpr std::uint32_t max_pairs_per_particle = 256;
 
   explicit SphSolver(const SphParams& params = {});
   void set_simd(SimdLevel level);
@@ -156,7 +161,8 @@ class SphSolver {
 
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
-  // Candidates the distance test examined in the last compute() (27 cells of side h around each).
+  // Candidates the distance test examined in the last compute() (27 cells of side h around each
+  // particle; with SphMethod::pairs the half ahead of it and the later slots of its own bucket).
   [[nodiscard]] std::uint64_t last_candidate_count() const { return candidates_; }
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
   // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
@@ -215,7 +221,9 @@ class SphSolver {
     std::vector<float> fx, fy, fz;
     std::size_t used = 0;
     std::uint64_t candidates = 0;
+    std::uint32_t overfull = no_particle;  // the sorted particle that found too many pairs
   };
+  static constexpr std::uint32_t no_particle = 0xffffffffu;
   void compute_pairs(WorkerPool* pool);
   void find_pairs(std::size_t begin, std::size_t end, PairBlock& out);
   SphMethod method_ = SphMethod::neighbour_lists;
