@@ -377,22 +377,30 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   return hash_arrays(p);
 }
 
+// A small dam break `steps` steps in (neighbour lists), with one particle far off alone (gravity
+// only): dense bulk, splashing surface and a lone drop in one state.
+ParticleArrays dam_break_partway(const SphParams& params, int steps) {
+  ParticleArrays p;
+  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
+  p.push(0.3f, 0.3f, 0.05f);
+  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  SphSolver solver(params);
+  for (int s = 0; s < steps; ++s) {
+    solver.compute(p.particles(), p.forces());
+    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                     p.vx.data(), p.vy.data(), p.vz.data());
+  }
+  return p;
+}
+
 // Without output arrays compute() leaves its results in place: result(i) reads exactly what it
 // writes into SphForces otherwise (a dam break partway, with lone particles and dense ones).
 TEST(Sph, ResultReadsWhatComputeWritesOut) {
   SphParams params = test_params();
   params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
-  ParticleArrays p;
-  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
-  p.push(0.3f, 0.3f, 0.05f);  // alone: gravity only
-  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  ParticleArrays p = dam_break_partway(params, 20);
   SphSolver solver(params);
-  for (int s = 0; s < 20; ++s) {
-    solver.compute(p.particles(), p.forces());
-    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
-                     p.vx.data(), p.vy.data(), p.vz.data());
-  }
   solver.compute(p.particles(), p.forces());
   SphSolver in_place(params);
   in_place.compute(p.particles(), SphForces{});
@@ -529,16 +537,8 @@ TEST(Sph, PairsAgreeWithNeighbourLists) {
   params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
   params.clamp_negative_pressure = false;
-  ParticleArrays p;
-  add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
-  p.push(0.3f, 0.3f, 0.05f);
-  const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
+  const ParticleArrays p = dam_break_partway(params, 40);
   SphSolver lists(params);
-  for (int s = 0; s < 40; ++s) {
-    lists.compute(p.particles(), p.forces());
-    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
-                     p.vx.data(), p.vy.data(), p.vz.data());
-  }
   ParticleArrays by_lists = p, by_pairs = p;
   lists.compute(by_lists.particles(), by_lists.forces());
   SphSolver pairs(params);
