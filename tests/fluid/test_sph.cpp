@@ -111,8 +111,8 @@ TEST(Grid, FindsNeighboursOnCellBoundaries) {
         SphSolver solver(params);
         solver.set_method(method);
         solver.compute(p.particles(), p.forces());
-        EXPECT_EQ(solver.last_pair_count(), pairs) << "offset " << offset << " spacing " << spacing
-                                                   << (method == SphMethod::pairs ? " pairs" : " lists");
+        EXPECT_EQ(solver.last_pair_count(), pairs)
+            << "offset " << offset << " spacing " << spacing << (method == SphMethod::pairs ? " pairs" : " lists");
       }
     }
   }
@@ -250,14 +250,16 @@ TEST(Sph, PressureForcesConserveMomentum) {
   SphParams params = test_params();
   params.viscosity = 0.0f;
   params.clamp_negative_pressure = false;  // both signs of pressure
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
+    expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, ViscosityForcesConserveMomentum) {
   SphParams params = test_params();
   params.stiffness = 0.0f;
   params.viscosity = 1.0f;
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
+    expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, CohesionForcesConserveMomentum) {
@@ -265,7 +267,8 @@ TEST(Sph, CohesionForcesConserveMomentum) {
   params.stiffness = 0.0f;
   params.viscosity = 0.0f;
   params.cohesion = 5.0f;
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) expect_momentum_conserved(params, method);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
+    expect_momentum_conserved(params, method);
 }
 
 TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
@@ -459,23 +462,24 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
     params.cohesion = cohesion;
     params.rest_density = 50.0f;  // below a small drop's density: its pressure pushes too
     for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
-    ParticleArrays reference = p;
-    SphSolver baseline(params);
-    baseline.set_simd(SimdLevel::baseline);
-    baseline.set_method(method);
-    baseline.compute(reference.particles(), reference.forces());
-    for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
-      ParticleArrays out = p;
-      SphSolver solver(params);
-      solver.set_simd(level);
-      solver.set_method(method);
-      solver.compute(out.particles(), out.forces());
-      SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : "") +
-                   (method == SphMethod::pairs ? ", pairs" : ""));
-      compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
-      for (const auto field : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
-        ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
-    }
+      ParticleArrays reference = p;
+      SphSolver baseline(params);
+      baseline.set_simd(SimdLevel::baseline);
+      baseline.set_method(method);
+      baseline.compute(reference.particles(), reference.forces());
+      for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
+        ParticleArrays out = p;
+        SphSolver solver(params);
+        solver.set_simd(level);
+        solver.set_method(method);
+        solver.compute(out.particles(), out.forces());
+        SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : "") +
+                     (method == SphMethod::pairs ? ", pairs" : ""));
+        compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
+        for (const auto field :
+             {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
+          ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
+      }
     }
   }
   if (!compared_avx512) GTEST_SKIP() << "this CPU has no AVX-512: the four-particle sums did not run";

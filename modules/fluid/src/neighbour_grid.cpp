@@ -93,7 +93,8 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
   // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
   const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
   for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, dz)) & mask_, 3u, out.data(), count, slots);
+    for (std::int32_t dy = -1; dy <= 1; ++dy)
+      add_window((first + row_offset(dy, dz)) & mask_, 3u, out.data(), count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }
@@ -112,9 +113,10 @@ std::size_t NeighbourGrid::forward_ranges(std::int32_t cx, std::int32_t cy, std:
     own = IndexRange{start_[bucket], start_[bucket + 1]};
     add_window(0u, 1u, out.data(), count, slots);
   }
-  const std::uint32_t first = bucket - 1u;                           // the row's cell at −x
+  const std::uint32_t first = bucket - 1u;  // the row's cell at −x
   add_window((first + row_offset(1, 0)) & mask_, 3u, out.data(), count, slots);
-  for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + row_offset(dy, 1)) & mask_, 3u, out.data(), count, slots);
+  for (std::int32_t dy = -1; dy <= 1; ++dy)
+    add_window((first + row_offset(dy, 1)) & mask_, 3u, out.data(), count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }

@@ -473,15 +473,17 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
   if (serial)
     find_pairs(0, n, pair_blocks_[0]);
   else
-    for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { find_pairs(b, e, pair_blocks_[b / block_size]); });
+    for_blocks(pool, n, block_size,
+               [&](std::size_t b, std::size_t e) { find_pairs(b, e, pair_blocks_[b / block_size]); });
   // A particle with too many neighbours stopped its block's search (an exception on a worker
   // thread would end the program): the first one in sorted order is reported here, whatever the
   // thread count.
   for (std::size_t b = 0; b < blocks; ++b)
     if (const std::uint32_t k = pair_blocks_[b].overfull; k != no_particle)
       throw std::length_error("SphSolver::compute: particle " + std::to_string(grid_.order()[k]) + " has more than " +
-                              std::to_string(max_pairs_per_particle) + " neighbours within h = " +
-                              std::to_string(kernels_.h) + " ahead of it: the particles are piled far denser than any "
+                              std::to_string(max_pairs_per_particle) +
+                              " neighbours within h = " + std::to_string(kernels_.h) +
+                              " ahead of it: the particles are piled far denser than any "
                               "rest spacing (no state was changed)");
 
   // Densities: each particle's own h⁶, then every pair's term added to both, in pair order.
@@ -506,10 +508,9 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
 
   // The pairs' forces, added to both particles on one thread in pair order, into the scan's
   // coordinate arrays (free now: see sph.hpp); then each particle's cap and gravity.
-  const detail::PairForceInputs in{records_.data(),     rho_.data(),         kernels_.h,
-                                   kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
-                                   params_.cohesion != 0.0f, scales_.pressure, scales_.viscosity,
-                                   scales_.cohesion};
+  const detail::PairForceInputs in{
+      records_.data(),          rho_.data(),      kernels_.h,        kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
+      params_.cohesion != 0.0f, scales_.pressure, scales_.viscosity, scales_.cohesion};
   float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
   std::fill(ax, ax + n, 0.0f);
   std::fill(ay, ay + n, 0.0f);

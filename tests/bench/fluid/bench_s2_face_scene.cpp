@@ -133,10 +133,7 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
   state.counters["ns_per_particle"] =
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_S2_OneFaceSolve)
-    ->ArgsProduct({{1, 2, 3}, {0, 1}})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+BENCHMARK(BM_S2_OneFaceSolve)->ArgsProduct({{1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_S2_FaceScene(benchmark::State& state) {
   auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)));

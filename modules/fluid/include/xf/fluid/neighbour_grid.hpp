@@ -150,7 +150,8 @@ class NeighbourGrid {
   }
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return row_offset(cy, cz) & mask_; }
 
-  void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n, std::uint32_t& slots) const;
+  void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,
+                  std::uint32_t& slots) const;
 
   std::uint32_t mask_ = 0;
   float inv_cell_ = 1.0f;
