@@ -5,7 +5,9 @@
 // where they are: the solver reads positions and velocities through a stride, and copies them
 // into its own sorted order anyway. The component stays the single hashed, snapshotted truth, and
 // the per-thread working set holds only what it does not (normals, states through the substeps,
-// the falling drops' start points).
+// the falling drops' start points). A face's drops have two or three neighbours each, so the
+// solver finds each pair once and works out its terms once (fluid::SphMethod::pairs) instead of
+// summing over every particle's own neighbour list.
 //
 // Integration per substep, by particle state:
 //   free_fall  symplectic Euler under SPH + gravity;
