@@ -410,6 +410,9 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     out.fx.reserve(room);  // fy, fz only where the forces are kept (see compute_pairs)
     out.fx.resize(room);
   };
+  // scan[0]: the particle's later slots of its own bucket; scan[1, 1 + range_count): the cell's
+  // ranges ahead, worked out once per cell.
+  std::array<IndexRange, NeighbourGrid::max_forward_ranges + 1> scan{};
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
   std::uint32_t ahead = 0;  // the slots of `ranges`
@@ -427,6 +430,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       // the two interleave and their ranges are worked out afresh each time).
       if (k == begin || c != cell) {
         range_count = grid_.forward_ranges(c[0], c[1], c[2], ranges, own, &ahead);
+        std::copy_n(ranges.begin(), range_count, scan.begin() + 1);
         cell = c;
       }
       // The later slots of its own bucket (and the +x cell's), then the cells ahead: every
@@ -434,12 +438,11 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       const auto self = static_cast<std::uint32_t>(k);
       const std::uint32_t later = own.end - (self + 1);
       reserve(used + later + ahead + 2 * lanes);
-      std::array<IndexRange, NeighbourGrid::max_forward_ranges + 1> scan{};
-      std::size_t scans = 0;
-      if (later > 0) scan[scans++] = IndexRange{self + 1, own.end};
-      for (std::size_t r = 0; r < range_count; ++r) scan[scans++] = ranges[r];
-      const std::uint32_t found = simd_->scan_ahead(x_.data(), y_.data(), z_.data(), scan.data(), scans, x_[k], y_[k],
-                                                    z_[k], h2, out.j.data() + used, out.fx.data() + used);
+      scan[0] = IndexRange{self + 1, own.end};
+      const std::size_t skip = later > 0 ? 0 : 1;  // an empty own range is left out
+      const std::uint32_t found =
+          simd_->scan_ahead(x_.data(), y_.data(), z_.data(), scan.data() + skip, range_count + 1 - skip, x_[k], y_[k],
+                            z_[k], h2, out.j.data() + used, out.fx.data() + used);
       // Whole groups of `self` (the arrays have a group of room past the hits).
       std::uint32_t* first = out.i.data() + used;
       for (std::uint32_t e = 0; e < found; e += lanes)
