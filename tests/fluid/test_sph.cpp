@@ -566,21 +566,79 @@ TEST(Sph, PairsAgreeWithNeighbourLists) {
 // Particles piled onto one point (every pair a neighbour): with pairs, a particle that finds more
 // than max_pairs_per_particle is a clear error, on one thread and on two (raised on the caller's
 // thread, not on a worker), and the pairs kept until then stay within that bound.
-TEST(Sph, PairsOfParticlesPiledOntoOnePointAreAClearError) {
-  ParticleArrays p;
-  for (int i = 0; i < 3000; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
-  for (const unsigned threads : {1u, 2u}) {
-    SphSolver solver(test_params());
-    solver.set_method(SphMethod::pairs);
-    WorkerPool pool(threads);
-    try {
-      solver.compute(p.particles(), p.forces(), &pool);
-      ADD_FAILURE() << "no error on " << threads << " thread(s)";
-    } catch (const std::length_error& e) {
-      EXPECT_NE(std::string(e.what()).find("neighbours"), std::string::npos) << e.what();
+// Particles piled onto one point (every pair a neighbour) would make the neighbour buffers grow
+// as n². Each limit (pairs ahead, neighbours listed, candidates searched) is a std::length_error
+// on the caller's thread for any thread count, naming the limit, with the memory still bounded.
+TEST(Sph, ParticlesPiledOntoOnePointAreAClearErrorForEitherMethod) {
+  struct Case {
+    SphMethod method;
+    int particles;
+    const char* limit;  // what the message names
+  };
+  const Case cases[] = {
+      {SphMethod::pairs, 3000, "ahead of it"},                  // max_pairs_per_particle
+      {SphMethod::neighbour_lists, 1500, "neighbours within"},  // max_neighbours_per_particle
+      {SphMethod::pairs, 9000, "particles in the cells"},       // max_candidates_per_particle
+      {SphMethod::neighbour_lists, 9000, "particles in the cells"},
+  };
+  for (const Case& c : cases) {
+    ParticleArrays p;
+    for (int i = 0; i < c.particles; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
+    for (const unsigned threads : {1u, 2u, 3u}) {
+      SCOPED_TRACE(std::to_string(c.particles) + " particles, " + std::to_string(threads) + " thread(s), " +
+                   (c.method == SphMethod::pairs ? "pairs" : "lists"));
+      SphSolver solver(test_params());
+      solver.set_method(c.method);
+      WorkerPool pool(threads);
+      try {
+        solver.compute(p.particles(), p.forces(), &pool);
+        ADD_FAILURE() << "no error";
+      } catch (const std::length_error& e) {
+        EXPECT_NE(std::string(e.what()).find(c.limit), std::string::npos) << e.what();
+      }
+      // Bounded by what each particle may keep (a few KB), not by n² entries.
+      EXPECT_LT(solver.scratch_bytes(), p.size() * 4500) << solver.scratch_bytes();
     }
-    // Bounded by the pairs each particle may keep (12 bytes each, and a ninth of slack), not n².
-    EXPECT_LT(solver.scratch_bytes(), p.size() * SphSolver::max_pairs_per_particle * 16) << threads;
+  }
+}
+
+TEST(Sph, ParticlesBelowTheLimitsAreSolvedWithNoError) {
+  // 200 piled particles: every pair a neighbour, but each limit holds.
+  ParticleArrays p;
+  for (int i = 0; i < 200; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
+  for (const SphMethod method : {SphMethod::pairs, SphMethod::neighbour_lists}) {
+    SphSolver solver(test_params());
+    solver.set_method(method);
+    WorkerPool pool(2);
+    EXPECT_NO_THROW(solver.compute(p.particles(), p.forces(), &pool));
+    EXPECT_EQ(solver.last_pair_count(), 200u * 199u);  // ordered pairs, either method
+  }
+}
+
+// An exception in a block, on whichever thread ran it, reaches the caller once every block has
+// run (not std::terminate from a worker, not an unwinding caller while workers still use the job),
+// as the first throwing block's in block order for any thread count; the pool works afterwards.
+TEST(WorkerPoolTest, AnExceptionInABlockReachesTheCallerAsTheFirstBlocksOne) {
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    std::vector<int> ran(100, 0);
+    try {
+      pool.for_blocks(1000, 10, [&](std::size_t b, std::size_t e) {
+        ran[b / 10] = 1;
+        if (b == 300 || b == 700 || b == 710) throw std::runtime_error("block at " + std::to_string(b));
+        (void)e;
+      });
+      ADD_FAILURE() << "no exception on " << threads << " thread(s)";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "block at 300") << threads;
+    }
+    EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 100) << "every block ran, " << threads;
+    EXPECT_THROW(pool.for_items(8, [](std::size_t item, unsigned) {
+      if (item == 5) throw std::length_error("item 5");
+    }), std::length_error);
+    std::vector<int> after(64, 0);
+    pool.for_items(after.size(), [&](std::size_t item, unsigned) { after[item] = static_cast<int>(item); });
+    for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i], static_cast<int>(i)) << threads;
   }
 }
 

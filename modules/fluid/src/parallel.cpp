@@ -36,7 +36,18 @@ void WorkerPool::drain(unsigned thread) {
       if (b >= share.end) break;
       const std::size_t begin = b * block_;
       const std::size_t end = begin + block_ < count_ ? begin + block_ : count_;
-      (*job_)(begin, end, thread);
+      try {
+        (*job_)(begin, end, thread);
+      } catch (...) {
+        // Kept for run() to rethrow on the caller's thread (one escaping a worker's thread would
+        // end the program, and the caller must not unwind while others still run the job): the
+        // first block's in block order, so the error does not depend on the thread count.
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_ || b < error_block_) {
+          error_ = std::current_exception();
+          error_block_ = b;
+        }
+      }
     }
   }
 }
@@ -99,6 +110,11 @@ void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
       cpu_relax();
     else
       std::this_thread::yield();
+  }
+  if (error_) {
+    std::exception_ptr error = nullptr;
+    std::swap(error, error_);
+    std::rethrow_exception(error);
   }
 }
 

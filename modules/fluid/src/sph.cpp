@@ -59,6 +59,19 @@ void SphSolver::set_simd(SimdLevel level) {
 
 const char* SphSolver::simd_name() const { return simd_->name; }
 
+void SphSolver::report_overfull(std::uint32_t sorted, Overfull what) const {
+  const std::string h = std::to_string(kernels_.h);
+  const std::string limit =
+      what == Overfull::candidates ? "more than " + std::to_string(max_candidates_per_particle) +
+                                         " particles in the cells of side h = " + h + " around it"
+      : what == Overfull::neighbours ? "more than " + std::to_string(max_neighbours_per_particle) +
+                                         " neighbours within h = " + h
+                                     : "more than " + std::to_string(max_pairs_per_particle) +
+                                         " neighbours within h = " + h + " ahead of it";
+  throw std::length_error("SphSolver::compute: particle " + std::to_string(grid_.order()[sorted]) + " has " + limit +
+                          ": the particles are piled far denser than any rest spacing (no state was changed)");
+}
+
 void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool* pool) {
   const std::size_t n = in.n;
   pairs_ = candidates_ = 0;
@@ -116,6 +129,8 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
   if (lists) {
     // --- 1+2. neighbour lists and density, pressure (one pass: the distance test is shared).
     for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { neighbours_and_density(b, e); });
+    for (const NeighbourBlock& blk : blocks_)
+      if (blk.overfull != no_particle) report_overfull(blk.overfull, blk.why);
     // --- 3+4. non-pressure forces and pressure, in sorted order ...
     for_blocks(pool, n, block_size, [&](std::size_t b, std::size_t e) { forces(b, e); });
     candidates_ = 0;
@@ -244,6 +259,12 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     }
   };
   const auto position = [&](std::size_t k) { return std::array<float, 3>{x_[k], y_[k], z_[k]}; };
+  // A particle over a limit stops the block (compute() reports it on the caller's thread).
+  blk.overfull = no_particle;
+  const auto stop = [&](std::size_t k, Overfull why) {
+    blk.overfull = static_cast<std::uint32_t>(k);
+    blk.why = why;
+  };
 
   // The block's cells, worked out once per particle.
   std::array<std::int32_t, block_size> cx, cy, cz;
@@ -272,8 +293,13 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 
   for (std::size_t k = begin; k < end;) {
     const std::size_t c = k - begin;
-    if (((same[c / 64] >> (c % 64)) & 1u) == 0)  // a new cell: its ranges
+    if (((same[c / 64] >> (c % 64)) & 1u) == 0) {  // a new cell: its ranges
       range_count = grid_.neighbour_ranges(cx[c], cy[c], cz[c], ranges, &candidates);
+      if (candidates > max_candidates_per_particle) {  // piled particles: reported by compute()
+        stop(k, Overfull::candidates);
+        break;
+      }
+    }
     // Each list holds the neighbours (r < h, the particle itself included) in candidate order; the
     // scan also sums the density terms of the same test.
     if (candidates == 1) {
@@ -310,9 +336,14 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
         if (to != lists[q])
           for (std::uint32_t e = 0; e < found[q].count; e += 2 * lanes)  // two groups per copy
             std::memcpy(to + e, lists[q] + e, 2 * lanes * sizeof(std::uint32_t));
+        if (found[q].count - 1 > max_neighbours_per_particle) {
+          stop(k + q, Overfull::neighbours);
+          break;
+        }
         used += finish_density(k + q, found[q], to, used);
         pairs += found[q].count - 1;
       }
+      if (blk.overfull != no_particle) break;
       examined += batch * candidates;
       k += batch;
       continue;
@@ -321,6 +352,10 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
     std::uint32_t* list = data.data() + used;
     const detail::ScanResult found =
         simd_->scan(x_.data(), y_.data(), z_.data(), ranges.data(), range_count, x_[k], y_[k], z_[k], h2, list);
+    if (found.count - 1 > max_neighbours_per_particle) {
+      stop(k, Overfull::neighbours);
+      break;
+    }
     used += finish_density(k, found, list, used);
     pairs += found.count - 1;
     examined += candidates;
@@ -437,6 +472,13 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       // candidate is a pair met once (see NeighbourGrid::forward_ranges).
       const auto self = static_cast<std::uint32_t>(k);
       const std::uint32_t later = own.end - (self + 1);
+      if (later + ahead > max_candidates_per_particle) {  // reported by compute_pairs
+        out.overfull = self;
+        out.why = Overfull::candidates;
+        out.used = used;
+        out.candidates = examined;
+        return;
+      }
       reserve(used + later + ahead + 2 * lanes);
       scan[0] = IndexRange{self + 1, own.end};
       const std::size_t skip = later > 0 ? 0 : 1;  // an empty own range is left out
@@ -451,6 +493,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       examined += later + ahead;
       if (found > max_pairs_per_particle) {  // reported by compute_pairs, on the caller's thread
         out.overfull = self;
+        out.why = Overfull::pairs;
         out.used = used;
         out.candidates = examined;
         return;
@@ -478,16 +521,10 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
   else
     for_blocks(pool, n, block_size,
                [&](std::size_t b, std::size_t e) { find_pairs(b, e, pair_blocks_[b / block_size]); });
-  // A particle with too many neighbours stopped its block's search (an exception on a worker
-  // thread would end the program): the first one in sorted order is reported here, whatever the
-  // thread count.
+  // A particle over a limit stopped its block's search: the first one in sorted order is
+  // reported here, on the caller's thread, whatever the thread count.
   for (std::size_t b = 0; b < blocks; ++b)
-    if (const std::uint32_t k = pair_blocks_[b].overfull; k != no_particle)
-      throw std::length_error("SphSolver::compute: particle " + std::to_string(grid_.order()[k]) + " has more than " +
-                              std::to_string(max_pairs_per_particle) +
-                              " neighbours within h = " + std::to_string(kernels_.h) +
-                              " ahead of it: the particles are piled far denser than any "
-                              "rest spacing (no state was changed)");
+    if (const PairBlock& pb = pair_blocks_[b]; pb.overfull != no_particle) report_overfull(pb.overfull, pb.why);
 
   // Densities: each particle's own h⁶, then every pair's term added to both, in pair order.
   const float h2 = kernels_.h2;

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -28,6 +29,9 @@ class WorkerPool {
   [[nodiscard]] unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1u; }
 
   // Calls fn(begin, end) over [0, count) in blocks of `block` items. Returns when all are done.
+  // An exception fn throws, on any thread, is rethrown here on the caller's once every block has
+  // run (the one of the first block that threw, in block order, whatever the thread count); the
+  // pool stays usable.
   void for_blocks(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
   // Calls fn(item, thread) for every item of [0, count), thread in [0, threads()) the index of the
   // thread running it (0 = the caller), so that each thread can work in scratch of its own. Which
@@ -55,6 +59,8 @@ class WorkerPool {
   std::atomic<unsigned> busy_{0};
   std::atomic<bool> stop_{false};
   const Job* job_ = nullptr;
+  std::exception_ptr error_ = nullptr;  // what a block threw (under mutex_ while a job runs)
+  std::size_t error_block_ = 0;
   std::size_t count_ = 0, block_ = 1, blocks_ = 0;
 };
 

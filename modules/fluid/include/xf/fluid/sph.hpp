@@ -133,6 +133,14 @@ class SphSolver {
   // ~15 in a bulk at rest spacing h/2, ~130 at h/4, 1–2 on a face), which bounds the pairs' memory
   // to about 3.5 KB per particle whatever the input.
   static constexpr std::uint32_t max_pairs_per_particle = 256;
+  // SphMethod::neighbour_lists: most neighbours one particle may list (~33 in a bulk at rest
+  // spacing h/2, ~270 at h/4; std::length_error beyond): the lists' memory is at most ~4 KB per
+  // particle whatever the input, instead of n² entries for particles piled onto one point.
+  static constexpr std::uint32_t max_neighbours_per_particle = 1024;
+  // Either method: most candidates (particles in the cells searched) one particle may have
+  // (std::length_error beyond). The buffers get room for a particle's candidates before its
+  // distance test, so this bounds what a pile can make them ask for.
+  static constexpr std::uint32_t max_candidates_per_particle = 8192;
 
   explicit SphSolver(const SphParams& params = {});
   void set_simd(SimdLevel level);
@@ -170,6 +178,12 @@ class SphSolver {
 
  private:
   static constexpr std::size_t block_size = 256;
+  static constexpr std::uint32_t no_particle = 0xffffffffu;
+  // A particle (sorted slot) of the last compute() broke one of the limits above; `what` says
+  // which. Thrown on the caller's thread, after the blocks ran: the first such particle in sorted
+  // order is reported, whatever the thread count.
+  enum class Overfull { candidates, neighbours, pairs };
+  [[noreturn]] void report_overfull(std::uint32_t sorted, Overfull what) const;
   // A block's neighbour lists. On threads each block writes a buffer of its own; when the blocks
   // run one after the other (a face solved on one thread) they all append to the first block's,
   // so the buffer's slack for growth and for the last particle's room is held once, not per block.
@@ -177,6 +191,8 @@ class SphSolver {
     std::vector<std::uint32_t> data;  // capacity; this block's lists end at `used`
     std::size_t used = 0;
     std::uint64_t pairs = 0, candidates = 0;  // of this block's particles
+    std::uint32_t overfull = no_particle;     // the sorted particle that broke a limit (it stopped the block)
+    Overfull why = Overfull::candidates;      // which one
   };
   [[nodiscard]] std::vector<std::uint32_t>& lists_of(std::size_t block) {
     return blocks_[shared_lists_ ? 0 : block].data;
@@ -221,9 +237,9 @@ class SphSolver {
     std::vector<float> fx, fy, fz;
     std::size_t used = 0;
     std::uint64_t candidates = 0;
-    std::uint32_t overfull = no_particle;  // the sorted particle that found too many pairs
+    std::uint32_t overfull = no_particle;  // the sorted particle that broke a limit (it stopped the block)
+    Overfull why = Overfull::candidates;
   };
-  static constexpr std::uint32_t no_particle = 0xffffffffu;
   void compute_pairs(WorkerPool* pool);
   void find_pairs(std::size_t begin, std::size_t end, PairBlock& out);
   SphMethod method_ = SphMethod::neighbour_lists;
