@@ -633,9 +633,11 @@ TEST(WorkerPoolTest, AnExceptionInABlockReachesTheCallerAsTheFirstBlocksOne) {
       EXPECT_STREQ(e.what(), "block at 300") << threads;
     }
     EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 100) << "every block ran, " << threads;
-    EXPECT_THROW(pool.for_items(8, [](std::size_t item, unsigned) {
-      if (item == 5) throw std::length_error("item 5");
-    }), std::length_error);
+    EXPECT_THROW(pool.for_items(8,
+                                [](std::size_t item, unsigned) {
+                                  if (item == 5) throw std::length_error("item 5");
+                                }),
+                 std::length_error);
     std::vector<int> after(64, 0);
     pool.for_items(after.size(), [&](std::size_t item, unsigned) { after[item] = static_cast<int>(item); });
     for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i], static_cast<int>(i)) << threads;

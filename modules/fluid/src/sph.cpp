@@ -64,10 +64,9 @@ void SphSolver::report_overfull(std::uint32_t sorted, Overfull what) const {
   const std::string limit =
       what == Overfull::candidates ? "more than " + std::to_string(max_candidates_per_particle) +
                                          " particles in the cells of side h = " + h + " around it"
-      : what == Overfull::neighbours ? "more than " + std::to_string(max_neighbours_per_particle) +
-                                         " neighbours within h = " + h
-                                     : "more than " + std::to_string(max_pairs_per_particle) +
-                                         " neighbours within h = " + h + " ahead of it";
+      : what == Overfull::neighbours
+          ? "more than " + std::to_string(max_neighbours_per_particle) + " neighbours within h = " + h
+          : "more than " + std::to_string(max_pairs_per_particle) + " neighbours within h = " + h + " ahead of it";
   throw std::length_error("SphSolver::compute: particle " + std::to_string(grid_.order()[sorted]) + " has " + limit +
                           ": the particles are piled far denser than any rest spacing (no state was changed)");
 }
