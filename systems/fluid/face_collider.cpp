@@ -61,6 +61,35 @@ struct Builder {
   }
 };
 
+// Bit q set where triangle q of a leaf (of `count` <= 64, its rest bounds r[0..5][q]: lo x, y, z,
+// hi x, y, z) may meet `query`, a query box already moved back by the leaf's shift: all of them
+// at once, with no branch per triangle, in a loop the compiler runs several lanes wide (one copy
+// for each of these CPU generations, picked when the program loads). Moving the query instead of
+// the 64 bounds saves their 384 additions; the two differ by the rounding of one addition, a
+// hundred-millionth of a metre, far inside the bounds' 10 µm pad, so every triangle whose own box
+// meets the query passes either way (and only those get the exact tests that decide).
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t leaf_candidates(
+    const std::array<const float*, 6>& r, std::uint32_t count, const Box& query) {
+  std::array<std::uint8_t, FaceCollider::leaf_size> may_meet{};
+  const float *lo_x = r[0], *lo_y = r[1], *lo_z = r[2], *hi_x = r[3], *hi_y = r[4], *hi_z = r[5];
+  for (std::uint32_t q = 0; q < count; ++q)
+    may_meet[q] = static_cast<std::uint8_t>(
+        static_cast<unsigned>(lo_x[q] <= query.hi.x) & static_cast<unsigned>(query.lo.x <= hi_x[q]) &
+        static_cast<unsigned>(lo_y[q] <= query.hi.y) & static_cast<unsigned>(query.lo.y <= hi_y[q]) &
+        static_cast<unsigned>(lo_z[q] <= query.hi.z) & static_cast<unsigned>(query.lo.z <= hi_z[q]));
+  static_assert(FaceCollider::leaf_size % 8 == 0 && FaceCollider::leaf_size <= 64,
+                "a leaf's flags fit one 64-bit mask, eight at a time");
+  static_assert(std::endian::native == std::endian::little, "the multiply below reads byte q as bit q");
+  // The flags as one bit each, so that only the (few) triangles that may meet are visited.
+  std::uint64_t candidates = 0;
+  for (std::size_t q = 0; q < FaceCollider::leaf_size; q += 8) {
+    std::uint64_t eight;  // eight 0/1 bytes; the multiply gathers their low bits into the top byte
+    std::memcpy(&eight, may_meet.data() + q, sizeof eight);
+    candidates |= ((eight * 0x0102040810204080ull) >> 56) << q;
+  }
+  return candidates;
+}
+
 }  // namespace
 
 FaceCollider FaceCollider::build(const FaceMesh& mesh) {
@@ -314,33 +343,17 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
       stack[top++] = i + 1;
       continue;
     }
-    // The leaf's shift this tick (posed − rest) bounds every one of its triangles' moves too.
+    // The leaf's shift this tick (posed − rest) bounds every one of its triangles' moves too:
+    // which of its triangles may meet the query, tested against the query moved back by it.
     const Box posed = node_box(boxes, i);
     const glm::vec3 shift_lo = posed.lo - rest_boxes_[i].lo, shift_hi = posed.hi - rest_boxes_[i].hi;
-    // Which of the leaf's triangles may meet the query, all of them at once (no branch per
-    // triangle: a loop the compiler runs several lanes wide); then the exact tests on those.
-    std::array<std::uint8_t, leaf_size> may_meet{};
-    {
-      const std::uint32_t f = node.first;
-      const std::array<const float*, 6> r = {
-          triangle_rest_bounds_[0].data() + f, triangle_rest_bounds_[1].data() + f, triangle_rest_bounds_[2].data() + f,
-          triangle_rest_bounds_[3].data() + f, triangle_rest_bounds_[4].data() + f, triangle_rest_bounds_[5].data() + f};
-      for (std::uint32_t q = 0; q < node.count; ++q)
-        may_meet[q] = static_cast<std::uint8_t>(
-            static_cast<unsigned>(r[0][q] + shift_lo.x <= query.hi.x) & static_cast<unsigned>(query.lo.x <= r[3][q] + shift_hi.x) &
-            static_cast<unsigned>(r[1][q] + shift_lo.y <= query.hi.y) & static_cast<unsigned>(query.lo.y <= r[4][q] + shift_hi.y) &
-            static_cast<unsigned>(r[2][q] + shift_lo.z <= query.hi.z) & static_cast<unsigned>(query.lo.z <= r[5][q] + shift_hi.z));
-    }
-    static_assert(leaf_size % 8 == 0 && leaf_size <= 64, "a leaf's flags fit one 64-bit mask, eight at a time");
-    static_assert(std::endian::native == std::endian::little, "the multiply below reads byte q as bit q");
-    // The flags as one bit each, so that only the (few) triangles that may meet are visited.
-    std::uint64_t candidates = 0;
-    for (std::size_t q = 0; q < leaf_size; q += 8) {
-      std::uint64_t eight;  // eight 0/1 bytes; the multiply gathers their low bits into the top byte
-      std::memcpy(&eight, may_meet.data() + q, sizeof eight);
-      candidates |= ((eight * 0x0102040810204080ull) >> 56) << q;
-    }
-    if (boxes.unbounded) candidates = node.count == 64 ? ~0ull : (1ull << node.count) - 1;
+    const std::uint32_t f = node.first;
+    const std::array<const float*, 6> r = {triangle_rest_bounds_[0].data() + f, triangle_rest_bounds_[1].data() + f,
+                                           triangle_rest_bounds_[2].data() + f, triangle_rest_bounds_[3].data() + f,
+                                           triangle_rest_bounds_[4].data() + f, triangle_rest_bounds_[5].data() + f};
+    std::uint64_t candidates = boxes.unbounded
+                                   ? (node.count == 64 ? ~0ull : (1ull << node.count) - 1)
+                                   : leaf_candidates(r, node.count, Box{query.lo - shift_hi, query.hi - shift_lo});
     for (; candidates != 0; candidates &= candidates - 1) {
       const std::uint32_t j = node.first + static_cast<std::uint32_t>(std::countr_zero(candidates));
       const auto& k = leaf_corners_[j];

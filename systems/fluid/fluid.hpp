@@ -114,6 +114,9 @@ constexpr auto xf_fields(const FluidStats*) {
 struct FluidTimings {
   double emit_ms = 0.0, sph_ms = 0.0, surface_ms = 0.0;
   double total_emit_ms = 0.0, total_sph_ms = 0.0, total_surface_ms = 0.0;
+  // The SPH stage's faces, each one's solve on its thread, summed (threads × sph_ms minus this
+  // is the time the threads waited: for one another, or on the stage's serial part).
+  double sph_faces_ms = 0.0, total_sph_faces_ms = 0.0;
   std::uint64_t ticks = 0;
 };
 // Stores the time since `started` as a stage's last and running total cost, where the world has
@@ -158,6 +161,7 @@ struct FluidFaceGroup {
   const FaceMesh* mesh = nullptr;
   const surface::FaceCollider* collider = nullptr;
   std::uint64_t landed = 0, ever_inside = 0;
+  double seconds = 0.0;  // what solving it took (wall clock: FluidTimings only, never state)
 };
 
 // A face's particles in the Particle storage: positions first .. first + count − 1 when the

@@ -181,9 +181,15 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   scratch.solver.set_params(params);
   // Two or three neighbours per drop: each pair found and its terms worked out once (SphMethod).
   scratch.solver.set_method(fluid::SphMethod::pairs);
-  const float unit_density = self_density(params);
   const std::uint32_t substeps = std::max(settings.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);
+  // Per particle and substep, no division or square root: the size is ρ times 1/ρ_self, "pull <
+  // pinning / size" is compared squared (both sides are not negative), and the drag's implicit
+  // factor 1 / (1 + drag Δt) is worked out once.
+  const float per_unit_density = 1.0f / self_density(params);
+  const float pinning2 = settings.pinning > 0.0f ? settings.pinning * settings.pinning : -1.0f;  // -1: never pinned
+  const float stop2 = settings.stop_speed > 0.0f ? settings.stop_speed * settings.stop_speed : -1.0f;
+  const float damping = 1.0f / (1.0f + settings.drag * dt);
 
   Particle& first = particles[members.index != nullptr ? 0 : members.first];
   const fluid::SphParticles in{&first.position.x, &first.position.y, &first.position.z, &first.velocity.x,
@@ -202,15 +208,14 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
       } else {
         const glm::vec3 a_t = acc - glm::dot(acc, nrm) * nrm;
         vel -= glm::dot(vel, nrm) * nrm;
-        const float size = std::max(r.density / unit_density, 1.0f);
-        const float hold = settings.pinning / size;
-        const float pull = glm::length(a_t);
-        if (state == ParticleState::attached && pull < hold) {
+        const float size = std::max(r.density * per_unit_density, 1.0f);
+        const bool weak = glm::dot(a_t, a_t) * (size * size) < pinning2;  // |a_t| < pinning / size
+        if (state == ParticleState::attached && weak) {
           vel = glm::vec3(0.0f);  // pinned: static friction holds the bead
         } else {
-          vel = (vel + a_t * dt) / (1.0f + settings.drag * dt);
+          vel = (vel + a_t * dt) * damping;
           state = ParticleState::sliding;
-          if (pull < hold && glm::length(vel) < settings.stop_speed) {
+          if (weak && glm::dot(vel, vel) < stop2) {
             vel = glm::vec3(0.0f);
             state = ParticleState::attached;
           }
@@ -231,6 +236,7 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
   // invents a hit on a path lying in a triangle's plane a millimetre below it. Found with the first
   // drop; never with no gravity, or a guard that is not positive.
   float clear_below = std::numeric_limits<float>::infinity();
+  const surface::PosedBoxes* boxes = nullptr;  // posed when the first falling drop needs them
   std::size_t falling = 0;  // the next of falling_from (the substeps never change who is falling)
   for (std::size_t k = 0; k < n; ++k) {
     Particle& p = particles[members[k]];
@@ -239,13 +245,16 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     if (p.state != ParticleState::free_fall) continue;
     const glm::vec3 from = scratch.falling_from[falling++];
     if (!collide) continue;
-    // The collider's boxes for this face's pose, only when a drop is falling.
-    const surface::PosedBoxes& boxes = scratch.posed_boxes(*group.collider, face->morph_weights);
-    if (g_length > 0.0f && guard > 0.0f && clear_below == std::numeric_limits<float>::infinity())
-      clear_below =
-          scratch.lowest_along(*group.collider, *mesh, face->positions, face->morph_weights, down) + 2.0f * guard;
+    // The collider's boxes for this face's pose, only when a drop is falling (once: the pose
+    // check compares every morph weight).
+    if (boxes == nullptr) {
+      boxes = &scratch.posed_boxes(*group.collider, face->morph_weights);
+      if (g_length > 0.0f && guard > 0.0f)
+        clear_below =
+            scratch.lowest_along(*group.collider, *mesh, face->positions, face->morph_weights, down) + 2.0f * guard;
+    }
     if (glm::dot(from, down) > clear_below && glm::dot(p.position, down) > clear_below) continue;
-    const surface::Contact c = group.collider->collide(*mesh, face->positions, boxes, from, p.position, guard);
+    const surface::Contact c = group.collider->collide(*mesh, face->positions, *boxes, from, p.position, guard);
     if (c.kind != surface::Contact::Kind::none) resolve_contact(p, c, p.velocity, tick_dt, release_offset, *face, *mesh, group);
   }
 }
@@ -281,7 +290,9 @@ void sph_step_system(World& world) {
     group.collider = collider_for(scratch, mesh);
   }
   auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
+    const auto began = std::chrono::steady_clock::now();
     step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.particles_of(g), particles);
+    scratch.faces[g].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   };
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face
@@ -296,6 +307,12 @@ void sph_step_system(World& world) {
   for (const FluidFaceGroup& group : scratch.faces) {
     stats.landed += group.landed;
     stats.ever_inside += group.ever_inside;
+  }
+  if (auto* timings = world.try_resource<FluidTimings>()) {
+    double faces_ms = 0.0;
+    for (const FluidFaceGroup& group : scratch.faces) faces_ms += 1e3 * group.seconds;
+    timings->sph_faces_ms = faces_ms;
+    timings->total_sph_faces_ms += faces_ms;
   }
   record_stage_ms(world, started, &FluidTimings::sph_ms, &FluidTimings::total_sph_ms);
 }

@@ -37,11 +37,6 @@ glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm:
   return {vb / sum, vc / sum};
 }
 
-bool walkable(const FaceMesh& mesh, std::uint32_t t) {
-  return t < mesh.triangles.size() &&
-         (t >= mesh.triangle_materials.size() || mesh.triangle_materials[t] == MaterialClass::skin);
-}
-
 WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, glm::vec3 target,
                 int max_steps) {
   WalkResult out;
@@ -54,8 +49,12 @@ WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, s
     const float wa = 1.0f - bc.x - bc.y;
     constexpr float eps = -1e-6f;
     if (wa >= eps && bc.x >= eps && bc.y >= eps) {
+      // The target projects into this triangle: the projection is its closest point (within the
+      // rounding band eps, held to the triangle), so no closest-point search is needed.
       out.triangle = t;
-      out.barycentric = closest_barycentric(k.a, k.b, k.c, target);
+      glm::vec2 inside = glm::max(bc, glm::vec2(0.0f));
+      if (const float sum = inside.x + inside.y; sum > 1.0f) inside /= sum;
+      out.barycentric = inside;
       return out;
     }
     // The edge to cross: opposite the most negative weight. Edges are ab (0), bc (1), ca (2).

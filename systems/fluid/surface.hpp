@@ -38,7 +38,7 @@ inline glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::ve
   const Corners k = corners(mesh, positions, t);
   const glm::vec3 n = glm::cross(k.b - k.a, k.c - k.a);
   const float len = glm::length(n);
-  return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+  return len > 0.0f ? n * (1.0f / len) : glm::vec3(0.0f, 0.0f, 1.0f);  // one division, not three
 }
 // Barycentric (b, c) of p projected onto the plane of triangle (a, b, c); may lie outside it.
 inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
@@ -54,7 +54,11 @@ inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, con
 glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
 
 // Whether a drop may stand on triangle t: skin only (never the eyeball, teeth, lashes, tear film).
-bool walkable(const FaceMesh& mesh, std::uint32_t t);
+// Inline: the walk asks it at every edge it crosses.
+inline bool walkable(const FaceMesh& mesh, std::uint32_t t) {
+  return t < mesh.triangles.size() &&
+         (t >= mesh.triangle_materials.size() || mesh.triangle_materials[t] == MaterialClass::skin);
+}
 
 struct WalkResult {
   std::uint32_t triangle = 0;

@@ -62,7 +62,7 @@ struct SurfaceFace {
 struct Constants {
   const FluidSettings& settings;
   float dt;
-  float self_density;  // a particle's own SPH density: the unit of a drop's size
+  float per_self_density;  // 1 / a particle's own SPH density (that density is the unit of a drop's size)
 };
 
 void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles members, std::vector<Particle>& particles,
@@ -159,7 +159,7 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
     }
 
     // 4. Detach where the skin turns away (or the mesh ends).
-    const float size = std::max(p.density / k.self_density, 1.0f);
+    const float size = std::max(p.density * k.per_self_density, 1.0f);
     const bool falls_off = glm::dot(g, n) * size > settings.adhesion;
     // The mesh's open edges: at the eye openings the lashes and lid margin hold a drop (it must not
     // fall into the eye); elsewhere (neck, mouth, the cut at the back) it runs off the mesh.
@@ -184,7 +184,7 @@ void surface_constraint_system(World& world) {
   auto& scratch = world.resource<FluidScratch>();
   const float dt = clock(world).dt();
   const auto* library = world.try_resource<FaceLibrary>();
-  const Constants constants{settings, dt, self_density(sph_params(settings))};
+  const Constants constants{settings, dt, 1.0f / self_density(sph_params(settings))};
 
   auto& storage = world.storage<Particle>();
   std::vector<Particle>& particles = storage.values();

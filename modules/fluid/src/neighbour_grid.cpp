@@ -65,8 +65,8 @@ void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, 
   }
 }
 
-void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,
-                               std::uint32_t& slots) const {
+inline void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,
+                                      std::uint32_t& slots) const {
   // Buckets [first, first + count) mod B: one range, or two where the window wraps around.
   const std::uint32_t buckets = mask_ + 1;
   // Written unconditionally, kept only if non-empty: on a face most rows are empty in a pattern no

@@ -464,7 +464,9 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
       // the two interleave and their ranges are worked out afresh each time).
       if (k == begin || c != cell) {
         range_count = grid_.forward_ranges(c[0], c[1], c[2], ranges, own, &ahead);
-        std::copy_n(ranges.begin(), range_count, scan.begin() + 1);
+        // All of them, a fixed size (a few vector moves; a copy of range_count was a memmove
+        // call per cell): the entries past range_count are not read.
+        std::copy_n(ranges.begin(), ranges.size(), scan.begin() + 1);
         cell = c;
       }
       // The later slots of its own bucket (and the +x cell's), then the cells ahead: every

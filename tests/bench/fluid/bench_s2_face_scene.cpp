@@ -155,6 +155,9 @@ void BM_S2_FaceScene(benchmark::State& state) {
   state.counters["emit_ms"] = tm.total_emit_ms / ticks;
   state.counters["sph_ms"] = tm.total_sph_ms / ticks;
   state.counters["surface_ms"] = tm.total_surface_ms / ticks;
+  // The SPH stage's threads, waiting (threads × the stage's time minus its faces' solves).
+  state.counters["sph_wait_ms"] =
+      (static_cast<double>(state.range(0)) * tm.total_sph_ms - tm.total_sph_faces_ms) / ticks;
   const auto n = static_cast<double>(scene->world.storage<Particle>().size());
   state.counters["particles"] = n;
   state.counters["particles_per_face"] = n / 8.0;

@@ -150,8 +150,10 @@ class NeighbourGrid {
   }
   [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return row_offset(cy, cz) & mask_; }
 
-  void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,
-                  std::uint32_t& slots) const;
+  // Inline (always): called four to nine times per cell, where a call also sent the two counters
+  // through memory (a tenth of a face's instructions).
+  [[gnu::always_inline]] inline void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out,
+                                                std::size_t& n, std::uint32_t& slots) const;
 
   std::uint32_t mask_ = 0;
   float inv_cell_ = 1.0f;
