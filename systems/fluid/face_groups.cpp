@@ -16,15 +16,16 @@ std::pair<Entity, std::uint32_t>& face_entry(std::vector<std::pair<Entity, std::
 bool count_particles_by_face(const std::vector<Particle>& particles, std::vector<std::pair<Entity, std::uint32_t>>& counts) {
   counts.clear();
   bool grouped = true;
-  Entity last = null_entity;
-  std::uint32_t* count = nullptr;
-  for (const Particle& p : particles) {
-    if (count == nullptr || p.face != last) {
-      grouped = grouped && (count == nullptr || last < p.face);  // a new run, of a later face
-      last = p.face;
-      count = &face_entry(counts, p.face).second;  // (an insert moves the entries: kept along a run only)
-    }
-    ++*count;
+  const std::size_t n = particles.size();
+  // Run by run: the inner loop is one 8-byte compare per particle (this pass is serial, and both
+  // stages make it every tick).
+  for (std::size_t begin = 0; begin < n;) {
+    const Entity face = particles[begin].face;
+    std::size_t end = begin + 1;
+    while (end < n && particles[end].face == face) ++end;
+    grouped = grouped && (begin == 0 || particles[begin - 1].face < face);  // a new run, of a later face
+    face_entry(counts, face).second += static_cast<std::uint32_t>(end - begin);
+    begin = end;
   }
   return grouped;
 }
@@ -100,14 +101,16 @@ void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch) {
   FaceSlots slots(index);
   for (std::size_t g = 0; g < scratch.group_count; ++g) {
     std::uint32_t& next = index[g].second;
+    const Entity face = scratch.groups[g].face;
     while (next < scratch.groups[g].end) {
-      const std::uint32_t owner = slots.slot(particles[next].face);
-      if (owner == g) {
+      if (particles[next].face == face) {  // in place (most are): no lookup
         ++next;
         continue;
       }
+      const std::uint32_t owner = slots.slot(particles[next].face);
       std::uint32_t& there = index[owner].second;
-      while (slots.slot(particles[there].face) == owner) ++there;
+      const Entity owner_face = scratch.groups[owner].face;
+      while (particles[there].face == owner_face) ++there;
       storage.swap_dense(next, there++);
     }
   }
