@@ -37,7 +37,7 @@ glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm:
   return {vb / sum, vc / sum};
 }
 
-WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, glm::vec3 target,
+WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, const glm::vec3& target,
                 int max_steps) {
   WalkResult out;
   std::uint32_t t = start;

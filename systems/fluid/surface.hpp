@@ -69,7 +69,7 @@ struct WalkResult {
 // From triangle `start`, moves towards `target` (a point near the surface) across triangle edges,
 // each step projecting the target onto the current triangle's plane (the mesh unfolded locally)
 // and crossing the edge whose barycentric weight is most negative; at most `max_steps` crossings.
-WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, glm::vec3 target,
+WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, const glm::vec3& target,
                 int max_steps = 12);
 
 // Name of the first region of the mesh containing corner a of triangle t, or "other".

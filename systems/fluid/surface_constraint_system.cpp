@@ -175,6 +175,16 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
   }
 }
 
+// One tick of drying: every vertex's wetness times `keep`, and 0 below Wetness::dry_below. Every
+// vertex of every face, every tick: one copy per CPU generation (picked when the program loads),
+// the same bits in each (a multiply and a compare per value).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void dry(std::vector<float>& wetness, float keep) {
+  for (float& v : wetness) {
+    v *= keep;
+    v = v < Wetness::dry_below ? 0.0f : v;
+  }
+}
+
 }  // namespace
 
 void surface_constraint_system(World& world) {
@@ -248,11 +258,7 @@ void surface_constraint_system(World& world) {
   });
   fluid::for_items(pool, drying.size(), [&](std::size_t i, unsigned) {
     Wetness& w = *drying[i];
-    const float keep = w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f;
-    for (float& v : w.value) {
-      v *= keep;
-      if (v < Wetness::dry_below) v = 0.0f;
-    }
+    dry(w.value, w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f);
   });
 
   record_stage_ms(world, started, &FluidTimings::surface_ms, &FluidTimings::total_surface_ms);

@@ -99,12 +99,17 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
   return count;
 }
 
-std::size_t NeighbourGrid::forward_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
-                                          std::array<IndexRange, max_forward_ranges>& out, IndexRange& own,
-                                          std::uint32_t* candidates) const {
+std::uint32_t NeighbourGrid::bucket_of_slot(std::uint32_t k) const {
+  // The last bucket that begins at or before k (start_ ascends; empty buckets share their start
+  // with the next, and upper_bound passes them).
+  const auto first = start_.begin(), last = first + static_cast<std::ptrdiff_t>(mask_) + 2;
+  return static_cast<std::uint32_t>(std::upper_bound(first, last, k) - first) - 1u;
+}
+
+std::size_t NeighbourGrid::forward_ranges_of_bucket(std::uint32_t bucket, std::array<IndexRange, max_forward_ranges>& out,
+                                                    IndexRange& own, std::uint32_t* candidates) const {
   std::size_t count = 0;
   std::uint32_t slots = 0;
-  const std::uint32_t bucket = (row(cy, cz) + static_cast<std::uint32_t>(cx)) & mask_;
   // The cell at +x is the next bucket: the slots right after the own bucket's, unless the table
   // wraps around there (then it is bucket 0, a range of its own).
   if (bucket < mask_) {

@@ -444,31 +444,22 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     out.fx.reserve(room);  // fy, fz only where the forces are kept (see compute_pairs)
     out.fx.resize(room);
   };
-  // scan[0]: the particle's later slots of its own bucket; scan[1, 1 + range_count): the cell's
-  // ranges ahead, worked out once per cell.
+  // scan[0]: the particle's later slots of its own bucket; scan[1, 1 + range_count): its bucket's
+  // ranges ahead, worked out once per bucket.
   std::array<IndexRange, NeighbourGrid::max_forward_ranges + 1> scan{};
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
   std::uint32_t ahead = 0;  // the slots of `ranges`
   IndexRange own{};
-  std::array<std::int32_t, 3> cell{};
-  std::array<std::int32_t, block_size> cx, cy, cz;
-  for (std::size_t chunk = begin; chunk < end; chunk += block_size) {
-    const std::size_t count = std::min(block_size, end - chunk);
-    grid_.cells_of(x_.data() + chunk, y_.data() + chunk, z_.data() + chunk, count, simd_->cell_coords, cx.data(),
-                   cy.data(), cz.data());
-    for (std::size_t q = 0; q < count; ++q) {
-      const std::size_t k = chunk + q;
-      const std::array<std::int32_t, 3> c{cx[q], cy[q], cz[q]};
-      // A new cell (a cell's particles are consecutive, unless a far cell shares its bucket: then
-      // the two interleave and their ranges are worked out afresh each time).
-      if (k == begin || c != cell) {
-        range_count = grid_.forward_ranges(c[0], c[1], c[2], ranges, own, &ahead);
-        // All of them, a fixed size (a few vector moves; a copy of range_count was a memmove
-        // call per cell): the entries past range_count are not read.
-        std::copy_n(ranges.begin(), ranges.size(), scan.begin() + 1);
-        cell = c;
-      }
+  // Bucket by bucket (the sorted order): a bucket's cells all have the same ranges ahead.
+  std::uint32_t bucket = begin < end ? grid_.bucket_of_slot(static_cast<std::uint32_t>(begin)) : 0u;
+  for (std::size_t k = begin; k < end;) {
+    while (grid_.bucket_end(bucket) <= k) ++bucket;  // past the empty ones
+    range_count = grid_.forward_ranges_of_bucket(bucket, ranges, own, &ahead);
+    // All of them, a fixed size (a few vector moves; a copy of range_count was a memmove call per
+    // cell): the entries past range_count are not read.
+    std::copy_n(ranges.begin(), ranges.size(), scan.begin() + 1);
+    for (const std::size_t bucket_done = std::min<std::size_t>(end, grid_.bucket_end(bucket)); k < bucket_done; ++k) {
       // The later slots of its own bucket (and the +x cell's), then the cells ahead: every
       // candidate is a pair met once (see NeighbourGrid::forward_ranges).
       const auto self = static_cast<std::uint32_t>(k);

@@ -114,7 +114,17 @@ class NeighbourGrid {
   static constexpr std::size_t max_forward_ranges = 9;
   std::size_t forward_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,
                              std::array<IndexRange, max_forward_ranges>& out, IndexRange& own,
-                             std::uint32_t* candidates = nullptr) const;
+                             std::uint32_t* candidates = nullptr) const {
+    return forward_ranges_of_bucket((row(cy, cz) + static_cast<std::uint32_t>(cx)) & mask_, out, own, candidates);
+  }
+  // The same for a cell given by its bucket: the windows are a function of the bucket alone (the
+  // row hash is linear), so every cell of a bucket has the same ones, and a pass in sorted order
+  // (bucket after bucket) works them out once per bucket without the cells' coordinates.
+  std::size_t forward_ranges_of_bucket(std::uint32_t bucket, std::array<IndexRange, max_forward_ranges>& out,
+                                       IndexRange& own, std::uint32_t* candidates = nullptr) const;
+  // The bucket whose slots hold sorted slot k (k < size()), and where a bucket's slots end.
+  [[nodiscard]] std::uint32_t bucket_of_slot(std::uint32_t k) const;
+  [[nodiscard]] std::uint32_t bucket_end(std::uint32_t bucket) const { return start_[bucket + 1]; }
 
   // Fewest buckets a grid has: the smallest table for which the nine rows around every cell lie
   // apart (see the top of this file).
