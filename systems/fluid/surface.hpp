@@ -47,7 +47,8 @@ inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, con
   const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
   const float den = d00 * d11 - d01 * d01;
   if (!(std::abs(den) > 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};  // degenerate triangle: its centre
-  return {(d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den};
+  const float inv = 1.0f / den;  // one division, not two (every step of every walk)
+  return {(d11 * d20 - d01 * d21) * inv, (d00 * d21 - d01 * d20) * inv};
 }
 // Barycentric (b, c) of the point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
 // Detection 5.1.5).

@@ -393,7 +393,7 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // the SPH hot loops gives the same bits.)
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0xf2de5f44691309aaULL;
+  constexpr std::uint64_t golden = 0xaffb1eda36773f12ULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);
