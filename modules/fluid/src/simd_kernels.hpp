@@ -45,6 +45,14 @@ struct ScanResult {
   float poly6_sum = 0.0f;   // Σ (h² − r²)³ over them (the particle's own h⁶ included)
 };
 
+// What SimdKernels::scan_ahead_run found: the pairs written, and the first particle that found
+// more than it was allowed (no_particle: none).
+struct AheadRun {
+  static constexpr std::uint32_t no_particle = 0xffffffffu;
+  std::uint32_t count = 0;
+  std::uint32_t overfull = no_particle;
+};
+
 struct ForceInputs {
   const ForceRecord* records;
   const float* rho;       // ρ and p in sorted order
@@ -99,12 +107,17 @@ struct SimdKernels {
                           ForceSums out[4]);
   // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.
   CellCoordsFn cell_coords;
-  // SphMethod::pairs: every candidate of ranges[0, range_count) within h of (xi, yi, zi), its slot
-  // to js and its (h² − r²)³ to ws, in candidate order; returns how many. js and ws need room for
-  // every candidate plus 8; the coordinate arrays must be readable 8 floats past any range's end.
-  std::uint32_t (*scan_ahead)(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
-                              std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* js,
-                              float* ws);
+  // SphMethod::pairs, the sorted particles k of [first, last), which share their bucket, one after
+  // the other: each one's candidates are the later slots [k + 1, own_end) and then ranges[0,
+  // range_count); every one within h of it is a pair, in candidate order: k to is, the candidate's
+  // slot to js, its (h² − r²)³ to ws. Returns how many pairs, and stops after the first particle
+  // that found more than `most` (AheadRun::overfull). is, js and ws need room for every candidate
+  // of every particle plus 8 (is is written in whole groups of eight); the coordinate arrays must
+  // be readable 8 floats past any range's end. One call per bucket rather than per particle: a
+  // drop on a face has a handful of candidates, and a call's set-up cost as much as its scan.
+  AheadRun (*scan_ahead_run)(const float* xs, const float* ys, const float* zs, std::uint32_t first, std::uint32_t last,
+                             std::uint32_t own_end, const IndexRange* ranges, std::size_t range_count, float h2,
+                             std::uint32_t most, std::uint32_t* is, std::uint32_t* js, float* ws);
   // SphMethod::pairs: the force on particle pi[q] of its pair with pj[q] (pj[q] gets the negative),
   // into fx, fy, fz[q], for q < m. Whole groups of eight: pi and pj must be readable, and fx, fy,
   // fz writable, up to m rounded up to a multiple of 8 (the extra lanes' values mean nothing).

@@ -233,46 +233,57 @@ ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t
   return to_sums(acc);
 }
 
-// SphMethod::pairs: the candidates ahead of a particle (see SimdKernels::scan_ahead), a group of
-// eight at a time as scan() takes them; each hit's slot and its (h² − r²)³, compacted with the
-// same table (the terms moved down to their slots' places by the same permutation).
-std::uint32_t scan_ahead(const float* xs, const float* ys, const float* zs, const IndexRange* ranges,
-                         std::size_t range_count, float xi, float yi, float zi, float h2, std::uint32_t* js,
-                         float* ws) {
-  const f8 px = splat(xi), py = splat(yi), pz = splat(zi), lim = splat(h2);
+// SphMethod::pairs: the candidates ahead of each particle of a run (see
+// SimdKernels::scan_ahead_run), a group of eight at a time as scan() takes them; each hit's slot
+// and its (h² − r²)³, compacted with the same table (the terms moved down to their slots' places
+// by the same permutation).
+AheadRun scan_ahead_run(const float* xs, const float* ys, const float* zs, std::uint32_t first, std::uint32_t last,
+                        std::uint32_t own_end, const IndexRange* ranges, std::size_t range_count, float h2,
+                        std::uint32_t most, std::uint32_t* is, std::uint32_t* js, float* ws) {
+  const f8 lim = splat(h2);
   const i8 iota{0, 1, 2, 3, 4, 5, 6, 7}, all = splati(-1);
   std::uint32_t count = 0;
-  const auto group = [&](std::int32_t t, i8 valid) {
-    const auto at = static_cast<std::size_t>(t);
-    const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
-    const f8 d2 = dx * dx + dy * dy + dz * dz;
-    const i8 hit = (d2 < lim) & valid;
-    const f8 w = lim - d2;
-    const unsigned bits = mask_bits(hit);
-    const i8 offsets = load8i(compact.offsets[bits]);
-    const i8 slots = splati(t) + offsets;
-    // Lane l takes the term of hit lane offsets[l]: one permutation where the CPU has it (the
-    // lane loop, which GCC and Clang both compile, is not turned into one).
-    const f8 cube = w * w * w;
-    f8 terms;
+  for (std::uint32_t k = first; k < last; ++k) {
+    const f8 px = splat(xs[k]), py = splat(ys[k]), pz = splat(zs[k]);
+    const std::uint32_t start = count;
+    const auto group = [&](std::int32_t t, i8 valid) {
+      const auto at = static_cast<std::size_t>(t);
+      const f8 dx = px - load8(xs + at), dy = py - load8(ys + at), dz = pz - load8(zs + at);
+      const f8 d2 = dx * dx + dy * dy + dz * dz;
+      const i8 hit = (d2 < lim) & valid;
+      const f8 w = lim - d2;
+      const unsigned bits = mask_bits(hit);
+      const i8 offsets = load8i(compact.offsets[bits]);
+      const i8 slots = splati(t) + offsets;
+      // Lane l takes the term of hit lane offsets[l]: one permutation where the CPU has it (the
+      // lane loop, which GCC and Clang both compile, is not turned into one).
+      const f8 cube = w * w * w;
+      f8 terms;
 #if defined(__AVX2__)
-    __m256 v;
-    __m256i index;
-    std::memcpy(&v, &cube, sizeof v);
-    std::memcpy(&index, &offsets, sizeof index);
-    const __m256 moved = _mm256_permutevar8x32_ps(v, index);
-    std::memcpy(&terms, &moved, sizeof terms);
+      __m256 v;
+      __m256i index;
+      std::memcpy(&v, &cube, sizeof v);
+      std::memcpy(&index, &offsets, sizeof index);
+      const __m256 moved = _mm256_permutevar8x32_ps(v, index);
+      std::memcpy(&terms, &moved, sizeof terms);
 #else
-    for (std::size_t l = 0; l < lanes; ++l) terms[l] = cube[offsets[l]];
+      for (std::size_t l = 0; l < lanes; ++l) terms[l] = cube[offsets[l]];
 #endif
-    std::memcpy(js + count, &slots, sizeof slots);
-    std::memcpy(ws + count, &terms, sizeof terms);
-    count += compact.popcount[bits];
-  };
-  for_each_group(
-      ranges, range_count, [&](std::int32_t t) { group(t, all); },
-      [&](std::int32_t t, std::int32_t n) { group(t, iota < splati(n)); });
-  return count;
+      std::memcpy(js + count, &slots, sizeof slots);
+      std::memcpy(ws + count, &terms, sizeof terms);
+      count += compact.popcount[bits];
+    };
+    const auto full = [&](std::int32_t t) { group(t, all); };
+    const auto partial = [&](std::int32_t t, std::int32_t n) { group(t, iota < splati(n)); };
+    const IndexRange later{k + 1, own_end};  // the later slots of its own bucket (and the +x cell's)
+    for_each_group(&later, 1, full, partial);
+    for_each_group(ranges, range_count, full, partial);
+    // Whole groups of k from its first pair on (the next particle's pairs overwrite the rest).
+    const i8 self = splati(static_cast<std::int32_t>(k));
+    for (std::uint32_t e = start; e < count; e += lanes) std::memcpy(is + e, &self, sizeof self);
+    if (count - start > most) return AheadRun{count, k};
+  }
+  return AheadRun{count, AheadRun::no_particle};
 }
 
 // SphMethod::pairs: the force on i of each pair (i, j), eight pairs to the lanes (see
@@ -588,10 +599,10 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
 
 #if defined(XF_SIMD_WIDE)
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords,
-                          &scan_ahead, &pair_forces};
+                          &scan_ahead_run, &pair_forces};
 #else
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords, &scan_ahead,
-                          &pair_forces};
+const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords,
+                          &scan_ahead_run, &pair_forces};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

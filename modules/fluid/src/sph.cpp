@@ -444,9 +444,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     out.fx.reserve(room);  // fy, fz only where the forces are kept (see compute_pairs)
     out.fx.resize(room);
   };
-  // scan[0]: the particle's later slots of its own bucket; scan[1, 1 + range_count): its bucket's
-  // ranges ahead, worked out once per bucket.
-  std::array<IndexRange, NeighbourGrid::max_forward_ranges + 1> scan{};
+  // The ranges ahead of a bucket (its later slots are the kernel's own first range).
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
   std::uint32_t ahead = 0;  // the slots of `ranges`
@@ -456,40 +454,44 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
   for (std::size_t k = begin; k < end;) {
     while (grid_.bucket_end(bucket) <= k) ++bucket;  // past the empty ones
     range_count = grid_.forward_ranges_of_bucket(bucket, ranges, own, &ahead);
-    // All of them, a fixed size (a few vector moves; a copy of range_count was a memmove call per
-    // cell): the entries past range_count are not read.
-    std::copy_n(ranges.begin(), ranges.size(), scan.begin() + 1);
-    for (const std::size_t bucket_done = std::min<std::size_t>(end, grid_.bucket_end(bucket)); k < bucket_done; ++k) {
-      // The later slots of its own bucket (and the +x cell's), then the cells ahead: every
-      // candidate is a pair met once (see NeighbourGrid::forward_ranges).
-      const auto self = static_cast<std::uint32_t>(k);
-      const std::uint32_t later = own.end - (self + 1);
+    // The bucket's particles in runs, each scanned by one kernel call: as many as fit `run_room`
+    // entries of room at their most (all their candidates), so that piled particles are met one at
+    // a time and stopped before any buffer grows with the square of their count.
+    constexpr std::uint32_t run_room = 1024;
+    const auto bucket_done = static_cast<std::uint32_t>(std::min<std::size_t>(end, grid_.bucket_end(bucket)));
+    while (k < bucket_done) {
+      const auto first = static_cast<std::uint32_t>(k);
+      const std::uint32_t later = own.end - (first + 1);  // the run's first particle has the most
       if (later + ahead > max_candidates_per_particle) {  // reported by compute_pairs
-        out.overfull = self;
+        out.overfull = first;
         out.why = Overfull::candidates;
         out.used = used;
         out.candidates = examined;
         return;
       }
-      reserve(used + later + ahead + 2 * lanes);
-      scan[0] = IndexRange{self + 1, own.end};
-      const std::size_t skip = later > 0 ? 0 : 1;  // an empty own range is left out
-      const std::uint32_t found =
-          simd_->scan_ahead(x_.data(), y_.data(), z_.data(), scan.data() + skip, range_count + 1 - skip, x_[k], y_[k],
-                            z_[k], h2, out.j.data() + used, out.fx.data() + used);
-      // Whole groups of `self` (the arrays have a group of room past the hits).
-      std::uint32_t* first = out.i.data() + used;
-      for (std::uint32_t e = 0; e < found; e += lanes)
-        for (std::size_t l = 0; l < lanes; ++l) first[e + l] = self;
-      used += found;
-      examined += later + ahead;
-      if (found > max_pairs_per_particle) {  // reported by compute_pairs, on the caller's thread
-        out.overfull = self;
+      constexpr auto group = static_cast<std::uint32_t>(lanes);
+      std::uint32_t last = first + 1, candidates = later + ahead, room = candidates + group;
+      while (last < bucket_done && room + own.end - (last + 1) + ahead + group <= run_room) {
+        candidates += own.end - (last + 1) + ahead;
+        room += own.end - (last + 1) + ahead + group;
+        ++last;
+      }
+      reserve(used + room + lanes);
+      // The later slots of its own bucket (and the +x cell's), then the cells ahead: every
+      // candidate is a pair met once (see NeighbourGrid::forward_ranges).
+      const detail::AheadRun found =
+          simd_->scan_ahead_run(x_.data(), y_.data(), z_.data(), first, last, own.end, ranges.data(), range_count, h2,
+                                max_pairs_per_particle, out.i.data() + used, out.j.data() + used, out.fx.data() + used);
+      used += found.count;
+      examined += candidates;
+      if (found.overfull != detail::AheadRun::no_particle) {  // reported by compute_pairs, on the caller's thread
+        out.overfull = found.overfull;
         out.why = Overfull::pairs;
         out.used = used;
         out.candidates = examined;
         return;
       }
+      k = last;
     }
   }
   // pair_forces reads and writes whole groups of eight: the slots past the last pair point at
