@@ -231,6 +231,34 @@ std::uint16_t lower_step(const PosedBoxes& f, int axis, float v) {
 std::uint16_t upper_step(const PosedBoxes& f, int axis, float v) {
   return steps_clamped(ceil_int((v - f.origin[axis]) * f.inv_step[axis]) + 1);
 }
+
+// The same arithmetic on the three axes at once, for pose() (a face's ~1,000 leaves and ~1,600
+// target-leaf intervals, every tick its weights change): each lane does the float and integer
+// operations of held, floor_int, ceil_int and steps_clamped, so the steps are the same. Lane 3
+// is unused.
+typedef float f4 __attribute__((vector_size(16)));
+typedef std::int32_t i4 __attribute__((vector_size(16)));
+f4 lanes_of(const glm::vec3& v) { return f4{v.x, v.y, v.z, 0.0f}; }
+i4 floor4(f4 v) {
+  const f4 low = {-1048576.0f, -1048576.0f, -1048576.0f, -1048576.0f}, high = -low;
+  const f4 h = v > low ? (v < high ? v : high) : low;
+  const i4 i = __builtin_convertvector(h, i4);
+  return i + (h < __builtin_convertvector(i, f4));  // a true lane is −1
+}
+i4 ceil4(f4 v) {
+  const f4 low = {-1048576.0f, -1048576.0f, -1048576.0f, -1048576.0f}, high = -low;
+  const f4 h = v > low ? (v < high ? v : high) : low;
+  const i4 i = __builtin_convertvector(h, i4);
+  return i - (h > __builtin_convertvector(i, f4));
+}
+i4 clamp4(i4 s) {
+  const i4 zero = {0, 0, 0, 0}, top = {65535, 65535, 65535, 65535};
+  return s < zero ? zero : (top < s ? top : s);
+}
+i4 steps_of(const std::array<std::uint16_t, 3>& s) { return i4{s[0], s[1], s[2], 0}; }
+void store_steps(std::array<std::uint16_t, 3>& to, i4 s) {
+  for (int a = 0; a < 3; ++a) to[static_cast<std::size_t>(a)] = static_cast<std::uint16_t>(s[a]);
+}
 }  // namespace
 
 void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) const {
@@ -256,25 +284,25 @@ void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) co
     boxes.unbounded = true;
     return;
   }
-  for (std::size_t i = 0; i < nodes_.size(); ++i)  // leaves (the parents are their unions, below)
-    for (int a = 0; nodes_[i].count > 0 && a < 3; ++a) {
-      boxes.nodes[i].lo[a] = lower_step(boxes, a, rest_boxes_[i].lo[a]);
-      boxes.nodes[i].hi[a] = upper_step(boxes, a, rest_boxes_[i].hi[a]);
-    }
+  // Leaves (the parents are their unions, below): lower_step and upper_step of each axis.
+  const f4 origin = lanes_of(boxes.origin), inv_step = lanes_of(boxes.inv_step);
+  const i4 one = {1, 1, 1, 1};
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].count == 0) continue;
+    store_steps(boxes.nodes[i].lo, clamp4(floor4((lanes_of(rest_boxes_[i].lo) - origin) * inv_step) - one));
+    store_steps(boxes.nodes[i].hi, clamp4(ceil4((lanes_of(rest_boxes_[i].hi) - origin) * inv_step) + one));
+  }
   // Each active target moves its leaves by its interval times the weight, in whole steps outwards.
   for (std::size_t k = 0; k < targets; ++k) {
     if (!active(k)) continue;
-    const float w = weights[k];
+    const f4 w = {weights[k], weights[k], weights[k], weights[k]};
     for (std::uint32_t i = shift_offsets_[k]; i < shift_offsets_[k + 1]; ++i) {
       const Shift& s = shifts_[i];
-      const glm::vec3 a = w * s.lo, b = w * s.hi;
+      const f4 a = w * lanes_of(s.lo), b = w * lanes_of(s.hi);
+      const f4 least = b < a ? b : a, most = a < b ? b : a;  // std::min, std::max
       PosedBoxes::Node& node = boxes.nodes[s.node];
-      for (int c = 0; c < 3; ++c) {
-        const int down = floor_int(std::min(a[c], b[c]) * boxes.inv_step[c]) - 1;
-        const int up = ceil_int(std::max(a[c], b[c]) * boxes.inv_step[c]) + 1;
-        node.lo[c] = steps_clamped(node.lo[c] + down);
-        node.hi[c] = steps_clamped(node.hi[c] + up);
-      }
+      store_steps(node.lo, clamp4(steps_of(node.lo) + (floor4(least * inv_step) - one)));
+      store_steps(node.hi, clamp4(steps_of(node.hi) + (ceil4(most * inv_step) + one)));
     }
   }
   for (std::size_t i = nodes_.size(); i-- > 0;)
