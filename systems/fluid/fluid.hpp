@@ -147,9 +147,9 @@ struct FluidFaceScratch {
   // paths, the lowest point of the face), posed again only when this working set's last pose was
   // of another collider or other weights (faces wearing the same mesh in the same pose share it).
   const surface::PosedBoxes& posed_boxes(const surface::FaceCollider& collider, const std::vector<float>& weights);
-  // The collider's lowest_along(down) for that pose (the SPH stage's skip of drops below the face
-  // and the surface stage's removal floor both ask it): searched again only for another pose or
-  // another direction, so a face whose two stages ran on this thread searches once per tick.
+  // The collider's lowest_along(down) for that pose (the SPH stage's skip of drops below the face,
+  // and the surface stage's removal floor where the SPH stage did not search it: see
+  // FluidFaceGroup::lowest): searched again only for another pose or another direction.
   float lowest_along(const surface::FaceCollider& collider, const FaceMesh& mesh,
                      const std::vector<glm::vec3>& positions, const std::vector<float>& weights, glm::vec3 down);
 };
@@ -157,11 +157,20 @@ struct FluidFaceScratch {
 // One face's share of the SPH stage (a group of particles solved by one thread): what it found,
 // merged into FluidStats in group order after the threads join.
 struct FluidFaceGroup {
+  Entity entity{};
   const Face* face = nullptr;  // null: no usable face
   const FaceMesh* mesh = nullptr;
   const surface::FaceCollider* collider = nullptr;
   std::uint64_t landed = 0, ever_inside = 0;
   double seconds = 0.0;  // what solving it took (wall clock: FluidTimings only, never state)
+  // The face's lowest point along `lowest_down`, where this stage searched it (a drop was
+  // falling), for Face::revision `lowest_revision`: the surface stage's removal floor takes it
+  // from here this tick instead of posing the collider for the face a second time (each thread
+  // keeps one pose, and faces in different expressions would each be posed by both stages).
+  bool has_lowest = false;
+  float lowest = 0.0f;
+  glm::vec3 lowest_down{0.0f};
+  std::uint64_t lowest_revision = 0;
 };
 
 // A face's particles in the Particle storage: positions first .. first + count − 1 when the

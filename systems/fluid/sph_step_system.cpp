@@ -249,9 +249,13 @@ void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool
     // check compares every morph weight).
     if (boxes == nullptr) {
       boxes = &scratch.posed_boxes(*group.collider, face->morph_weights);
-      if (g_length > 0.0f && guard > 0.0f)
-        clear_below =
-            scratch.lowest_along(*group.collider, *mesh, face->positions, face->morph_weights, down) + 2.0f * guard;
+      if (g_length > 0.0f && guard > 0.0f) {
+        group.lowest = scratch.lowest_along(*group.collider, *mesh, face->positions, face->morph_weights, down);
+        group.lowest_down = down;
+        group.lowest_revision = face->revision;
+        group.has_lowest = true;
+        clear_below = group.lowest + 2.0f * guard;
+      }
     }
     if (glm::dot(from, down) > clear_below && glm::dot(p.position, down) > clear_below) continue;
     const surface::Contact c = group.collider->collide(*mesh, face->positions, *boxes, from, p.position, guard);
@@ -285,6 +289,7 @@ void sph_step_system(World& world) {
       continue;
     const std::shared_ptr<const FaceMesh>& mesh = library->meshes[face->mesh];
     FluidFaceGroup& group = scratch.faces[g];
+    group.entity = scratch.groups[g].face;
     group.face = face;
     group.mesh = mesh.get();
     group.collider = collider_for(scratch, mesh);

@@ -57,6 +57,7 @@ struct SurfaceFace {
   const FaceMesh* mesh = nullptr;
   const surface::FaceCollider* collider = nullptr;  // its mesh's: finds the face's lowest point
   Wetness* wet = nullptr;
+  const FluidFaceGroup* sph = nullptr;  // what the SPH stage found for this face this tick, if it ran
 };
 
 struct Constants {
@@ -109,9 +110,14 @@ void constrain_face(const Constants& k, const SurfaceFace& sf, FaceParticles mem
         // The lowest point of the face's surface along gravity, found through the collider's
         // boxes. Like the drops' collision, this relies on Face::positions being the morph of
         // Face::morph_weights (face_collider.hpp). Usually found already: the SPH stage searched
-        // it in this thread's working set when this face (or the last one it solved, in the same
-        // pose) had a drop falling; otherwise the boxes are posed and searched here.
-        floor_height = scratch.lowest_along(*sf.collider, *mesh, face->positions, face->morph_weights, down) +
+        // it this tick when the face had a drop falling, and left it in its view of the face (the
+        // same float: the same positions, boxes and direction), unless the face moved since;
+        // otherwise the boxes are posed (or this thread's last pose reused) and searched here.
+        const FluidFaceGroup* sph = sf.sph;
+        const bool known = sph != nullptr && sph->has_lowest && sph->lowest_revision == face->revision &&
+                           sph->lowest_down == down;
+        floor_height = (known ? sph->lowest
+                              : scratch.lowest_along(*sf.collider, *mesh, face->positions, face->morph_weights, down)) +
                        settings.remove_below;
         have_floor = true;
       }
@@ -211,7 +217,10 @@ void surface_constraint_system(World& world) {
     if (!mesh || fc->positions.size() != mesh->rest_positions.size()) continue;
     Wetness* wet = world.try_get<Wetness>(f);
     if (wet != nullptr && wet->value.size() != fc->positions.size()) wet->value.assign(fc->positions.size(), 0.0f);
-    faces[g] = {fc, mesh.get(), collider_for(scratch, mesh), wet};
+    faces[g] = {fc, mesh.get(), collider_for(scratch, mesh), wet, nullptr};
+    // The SPH stage's view of the same face (both list faces by ascending entity).
+    for (const FluidFaceGroup& group : scratch.faces)
+      if (group.entity == f && group.face == fc) faces[g].sph = &group;
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
   fluid::WorkerPool* pool = scratch.pool.get();
@@ -261,6 +270,9 @@ void surface_constraint_system(World& world) {
     dry(w.value, w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f);
   });
 
+  // The SPH stage's lowest points were for this tick: used once (a second surface stage without an
+  // SPH stage between them searches again).
+  for (FluidFaceGroup& group : scratch.faces) group.has_lowest = false;
   record_stage_ms(world, started, &FluidTimings::surface_ms, &FluidTimings::total_surface_ms);
   if (auto* t = world.try_resource<FluidTimings>()) ++t->ticks;
 }

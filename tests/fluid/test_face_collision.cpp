@@ -376,4 +376,36 @@ TEST(FluidFaceCollision, DropFromTheChinWithNothingBelowFallsAndIsRemoved) {
   EXPECT_EQ(st.landed, 0u);
 }
 
+// The surface stage's removal floor (the face's lowest point along gravity) comes from the SPH
+// stage's search of the same tick instead of a second pose of the collider, but only while the
+// face is as the SPH stage saw it (its revision) and gravity points the same way. The SPH stage's
+// value is altered here to tell the two apart: 1 m lower, it saves a drop that the true floor
+// removes.
+TEST(FluidFaceCollision, TheRemovalFloorIsTheSphStagesOnlyForTheSameFaceAndGravity) {
+  REQUIRE_HEAD();
+  enum class Between { nothing, face_moved, gravity_turned };
+  for (const Between between : {Between::nothing, Between::face_moved, Between::gravity_turned}) {
+    SCOPED_TRACE(static_cast<int>(between));
+    FluidScene s;
+    float lowest_y = 1.0f;
+    for (const glm::vec3& v : s.face_component().positions) lowest_y = std::min(lowest_y, v.y);
+    const float below = s.world.resource<FluidSettings>().remove_below + 0.01f;
+    const Entity drop = s.release(glm::vec3(0.0f, lowest_y - below, 0.05f));
+    sph_step_system(s.world);
+    s.world.apply_commands();
+    FluidScratch& scratch = s.world.resource<FluidScratch>();
+    ASSERT_EQ(scratch.faces.size(), 1u);
+    ASSERT_TRUE(scratch.faces[0].has_lowest) << "the SPH stage searched the lowest point";
+    EXPECT_FLOAT_EQ(scratch.faces[0].lowest, -lowest_y);
+    scratch.faces[0].lowest += 1.0f;
+    if (between == Between::face_moved) ++s.world.get<Face>(s.face).revision;
+    if (between == Between::gravity_turned) s.world.resource<FluidSettings>().gravity = glm::vec3(1e-3f, -9.81f, 0.0f);
+    surface_constraint_system(s.world);
+    s.world.apply_commands();
+    EXPECT_EQ(s.world.try_get<Particle>(drop) == nullptr, between != Between::nothing)
+        << "removed by the true floor unless the SPH stage's (altered) floor was used";
+    EXPECT_FALSE(scratch.faces[0].has_lowest) << "used for one surface stage only";
+  }
+}
+
 }  // namespace

@@ -27,7 +27,11 @@ struct FaceScene {
   std::shared_ptr<const FaceMesh> mesh;
   std::vector<float> weights;
 
-  explicit FaceScene(unsigned threads) {
+  // With own_poses, each face runs the cycle a phase of its own (NPCs in different expressions):
+  // every face's weights differ every tick, so each face's drop collider is posed for it.
+  bool own_poses = false;
+
+  explicit FaceScene(unsigned threads, bool own = false) : own_poses(own) {
     install_core(world, 2024);
     world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
     world.register_component<Emotion>("Emotion");
@@ -64,10 +68,13 @@ struct FaceScene {
     }
   }
   void deform() {
-    const float t = static_cast<float>(clock(world).tick) / 60.0f;
-    const float w = 0.5f - 0.5f * std::cos(t * 2.0f);
-    weights = xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
-    for (Entity f : faces) {
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      const float phase = own_poses ? 0.4f * static_cast<float>(k) : 0.0f;  // s
+      const float t = static_cast<float>(clock(world).tick) / 60.0f + phase;
+      const float w = 0.5f - 0.5f * std::cos(t * 2.0f);
+      if (k == 0 || own_poses)
+        weights = xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
+      const Entity f = faces[k];
       Face& fc = world.get<Face>(f);
       fc.previous_positions = fc.positions;
       fc.morph_weights = weights;  // positions are the morph of these (the drops' collider relies on it)
@@ -135,8 +142,8 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_S2_OneFaceSolve)->ArgsProduct({{1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-void BM_S2_FaceScene(benchmark::State& state) {
-  auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)));
+void face_scene(benchmark::State& state, bool own_poses) {
+  auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)), own_poses);
   if (!scene->mesh) {
     state.SkipWithError("ICT head did not load");
     return;
@@ -205,7 +212,13 @@ void BM_S2_FaceScene(benchmark::State& state) {
 // A fixed number of ticks (6 s of game time after the 6 s fill), so that every run times the same
 // stretch of the scene: the faces keep filling and dripping, and with a minimum time instead a
 // faster build would time a longer, different stretch.
+void BM_S2_FaceScene(benchmark::State& state) { face_scene(state, false); }
 BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(360);
+// The same scene with each face in an expression of its own (a phase of the cycle 0.4 s apart): what
+// a crowd of NPCs in different moods costs over S2, where the eight faces share one pose (each
+// face's collider boxes posed for it, every tick).
+void BM_S2_FaceSceneOwnPoses(benchmark::State& state) { face_scene(state, true); }
+BENCHMARK(BM_S2_FaceSceneOwnPoses)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(360);
 
 }  // namespace
 
