@@ -209,55 +209,45 @@ namespace {
 constexpr float frame_steps = 60000.0f;
 constexpr float frame_margin = 2000.0f;
 
-// floor and ceil without a libm call (baseline x86-64 has no rounding instruction), of a value
-// first held to ±2^20 (NaN to the low end): far outside the frame either way.
-float held(float v) { return v > -1048576.0f ? (v < 1048576.0f ? v : 1048576.0f) : -1048576.0f; }
-int floor_int(float v) {
-  const float h = held(v);
-  const int i = static_cast<int>(h);
-  return i - static_cast<int>(h < static_cast<float>(i));
-}
-int ceil_int(float v) {
-  const float h = held(v);
-  const int i = static_cast<int>(h);
-  return i + static_cast<int>(h > static_cast<float>(i));
-}
-std::uint16_t steps_clamped(int s) { return static_cast<std::uint16_t>(std::clamp(s, 0, 65535)); }
-// A coordinate in steps of the frame, rounded outwards by one step more than the arithmetic could
-// be off (the product's rounding is a few millionths of a step).
-std::uint16_t lower_step(const PosedBoxes& f, int axis, float v) {
-  return steps_clamped(floor_int((v - f.origin[axis]) * f.inv_step[axis]) - 1);
-}
-std::uint16_t upper_step(const PosedBoxes& f, int axis, float v) {
-  return steps_clamped(ceil_int((v - f.origin[axis]) * f.inv_step[axis]) + 1);
-}
-
-// The same arithmetic on the three axes at once, for pose() (a face's ~1,000 leaves and ~1,600
-// target-leaf intervals, every tick its weights change): each lane does the float and integer
-// operations of held, floor_int, ceil_int and steps_clamped, so the steps are the same. Lane 3
-// is unused.
+// A box's corners in steps of the frame, the three axes at once (lane 3 unused): pose() does this
+// for a face's ~1,000 leaves and ~1,600 target-leaf intervals every tick its weights change, and
+// collide() for each query. floor and ceil without a libm call (baseline x86-64 has no rounding
+// instruction), of values first held to ±2^20 (NaN to the low end: far outside the frame either
+// way); each lane does the same float and integer operations, so every CPU gets the same steps.
 typedef float f4 __attribute__((vector_size(16)));
 typedef std::int32_t i4 __attribute__((vector_size(16)));
 f4 lanes_of(const glm::vec3& v) { return f4{v.x, v.y, v.z, 0.0f}; }
-i4 floor4(f4 v) {
+f4 held4(f4 v) {
   const f4 low = {-1048576.0f, -1048576.0f, -1048576.0f, -1048576.0f}, high = -low;
-  const f4 h = v > low ? (v < high ? v : high) : low;
+  return v > low ? (v < high ? v : high) : low;
+}
+i4 floor4(f4 v) {
+  const f4 h = held4(v);
   const i4 i = __builtin_convertvector(h, i4);
   return i + (h < __builtin_convertvector(i, f4));  // a true lane is −1
 }
 i4 ceil4(f4 v) {
-  const f4 low = {-1048576.0f, -1048576.0f, -1048576.0f, -1048576.0f}, high = -low;
-  const f4 h = v > low ? (v < high ? v : high) : low;
+  const f4 h = held4(v);
   const i4 i = __builtin_convertvector(h, i4);
   return i - (h > __builtin_convertvector(i, f4));
 }
-i4 clamp4(i4 s) {
+i4 clamp4(i4 s) {  // to the 16-bit steps
   const i4 zero = {0, 0, 0, 0}, top = {65535, 65535, 65535, 65535};
   return s < zero ? zero : (top < s ? top : s);
 }
 i4 steps_of(const std::array<std::uint16_t, 3>& s) { return i4{s[0], s[1], s[2], 0}; }
 void store_steps(std::array<std::uint16_t, 3>& to, i4 s) {
   for (int a = 0; a < 3; ++a) to[static_cast<std::size_t>(a)] = static_cast<std::uint16_t>(s[a]);
+}
+// A point as the low / high corner of a box in steps of the frame, rounded outwards by one step
+// more than the arithmetic could be off (the product's rounding is a few millionths of a step).
+i4 lower_steps(const PosedBoxes& f, const glm::vec3& v) {
+  const i4 one = {1, 1, 1, 1};
+  return clamp4(floor4((lanes_of(v) - lanes_of(f.origin)) * lanes_of(f.inv_step)) - one);
+}
+i4 upper_steps(const PosedBoxes& f, const glm::vec3& v) {
+  const i4 one = {1, 1, 1, 1};
+  return clamp4(ceil4((lanes_of(v) - lanes_of(f.origin)) * lanes_of(f.inv_step)) + one);
 }
 }  // namespace
 
@@ -284,14 +274,14 @@ void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) co
     boxes.unbounded = true;
     return;
   }
-  // Leaves (the parents are their unions, below): lower_step and upper_step of each axis.
-  const f4 origin = lanes_of(boxes.origin), inv_step = lanes_of(boxes.inv_step);
-  const i4 one = {1, 1, 1, 1};
+  // Leaves (the parents are their unions, below).
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (nodes_[i].count == 0) continue;
-    store_steps(boxes.nodes[i].lo, clamp4(floor4((lanes_of(rest_boxes_[i].lo) - origin) * inv_step) - one));
-    store_steps(boxes.nodes[i].hi, clamp4(ceil4((lanes_of(rest_boxes_[i].hi) - origin) * inv_step) + one));
+    store_steps(boxes.nodes[i].lo, lower_steps(boxes, rest_boxes_[i].lo));
+    store_steps(boxes.nodes[i].hi, upper_steps(boxes, rest_boxes_[i].hi));
   }
+  const f4 inv_step = lanes_of(boxes.inv_step);
+  const i4 one = {1, 1, 1, 1};
   // Each active target moves its leaves by its interval times the weight, in whole steps outwards.
   for (std::size_t k = 0; k < targets; ++k) {
     if (!active(k)) continue;
@@ -324,10 +314,10 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
     return out;
   const Box query{glm::min(from, to) - glm::vec3(guard), glm::max(from, to) + glm::vec3(guard)};
   // The query in the frame's steps, rounded outwards like the boxes.
-  PosedBoxes::Node in_steps;
-  for (int a = 0; a < 3; ++a) {
-    in_steps.lo[a] = boxes.unbounded ? std::uint16_t{0} : lower_step(boxes, a, query.lo[a]);
-    in_steps.hi[a] = boxes.unbounded ? std::uint16_t{65535} : upper_step(boxes, a, query.hi[a]);
+  PosedBoxes::Node in_steps{{0, 0, 0}, {65535, 65535, 65535}};  // everything, when unbounded
+  if (!boxes.unbounded) {
+    store_steps(in_steps.lo, lower_steps(boxes, query.lo));
+    store_steps(in_steps.hi, upper_steps(boxes, query.hi));
   }
   auto node_meets_query = [&](std::uint32_t i) {
     if (boxes.unbounded) return true;

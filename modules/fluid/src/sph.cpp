@@ -444,6 +444,14 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     out.fx.reserve(room);  // fy, fz only where the forces are kept (see compute_pairs)
     out.fx.resize(room);
   };
+  // A particle over a limit stops the block (compute_pairs reports it on the caller's thread).
+  out.overfull = no_particle;
+  const auto stop = [&](std::uint32_t sorted, Overfull why) {
+    out.overfull = sorted;
+    out.why = why;
+    out.used = used;
+    out.candidates = examined;
+  };
   // The ranges ahead of a bucket (its later slots are the kernel's own first range).
   std::array<IndexRange, NeighbourGrid::max_forward_ranges> ranges{};
   std::size_t range_count = 0;
@@ -462,13 +470,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
     while (k < bucket_done) {
       const auto first = static_cast<std::uint32_t>(k);
       const std::uint32_t later = own.end - (first + 1);  // the run's first particle has the most
-      if (later + ahead > max_candidates_per_particle) {  // reported by compute_pairs
-        out.overfull = first;
-        out.why = Overfull::candidates;
-        out.used = used;
-        out.candidates = examined;
-        return;
-      }
+      if (later + ahead > max_candidates_per_particle) return stop(first, Overfull::candidates);
       constexpr auto group = static_cast<std::uint32_t>(lanes);
       std::uint32_t last = first + 1, candidates = later + ahead, room = candidates + group;
       while (last < bucket_done && room + own.end - (last + 1) + ahead + group <= run_room) {
@@ -484,13 +486,7 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
                                 max_pairs_per_particle, out.i.data() + used, out.j.data() + used, out.fx.data() + used);
       used += found.count;
       examined += candidates;
-      if (found.overfull != detail::AheadRun::no_particle) {  // reported by compute_pairs, on the caller's thread
-        out.overfull = found.overfull;
-        out.why = Overfull::pairs;
-        out.used = used;
-        out.candidates = examined;
-        return;
-      }
+      if (found.overfull != detail::AheadRun::no_particle) return stop(found.overfull, Overfull::pairs);
       k = last;
     }
   }
@@ -500,7 +496,6 @@ void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
   for (std::size_t q = used; q < used + lanes; ++q) out.i[q] = out.j[q] = static_cast<std::uint32_t>(begin);
   out.used = used;
   out.candidates = examined;
-  out.overfull = no_particle;
 }
 
 void SphSolver::compute_pairs(WorkerPool* pool) {
