@@ -1,5 +1,6 @@
 #include "systems/expression/expression_system.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -8,11 +9,20 @@
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
 
 namespace xf {
 
 namespace {
+
+// A face the expression stage deforms this tick, with its pose and its mesh's rig.
+struct FaceToDeform {
+  Entity entity;
+  const AuPose* pose;
+  Face* face;
+  const facs::FaceRig* rig;
+};
 
 // Transient per-world cache: per mesh, the compiled rig; per entity, the deformation working state
 // (triangle normals) and which Face revision previous_positions was last synced to. Never state:
@@ -35,6 +45,7 @@ struct ExpressionRuntime {
   };
   std::vector<MeshEntry> meshes;
   std::vector<EntityEntry> entities;
+  std::vector<FaceToDeform> todo;  // this tick's faces (kept: no allocation per tick)
 };
 
 const facs::FaceRig& rig_for(ExpressionRuntime& rt, const facs::FacsLibrary& lib, const FaceMesh& mesh, FaceMeshId id) {
@@ -48,14 +59,10 @@ const facs::FaceRig& rig_for(ExpressionRuntime& rt, const facs::FacsLibrary& lib
   return *m.rig;
 }
 
-void deform_face(ExpressionRuntime& rt, const facs::FacsLibrary& lib, const FaceLibrary& faces, Entity e, const AuPose& pose,
-                 Face& face) {
-  if (face.mesh >= faces.meshes.size() || !faces.meshes[face.mesh]) return;  // no mesh: AUs only
-  const FaceMesh& mesh = *faces.meshes[face.mesh];
-  const facs::FaceRig& rig = rig_for(rt, lib, mesh, face.mesh);
-
-  if (rt.entities.size() <= e.index) rt.entities.resize(e.index + 1);
-  auto& rec = rt.entities[e.index];
+// One face's deformation for this tick; touches only the face and its own runtime entry (the
+// faces run on the worker threads).
+void deform_face(ExpressionRuntime::EntityEntry& rec, const facs::FaceRig& rig, const FaceMesh& mesh, Entity e,
+                 const AuPose& pose, Face& face) {
   const bool fresh = !rec.used || rec.generation != e.generation || rec.mesh != face.mesh ||
                      rec.written_revision != face.revision || rec.written_weights != face.morph_weights ||
                      !rec.deform.valid_for(rig.deform);
@@ -92,11 +99,26 @@ void expression_system(World& world) {
   auto& rng = world.resource<Pcg32>();
   const FaceLibrary* faces = world.try_resource<FaceLibrary>();
 
+  // The poses step in storage order on this thread: they draw from the one world RNG.
+  std::vector<FaceToDeform>& todo = rt.todo;
+  todo.clear();
   world.view<AuPose>().each([&](Entity e, AuPose& pose) {
     const Emotion* emotion = world.try_get<Emotion>(e);
     facs::step_pose(lib, pose, emotion, t0, t1, rng);
     if (!faces) return;
-    if (Face* face = world.try_get<Face>(e)) deform_face(rt, lib, *faces, e, pose, *face);
+    Face* face = world.try_get<Face>(e);
+    if (face == nullptr || face->mesh >= faces->meshes.size() || !faces->meshes[face->mesh]) return;  // AUs only
+    todo.push_back({e, &pose, face, &rig_for(rt, lib, *faces->meshes[face->mesh], face->mesh)});
+    if (rt.entities.size() <= e.index) rt.entities.resize(e.index + 1);
+  });
+  // The faces deform independently (each writes only its own Face and runtime entry), on the
+  // world's workers, by ascending entity as the fluid stages take them: each face goes to the
+  // thread that then simulates its drops, its positions still in that core's cache (see
+  // xf/ecs/workers.hpp). The same bits for any thread count.
+  std::sort(todo.begin(), todo.end(), [](const FaceToDeform& a, const FaceToDeform& b) { return a.entity < b.entity; });
+  jobs::for_items(workers(world), todo.size(), [&](std::size_t k, unsigned) {
+    const FaceToDeform& f = todo[k];
+    deform_face(rt.entities[f.entity.index], *f.rig, *faces->meshes[f.face->mesh], f.entity, *f.pose, *f.face);
   });
 }
 

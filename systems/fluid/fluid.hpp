@@ -199,13 +199,13 @@ struct FluidSurfaceGroup {
   std::vector<std::uint64_t> left_region_counts;
 };
 
-// Transient scratch of the fluid stages: the worker threads, one working set per thread, the
+// Transient scratch of the fluid stages: one working set per worker thread (the world's, see
+// xf/ecs/workers.hpp), the
 // grouping of particles by face (made again by each stage: a system between them may add or
 // remove particles), and one collider per face mesh (built on first use, kept: the shared_ptr
 // holds the mesh, so a cached address can never be a different mesh).
 struct FluidScratch {
-  std::shared_ptr<fluid::WorkerPool> pool;
-  std::vector<FluidFaceScratch> per_thread;  // one per pool thread
+  std::vector<FluidFaceScratch> per_thread;  // one per worker thread
   std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
   std::size_t group_count = 0;
   bool grouped = false;                      // the storage itself is grouped: no index needed
@@ -221,7 +221,7 @@ struct FluidScratch {
   std::vector<std::pair<std::shared_ptr<const FaceMesh>, std::shared_ptr<const surface::FaceCollider>>> colliders;
 
   // The pool's thread count (1 without a pool), with a working set in per_thread for each.
-  unsigned prepare_threads() {
+  unsigned prepare_threads(const jobs::WorkerPool* pool) {
     const unsigned threads = pool != nullptr ? pool->threads() : 1u;
     if (per_thread.size() < threads) per_thread.resize(threads);
     return threads;
@@ -262,8 +262,10 @@ void sph_step_system(World& world);
 void surface_constraint_system(World& world);
 
 // Registers Particle, FluidEmitter, Wetness, the resources above, and adds the three systems to
-// the emit, sph_step and surface_constraint stages. `threads` (1 or more) only changes speed: the
-// results are bit-identical for any count. Needs install_core() first (clock, RNG).
+// the emit, sph_step and surface_constraint stages. The stages run on the world's worker threads
+// (xf/ecs/workers.hpp), which this makes `threads` in all (0 counts as 1): the same pool the
+// expression stage then uses. The count only changes speed: the results are bit-identical for any
+// count. Needs install_core() first (clock, RNG).
 void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings = {}, unsigned threads = 2);
 
 }  // namespace xf

@@ -1,4 +1,4 @@
-#include <thread>
+#include <xf/ecs/workers.hpp>
 
 #include "systems/fluid/fluid.hpp"
 
@@ -19,9 +19,8 @@ void install_fluid(World& world, Schedule& schedule, const FluidSettings& settin
   world.set_resource<FluidSettings>("fluid_settings", settings, Persistence::state);
   world.set_resource<FluidStats>("fluid_stats", FluidStats{}, Persistence::state);
   world.set_resource<FluidTimings>("fluid_timings", FluidTimings{}, Persistence::transient);
-  FluidScratch scratch;
-  scratch.pool = std::make_shared<fluid::WorkerPool>(threads == 0 ? 1u : threads);
-  world.set_resource<FluidScratch>("fluid_scratch", std::move(scratch), Persistence::transient);
+  install_workers(world, threads);
+  world.set_resource<FluidScratch>("fluid_scratch", FluidScratch{}, Persistence::transient);
   schedule.add_system(stage::emit, "emit_system", &emit_system);
   schedule.add_system(stage::sph_step, "sph_step_system", &sph_step_system);
   schedule.add_system(stage::surface_constraint, "surface_constraint_system", &surface_constraint_system);

@@ -44,6 +44,7 @@
 
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/ecs/workers.hpp>
 #include <xf/fluid/fit.hpp>
 
 #include "systems/fluid/fluid.hpp"
@@ -148,7 +149,7 @@ void resolve_contact(Particle& p, const surface::Contact& c, glm::vec3 velocity,
   ++group.landed;
 }
 
-void step_face(float tick_dt, FluidFaceScratch& scratch, fluid::WorkerPool* pool, const FluidSettings& settings,
+void step_face(float tick_dt, FluidFaceScratch& scratch, jobs::WorkerPool* pool, const FluidSettings& settings,
                FluidFaceGroup& group, FaceParticles members, std::vector<Particle>& particles) {
   const Face* face = group.face;
   const FaceMesh* mesh = group.mesh;
@@ -278,8 +279,8 @@ void sph_step_system(World& world) {
   sort_particles_by_face(storage, scratch);
   const std::size_t groups = scratch.group_count;
 
-  fluid::WorkerPool* pool = scratch.pool.get();
-  scratch.prepare_threads();
+  jobs::WorkerPool* pool = workers(world);
+  scratch.prepare_threads(pool);
   const float tick_dt = clock(world).dt();
   // The world is only read here, before any thread starts.
   scratch.faces.assign(groups, FluidFaceGroup{});
@@ -294,7 +295,7 @@ void sph_step_system(World& world) {
     group.mesh = mesh.get();
     group.collider = collider_for(scratch, mesh);
   }
-  auto solve = [&](std::size_t g, unsigned thread, fluid::WorkerPool* inner) {
+  auto solve = [&](std::size_t g, unsigned thread, jobs::WorkerPool* inner) {
     const auto began = std::chrono::steady_clock::now();
     step_face(tick_dt, scratch.per_thread[thread], inner, settings, scratch.faces[g], scratch.particles_of(g), particles);
     scratch.faces[g].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
@@ -302,7 +303,7 @@ void sph_step_system(World& world) {
   // Faces never interact, and a face's result does not depend on which thread solves it or in
   // which working set: with several faces, whole faces go to the threads (one hand-off per face
   // instead of one per pass per substep); a single face is split into blocks inside the solver.
-  if (!fluid::runs_serially(pool, groups, 1)) {
+  if (!jobs::runs_serially(pool, groups, 1)) {
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
   } else {
     for (std::size_t g = 0; g < groups; ++g) solve(g, 0, pool);

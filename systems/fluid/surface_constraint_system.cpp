@@ -28,6 +28,7 @@
 
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/ecs/workers.hpp>
 
 #include "systems/fluid/fluid.hpp"
 #include "systems/fluid/surface.hpp"
@@ -223,10 +224,10 @@ void surface_constraint_system(World& world) {
       if (group.entity == f && group.face == fc) faces[g].sph = &group;
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
-  fluid::WorkerPool* pool = scratch.pool.get();
-  scratch.prepare_threads();
+  jobs::WorkerPool* pool = workers(world);
+  scratch.prepare_threads(pool);
   // The SPH stage's working sets are free now; a face uses its thread's one for the posed boxes.
-  fluid::for_items(pool, groups, [&](std::size_t g, unsigned thread) {
+  jobs::for_items(pool, groups, [&](std::size_t g, unsigned thread) {
     constrain_face(constants, faces[g], scratch.particles_of(g), particles, storage.entities(),
                    scratch.per_thread[thread], scratch.surface[g]);
   });
@@ -265,7 +266,7 @@ void surface_constraint_system(World& world) {
     if (w->value.size() != fc.positions.size()) w->value.assign(fc.positions.size(), 0.0f);
     drying.push_back(w);
   });
-  fluid::for_items(pool, drying.size(), [&](std::size_t i, unsigned) {
+  jobs::for_items(pool, drying.size(), [&](std::size_t i, unsigned) {
     Wetness& w = *drying[i];
     dry(w.value, w.drying_time > 0.0f ? std::exp(-dt / w.drying_time) : 0.0f);
   });

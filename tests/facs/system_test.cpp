@@ -8,6 +8,7 @@
 #include <components/face.hpp>
 #include <systems/expression/expression_system.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/ecs/workers.hpp>
 
 #include "ict.hpp"
 
@@ -19,8 +20,10 @@ struct Scene {
   Schedule schedule;
   Entity a, b;
 
-  explicit Scene(std::uint32_t rate = 60) {
+  // threads > 0: the world gets worker threads (the faces deform on them).
+  explicit Scene(std::uint32_t rate = 60, unsigned threads = 0) {
     install_core(world, 1234, FixedClock::with_rate(rate));
+    if (threads > 0) install_workers(world, threads);
     world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
     install_expression(world, schedule);
     const auto mesh = facs::test::ict_head();
@@ -118,6 +121,27 @@ TEST(ExpressionSystem, StateHashIsIdenticalAcrossTwoRuns) {
   other.world.resource<Pcg32>() = Pcg32::seeded(999);
   other.run(130);
   EXPECT_NE(one.world.hash_state(), other.world.hash_state()) << "the blink schedule depends on the seed";
+}
+
+// The faces deform on the world's worker threads, each on its own: the same state, bit for bit, as
+// with no pool, for any thread count (the poses, which draw from the world RNG, step in order first).
+TEST(ExpressionSystem, FacesDeformOnTheWorldsWorkersWithTheSameBitsForAnyThreadCount) {
+  Scene serial;
+  serial.run(130);
+  const Face& reference = serial.world.get<Face>(serial.b);
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    Scene s(60, threads);
+    s.run(130);
+    EXPECT_EQ(s.world.hash_state(), serial.world.hash_state()) << threads;
+    const Face& f = s.world.get<Face>(s.b);
+    ASSERT_EQ(f.positions.size(), reference.positions.size());
+    EXPECT_EQ(std::memcmp(f.positions.data(), reference.positions.data(), f.positions.size() * sizeof(glm::vec3)), 0)
+        << threads;
+    EXPECT_EQ(std::memcmp(f.previous_positions.data(), reference.previous_positions.data(),
+                          f.previous_positions.size() * sizeof(glm::vec3)),
+              0)
+        << threads;
+  }
 }
 
 TEST(ExpressionSystem, SnapshotRestoreReplayGivesTheSameHash) {

@@ -10,6 +10,7 @@
 
 #include <components/wetness.hpp>
 #include <systems/fluid/surface.hpp>
+#include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
 
 #include "test_face_fixture.hpp"
@@ -476,6 +477,21 @@ TEST(FluidFace, AParticleStorageAnOwningGroupKeepsInOrderIsLeftInItsOrder) {
     hashes[threads - 1] = s->world.hash_state();
   }
   EXPECT_EQ(hashes[0], hashes[1]);
+}
+
+// The stages hand their faces to the world's worker threads: the pool install_fluid makes (the
+// expression stage shares it), or the one a game installs afterwards, from the next tick on.
+TEST(FluidFace, TheStagesRunOnTheWorldsWorkerThreads) {
+  REQUIRE_HEAD();
+  auto scene = two_face_scene(3);
+  FluidScene& s = *scene.first;
+  ASSERT_NE(workers(s.world), nullptr);
+  EXPECT_EQ(workers(s.world)->threads(), 3u);
+  s.tick(30);
+  EXPECT_EQ(s.world.resource<FluidScratch>().per_thread.size(), 3u) << "a working set per worker thread";
+  install_workers(s.world, 4);
+  s.tick(1);
+  EXPECT_EQ(s.world.resource<FluidScratch>().per_thread.size(), 4u);
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {

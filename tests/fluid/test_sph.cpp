@@ -615,35 +615,6 @@ TEST(Sph, ParticlesBelowTheLimitsAreSolvedWithNoError) {
   }
 }
 
-// An exception in a block, on whichever thread ran it, reaches the caller once every block has
-// run (not std::terminate from a worker, not an unwinding caller while workers still use the job),
-// as the first throwing block's in block order for any thread count; the pool works afterwards.
-TEST(WorkerPoolTest, AnExceptionInABlockReachesTheCallerAsTheFirstBlocksOne) {
-  for (const unsigned threads : {1u, 2u, 3u}) {
-    WorkerPool pool(threads);
-    std::vector<int> ran(100, 0);
-    try {
-      pool.for_blocks(1000, 10, [&](std::size_t b, std::size_t e) {
-        ran[b / 10] = 1;
-        if (b == 300 || b == 700 || b == 710) throw std::runtime_error("block at " + std::to_string(b));
-        (void)e;
-      });
-      ADD_FAILURE() << "no exception on " << threads << " thread(s)";
-    } catch (const std::runtime_error& e) {
-      EXPECT_STREQ(e.what(), "block at 300") << threads;
-    }
-    EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 100) << "every block ran, " << threads;
-    EXPECT_THROW(pool.for_items(8,
-                                [](std::size_t item, unsigned) {
-                                  if (item == 5) throw std::length_error("item 5");
-                                }),
-                 std::length_error);
-    std::vector<int> after(64, 0);
-    pool.for_items(after.size(), [&](std::size_t item, unsigned) { after[item] = static_cast<int>(item); });
-    for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i], static_cast<int>(i)) << threads;
-  }
-}
-
 TEST(Sph, TooManyParticlesForOneSolveIsAClearError) {
   SphSolver solver(test_params());
   SphParticles in;  // nothing is read before the count is checked

@@ -4,9 +4,11 @@
 #include <cmath>
 
 #include "xf/fluid/fit.hpp"
-#include "xf/fluid/parallel.hpp"
+#include "xf/jobs/worker_pool.hpp"
 
 namespace xf::fluid {
+
+using jobs::for_blocks;
 
 void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std::size_t n, CellCoordsFn coords,
                              std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) const {

@@ -14,6 +14,10 @@
 #include <memory>
 #include <string>
 
+#include <vector>
+
+#include <xf/ecs/workers.hpp>
+
 #include "test_face_fixture.hpp"
 
 namespace {
@@ -31,7 +35,8 @@ struct FaceScene {
   // every face's weights differ every tick, so each face's drop collider is posed for it.
   bool own_poses = false;
 
-  explicit FaceScene(unsigned threads, bool own = false) : own_poses(own) {
+  explicit FaceScene(unsigned threads, bool own = false, bool main_thread_deform = false)
+      : own_poses(own), deform_on_main_thread(main_thread_deform) {
     install_core(world, 2024);
     world.set_resource<FaceLibrary>("face_library", {}, Persistence::transient);
     world.register_component<Emotion>("Emotion");
@@ -67,20 +72,32 @@ struct FaceScene {
       faces.push_back(f);
     }
   }
+  // The faces move as the expression stage moves them (systems/expression): on the world's worker
+  // threads, face by face in ascending entity order, the order in which the fluid stages then take
+  // them, so each face's positions are written by the thread that simulates its drops. With
+  // deform_on_main_thread, all on the calling thread instead (a game whose expression code runs
+  // serially): every face the other thread simulates must then first be fetched from this core.
+  bool deform_on_main_thread = false;
+  std::vector<std::vector<float>> face_weights;
   void deform() {
+    face_weights.resize(faces.size());
     for (std::size_t k = 0; k < faces.size(); ++k) {
       const float phase = own_poses ? 0.4f * static_cast<float>(k) : 0.0f;  // s
       const float t = static_cast<float>(clock(world).tick) / 60.0f + phase;
       const float w = 0.5f - 0.5f * std::cos(t * 2.0f);
       if (k == 0 || own_poses)
         weights = xf::test::morph(*mesh, {{"jawOpen", w}, {"browInnerUp_L", w}, {"browInnerUp_R", w}});
-      const Entity f = faces[k];
-      Face& fc = world.get<Face>(f);
-      fc.previous_positions = fc.positions;
-      fc.morph_weights = weights;  // positions are the morph of these (the drops' collider relies on it)
-      apply_morph_targets(*mesh, weights, fc.positions);
-      ++fc.revision;
+      face_weights[k] = weights;
     }
+    std::vector<Face*> moving;  // faces[] is in ascending entity order (created one after another)
+    for (const Entity f : faces) moving.push_back(&world.get<Face>(f));
+    jobs::for_items(deform_on_main_thread ? nullptr : workers(world), moving.size(), [&](std::size_t k, unsigned) {
+      Face& fc = *moving[k];
+      fc.previous_positions = fc.positions;
+      fc.morph_weights = face_weights[k];  // positions are the morph of these (the drops' collider relies on it)
+      apply_morph_targets(*mesh, fc.morph_weights, fc.positions);
+      ++fc.revision;
+    });
   }
   void fluid_tick() {
     emit_system(world);
@@ -142,8 +159,8 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_S2_OneFaceSolve)->ArgsProduct({{1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-void face_scene(benchmark::State& state, bool own_poses) {
-  auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)), own_poses);
+void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform = false) {
+  auto scene = std::make_unique<FaceScene>(static_cast<unsigned>(state.range(0)), own_poses, main_thread_deform);
   if (!scene->mesh) {
     state.SkipWithError("ICT head did not load");
     return;
@@ -219,6 +236,11 @@ BENCHMARK(BM_S2_FaceScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 // face's collider boxes posed for it, every tick).
 void BM_S2_FaceSceneOwnPoses(benchmark::State& state) { face_scene(state, true); }
 BENCHMARK(BM_S2_FaceSceneOwnPoses)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(360);
+// The same scene with the faces deformed on the calling thread (a game whose expression code does
+// not run on the world's workers): what a face costs when its positions were written by another
+// core than the one simulating it.
+void BM_S2_FaceSceneMainThreadDeform(benchmark::State& state) { face_scene(state, false, true); }
+BENCHMARK(BM_S2_FaceSceneMainThreadDeform)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(360);
 
 }  // namespace
 

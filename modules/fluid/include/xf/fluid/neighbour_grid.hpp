@@ -31,9 +31,13 @@
 #include <cstdint>
 #include <vector>
 
+namespace xf::jobs {
+class WorkerPool;
+}  // namespace xf::jobs
+
 namespace xf::fluid {
 
-class WorkerPool;
+using jobs::WorkerPool;
 
 struct IndexRange {
   std::uint32_t begin = 0, end = 0;  // [begin, end) in sorted order

@@ -35,9 +35,15 @@
 
 #include "xf/fluid/kernels.hpp"
 #include "xf/fluid/neighbour_grid.hpp"
-#include "xf/fluid/parallel.hpp"
+#include "xf/jobs/worker_pool.hpp"
 
 namespace xf::fluid {
+
+// The SPH core runs its passes on the engine's worker threads.
+using jobs::for_blocks;
+using jobs::for_items;
+using jobs::runs_serially;
+using jobs::WorkerPool;
 
 struct SphParams {
   float support_radius = 0.02f;    // h, metres

@@ -1,11 +1,19 @@
 #pragma once
-// A small deterministic parallel-for. Work is cut into fixed blocks (a function of the item count
+// xf::jobs — the engine's worker threads: a small deterministic parallel-for that every system of
+// a world shares (see xf/ecs/workers.hpp), so that a tick's stages hand out their work to the
+// same threads. Work is cut into fixed blocks (a function of the item count
 // only, never of the thread count), every block writes only its own items' slots, and each item's
 // result is computed in a fixed order inside the item. So the results are bit-identical for any
 // number of threads and any scheduling of blocks — the property the determinism tests check.
 //
 // Threads are kept alive between calls (the SPH step calls this several times per substep, and a
 // thread start costs tens of microseconds); idle workers spin briefly, then sleep.
+//
+// Affinity: the blocks are dealt out in contiguous shares, thread t's share first to t (see
+// Share). So two calls with the same count give each item to the same thread, unless another
+// thread, done early, took it. Systems that each pass over a world's faces in the same order (by
+// ascending entity: the expression stage, then the fluid stages) thus find a face's data, written
+// by the stage before, in the cache of the core that wrote it.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -16,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-namespace xf::fluid {
+namespace xf::jobs {
 
 class WorkerPool {
  public:
@@ -91,4 +99,4 @@ inline void for_items(WorkerPool* pool, std::size_t count, const std::function<v
   for (std::size_t i = 0; i < count; ++i) fn(i, 0);
 }
 
-}  // namespace xf::fluid
+}  // namespace xf::jobs

@@ -1,6 +1,6 @@
-#include "xf/fluid/parallel.hpp"
+#include "xf/jobs/worker_pool.hpp"
 
-namespace xf::fluid {
+namespace xf::jobs {
 
 namespace {
 // A few cycles of "still waiting" that leave the core's resources to the other hardware thread.
@@ -118,4 +118,4 @@ void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
   }
 }
 
-}  // namespace xf::fluid
+}  // namespace xf::jobs
