@@ -118,7 +118,7 @@ int run_simulate(const xf::cli::Args& args) {
   ExtremeFaceConfig config;
   config.seed = static_cast<std::uint64_t>(seed_d);
   config.clock.tick_ns = static_cast<std::int64_t>(std::llround(tick_s * 1e9));
-  config.fluid_threads = static_cast<unsigned>(threads_d);
+  config.threads = static_cast<unsigned>(threads_d);
   install_extreme_face(world, schedule, config);
   const FaceMesh& mesh = *loaded.face;
   CharacterOptions character;

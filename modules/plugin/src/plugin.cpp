@@ -7,6 +7,7 @@
 #include <systems/blush/blush_system.hpp>
 #include <systems/expression/expression_system.hpp>
 #include <xf/assets/face_mesh.hpp>
+#include <xf/ecs/workers.hpp>
 
 namespace xf {
 
@@ -17,9 +18,10 @@ void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceCon
   world.register_component<Emotion>("Emotion");
   world.register_component<Face>("Face");
   world.register_component<Character>("Character");
-  // Then each stage's part, in stage order.
+  // The worker threads every stage shares, then each stage's part, in stage order.
+  install_workers(world, config.threads);
   install_expression(world, schedule);
-  install_fluid(world, schedule, config.fluid, config.fluid_threads);
+  install_fluid(world, schedule, config.fluid, config.threads);
   install_blush(world, schedule);
 }
 

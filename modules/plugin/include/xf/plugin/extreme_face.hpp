@@ -34,7 +34,10 @@ struct ExtremeFaceConfig {
   std::uint64_t seed = 0x5eed;  // the simulation RNG's seed (kept in the world state)
   FixedClock clock{};           // tick length and frame clamp
   FluidSettings fluid{};        // SPH and skin-contact parameters, particle cap
-  unsigned fluid_threads = 2;   // worker threads of the SPH step (results identical for any count)
+  // The world's worker threads in all, the caller's included (xf/ecs/workers.hpp): the expression
+  // stage deforms faces on them and the fluid stages simulate them there (results identical for
+  // any count).
+  unsigned threads = 2;
 };
 
 void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceConfig& config = {});
