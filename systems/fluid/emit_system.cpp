@@ -10,6 +10,7 @@
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
 
 #include "systems/fluid/fluid.hpp"
@@ -122,7 +123,11 @@ void emit_system(World& world) {
   std::size_t alive = world.storage<Particle>().size();
   // Alive particles per face, kept up to date as this stage emits (by ascending face).
   std::vector<std::pair<Entity, std::uint32_t>> per_face;
-  if (settings.max_particles_per_face > 0) (void)count_particles_by_face(world.storage<Particle>().values(), per_face);
+  if (settings.max_particles_per_face > 0) {
+    FluidScratch* scratch = world.try_resource<FluidScratch>();
+    (void)count_particles_by_face(world.storage<Particle>().values(), per_face, workers(world),
+                                  scratch != nullptr ? &scratch->counting : nullptr);
+  }
   const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return face_entry(per_face, f).second; };
 
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {

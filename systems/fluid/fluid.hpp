@@ -204,6 +204,13 @@ struct FluidSurfaceGroup {
 // grouping of particles by face (made again by each stage: a system between them may add or
 // remove particles), and one collider per face mesh (built on first use, kept: the shared_ptr
 // holds the mesh, so a cached address can never be a different mesh).
+// Working memory of counting particles by face on the worker threads: each thread counts the runs
+// of one contiguous share of the storage (the share its faces' particles mostly lie in).
+struct FaceCountScratch {
+  std::vector<std::vector<std::pair<Entity, std::uint32_t>>> shares;  // per share, by ascending face
+  std::vector<std::uint8_t> grouped;                                  // per share
+};
+
 struct FluidScratch {
   std::vector<FluidFaceScratch> per_thread;  // one per worker thread
   std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
@@ -211,6 +218,9 @@ struct FluidScratch {
   bool grouped = false;                      // the storage itself is grouped: no index needed
   std::vector<std::uint32_t> members;        // otherwise every particle's dense index, face after face
   std::vector<std::pair<Entity, std::uint32_t>> group_index;  // (grouping's own)
+  FaceCountScratch counting;                                  // (the count's, on the threads)
+  std::vector<std::vector<std::uint32_t>> misplaced;          // (the sort's: per face, the positions of its
+                                                              // range holding another face's particle)
 
   [[nodiscard]] FaceParticles particles_of(std::size_t g) const {
     const FluidParticleGroup& r = groups[g];
@@ -232,21 +242,29 @@ struct FluidScratch {
 // handful of faces: a sorted vector).
 std::pair<Entity, std::uint32_t>& face_entry(std::vector<std::pair<Entity, std::uint32_t>>& by_face, Entity f);
 // Alive particles per face into `counts`, by ascending face, in one pass; returns whether the
-// storage is grouped by face (each face's particles one run, the runs by ascending face).
-bool count_particles_by_face(const std::vector<Particle>& particles, std::vector<std::pair<Entity, std::uint32_t>>& counts);
+// storage is grouped by face (each face's particles one run, the runs by ascending face). With a
+// pool (and enough particles), each thread counts one contiguous share of the storage: the share
+// that, in a grouped storage, holds its own faces' particles, which are then in its core's cache
+// (see xf/ecs/workers.hpp). The counts are exact, so the same for any split.
+bool count_particles_by_face(const std::vector<Particle>& particles,
+                             std::vector<std::pair<Entity, std::uint32_t>>& counts, jobs::WorkerPool* pool = nullptr,
+                             FaceCountScratch* scratch = nullptr);
 // Groups the Particle storage by face into scratch.groups[0, group_count): faces in ascending
 // entity order, storage order inside a face. One pass when the storage is grouped by face already
 // (each face's particles a run, the runs by ascending face): then the groups are storage ranges;
 // otherwise a second pass writes every particle's index into scratch.members.
-void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch);
+void group_particles_by_face(const std::vector<Particle>& particles, FluidScratch& scratch,
+                             jobs::WorkerPool* pool = nullptr);
 // The same, after first grouping the storage itself by face, in place, so that each face's
 // particles are contiguous: a thread working on one face then never writes a cache line another
 // thread's face shares (but at the two ends), a face's particles are read as a stream, and no
 // index of them is needed. Only particles outside their face's range move (each swapped straight
 // into it), so a storage that emission and removal have only touched moves little; the order that
 // results is a function of the state alone, as deterministic as the rest. A storage an owning
-// group keeps in order is left as it is (and grouped through scratch.members).
-void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch);
+// group keeps in order is left as it is (and grouped through scratch.members). With a pool, the
+// passes that read every particle run on the threads (each face's range read by the thread that
+// takes the face): only the moves themselves are serial.
+void sort_particles_by_face(Storage<Particle>& storage, FluidScratch& scratch, jobs::WorkerPool* pool = nullptr);
 
 // The collider of a face mesh, built the first time a face wears it and kept in the scratch (call
 // before the threads start: it may add one).

@@ -276,10 +276,10 @@ void sph_step_system(World& world) {
 
   // Group the storage by face (faces never interact): each face's particles one run, by ascending
   // face entity, in an order that depends on the state only (see sort_particles_by_face).
-  sort_particles_by_face(storage, scratch);
+  jobs::WorkerPool* pool = workers(world);
+  sort_particles_by_face(storage, scratch, pool);
   const std::size_t groups = scratch.group_count;
 
-  jobs::WorkerPool* pool = workers(world);
   scratch.prepare_threads(pool);
   const float tick_dt = clock(world).dt();
   // The world is only read here, before any thread starts.

@@ -205,7 +205,8 @@ void surface_constraint_system(World& world) {
 
   auto& storage = world.storage<Particle>();
   std::vector<Particle>& particles = storage.values();
-  group_particles_by_face(particles, scratch);
+  jobs::WorkerPool* pool = workers(world);
+  group_particles_by_face(particles, scratch, pool);
   const std::size_t groups = scratch.group_count;
 
   // The world is only read here, before any thread starts.
@@ -224,7 +225,6 @@ void surface_constraint_system(World& world) {
       if (group.entity == f && group.face == fc) faces[g].sph = &group;
   }
   if (scratch.surface.size() < groups) scratch.surface.resize(groups);
-  jobs::WorkerPool* pool = workers(world);
   scratch.prepare_threads(pool);
   // The SPH stage's working sets are free now; a face uses its thread's one for the posed boxes.
   jobs::for_items(pool, groups, [&](std::size_t g, unsigned thread) {

@@ -401,6 +401,70 @@ TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
 }
 
+// Counting particles by face on the worker threads (each thread one contiguous share of the
+// storage) gives the serial pass's counts and "grouped" answer for any thread count, where a run
+// continues across a share boundary and where a face comes back after another's run there.
+TEST(FaceGroups, CountingOnTheThreadsMatchesTheSerialCountAtEveryShareBoundary) {
+  World world;
+  const Entity a = world.create(), b = world.create(), c = world.create();
+  struct Layout {
+    std::vector<std::pair<Entity, std::size_t>> runs;
+    bool grouped;
+  };
+  const std::vector<Layout> layouts = {
+      {{{a, 3000}, {b, 7000}}, true},              // a share boundary inside b's run
+      {{{a, 5000}, {b, 5000}}, true},              // a boundary where b's run starts
+      {{{a, 3000}, {b, 2000}, {a, 5000}}, false},  // a comes back right at the 2-thread boundary
+      {{{a, 4000}, {c, 10}, {b, 6000}}, false},    // c before b: runs out of face order
+      {{{a, 9000}, {a, 1000}, {c, 3000}}, true},   // (two runs of a are one run)
+  };
+  for (const Layout& layout : layouts) {
+    std::vector<Particle> particles;
+    for (const auto& [face, count] : layout.runs)
+      for (std::size_t i = 0; i < count; ++i) particles.push_back(Particle{.face = face});
+    std::vector<std::pair<Entity, std::uint32_t>> serial;
+    EXPECT_EQ(count_particles_by_face(particles, serial), layout.grouped);
+    for (const unsigned threads : {2u, 3u, 4u}) {
+      jobs::WorkerPool pool(threads);
+      FaceCountScratch scratch;
+      std::vector<std::pair<Entity, std::uint32_t>> shared;
+      EXPECT_EQ(count_particles_by_face(particles, shared, &pool, &scratch), layout.grouped) << threads;
+      EXPECT_EQ(shared, serial) << threads;
+    }
+  }
+}
+
+// The sort by face moves the same particles to the same places whether the passes over the storage
+// run on one thread or several: the order (which the state hash and the SPH sums follow) depends
+// on the state alone.
+TEST(FaceGroups, SortingByFaceGivesTheSameOrderForAnyThreadCount) {
+  std::vector<Entity> reference;
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    World world;
+    world.register_component<Particle>("Particle");
+    std::vector<Entity> faces;
+    for (int k = 0; k < 5; ++k) faces.push_back(world.create());
+    Pcg32 rng = Pcg32::seeded(5);
+    for (int i = 0; i < 9000; ++i) {
+      Particle p;
+      p.face = faces[rng.below(5)];
+      world.add<Particle>(world.create(), p);
+    }
+    jobs::WorkerPool pool(threads);
+    FluidScratch scratch;
+    auto& storage = world.storage<Particle>();
+    sort_particles_by_face(storage, scratch, threads > 1 ? &pool : nullptr);
+    ASSERT_TRUE(scratch.grouped);
+    for (std::size_t i = 1; i < storage.size(); ++i) ASSERT_LE(storage.values()[i - 1].face, storage.values()[i].face);
+    for (std::size_t i = 0; i < storage.size(); ++i)
+      ASSERT_EQ(&storage.values()[i], &world.get<Particle>(storage.entities()[i]));
+    if (threads == 1)
+      reference = storage.entities();
+    else
+      EXPECT_EQ(storage.entities(), reference) << threads;
+  }
+}
+
 // The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): each face's
 // particles one run, the runs by ascending face, every particle still found through its entity.
 // Three faces, the storage first shuffled (interleaved runs of all three, so particles travel in

@@ -213,6 +213,12 @@ void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform
   // The grouping's index of particles (none while the storage is grouped by face, as the SPH stage
   // keeps it; one entry per particle when a game's owning group decides the storage's order).
   scratch_bytes += static_cast<double>(scratch.members.capacity() * sizeof(std::uint32_t));
+  // The sort's lists of particles out of their face's range (the few that emission and removal
+  // moved), and the threads' counts by face.
+  for (const std::vector<std::uint32_t>& list : scratch.misplaced)
+    scratch_bytes += static_cast<double>(list.capacity() * sizeof(std::uint32_t));
+  for (const auto& share : scratch.counting.shares)
+    scratch_bytes += static_cast<double>(share.capacity() * sizeof(std::pair<Entity, std::uint32_t>));
   // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
   // on its own, not per particle.
   double collider_bytes = 0.0;
