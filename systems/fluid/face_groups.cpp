@@ -46,7 +46,8 @@ bool count_particles_by_face(const std::vector<Particle>& particles,
   const std::size_t shares =
       pool != nullptr && scratch != nullptr ? std::min<std::size_t>(pool->threads(), n / min_share) : 1;
   if (shares <= 1) return count_runs(particles, 0, n, counts);
-  // One share per thread, in storage order: the pool deals item t to thread t (unless it is late).
+  // Shares in storage order; with as many shares as threads the pool deals share t to thread t
+  // (unless that one is late), the thread that takes the faces whose particles it holds.
   if (scratch->shares.size() < shares) scratch->shares.resize(shares);
   scratch->grouped.assign(shares, 1);
   pool->for_items(shares, [&](std::size_t t, unsigned) {

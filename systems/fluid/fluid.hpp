@@ -199,11 +199,6 @@ struct FluidSurfaceGroup {
   std::vector<std::uint64_t> left_region_counts;
 };
 
-// Transient scratch of the fluid stages: one working set per worker thread (the world's, see
-// xf/ecs/workers.hpp), the
-// grouping of particles by face (made again by each stage: a system between them may add or
-// remove particles), and one collider per face mesh (built on first use, kept: the shared_ptr
-// holds the mesh, so a cached address can never be a different mesh).
 // Working memory of counting particles by face on the worker threads: each thread counts the runs
 // of one contiguous share of the storage (the share its faces' particles mostly lie in).
 struct FaceCountScratch {
@@ -211,6 +206,10 @@ struct FaceCountScratch {
   std::vector<std::uint8_t> grouped;                                  // per share
 };
 
+// Transient scratch of the fluid stages: one working set per worker thread (the world's, see
+// xf/ecs/workers.hpp), the grouping of particles by face (made again by each stage: a system
+// between them may add or remove particles), and one collider per face mesh (built on first use,
+// kept: the shared_ptr holds the mesh, so a cached address can never be a different mesh).
 struct FluidScratch {
   std::vector<FluidFaceScratch> per_thread;  // one per worker thread
   std::vector<FluidParticleGroup> groups;    // the first group_count are this stage's, by ascending face
@@ -281,9 +280,10 @@ void surface_constraint_system(World& world);
 
 // Registers Particle, FluidEmitter, Wetness, the resources above, and adds the three systems to
 // the emit, sph_step and surface_constraint stages. The stages run on the world's worker threads
-// (xf/ecs/workers.hpp), which this makes `threads` in all (0 counts as 1): the same pool the
-// expression stage then uses. The count only changes speed: the results are bit-identical for any
-// count. Needs install_core() first (clock, RNG).
-void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings = {}, unsigned threads = 2);
+// (xf/ecs/workers.hpp), the same pool the expression stage uses: `threads` in all when given, else
+// the pool the world has, else 2 (a game that installed its own pool keeps it). The count only
+// changes speed: the results are bit-identical for any count. Needs install_core() first (clock,
+// RNG).
+void install_fluid(World& world, Schedule& schedule, const FluidSettings& settings = {}, unsigned threads = 0);
 
 }  // namespace xf

@@ -19,7 +19,7 @@ void install_fluid(World& world, Schedule& schedule, const FluidSettings& settin
   world.set_resource<FluidSettings>("fluid_settings", settings, Persistence::state);
   world.set_resource<FluidStats>("fluid_stats", FluidStats{}, Persistence::state);
   world.set_resource<FluidTimings>("fluid_timings", FluidTimings{}, Persistence::transient);
-  install_workers(world, threads);
+  if (threads != 0 || workers(world) == nullptr) install_workers(world, threads != 0 ? threads : 2u);
   world.set_resource<FluidScratch>("fluid_scratch", FluidScratch{}, Persistence::transient);
   schedule.add_system(stage::emit, "emit_system", &emit_system);
   schedule.add_system(stage::sph_step, "sph_step_system", &sph_step_system);

@@ -306,7 +306,8 @@ void sph_step_system(World& world) {
   if (!jobs::runs_serially(pool, groups, 1)) {
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
   } else {
-    for (std::size_t g = 0; g < groups; ++g) solve(g, 0, pool);
+    // (Every face, as on the threads, before a face's exception is rethrown.)
+    jobs::run_serially(groups, 1, [&](std::size_t g, std::size_t) { solve(g, 0, pool); });
   }
   // What the faces found, in group order (a fixed order whatever the threads did).
   auto& stats = world.resource<FluidStats>();

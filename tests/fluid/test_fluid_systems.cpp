@@ -434,10 +434,43 @@ TEST(FaceGroups, CountingOnTheThreadsMatchesTheSerialCountAtEveryShareBoundary) 
   }
 }
 
-// The sort by face moves the same particles to the same places whether the passes over the storage
-// run on one thread or several: the order (which the state hash and the SPH sums follow) depends
-// on the state alone.
-TEST(FaceGroups, SortingByFaceGivesTheSameOrderForAnyThreadCount) {
+// The sort by face before 2026-12-22, one serial pass over every position (American flag sort):
+// the order the state hash, the goldens and the SPH sums were made with, kept as the reference.
+std::vector<std::size_t> reference_face_sort(std::vector<Entity> faces) {
+  std::vector<std::size_t> id(faces.size());
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = i;
+  std::map<Entity, std::pair<std::size_t, std::size_t>> range;  // face -> [begin, end)
+  for (const Entity f : faces) ++range[f].second;
+  std::size_t begin = 0;
+  for (auto& [f, r] : range) {
+    r = {begin, begin + r.second};
+    begin = r.second;
+  }
+  std::map<Entity, std::size_t> next;
+  for (const auto& [f, r] : range) next[f] = r.first;
+  for (const auto& [face, r] : range) {
+    std::size_t& at = next[face];
+    while (at < r.second) {
+      if (faces[at] == face) {
+        ++at;
+        continue;
+      }
+      const Entity owner = faces[at];
+      std::size_t& there = next[owner];
+      while (faces[there] == owner) ++there;
+      std::swap(faces[at], faces[there]);
+      std::swap(id[at], id[there]);
+      ++there;
+    }
+  }
+  return id;
+}
+
+// The sort by face moves the same particles to the same places as the serial sort it replaced,
+// whether its passes over the storage run on one thread or several: the order (which the state
+// hash and the SPH sums follow) depends on the state alone, and is the one the goldens were made
+// with.
+TEST(FaceGroups, SortingByFaceGivesTheOrderOfTheSerialSortForAnyThreadCount) {
   std::vector<Entity> reference;
   for (const unsigned threads : {1u, 2u, 3u}) {
     World world;
@@ -453,7 +486,12 @@ TEST(FaceGroups, SortingByFaceGivesTheSameOrderForAnyThreadCount) {
     jobs::WorkerPool pool(threads);
     FluidScratch scratch;
     auto& storage = world.storage<Particle>();
+    const std::vector<Entity> before = storage.entities();
+    std::vector<Entity> faces_before;
+    for (const Particle& p : storage.values()) faces_before.push_back(p.face);
     sort_particles_by_face(storage, scratch, threads > 1 ? &pool : nullptr);
+    const std::vector<std::size_t> expected = reference_face_sort(faces_before);
+    for (std::size_t i = 0; i < storage.size(); ++i) ASSERT_EQ(storage.entities()[i], before[expected[i]]) << i;
     ASSERT_TRUE(scratch.grouped);
     for (std::size_t i = 1; i < storage.size(); ++i) ASSERT_LE(storage.values()[i - 1].face, storage.values()[i].face);
     for (std::size_t i = 0; i < storage.size(); ++i)
@@ -556,6 +594,29 @@ TEST(FluidFace, TheStagesRunOnTheWorldsWorkerThreads) {
   install_workers(s.world, 4);
   s.tick(1);
   EXPECT_EQ(s.world.resource<FluidScratch>().per_thread.size(), 4u);
+}
+
+// install_fluid with no thread count keeps the pool a game installed (and makes one of 2 threads
+// when there is none); with a count, the world's pool has that many.
+TEST(FluidFace, InstallFluidKeepsTheWorldsWorkersUnlessGivenACount) {
+  World world;
+  Schedule schedule;
+  install_core(world, 1);
+  jobs::WorkerPool& game_pool = install_workers(world, 3);
+  install_fluid(world, schedule);
+  EXPECT_EQ(workers(world), &game_pool);
+  World other;
+  Schedule other_schedule;
+  install_core(other, 1);
+  install_fluid(other, other_schedule);
+  ASSERT_NE(workers(other), nullptr);
+  EXPECT_EQ(workers(other)->threads(), 2u);
+  World counted;
+  Schedule counted_schedule;
+  install_core(counted, 1);
+  install_workers(counted, 3);
+  install_fluid(counted, counted_schedule, FluidSettings{}, 4);
+  EXPECT_EQ(workers(counted)->threads(), 4u);
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {

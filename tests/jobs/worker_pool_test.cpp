@@ -68,4 +68,48 @@ TEST(WorkerPoolTest, AnExceptionInABlockReachesTheCallerAsTheFirstBlocksOne) {
   }
 }
 
+// One job at a time: a job that starts another on its own pool is refused with a clear error (it
+// would overwrite the running job's blocks), reaching the caller like any block's exception; the
+// pool works afterwards.
+TEST(WorkerPoolTest, AJobStartedFromInsideAJobIsAClearError) {
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    EXPECT_THROW(pool.for_items(4, [&](std::size_t, unsigned) { pool.for_items(2, [](std::size_t, unsigned) {}); }),
+                 std::logic_error)
+        << threads;
+    std::vector<std::atomic<int>> runs(16);
+    pool.for_items(runs.size(), [&](std::size_t i, unsigned) { runs[i].fetch_add(1); });
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 1) << threads;
+  }
+}
+
+// Without a pool (or with one thread) the blocks run in order on the caller, with the pool's
+// handling of exceptions: every block runs, then the first block's exception is rethrown, so a
+// throwing block leaves the same state whatever the thread count.
+TEST(WorkerPoolTest, TheSerialFallbackRunsEveryBlockAndRethrowsTheFirstBlocksException) {
+  for (const unsigned threads : {0u, 1u, 2u}) {
+    WorkerPool pool(threads == 0 ? 1u : threads);
+    WorkerPool* used = threads == 0 ? nullptr : &pool;
+    std::vector<int> ran(10, 0);
+    try {
+      xf::jobs::for_blocks(used, 100, 10, [&](std::size_t b, std::size_t) {
+        ran[b / 10] = 1;
+        if (b == 30 || b == 70) throw std::runtime_error("block at " + std::to_string(b));
+      });
+      ADD_FAILURE() << "no exception, " << threads;
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "block at 30") << threads;
+    }
+    EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 10) << threads;
+    std::vector<int> items(6, 0);
+    EXPECT_THROW(xf::jobs::for_items(used, items.size(),
+                                     [&](std::size_t i, unsigned) {
+                                       items[i] = 1;
+                                       if (i == 2) throw std::length_error("item 2");
+                                     }),
+                 std::length_error);
+    EXPECT_EQ(std::count(items.begin(), items.end(), 1), 6) << threads;
+  }
+}
+
 }  // namespace

@@ -1,5 +1,7 @@
 #include "xf/jobs/worker_pool.hpp"
 
+#include <stdexcept>
+
 namespace xf::jobs {
 
 namespace {
@@ -87,6 +89,12 @@ void WorkerPool::for_items(std::size_t count, const std::function<void(std::size
 void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
   if (count == 0) return;
   if (block == 0) block = 1;
+  // One job at a time: a second one (a job handing work to its own pool, or two threads sharing
+  // one) would overwrite the running one's blocks. Refused before anything is touched.
+  if (running_.exchange(true, std::memory_order_acq_rel))
+    throw std::logic_error(
+        "xf::jobs::WorkerPool: a job was started while another one runs (from inside a job, or "
+        "from a second thread); hand a job's own work to no pool (nullptr) instead");
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &job;
@@ -111,11 +119,25 @@ void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
     else
       std::this_thread::yield();
   }
+  running_.store(false, std::memory_order_release);
   if (error_) {
     std::exception_ptr error = nullptr;
     std::swap(error, error_);
     std::rethrow_exception(error);
   }
+}
+
+void run_serially(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn) {
+  if (block == 0) block = 1;
+  std::exception_ptr first = nullptr;
+  for (std::size_t b = 0; b < count; b += block) {
+    try {
+      fn(b, b + block < count ? b + block : count);
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (first) std::rethrow_exception(first);
 }
 
 }  // namespace xf::jobs

@@ -3,8 +3,13 @@
 // work to (a transient resource, "workers"), instead of a pool per system. Besides not keeping
 // idle threads per system, sharing it keeps data near the core that uses it: the pool deals
 // items to threads in the same contiguous shares call after call, so stages that pass over the
-// world's faces in the same order (ascending entity) give each face to the same thread, tick after
-// tick. The expression stage's thread writes a face's positions, and then simulates its drops.
+// same faces in the same order (ascending entity) give each face to the same thread, tick after
+// tick: the expression stage's thread writes a face's positions, and then simulates its drops
+// (when the faces that move are the faces that have drops; otherwise the shares differ and only
+// speed changes).
+//
+// One job runs at a time: a system's job must not start another on the pool (it throws), nor
+// install another pool while the pool runs it.
 // With a pool of its own per system, or positions written on the main thread, the other core
 // would first fetch them from the core that wrote them (measured in tests/bench/fluid/README.md).
 //

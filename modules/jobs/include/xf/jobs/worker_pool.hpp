@@ -10,10 +10,10 @@
 // thread start costs tens of microseconds); idle workers spin briefly, then sleep.
 //
 // Affinity: the blocks are dealt out in contiguous shares, thread t's share first to t (see
-// Share). So two calls with the same count give each item to the same thread, unless another
-// thread, done early, took it. Systems that each pass over a world's faces in the same order (by
-// ascending entity: the expression stage, then the fluid stages) thus find a face's data, written
-// by the stage before, in the cache of the core that wrote it.
+// Share). So two calls with the same count (and block) give each item to the same thread, unless
+// another thread, done early, took it; calls with different counts share out differently. Systems that each pass over a
+// world's faces in the same order (by ascending entity: the expression stage, then the fluid stages) thus find a face's
+// data, written by the stage before, in the cache of the core that wrote it.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -39,7 +39,8 @@ class WorkerPool {
   // Calls fn(begin, end) over [0, count) in blocks of `block` items. Returns when all are done.
   // An exception fn throws, on any thread, is rethrown here on the caller's once every block has
   // run (the one of the first block that threw, in block order, whatever the thread count); the
-  // pool stays usable.
+  // pool stays usable. One job at a time: starting one from inside a job (or from a second thread
+  // while one runs) throws std::logic_error; a job's own inner work takes no pool (nullptr).
   void for_blocks(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
   // Calls fn(item, thread) for every item of [0, count), thread in [0, threads()) the index of the
   // thread running it (0 = the caller), so that each thread can work in scratch of its own. Which
@@ -65,6 +66,7 @@ class WorkerPool {
   };
   std::vector<Share> shares_;
   std::atomic<unsigned> busy_{0};
+  std::atomic<bool> running_{false};  // a job is running (see run)
   std::atomic<bool> stop_{false};
   const Job* job_ = nullptr;
   std::exception_ptr error_ = nullptr;  // what a block threw (under mutex_ while a job runs)
@@ -79,6 +81,11 @@ inline bool runs_serially(const WorkerPool* pool, std::size_t count, std::size_t
   return pool == nullptr || pool->threads() <= 1 || count <= block;
 }
 
+// The blocks of for_blocks one after the other on the caller, with the pool's handling of
+// exceptions: every block runs, then the first block's exception is rethrown. So a throwing block
+// leaves the same state whatever the thread count.
+void run_serially(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
+
 // Serial fallback when no pool is given.
 inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
                        const std::function<void(std::size_t, std::size_t)>& fn) {
@@ -86,17 +93,17 @@ inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
     pool->for_blocks(count, block, fn);
     return;
   }
-  for (std::size_t b = 0; b < count; b += block) fn(b, b + block < count ? b + block : count);
+  run_serially(count, block, fn);
 }
 
 // WorkerPool::for_items, or every item in order on the caller (thread 0) when runs_serially()
-// says one item at a time is all there is to share.
+// says one item at a time is all there is to share (exceptions as for_blocks').
 inline void for_items(WorkerPool* pool, std::size_t count, const std::function<void(std::size_t, unsigned)>& fn) {
   if (!runs_serially(pool, count, 1)) {
     pool->for_items(count, fn);
     return;
   }
-  for (std::size_t i = 0; i < count; ++i) fn(i, 0);
+  run_serially(count, 1, [&fn](std::size_t i, std::size_t) { fn(i, 0); });
 }
 
 }  // namespace xf::jobs
