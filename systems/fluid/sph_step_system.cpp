@@ -307,7 +307,7 @@ void sph_step_system(World& world) {
     pool->for_items(groups, [&](std::size_t g, unsigned thread) { solve(g, thread, nullptr); });
   } else {
     // (Every face, as on the threads, before a face's exception is rethrown.)
-    jobs::run_serially(groups, 1, [&](std::size_t g, std::size_t) { solve(g, 0, pool); });
+    jobs::for_items(nullptr, groups, [&](std::size_t g, unsigned) { solve(g, 0, pool); });
   }
   // What the faces found, in group order (a fixed order whatever the threads did).
   auto& stats = world.resource<FluidStats>();

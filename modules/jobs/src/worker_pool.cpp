@@ -127,7 +127,8 @@ void WorkerPool::run(std::size_t count, std::size_t block, const Job& job) {
   }
 }
 
-void run_serially(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn) {
+void for_blocks_on_caller(std::size_t count, std::size_t block,
+                          const std::function<void(std::size_t, std::size_t)>& fn) {
   if (block == 0) block = 1;
   std::exception_ptr first = nullptr;
   for (std::size_t b = 0; b < count; b += block) {

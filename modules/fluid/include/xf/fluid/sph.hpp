@@ -42,8 +42,7 @@ namespace xf::fluid {
 // The SPH core runs its passes on the engine's worker threads.
 using jobs::for_blocks;
 using jobs::for_items;
-using jobs::runs_serially;
-using jobs::WorkerPool;
+using jobs::runs_serially;  // (jobs::WorkerPool is xf::fluid::WorkerPool too: neighbour_grid.hpp)
 
 struct SphParams {
   float support_radius = 0.02f;    // h, metres

@@ -11,9 +11,10 @@
 //
 // Affinity: the blocks are dealt out in contiguous shares, thread t's share first to t (see
 // Share). So two calls with the same count (and block) give each item to the same thread, unless
-// another thread, done early, took it; calls with different counts share out differently. Systems that each pass over a
-// world's faces in the same order (by ascending entity: the expression stage, then the fluid stages) thus find a face's
-// data, written by the stage before, in the cache of the core that wrote it.
+// another thread, done early, took it; calls with different counts share out differently. Systems
+// that each pass over a world's faces in the same order (by ascending entity: the expression stage,
+// then the fluid stages) thus find a face's data, written by the stage before, in the cache of the
+// core that wrote it.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -84,7 +85,8 @@ inline bool runs_serially(const WorkerPool* pool, std::size_t count, std::size_t
 // The blocks of for_blocks one after the other on the caller, with the pool's handling of
 // exceptions: every block runs, then the first block's exception is rethrown. So a throwing block
 // leaves the same state whatever the thread count.
-void run_serially(std::size_t count, std::size_t block, const std::function<void(std::size_t, std::size_t)>& fn);
+void for_blocks_on_caller(std::size_t count, std::size_t block,
+                          const std::function<void(std::size_t, std::size_t)>& fn);
 
 // Serial fallback when no pool is given.
 inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
@@ -93,7 +95,7 @@ inline void for_blocks(WorkerPool* pool, std::size_t count, std::size_t block,
     pool->for_blocks(count, block, fn);
     return;
   }
-  run_serially(count, block, fn);
+  for_blocks_on_caller(count, block, fn);
 }
 
 // WorkerPool::for_items, or every item in order on the caller (thread 0) when runs_serially()
@@ -103,7 +105,7 @@ inline void for_items(WorkerPool* pool, std::size_t count, const std::function<v
     pool->for_items(count, fn);
     return;
   }
-  run_serially(count, 1, [&fn](std::size_t i, std::size_t) { fn(i, 0); });
+  for_blocks_on_caller(count, 1, [&fn](std::size_t i, std::size_t) { fn(i, 0); });
 }
 
 }  // namespace xf::jobs
