@@ -60,15 +60,18 @@ class GridTest : public ::testing::TestWithParam<float> {};
 
 TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
   // Extent 0.1 m: dense; 5 m: sparse, so many far rows share hash buckets (their candidates
-  // fail the distance test).
-  ParticleArrays p = random_cloud(1500, GetParam(), 7);
-  const SphParams params = test_params();
-  SphSolver solver(params);
-  solver.compute(p.particles(), p.forces());
-  std::uint64_t pairs = 0;
-  const auto rho = brute_density(p, params, pairs);
-  EXPECT_EQ(solver.last_pair_count(), pairs);
-  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.density[i], rho[i], 1e-4 * rho[i]) << i;
+  // fail the distance test). 5,000 particles within 0.1 or 0.4 m get the dense layout.
+  for (const std::size_t n : {1500u, 5000u}) {
+    ParticleArrays p = random_cloud(n, GetParam(), 7);
+    const SphParams params = test_params();
+    SphSolver solver(params);
+    solver.compute(p.particles(), p.forces());
+    EXPECT_EQ(solver.grid().dense(), n >= NeighbourGrid::min_dense_particles && GetParam() < 1.0f) << n;
+    std::uint64_t pairs = 0;
+    const auto rho = brute_density(p, params, pairs);
+    EXPECT_EQ(solver.last_pair_count(), pairs) << n;
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.density[i], rho[i], 1e-4 * rho[i]) << n << ": " << i;
+  }
 }
 
 // The same through SphMethod::pairs, which finds each pair once from the half of the cells ahead
@@ -76,7 +79,7 @@ TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
 // terms add up to. Sparse, the 128-bucket table of a few particles wraps around often (the +x
 // cell of the last bucket is bucket 0).
 TEST_P(GridTest, PairsFindExactlyTheBruteForceNeighbours) {
-  for (const std::size_t n : {1500u, 40u}) {
+  for (const std::size_t n : {1500u, 40u, 5000u}) {
     ParticleArrays p = random_cloud(n, GetParam(), 7);
     const SphParams params = test_params();
     SphSolver solver(params);
@@ -191,6 +194,88 @@ TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
         }
       }
   EXPECT_GT(far_candidates, 0u);  // far rows did share buckets: the test saw the hash collide
+}
+
+// The dense layout is taken where the box of the particles' cells, padded by one cell, has no more
+// cells than the table has buckets, and only from min_dense_particles particles on; one particle
+// far off, or a layout not allowed, keeps the hash.
+TEST(Grid, CompactParticlesAreLaidOutDenselyAndSpreadOnesHashed) {
+  const std::size_t n = NeighbourGrid::min_dense_particles;
+  ParticleArrays p = random_cloud(n, 0.3f, 4);  // 15 + 3 cells a side: 5,832 of 8,192 buckets
+  NeighbourGrid grid;
+  grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
+  EXPECT_TRUE(grid.dense());
+  grid.build(p.x.data(), p.y.data(), p.z.data(), n - 1, 0.02f);
+  EXPECT_FALSE(grid.dense()) << "below min_dense_particles";
+  grid.allow_dense_layout(false);
+  grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
+  EXPECT_FALSE(grid.dense()) << "not allowed";
+  grid.allow_dense_layout(true);
+  p.x[n / 2] = 1.0f;  // 50 + 3 cells along x: 16,854 cells
+  grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
+  EXPECT_FALSE(grid.dense()) << "one particle 1 m off";
+  p.x[n / 2] = -1.0e9f;  // clamped far away
+  grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
+  EXPECT_FALSE(grid.dense()) << "one particle far off";
+}
+
+// In the dense layout no two cells of the padded box share a bucket: every occupied cell's ranges
+// hold exactly the particles of its 27 cells, once each and nothing else, and in the order the
+// hash gives them (row by row, each row's three cells in x order, input order within a cell).
+TEST(Grid, DenseRangesHoldTheTwentySevenCellsOnceInTheHashsOrder) {
+  ParticleArrays p = random_cloud(5000, 0.2f, 8);
+  NeighbourGrid dense, hashed;
+  dense.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);
+  hashed.allow_dense_layout(false);
+  hashed.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);
+  ASSERT_TRUE(dense.dense());
+  ASSERT_FALSE(hashed.dense());
+  EXPECT_NE(dense.order(), hashed.order());  // the layouts do differ
+  std::array<IndexRange, NeighbourGrid::max_ranges> ranges{};
+  const auto candidates_of = [&](const NeighbourGrid& grid, std::array<std::int32_t, 3> c, bool near_only) {
+    std::vector<std::uint32_t> found;  // input indices, in candidate order
+    const std::size_t n = grid.neighbour_ranges(c[0], c[1], c[2], ranges);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) {
+        const std::uint32_t i = grid.order()[k];
+        const auto ci = grid.cell_of(p.x[i], p.y[i], p.z[i]);
+        const bool near = std::abs(ci[0] - c[0]) <= 1 && std::abs(ci[1] - c[1]) <= 1 && std::abs(ci[2] - c[2]) <= 1;
+        EXPECT_TRUE(near || !near_only) << "particle " << i << " is no candidate of its cell";
+        if (near) found.push_back(i);
+      }
+    return found;
+  };
+  for (std::size_t i = 0; i < p.size(); i += 7) {
+    const auto c = dense.cell_of(p.x[i], p.y[i], p.z[i]);
+    const std::vector<std::uint32_t> from_dense = candidates_of(dense, c, true);
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t j = 0; j < p.size(); ++j) {
+      const auto cj = dense.cell_of(p.x[j], p.y[j], p.z[j]);
+      if (std::abs(cj[0] - c[0]) <= 1 && std::abs(cj[1] - c[1]) <= 1 && std::abs(cj[2] - c[2]) <= 1)
+        expected.push_back(j);
+    }
+    ASSERT_EQ(from_dense.size(), expected.size()) << i;
+    ASSERT_EQ(from_dense, candidates_of(hashed, c, false)) << i;
+  }
+}
+
+// The dense layout's box is found by a compiled copy of the hot loops (eight lanes at a time, the
+// rest one by one): every copy sorts the particles as the grid does one point at a time.
+TEST(Grid, TheDenseLayoutIsTheSameInEveryCopy) {
+  ParticleArrays p = random_cloud(4099, 0.25f, 12);  // not a multiple of 8: the tails run too
+  p.x[4098] = -0.05f;                                // the lowest x last, the highest y first
+  p.y[0] = 0.3f;
+  NeighbourGrid scalar;
+  scalar.build(p.x.data(), p.y.data(), p.z.data(), p.size(), 0.02f);  // no bounds kernel
+  ASSERT_TRUE(scalar.dense());
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    SphSolver solver(test_params());
+    solver.set_simd(level);
+    solver.compute(p.particles(), p.forces());
+    SCOPED_TRACE(solver.simd_name());
+    ASSERT_TRUE(solver.grid().dense());
+    ASSERT_EQ(solver.grid().order(), scalar.order());
+  }
 }
 
 // The grid's smallest table is the smallest in which the row hash keeps the nine rows around a
@@ -514,6 +599,33 @@ TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
   std::string name;
   const std::uint64_t from_solver = small_dam_break(60, SimdLevel::best, 2, name, true);
   EXPECT_EQ(from_solver, golden) << std::hex << name << " from the solver: actual 0x" << from_solver;
+}
+
+// The layout changes where the particles sit in the sorted arrays, not what any particle sums in
+// which order: a dam break big enough for the dense layout (5,400 particles) gives the same bits
+// with the layout as with the hash, step after step, on one thread and on two.
+TEST(Sph, DenseAndHashedGridsGiveTheSameBits) {
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  params.cohesion = 1.0f;
+  const auto run = [&](bool dense, unsigned threads) {
+    ParticleArrays p;
+    add_block(p, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);
+    const Box box{{0, 0, 0}, {0.5f, 0.4f, 0.18f}, 0.3f};
+    SphSolver solver(params);
+    solver.allow_dense_grid(dense);
+    WorkerPool pool(threads);
+    for (int s = 0; s < 30; ++s) {
+      solver.compute(p.particles(), p.forces(), &pool);
+      EXPECT_EQ(solver.grid().dense(), dense) << s;
+      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                       p.vx.data(), p.vy.data(), p.vz.data(), &pool);
+    }
+    return hash_arrays(p);
+  };
+  const std::uint64_t hashed = run(false, 1);
+  EXPECT_EQ(run(true, 1), hashed);
+  EXPECT_EQ(run(true, 2), hashed);
 }
 
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {

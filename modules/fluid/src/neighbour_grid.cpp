@@ -23,13 +23,64 @@ void NeighbourGrid::cells_of(const float* x, const float* y, const float* z, std
   }
 }
 
-void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool, CellCoordsFn coords) {
+void NeighbourGrid::choose_layout(const PointArrays& points, std::size_t n, WorkerPool* pool, BoundsFn bounds) {
+  step_y_ = row_prime_y;
+  step_z_ = row_prime_z;
+  origin_ = 0;
+  dense_ = false;
+  if (!dense_allowed_ || n < min_dense_particles) return;
+  // The box of the positions, a partial box per block merged in block order (min and max are
+  // exact: the same box for any thread count). floor and the clamp keep order, so the cells of its
+  // corners bound every particle's cell.
+  constexpr std::size_t block = 4096;
+  fit(block_boxes_, (n + block - 1) / block);
+  for_blocks(pool, n, block, [&](std::size_t b, std::size_t e) {
+    float* box = block_boxes_[b / block].data();
+    if (bounds != nullptr && points.packed()) {
+      bounds(points.x + b, points.y + b, points.z + b, e - b, box);
+      return;
+    }
+    for (std::size_t i = b; i < e; ++i) {
+      const float v[3] = {points.read(points.x, i), points.read(points.y, i), points.read(points.z, i)};
+      for (std::size_t a = 0; a < 3; ++a) {
+        box[a] = i == b ? v[a] : std::min(box[a], v[a]);
+        box[3 + a] = i == b ? v[a] : std::max(box[3 + a], v[a]);
+      }
+    }
+  });
+  std::array<float, 6> box = block_boxes_[0];
+  for (std::size_t q = 1; q < (n + block - 1) / block; ++q)
+    for (std::size_t a = 0; a < 3; ++a) {
+      box[a] = std::min(box[a], block_boxes_[q][a]);
+      box[3 + a] = std::max(box[3 + a], block_boxes_[q][3 + a]);
+    }
+  const std::array<std::int32_t, 3> lo = cell_of(box[0], box[1], box[2]), hi = cell_of(box[3], box[4], box[5]);
+  // The padded box: one empty cell on every side, so that every occupied cell's 26 neighbours have
+  // buckets of their own and no row's window wraps around the table. (Coordinates are clamped to
+  // ±1e8, so each side fits 64 bits, and each product is tested before the next one is formed.)
+  const std::uint64_t buckets = std::uint64_t{mask_} + 1;
+  std::array<std::uint64_t, 3> side{};
+  for (std::size_t a = 0; a < 3; ++a) side[a] = static_cast<std::uint64_t>(std::int64_t{hi[a]} - lo[a] + 3);
+  if (side[0] > buckets || side[1] > buckets || side[2] > buckets || side[0] * side[1] > buckets ||
+      side[0] * side[1] * side[2] > buckets)
+    return;  // the hash
+  dense_ = true;
+  step_y_ = static_cast<std::uint32_t>(side[0]);
+  step_z_ = static_cast<std::uint32_t>(side[0] * side[1]);
+  // bucket = (cx − lo_x + 1) + P (cy − lo_y + 1) + Q (cz − lo_z + 1), in the unsigned arithmetic of
+  // the hash (B divides 2^32, so the wrap-around changes nothing mod B).
+  origin_ = static_cast<std::uint32_t>(1 - lo[0]) + step(1 - lo[1], 1 - lo[2]);
+}
+
+void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool, CellCoordsFn coords,
+                          BoundsFn bounds) {
   std::size_t buckets = min_buckets;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
   start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
   for (auto* v : {&order_, &rank_}) fit(*v, n);
   inv_cell_ = 1.0f / cell;
+  choose_layout(points, n, pool, bounds);
 
   // Pass 1: bucket of every particle (independent per particle), kept in rank_ until pass 3.
   std::uint32_t* bucket = rank_.data();
@@ -95,8 +146,7 @@ std::size_t NeighbourGrid::neighbour_ranges(std::int32_t cx, std::int32_t cy, st
   // ranges are disjoint as they come. Empty ones are dropped at once: on a face most are empty.
   const std::uint32_t first = row(cy, cz) + static_cast<std::uint32_t>(cx) - 1u;
   for (std::int32_t dz = -1; dz <= 1; ++dz)
-    for (std::int32_t dy = -1; dy <= 1; ++dy)
-      add_window((first + row_offset(dy, dz)) & mask_, 3u, out.data(), count, slots);
+    for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + step(dy, dz)) & mask_, 3u, out.data(), count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }
@@ -121,9 +171,8 @@ std::size_t NeighbourGrid::forward_ranges_of_bucket(std::uint32_t bucket, std::a
     add_window(0u, 1u, out.data(), count, slots);
   }
   const std::uint32_t first = bucket - 1u;  // the row's cell at −x
-  add_window((first + row_offset(1, 0)) & mask_, 3u, out.data(), count, slots);
-  for (std::int32_t dy = -1; dy <= 1; ++dy)
-    add_window((first + row_offset(dy, 1)) & mask_, 3u, out.data(), count, slots);
+  add_window((first + step(1, 0)) & mask_, 3u, out.data(), count, slots);
+  for (std::int32_t dy = -1; dy <= 1; ++dy) add_window((first + step(dy, 1)) & mask_, 3u, out.data(), count, slots);
   if (candidates != nullptr) *candidates = slots;
   return count;
 }

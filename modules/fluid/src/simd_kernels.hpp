@@ -107,6 +107,8 @@ struct SimdKernels {
                           ForceSums out[4]);
   // NeighbourGrid's cell coordinates of n points (see CellCoordsFn): the same integers in every copy.
   CellCoordsFn cell_coords;
+  // The box of n packed points (see BoundsFn), for the grid's choice of layout.
+  BoundsFn bounds;
   // SphMethod::pairs, the sorted particles k of [first, last), which share their bucket, one after
   // the other: each one's candidates are the later slots [k + 1, own_end) and then ranges[0,
   // range_count); every one within h of it is a pair, in candidate order: k to is, the candidate's

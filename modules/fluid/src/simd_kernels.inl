@@ -326,6 +326,33 @@ void pair_forces(const PairForceInputs& in, const std::uint32_t* first, const st
 
 // floor(v · inv_cell), clamped to ±limit, as an integer (NeighbourGrid::cell_coord's arithmetic:
 // floor, min and max are exact, so the vector forms give the scalar's integers).
+void bounds(const float* x, const float* y, const float* z, std::size_t n, float* box) {
+  const float* axes[3] = {x, y, z};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const float* v = axes[a];
+    float lo = v[0], hi = v[0];
+    std::size_t i = 1;
+    if (n >= 2 * lanes) {  // eight running boxes, merged at the end (min and max are exact)
+      f8 lo8 = load8(v), hi8 = lo8;
+      for (i = lanes; i + lanes <= n; i += lanes) {
+        const f8 q = load8(v + i);
+        lo8 = select(q < lo8, q, lo8);
+        hi8 = select(q > hi8, q, hi8);
+      }
+      for (std::size_t l = 0; l < lanes; ++l) {
+        lo = lo8[l] < lo ? lo8[l] : lo;
+        hi = hi8[l] > hi ? hi8[l] : hi;
+      }
+    }
+    for (; i < n; ++i) {
+      lo = v[i] < lo ? v[i] : lo;
+      hi = v[i] > hi ? v[i] : hi;
+    }
+    box[a] = lo;
+    box[3 + a] = hi;
+  }
+}
+
 void cell_coords(const float* x, const float* y, const float* z, std::size_t n, float inv_cell, float limit,
                  std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) {
   std::size_t i = 0;
@@ -599,10 +626,10 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
 
 #if defined(XF_SIMD_WIDE)
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords,
-                          &scan_ahead_run, &pair_forces};
+                          &bounds, &scan_ahead_run, &pair_forces};
 #else
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords,
-                          &scan_ahead_run, &pair_forces};
+                          &bounds, &scan_ahead_run, &pair_forces};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

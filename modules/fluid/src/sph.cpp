@@ -82,7 +82,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 
   // --- 1. neighbours: counting sort, then copy into sorted order so that every neighbour loop
   //        below walks memory that is grouped by cell.
-  grid_.build(in.positions(), n, kernels_.h, pool, simd_->cell_coords);
+  grid_.build(in.positions(), n, kernels_.h, pool, simd_->cell_coords, simd_->bounds);
   // Eight readable floats past the end: the candidate loop reads whole groups of eight (the
   // slots past n are never written, so they keep the zeros a first resize gives them).
   for (auto* v : {&x_, &y_, &z_}) fit(*v, n + detail::lanes);

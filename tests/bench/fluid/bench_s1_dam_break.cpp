@@ -40,10 +40,11 @@ struct DamBreak {
   }
 };
 
-void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level) {
+void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level, bool dense_grid = true) {
   WorkerPool pool(threads);
   auto scene = std::make_unique<DamBreak>();
   scene->solver.set_simd(level);
+  scene->solver.allow_dense_grid(dense_grid);
   state.SetLabel(scene->solver.simd_name());
   const int warmup = static_cast<int>(0.15f / scene->dt);
   for (int i = 0; i < warmup; ++i) scene->step(&pool);
@@ -72,9 +73,14 @@ void BM_S1_DamBreak(benchmark::State& state) {
 void BM_S1_DamBreakByCopy(benchmark::State& state) {
   run_dam_break(state, 1, static_cast<SimdLevel>(state.range(0)));
 }
+// The grid's cells always hashed, as before the dense layout (the same bits: see neighbour_grid.hpp).
+void BM_S1_DamBreakHashedGrid(benchmark::State& state) {
+  run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, false);
+}
 // A fixed number of steps, so that every run (1 or 2 threads, every repetition) times the same
 // stretch of the same flow: the neighbour counts, and so the cost, change as the column collapses.
 BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
+BENCHMARK(BM_S1_DamBreakHashedGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakByCopy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 
 }  // namespace

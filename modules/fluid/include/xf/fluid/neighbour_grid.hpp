@@ -24,6 +24,20 @@
 // the xor-ed hash). As it is, the ranges are worked out once per cell and shared by its ~7
 // particles.
 //
+// Where the particles are compact enough, the grid lays its cells out densely instead: where the
+// bounding box of the particles' cells, with one empty cell on every side, has no more cells than
+// the table has buckets, bucket = x + P y + Q z in cells from the box's corner (P = the padded box's
+// width, Q = P times its height). That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B
+// with other constants, so everything below holds for both layouts; the dense one has no
+// collisions at all, and its sorted order is (z, y, x) order, so the nine rows around a cell are
+// near each other in memory. On the threads that matters: with the hash a particle's rows lie all
+// over the sorted arrays, half of them in the other thread's share, and on a 2-vCPU VM a cache line
+// from the other core costs about as much as one from memory (S1 on 2 threads: 80 against 67 ns
+// per particle-step). A particle's candidates come in the same order in either layout (row by
+// row in (dz, dy) order, each row's three cells in x order, input order within a cell), so its
+// neighbour list, and every sum over it, is the same bit for bit; the layout changes only the
+// sorted order itself (and so the order SphMethod::pairs finds its pairs in).
+//
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
 // every range are functions of the positions alone.
 #include <array>
@@ -67,21 +81,35 @@ struct PointArrays {
   }
 };
 
+// The box of n >= 1 points, {min x, min y, min z, max x, max y, max z} (exact: the same in every
+// compiled copy).
+using BoundsFn = void (*)(const float* x, const float* y, const float* z, std::size_t n, float* box);
+
 class NeighbourGrid {
  public:
   static constexpr std::size_t max_ranges = 18;
+  // Fewest particles for which build() looks for the dense layout. Smaller solves (a face's, ~1,500
+  // drops) fit one core's cache and run on one thread, where the layout gains nothing measurable
+  // and the pass over the positions that finds their box would cost ~1 % of the solve.
+  static constexpr std::size_t min_dense_particles = 4096;
 
   // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
   // With a pool, the per-particle passes run on its threads (the counting itself stays serial: it is
   // one increment and one store per particle); the result does not depend on the thread count.
   // `coords` works out the cells (null: cell_of(), one particle at a time).
+  // `bounds` finds the box of packed positions (null: one point at a time).
   void build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool = nullptr,
-             CellCoordsFn coords = nullptr);
+             CellCoordsFn coords = nullptr, BoundsFn bounds = nullptr);
   // The same for packed float arrays.
   void build(const float* x, const float* y, const float* z, std::size_t n, float cell, WorkerPool* pool = nullptr,
-             CellCoordsFn coords = nullptr) {
-    build(PointArrays{x, y, z}, n, cell, pool, coords);
+             CellCoordsFn coords = nullptr, BoundsFn bounds = nullptr) {
+    build(PointArrays{x, y, z}, n, cell, pool, coords, bounds);
   }
+  // Whether build() may lay the cells out densely (the default) or always hashes them (to compare
+  // the two: they give the same neighbours in the same order). Takes effect at the next build().
+  void allow_dense_layout(bool allowed) { dense_allowed_ = allowed; }
+  // Whether the last build() laid the cells out densely.
+  [[nodiscard]] bool dense() const { return dense_; }
 
   [[nodiscard]] std::size_t size() const { return order_.size(); }
   // order()[k] = input index of the particle in sorted slot k.
@@ -162,7 +190,14 @@ class NeighbourGrid {
   [[nodiscard]] static constexpr std::uint32_t row_offset(std::int32_t y, std::int32_t z) {
     return static_cast<std::uint32_t>(y) * row_prime_y + static_cast<std::uint32_t>(z) * row_prime_z;
   }
-  [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return row_offset(cy, cz) & mask_; }
+  // The offset between rows (dy, dz) apart in this build's layout: row_offset() for the hash.
+  [[nodiscard]] std::uint32_t step(std::int32_t dy, std::int32_t dz) const {
+    return static_cast<std::uint32_t>(dy) * step_y_ + static_cast<std::uint32_t>(dz) * step_z_;
+  }
+  [[nodiscard]] std::uint32_t row(std::int32_t cy, std::int32_t cz) const { return (step(cy, cz) + origin_) & mask_; }
+  // The layout of this build: dense where the particles' box fits the table (see the top of this
+  // file), else the hash.
+  void choose_layout(const PointArrays& points, std::size_t n, WorkerPool* pool, BoundsFn bounds);
 
   // Inline (always): called four to nine times per cell, where a call also sent the two counters
   // through memory (a tenth of a face's instructions).
@@ -170,6 +205,10 @@ class NeighbourGrid {
                                                 std::size_t& n, std::uint32_t& slots) const;
 
   std::uint32_t mask_ = 0;
+  // row(cy, cz) = (P cy + Q cz + origin) mod B: the hash's primes, or the dense box's P and Q.
+  std::uint32_t step_y_ = row_prime_y, step_z_ = row_prime_z, origin_ = 0;
+  bool dense_allowed_ = true, dense_ = false;
+  std::vector<std::array<float, 6>> block_boxes_;  // choose_layout()'s partial boxes, one per block
   float inv_cell_ = 1.0f;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
   std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting

@@ -178,6 +178,9 @@ class SphSolver {
   // particle; with SphMethod::pairs the half ahead of it and the later slots of its own bucket).
   [[nodiscard]] std::uint64_t last_candidate_count() const { return candidates_; }
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
+  // NeighbourGrid::allow_dense_layout (the same neighbour lists and results either way; the sorted
+  // order, and so the pairs' order with SphMethod::pairs, follows the layout).
+  void allow_dense_grid(bool allowed) { grid_.allow_dense_layout(allowed); }
   // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
   [[nodiscard]] std::size_t scratch_bytes() const;
 
