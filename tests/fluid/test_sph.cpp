@@ -259,6 +259,46 @@ TEST(Grid, DenseRangesHoldTheTwentySevenCellsOnceInTheHashsOrder) {
   }
 }
 
+// The counting sort on the threads (one slice of the input per thread, each counted into a window
+// of its own) gives the serial sort's order, ranks and bucket starts, for input in no order, in
+// sorted order (each slice its own stretch of buckets), reversed, and all in one cell, in either
+// layout, on 2 to 4 threads.
+TEST(Grid, SortingOnTheThreadsGivesTheSerialSort) {
+  const std::size_t n = 9000;
+  ParticleArrays cloud = random_cloud(n, 0.3f, 21);
+  ParticleArrays sorted, reversed, piled;
+  NeighbourGrid first;
+  first.build(cloud.x.data(), cloud.y.data(), cloud.z.data(), n, 0.02f);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = first.order()[k];
+    sorted.push(cloud.x[i], cloud.y[i], cloud.z[i]);
+    reversed.push(cloud.x[n - 1 - k], cloud.y[n - 1 - k], cloud.z[n - 1 - k]);
+    piled.push(0.005f + 1e-6f * static_cast<float>(k % 7), 0.005f, 0.005f);
+  }
+  for (const ParticleArrays* p : {&cloud, &sorted, &reversed, &piled})
+    for (const bool dense : {true, false}) {
+      NeighbourGrid serial;
+      serial.allow_dense_layout(dense);
+      serial.build(p->x.data(), p->y.data(), p->z.data(), n, 0.02f);
+      for (const unsigned threads : {2u, 3u, 4u}) {
+        SCOPED_TRACE(::testing::Message() << (p == &cloud      ? "in no order"
+                                              : p == &sorted   ? "sorted"
+                                              : p == &reversed ? "reversed"
+                                                               : "piled")
+                                          << (dense ? ", dense" : ", hashed") << ", " << threads << " threads");
+        WorkerPool pool(threads);
+        NeighbourGrid grid;
+        grid.allow_dense_layout(dense);
+        grid.build(p->x.data(), p->y.data(), p->z.data(), n, 0.02f, &pool);
+        ASSERT_EQ(grid.dense(), serial.dense());
+        ASSERT_EQ(grid.order(), serial.order());
+        ASSERT_EQ(grid.rank(), serial.rank());
+        for (std::uint32_t b = 0; b <= grid.bucket_count(); b += 1 + b % 5)  // the buckets' starts
+          ASSERT_EQ(grid.bucket_end(b > 0 ? b - 1 : 0), serial.bucket_end(b > 0 ? b - 1 : 0)) << b;
+      }
+    }
+}
+
 // The dense layout's box is found by a compiled copy of the hot loops (eight lanes at a time, the
 // rest one by one): every copy sorts the particles as the grid does one point at a time.
 TEST(Grid, TheDenseLayoutIsTheSameInEveryCopy) {
@@ -626,6 +666,63 @@ TEST(Sph, DenseAndHashedGridsGiveTheSameBits) {
   const std::uint64_t hashed = run(false, 1);
   EXPECT_EQ(run(true, 1), hashed);
   EXPECT_EQ(run(true, 2), hashed);
+}
+
+// A free fluid kept in the solver's sorted order (integrate_in_box_sorted, what S1 times): each
+// particle moves exactly as integrate_in_box moves it, and lands in its sorted slot with its
+// results; over many steps any thread count gives the same bits; a solver that took another
+// number of particles is a clear error that moves nothing.
+TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
+  SphParams params = test_params();
+  params.gravity = {0.0f, -9.81f, 0.0f};
+  params.cohesion = 1.0f;
+  const Box box{{0, 0, 0}, {0.5f, 0.4f, 0.18f}, 0.3f};
+  ParticleArrays start;
+  add_block(start, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);
+  SphSolver solver(params);
+  ParticleArrays own = start, sorted = start, spare;
+  solver.compute(start.particles(), SphForces{});
+  integrate_in_box(5e-4f, box, solver, own.size(), own.x.data(), own.y.data(), own.z.data(), own.vx.data(),
+                   own.vy.data(), own.vz.data());
+  integrate_in_box_sorted(5e-4f, box, solver, sorted, spare);
+  ASSERT_EQ(sorted.size(), own.size());
+  const auto bits = [](float v) {
+    std::uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    const std::uint32_t i = solver.grid().order()[k];
+    const SphResult r = solver.result(i);
+    for (const auto a : {&ParticleArrays::x, &ParticleArrays::y, &ParticleArrays::z, &ParticleArrays::vx,
+                         &ParticleArrays::vy, &ParticleArrays::vz})
+      ASSERT_EQ(bits((sorted.*a)[k]), bits((own.*a)[i])) << k;
+    ASSERT_EQ(bits(sorted.ax[k]), bits(r.ax)) << k;
+    ASSERT_EQ(bits(sorted.ay[k]), bits(r.ay)) << k;
+    ASSERT_EQ(bits(sorted.az[k]), bits(r.az)) << k;
+    ASSERT_EQ(bits(sorted.density[k]), bits(r.density)) << k;
+  }
+
+  const auto run = [&](unsigned threads) {
+    ParticleArrays p = start, other;
+    SphSolver s(params);
+    WorkerPool pool(threads);
+    for (int step = 0; step < 40; ++step) {
+      s.compute(p.particles(), SphForces{}, &pool);
+      integrate_in_box_sorted(5e-4f, box, s, p, other, &pool);
+    }
+    return hash_arrays(p);
+  };
+  const std::uint64_t one = run(1);
+  EXPECT_EQ(run(2), one);
+  EXPECT_EQ(run(3), one);
+
+  ParticleArrays fewer = start;
+  fewer.resize(start.size() - 1);
+  const ParticleArrays before = fewer;
+  EXPECT_THROW(integrate_in_box_sorted(5e-4f, box, solver, fewer, spare), std::invalid_argument);
+  EXPECT_EQ(fewer.x, before.x);
+  EXPECT_EQ(fewer.vx, before.vx);
 }
 
 TEST(Sph, TwoThreadsAreBitIdenticalToOne) {

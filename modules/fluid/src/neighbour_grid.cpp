@@ -65,6 +65,12 @@ void NeighbourGrid::choose_layout(const PointArrays& points, std::size_t n, Work
       side[0] * side[1] * side[2] > buckets)
     return;  // the hash
   dense_ = true;
+  // The table shrinks to the smallest that holds the padded box: fewer buckets to clear and to
+  // sum up in the counting sort, the serial part of the build (S1: 16,384 instead of 65,536).
+  const std::uint64_t cells = side[0] * side[1] * side[2];
+  std::uint64_t fitting = min_buckets;
+  while (fitting < cells) fitting *= 2;
+  mask_ = static_cast<std::uint32_t>(fitting - 1);
   step_y_ = static_cast<std::uint32_t>(side[0]);
   step_z_ = static_cast<std::uint32_t>(side[0] * side[1]);
   // bucket = (cx − lo_x + 1) + P (cy − lo_y + 1) + Q (cz − lo_z + 1), in the unsigned arithmetic of
@@ -72,50 +78,144 @@ void NeighbourGrid::choose_layout(const PointArrays& points, std::size_t n, Work
   origin_ = static_cast<std::uint32_t>(1 - lo[0]) + step(1 - lo[1], 1 - lo[2]);
 }
 
+void NeighbourGrid::buckets_of(const PointArrays& points, std::size_t begin, std::size_t end, CellCoordsFn coords,
+                               std::uint32_t* bucket) const {
+  constexpr std::size_t chunk = 256;
+  std::array<std::int32_t, chunk> cx, cy, cz;
+  std::array<float, chunk> px, py, pz;  // a chunk of points that are not packed, gathered
+  for (std::size_t s = begin; s < end; s += chunk) {
+    const std::size_t m = std::min(chunk, end - s);
+    if (points.packed()) {
+      cells_of(points.x + s, points.y + s, points.z + s, m, coords, cx.data(), cy.data(), cz.data());
+    } else {
+      for (std::size_t q = 0; q < m; ++q) {
+        px[q] = points.read(points.x, s + q);
+        py[q] = points.read(points.y, s + q);
+        pz[q] = points.read(points.z, s + q);
+      }
+      cells_of(px.data(), py.data(), pz.data(), m, coords, cx.data(), cy.data(), cz.data());
+    }
+    for (std::size_t q = 0; q < m; ++q) bucket[s + q] = (row(cy[q], cz[q]) + static_cast<std::uint32_t>(cx[q])) & mask_;
+  }
+}
+
 void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool, CellCoordsFn coords,
                           BoundsFn bounds) {
   std::size_t buckets = min_buckets;
   while (buckets < 2 * n) buckets *= 2;
   mask_ = static_cast<std::uint32_t>(buckets - 1);
-  start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
   for (auto* v : {&order_, &rank_}) fit(*v, n);
   inv_cell_ = 1.0f / cell;
-  choose_layout(points, n, pool, bounds);
-
-  // Pass 1: bucket of every particle (independent per particle), kept in rank_ until pass 3.
+  choose_layout(points, n, pool, bounds);  // (the dense layout may take a smaller table)
+  buckets = std::size_t{mask_} + 1;
+  // Each particle's bucket is kept in rank_ until its rank overwrites it.
   std::uint32_t* bucket = rank_.data();
-  for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) {
-    constexpr std::size_t chunk = 256;
-    std::array<std::int32_t, chunk> cx, cy, cz;
-    std::array<float, chunk> px, py, pz;  // a chunk of points that are not packed, gathered
-    for (std::size_t s = b; s < e; s += chunk) {
-      const std::size_t m = std::min(chunk, e - s);
-      if (points.packed()) {
-        cells_of(points.x + s, points.y + s, points.z + s, m, coords, cx.data(), cy.data(), cz.data());
-      } else {
-        for (std::size_t q = 0; q < m; ++q) {
-          px[q] = points.read(points.x, s + q);
-          py[q] = points.read(points.y, s + q);
-          pz[q] = points.read(points.z, s + q);
-        }
-        cells_of(px.data(), py.data(), pz.data(), m, coords, cx.data(), cy.data(), cz.data());
-      }
-      for (std::size_t q = 0; q < m; ++q) bucket[s + q] = (row(cy[q], cz[q]) + static_cast<std::uint32_t>(cx[q])) & mask_;
-    }
-  });
+  if (pool != nullptr && pool->threads() > 1 && n >= pool->threads() * min_slice) {
+    sort_on_threads(points, n, *pool, coords);
+    return;
+  }
+
+  start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
+  // Pass 1: bucket of every particle.
+  buckets_of(points, 0, n, coords, bucket);
   // Pass 2: counts, one entry up, and their prefix sum: start_[b + 1] = first slot of bucket b.
   for (std::size_t i = 0; i < n; ++i) ++start_[bucket[i] + 2];
   for (std::size_t b = 2; b <= buckets; ++b) start_[b] += start_[b - 1];
   // Pass 3: stable placement (input order inside a bucket), start_[b + 1] serving as bucket b's
   // cursor: once b is placed it holds where bucket b + 1 begins, so afterwards start_[b] is the
-  // first slot of bucket b for every b (start_[0] = 0, start_[B] = n) with no pass to shift it
-  // (the counting is the serial part of the build). Each particle's bucket is read before its
-  // rank overwrites it.
+  // first slot of bucket b for every b (start_[0] = 0, start_[B] = n) with no pass to shift it.
+  // Each particle's bucket is read before its rank overwrites it.
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t k = start_[bucket[i] + 1]++;
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
+}
+
+void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords) {
+  // The same stable counting sort, the same result, in one contiguous slice of the input per
+  // thread. A slice counts its particles into a window of its own, only as wide as the buckets it
+  // meets; a particle's slot is the first slot of its bucket, plus the bucket's particles of the
+  // slices before its own, plus those before it in its slice (input order, as one thread places
+  // them). Input kept in sorted order (a free fluid integrated with integrate_in_box_sorted) gives
+  // each slice its own stretch of buckets: every pass then works in its own thread's cache, where
+  // the serial sort read the other thread's half of the buckets from the other core.
+  const std::size_t buckets = std::size_t{mask_} + 1;
+  const std::size_t count = pool.threads();
+  fit(slices_, count);
+  std::uint32_t* bucket = rank_.data();
+  const auto first_of = [&](std::size_t s) { return n * s / count; };
+  // 1. Each slice's buckets, their window [lo, hi] and their counts.
+  jobs::for_items(&pool, count, [&](std::size_t s, unsigned) {
+    SortSlice& slice = slices_[s];
+    const std::size_t begin = first_of(s), end = first_of(s + 1);
+    buckets_of(points, begin, end, coords, bucket);
+    std::uint32_t lo = static_cast<std::uint32_t>(buckets), hi = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      lo = std::min(lo, bucket[i]);
+      hi = std::max(hi, bucket[i]);
+    }
+    if (begin == end) lo = hi = 0;  // (no slice is empty from min_slice particles on; kept valid anyway)
+    slice.lo = lo;
+    fit(slice.cursor, std::size_t{hi} - lo + 1);
+    std::fill(slice.cursor.begin(), slice.cursor.end(), 0u);
+    for (std::size_t i = begin; i < end; ++i) ++slice.cursor[bucket[i] - lo];
+  });
+  // 2. The buckets split into one range per thread, each starting halfway between the highest
+  //    bucket of the slice before and the lowest of its own (kept ascending): for sorted input a
+  //    range's buckets are its own slice's, for input in no order the split is about even.
+  fit(ranges_, count + 1);
+  ranges_[0] = 0;
+  for (std::size_t r = 1; r < count; ++r) {
+    const SortSlice& before = slices_[r - 1];
+    const std::uint64_t before_hi = before.lo + before.cursor.size() - 1;
+    ranges_[r] = std::max(ranges_[r - 1], static_cast<std::uint32_t>((before_hi + slices_[r].lo + 1) / 2));
+  }
+  ranges_[count] = static_cast<std::uint32_t>(buckets);
+  // The window of slice s within buckets [b0, b1), as indices into its cursor array.
+  const auto overlap = [&](std::size_t s, std::uint32_t b0, std::uint32_t b1) {
+    const SortSlice& slice = slices_[s];
+    const std::uint32_t lo = std::max(b0, slice.lo);
+    const std::uint32_t hi = std::min(b1, static_cast<std::uint32_t>(slice.lo + slice.cursor.size()));
+    return std::array<std::uint32_t, 2>{lo - slice.lo, hi > lo ? hi - slice.lo : lo - slice.lo};
+  };
+  // 3. How many particles each range holds, then where each range's slots begin.
+  fit(range_first_, count + 1);
+  jobs::for_items(&pool, count, [&](std::size_t r, unsigned) {
+    std::uint32_t total = 0;
+    for (std::size_t s = 0; s < count; ++s) {
+      const auto [a, b] = overlap(s, ranges_[r], ranges_[r + 1]);
+      for (std::uint32_t q = a; q < b; ++q) total += slices_[s].cursor[q];
+    }
+    range_first_[r + 1] = total;
+  });
+  range_first_[0] = 0;
+  for (std::size_t r = 1; r <= count; ++r) range_first_[r] += range_first_[r - 1];
+  // 4. Every bucket's first slot, and each slice's cursor in it (the counts replaced by them).
+  fit(start_, buckets + 2);
+  jobs::for_items(&pool, count, [&](std::size_t r, unsigned) {
+    std::uint32_t next = range_first_[r];
+    for (std::uint32_t b = ranges_[r]; b < ranges_[r + 1]; ++b) {
+      start_[b] = next;
+      for (std::size_t s = 0; s < count; ++s) {
+        SortSlice& slice = slices_[s];
+        if (b < slice.lo || b - slice.lo >= slice.cursor.size()) continue;
+        const std::uint32_t here = slice.cursor[b - slice.lo];
+        slice.cursor[b - slice.lo] = next;
+        next += here;
+      }
+    }
+  });
+  start_[buckets] = start_[buckets + 1] = static_cast<std::uint32_t>(n);
+  // 5. Placement, each slice in input order.
+  jobs::for_items(&pool, count, [&](std::size_t s, unsigned) {
+    SortSlice& slice = slices_[s];
+    for (std::size_t i = first_of(s); i < first_of(s + 1); ++i) {
+      const std::uint32_t k = slice.cursor[bucket[i] - slice.lo]++;
+      order_[k] = static_cast<std::uint32_t>(i);
+      rank_[i] = k;
+    }
+  });
 }
 
 inline void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,

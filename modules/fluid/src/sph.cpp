@@ -190,13 +190,10 @@ inline void SphSolver::equation_of_state(std::size_t k, float poly6_sum) {
   records_[k].p_over_rho = p * inv_rho;
 }
 
-inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::ForceSums& s) {
-  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
-  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();
+inline void SphSolver::finish_forces(std::size_t slot, std::size_t k, bool alone, const detail::ForceSums& s,
+                                     BlockAccelerations& out) const {
   if (alone) {
-    ax[k] = 0.0f + params_.gravity[0];
-    ay[k] = 0.0f + params_.gravity[1];
-    az[k] = 0.0f + params_.gravity[2];
+    for (std::size_t c = 0; c < 3; ++c) out[c][slot] = 0.0f + params_.gravity[c];
     return;
   }
   const float inv_rhoi = records_[k].inv_rho;
@@ -209,23 +206,20 @@ inline void SphSolver::finish_forces(std::size_t k, bool alone, const detail::Fo
   const float cs = scales_.cohesion;
   float a[3];
   for (int c = 0; c < 3; ++c) a[c] = ps * s.p[c] + vs * s.v[c] + cs * s.c[c];
-  finish_acceleration(k, a);
+  finish_acceleration(a);
+  for (std::size_t c = 0; c < 3; ++c) out[c][slot] = a[c];
 }
 
-inline void SphSolver::finish_acceleration(std::size_t k, const float sph[3]) {
-  float *ax = x_.data(), *ay = y_.data(), *az = z_.data();  // see finish_forces
+inline void SphSolver::finish_acceleration(float a[3]) const {
   const float a_max = params_.max_acceleration;
-  float a[3] = {sph[0], sph[1], sph[2]};
   if (a_max > 0.0f) {
     const float a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
     if (a2 > a_max * a_max) {
       const float scale = a_max / std::sqrt(a2);
-      for (float& v : a) v *= scale;
+      for (int c = 0; c < 3; ++c) a[c] *= scale;
     }
   }
-  ax[k] = a[0] + params_.gravity[0];
-  ay[k] = a[1] + params_.gravity[1];
-  az[k] = a[2] + params_.gravity[2];
+  for (int c = 0; c < 3; ++c) a[c] = a[c] + params_.gravity[static_cast<std::size_t>(c)];
 }
 
 void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
@@ -376,6 +370,13 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     return (k + 1 < end ? nb_offset_[k + 1] : static_cast<std::uint32_t>(blk.used)) - nb_offset_[k];
   };
   const auto list = [&](std::size_t k) { return data + nb_offset_[k]; };
+  // The block's accelerations are collected here and stored at the end, in one burst per axis:
+  // stored one particle at a time amid the sums' loads, each store into a line the core does not
+  // hold waited in the store queue, and on 2 threads that cost S1 ~2 ns per particle-step.
+  BlockAccelerations acc;
+  const auto finish = [&](std::size_t k, bool alone, const detail::ForceSums& s) {
+    finish_forces(k - begin, k, alone, s, acc);
+  };
   // Each particle's sums go through whichever kernel fits (all give it the bits of its own
   // force_sums call): a particle alone in its sphere (its sums would be exactly +0: its own list
   // entry contributes 0) skips them; where the copy has them, a short list (one group whose last
@@ -387,14 +388,14 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
   std::uint32_t waiting = none;  // a particle waiting for a partner in force_sums_pair
   const auto single_or_pair = [&](std::uint32_t k) {
     if (simd_->force_sums_pair == nullptr) {
-      finish_forces(k, false, simd_->force_sums(in, k, list(k), padded(k)));
+      finish(k, false, simd_->force_sums(in, k, list(k), padded(k)));
     } else if (waiting == none) {
       waiting = k;
     } else {
       detail::ForceSums s[2];
       simd_->force_sums_pair(in, waiting, list(waiting), padded(waiting), k, list(k), padded(k), s);
-      finish_forces(waiting, false, s[0]);
-      finish_forces(k, false, s[1]);
+      finish(waiting, false, s[0]);
+      finish(k, false, s[1]);
       waiting = none;
     }
   };
@@ -406,14 +407,14 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     const std::uint32_t n_k = padded(k);
     const auto i = static_cast<std::uint32_t>(k);
     if (n_k == 0) {
-      finish_forces(k, true, detail::ForceSums{});
+      finish(k, true, detail::ForceSums{});
     } else if (simd_->force_sums_quad != nullptr && is_short(k, n_k)) {
       quad[quads++] = i;
       if (quads == quad.size()) {
         const std::array<const std::uint32_t*, 4> lists{list(quad[0]), list(quad[1]), list(quad[2]), list(quad[3])};
         detail::ForceSums s[4];
         simd_->force_sums_quad(in, quad.data(), lists.data(), s);
-        for (std::size_t q = 0; q < quad.size(); ++q) finish_forces(quad[q], false, s[q]);
+        for (std::size_t q = 0; q < quad.size(); ++q) finish(quad[q], false, s[q]);
         quads = 0;
       }
     } else {
@@ -421,7 +422,10 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     }
   }
   for (std::size_t q = 0; q < quads; ++q) single_or_pair(quad[q]);  // the last few short ones
-  if (waiting != none) finish_forces(waiting, false, simd_->force_sums(in, waiting, list(waiting), padded(waiting)));
+  if (waiting != none) finish(waiting, false, simd_->force_sums(in, waiting, list(waiting), padded(waiting)));
+  // The scan's coordinate arrays are free now (the sums read records_): the accelerations go there.
+  float* to[3] = {x_.data(), y_.data(), z_.data()};
+  for (std::size_t c = 0; c < 3; ++c) std::copy(acc[c].begin(), acc[c].begin() + (end - begin), to[c] + begin);
 }
 
 void SphSolver::find_pairs(std::size_t begin, std::size_t end, PairBlock& out) {
@@ -582,8 +586,11 @@ void SphSolver::compute_pairs(WorkerPool* pool) {
   }
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
-      const float a[3] = {ax[k], ay[k], az[k]};
-      finish_acceleration(k, a);
+      float a[3] = {ax[k], ay[k], az[k]};
+      finish_acceleration(a);
+      ax[k] = a[0];
+      ay[k] = a[1];
+      az[k] = a[2];
     }
   });
   pairs_ = 2 * pairs;  // ordered pairs, as the neighbour lists count them
@@ -626,25 +633,35 @@ void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> 
 }
 
 namespace {
-// Symplectic Euler in the box for particles [0, n), the acceleration of particle i on axis a read
-// by acc(a, i): one axis of a block at a time, three short loops over contiguous arrays instead of
-// one over all three (measured faster on S1). GCC does not vectorise them: under the default
-// -ftrapping-math it will not speculate the float selects.
+// One symplectic-Euler step on one axis in the box [lo, hi] with damped reflection at the walls:
+// velocity v0 and position p0 with acceleration a give (position, velocity). Non-finite values
+// never come out: the box clamps the position and a non-finite velocity becomes 0.
+struct Moved {
+  float pos, vel;
+};
+inline Moved move_in_box(float dt, float lo, float hi, float restitution, float p0, float v0, float a) {
+  const float v = v0 + dt * a;
+  const float p = p0 + dt * v;
+  const bool below = !(p >= lo);  // also catches NaN
+  const bool above = p > hi;
+  const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
+  const float bounced = toward_wall ? -restitution * v : v;
+  return {below ? lo : (above ? hi : p), std::isfinite(bounced) ? bounced : 0.0f};
+}
+
+// Particles [0, n), the acceleration of particle i on axis a read by acc(a, i): one axis of a
+// block at a time, three short loops over contiguous arrays instead of one over all three
+// (measured faster on S1). GCC does not vectorise them: under the default -ftrapping-math it will
+// not speculate the float selects.
 template <class Acceleration>
 void integrate_box(float dt, const Box& box, std::size_t n, Acceleration acc, float* x, float* y, float* z, float* vx,
                    float* vy, float* vz, WorkerPool* pool) {
-  const float restitution = box.restitution;
   auto axis = [&](std::size_t b, std::size_t e, int a, float* pos, float* vel) {
     const float lo = box.lo[static_cast<std::size_t>(a)], hi = box.hi[static_cast<std::size_t>(a)];
     for (std::size_t i = b; i < e; ++i) {
-      const float v = vel[i] + dt * acc(a, i);
-      const float p = pos[i] + dt * v;
-      const bool below = !(p >= lo);  // also catches NaN
-      const bool above = p > hi;
-      const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
-      const float bounced = toward_wall ? -restitution * v : v;
-      pos[i] = below ? lo : (above ? hi : p);
-      vel[i] = std::isfinite(bounced) ? bounced : 0.0f;
+      const Moved m = move_in_box(dt, lo, hi, box.restitution, pos[i], vel[i], acc(a, i));
+      pos[i] = m.pos;
+      vel[i] = m.vel;
     }
   };
   for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
@@ -666,6 +683,43 @@ void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::si
                       float* vx, float* vy, float* vz, WorkerPool* pool) {
   integrate_box(dt, box, n, [&solver](int axis, std::size_t i) { return solver.acceleration(axis, i); }, x, y, z, vx,
                 vy, vz, pool);
+}
+
+void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
+                             ParticleArrays& spare, WorkerPool* pool) {
+  const std::size_t n = p.size();
+  if (n == 0) return;
+  if (solver.grid().size() != n)
+    throw std::invalid_argument("integrate_in_box_sorted: the solver's last compute() took " +
+                                std::to_string(solver.grid().size()) + " particles, the arrays hold " +
+                                std::to_string(n) + " (nothing was moved)");
+  spare.resize(n);
+  // Each particle's position and velocity are read from the solver's sorted copy of them (the
+  // same floats as in p, copied exactly), next to its acceleration: contiguous in both, and in
+  // the cache of the thread that copied them.
+  const detail::ForceRecord* state = solver.records_.data();
+  const SphSolver::SortedResults r = solver.sorted_results();
+  const std::array<const float*, 3> acc{r.ax, r.ay, r.az};
+  const std::array<float*, 3> to_pos{spare.x.data(), spare.y.data(), spare.z.data()},
+      to_vel{spare.vx.data(), spare.vy.data(), spare.vz.data()},
+      to_acc{spare.ax.data(), spare.ay.data(), spare.az.data()};
+  // In the solver's blocks (its threads' shares), one axis at a time as above.
+  for_blocks(pool, n, SphSolver::block_size, [&](std::size_t b, std::size_t e) {
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float lo = box.lo[a], hi = box.hi[a];
+      for (std::size_t k = b; k < e; ++k) {
+        const detail::ForceRecord& s = state[k];
+        const float p0 = a == 0 ? s.x : a == 1 ? s.y : s.z, v0 = a == 0 ? s.vx : a == 1 ? s.vy : s.vz;
+        const Moved m = move_in_box(dt, lo, hi, box.restitution, p0, v0, acc[a][k]);
+        to_pos[a][k] = m.pos;
+        to_vel[a][k] = m.vel;
+      }
+      std::copy(acc[a] + b, acc[a] + e, to_acc[a] + b);
+    }
+    std::copy(r.density + b, r.density + e, spare.density.data() + b);
+    std::copy(r.pressure + b, r.pressure + e, spare.pressure.data() + b);
+  });
+  std::swap(p, spare);
 }
 
 }  // namespace xf::fluid

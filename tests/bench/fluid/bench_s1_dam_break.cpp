@@ -33,16 +33,24 @@ struct DamBreak {
     add_block(p, {0.0f, 0.0f, 0.0f}, {0.3f, height, 0.28f}, spacing);
     dt = stable_substep(params, 3.0f);
   }
+  ParticleArrays spare;  // integrate_in_box_sorted's other set of arrays
+  bool keep_sorted = true;
   void step(WorkerPool* pool) {
     solver.compute(p.particles(), SphForces{}, pool);  // the accelerations stay in the solver
+    if (keep_sorted) {
+      integrate_in_box_sorted(dt, box, solver, p, spare, pool);  // the fluid kept in the solver's order
+      return;
+    }
     integrate_in_box(dt, box, solver, p.size(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
                      p.vz.data(), pool);
   }
 };
 
-void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level, bool dense_grid = true) {
+void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level, bool dense_grid = true,
+                   bool keep_sorted = true) {
   WorkerPool pool(threads);
   auto scene = std::make_unique<DamBreak>();
+  scene->keep_sorted = keep_sorted;
   scene->solver.set_simd(level);
   scene->solver.allow_dense_grid(dense_grid);
   state.SetLabel(scene->solver.simd_name());
@@ -77,10 +85,15 @@ void BM_S1_DamBreakByCopy(benchmark::State& state) {
 void BM_S1_DamBreakHashedGrid(benchmark::State& state) {
   run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, false);
 }
+// The particles left in their own order, integrated through the solver's ranks (integrate_in_box).
+void BM_S1_DamBreakCallerOrder(benchmark::State& state) {
+  run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, true, false);
+}
 // A fixed number of steps, so that every run (1 or 2 threads, every repetition) times the same
 // stretch of the same flow: the neighbour counts, and so the cost, change as the column collapses.
 BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakHashedGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
+BENCHMARK(BM_S1_DamBreakCallerOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakByCopy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 
 }  // namespace

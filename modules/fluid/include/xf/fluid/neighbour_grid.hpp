@@ -27,7 +27,8 @@
 // Where the particles are compact enough, the grid lays its cells out densely instead: where the
 // bounding box of the particles' cells, with one empty cell on every side, has no more cells than
 // the table has buckets, bucket = x + P y + Q z in cells from the box's corner (P = the padded box's
-// width, Q = P times its height). That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B
+// width, Q = P times its height), in the smallest table of 2^k >= 128 buckets that holds the box.
+// That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B
 // with other constants, so everything below holds for both layouts; the dense one has no
 // collisions at all, and its sorted order is (z, y, x) order, so the nine rows around a cell are
 // near each other in memory. On the threads that matters: with the hash a particle's rows lie all
@@ -174,8 +175,14 @@ class NeighbourGrid {
 
   [[nodiscard]] std::size_t bucket_count() const { return mask_ + 1; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return (start_.capacity() + order_.capacity() + rank_.capacity()) * sizeof(std::uint32_t);
+    std::size_t entries =
+        start_.capacity() + order_.capacity() + rank_.capacity() + ranges_.capacity() + range_first_.capacity();
+    for (const SortSlice& s : slices_) entries += s.cursor.capacity();
+    return entries * sizeof(std::uint32_t) + slices_.capacity() * sizeof(SortSlice);
   }
+  // Fewest particles per thread for which build() sorts on the threads (fewer: on the caller, as
+  // a face's solve always does).
+  static constexpr std::size_t min_slice = 2048;
 
  private:
   static constexpr float coord_limit = 1.0e8f;
@@ -198,6 +205,11 @@ class NeighbourGrid {
   // The layout of this build: dense where the particles' box fits the table (see the top of this
   // file), else the hash.
   void choose_layout(const PointArrays& points, std::size_t n, WorkerPool* pool, BoundsFn bounds);
+  // The buckets of points [begin, end) into bucket[begin, end).
+  void buckets_of(const PointArrays& points, std::size_t begin, std::size_t end, CellCoordsFn coords,
+                  std::uint32_t* bucket) const;
+  // build()'s counting sort on the pool's threads (the same order, ranks and starts).
+  void sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords);
 
   // Inline (always): called four to nine times per cell, where a call also sent the two counters
   // through memory (a tenth of a face's instructions).
@@ -209,6 +221,14 @@ class NeighbourGrid {
   std::uint32_t step_y_ = row_prime_y, step_z_ = row_prime_z, origin_ = 0;
   bool dense_allowed_ = true, dense_ = false;
   std::vector<std::array<float, 6>> block_boxes_;  // choose_layout()'s partial boxes, one per block
+  // sort_on_threads(): per slice of the input its lowest bucket and, for each bucket from there,
+  // first its count, then its cursor; the threads' bucket ranges; where each range's slots begin.
+  struct SortSlice {
+    std::uint32_t lo = 0;
+    std::vector<std::uint32_t> cursor;
+  };
+  std::vector<SortSlice> slices_;
+  std::vector<std::uint32_t> ranges_, range_first_;
   float inv_cell_ = 1.0f;
   std::vector<std::uint32_t> start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
   std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting

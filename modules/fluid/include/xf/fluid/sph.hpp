@@ -130,6 +130,9 @@ enum class SphMethod { neighbour_lists, pairs };
 // measuring; games keep the default.
 enum class SimdLevel { baseline, avx2, avx512, best };
 
+struct Box;
+struct ParticleArrays;
+
 class SphSolver {
  public:
   // Most particles one compute() takes (std::length_error beyond).
@@ -172,6 +175,19 @@ class SphSolver {
     return (axis == 0 ? x_ : axis == 1 ? y_ : z_)[k];
   }
 
+  // The last compute()'s results in sorted order: slot k is input particle grid().order()[k]
+  // (the accelerations are kept in x_, y_, z_: see below).
+  struct SortedResults {
+    const float *ax, *ay, *az, *density, *pressure;
+  };
+  [[nodiscard]] SortedResults sorted_results() const {
+    return {x_.data(), y_.data(), z_.data(), rho_.data(), p_.data()};
+  }
+
+  // (It reads the solver's sorted copy of the positions and velocities.)
+  friend void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
+                                      ParticleArrays& spare, WorkerPool* pool);
+
   // Neighbour pairs (i, j), i != j, counted once per ordered pair, of the last compute().
   [[nodiscard]] std::uint64_t last_pair_count() const { return pairs_; }
   // Candidates the distance test examined in the last compute() (27 cells of side h around each
@@ -184,8 +200,11 @@ class SphSolver {
   // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
   [[nodiscard]] std::size_t scratch_bytes() const;
 
- private:
+  // Particles per block of the parallel passes (sorted order; each thread takes a contiguous share
+  // of the blocks, the same one in every pass of a compute()).
   static constexpr std::size_t block_size = 256;
+
+ private:
   static constexpr std::uint32_t no_particle = 0xffffffffu;
   // A particle (sorted slot) of the last compute() broke one of the limits above; `what` says
   // which. Thrown on the caller's thread, after the blocks ran: the first such particle in sorted
@@ -212,8 +231,10 @@ class SphSolver {
   std::uint32_t finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
                                std::size_t list_offset);
   // After the force sums of sorted particle k (`alone`: it has no neighbour, s is zero): its
-  // acceleration.
-  void finish_forces(std::size_t k, bool alone, const detail::ForceSums& s);
+  // acceleration, into slot `slot` of the block's arrays (forces() stores them).
+  using BlockAccelerations = std::array<std::array<float, block_size>, 3>;
+  void finish_forces(std::size_t slot, std::size_t k, bool alone, const detail::ForceSums& s,
+                     BlockAccelerations& out) const;
   // The kernel constants of the accelerations, worked out once per compute() (in the order the
   // per-particle products use them, so the bits are those of multiplying it all out each time).
   struct ForceScales {
@@ -234,8 +255,8 @@ class SphSolver {
   // The equation of state of sorted particle k from its Σ (h² − r²)³ (its own h⁶ included), into
   // rho_, p_ and its record.
   void equation_of_state(std::size_t k, float poly6_sum);
-  // The acceleration of sorted particle k from the SPH part a (capped, then gravity added).
-  void finish_acceleration(std::size_t k, const float a[3]);
+  // The acceleration from its SPH part a, in place: capped, then gravity added.
+  void finish_acceleration(float a[3]) const;
 
   // SphMethod::pairs. A block of sorted particles' pairs (i found j ahead of it): each pair's
   // density term (h² − r²)³ in fx, and, where the blocks run on threads, then its force on i (j
@@ -295,5 +316,20 @@ void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, 
 // threads) fewer per step.
 void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::size_t n, float* x, float* y, float* z,
                       float* vx, float* vy, float* vz, WorkerPool* pool = nullptr);
+// The same for the particles of `p` (all of them, as the solver's last compute() took them), and
+// the particles put into the solver's sorted order as they move: particle grid().order()[k] becomes
+// particle k, with its results of that compute() in ax, ay, az, density and pressure. `spare`
+// holds the other set of arrays from step to step (no allocation once warm). Each thread moves the
+// particles whose forces it worked out, from the solver's sorted copy of their positions and
+// velocities (the same floats), into its own contiguous share, and the next compute() sorts them
+// there: no thread reads what the other core wrote (on a 2-vCPU VM a cache line from the other
+// core costs about as much as one from memory), where a fluid kept in its own order sends the
+// particles that drifted across the threads' shares through the other core. Each particle's
+// motion is the same bits as integrate_in_box's; the next compute() meets the particles of a cell
+// in this order instead of the old one, so its sums run in another order (the same physics, other
+// bits). A solver whose last compute() took another number of particles is a std::invalid_argument
+// (nothing moved).
+void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
+                             ParticleArrays& spare, WorkerPool* pool = nullptr);
 
 }  // namespace xf::fluid
