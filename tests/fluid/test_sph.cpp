@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -679,28 +680,45 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
   const Box box{{0, 0, 0}, {0.5f, 0.4f, 0.18f}, 0.3f};
   ParticleArrays start;
   add_block(start, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);
-  SphSolver solver(params);
-  ParticleArrays own = start, sorted = start, spare;
-  solver.compute(start.particles(), SphForces{});
-  integrate_in_box(5e-4f, box, solver, own.size(), own.x.data(), own.y.data(), own.z.data(), own.vx.data(),
-                   own.vy.data(), own.vz.data());
-  integrate_in_box_sorted(5e-4f, box, solver, sorted, spare);
-  ASSERT_EQ(sorted.size(), own.size());
+  start.x[7] = 0.15f;  // moving out through the walls at x = 0 and z = 0.18: they bounce
+  start.vx[7] = -400.0f;
+  start.z[8] = 0.17f;
+  start.vz[8] = 5.0f;
+  start.push(0.45f, 0.35f, 0.1f);  // alone (no neighbour sees its velocity), falling infinitely
+  start.vy.back() = -std::numeric_limits<float>::infinity();  // fast: its velocity becomes 0
   const auto bits = [](float v) {
     std::uint32_t b;
     std::memcpy(&b, &v, sizeof b);
     return b;
   };
-  for (std::size_t k = 0; k < sorted.size(); ++k) {
-    const std::uint32_t i = solver.grid().order()[k];
-    const SphResult r = solver.result(i);
-    for (const auto a : {&ParticleArrays::x, &ParticleArrays::y, &ParticleArrays::z, &ParticleArrays::vx,
-                         &ParticleArrays::vy, &ParticleArrays::vz})
-      ASSERT_EQ(bits((sorted.*a)[k]), bits((own.*a)[i])) << k;
-    ASSERT_EQ(bits(sorted.ax[k]), bits(r.ax)) << k;
-    ASSERT_EQ(bits(sorted.ay[k]), bits(r.ay)) << k;
-    ASSERT_EQ(bits(sorted.az[k]), bits(r.az)) << k;
-    ASSERT_EQ(bits(sorted.density[k]), bits(r.density)) << k;
+  SphSolver solver(params);
+  ParticleArrays spare;
+  for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    solver.set_simd(level);
+    SCOPED_TRACE(solver.simd_name());
+    ParticleArrays own = start, sorted = start;
+    solver.compute(start.particles(), SphForces{});
+    integrate_in_box(5e-3f, box, solver, own.size(), own.x.data(), own.y.data(), own.z.data(), own.vx.data(),
+                     own.vy.data(), own.vz.data());
+    integrate_in_box_sorted(5e-3f, box, solver, sorted, spare);
+    ASSERT_EQ(sorted.size(), own.size());
+    EXPECT_EQ(own.vy.back(), 0.0f);
+    EXPECT_EQ(own.y.back(), 0.0f);
+    EXPECT_EQ(own.x[7], 0.0f);
+    EXPECT_GT(own.vx[7], 0.0f);
+    EXPECT_EQ(own.z[8], 0.18f);
+    EXPECT_LT(own.vz[8], 0.0f);
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+      const std::uint32_t i = solver.grid().order()[k];
+      const SphResult r = solver.result(i);
+      for (const auto a : {&ParticleArrays::x, &ParticleArrays::y, &ParticleArrays::z, &ParticleArrays::vx,
+                           &ParticleArrays::vy, &ParticleArrays::vz})
+        ASSERT_EQ(bits((sorted.*a)[k]), bits((own.*a)[i])) << k;
+      ASSERT_EQ(bits(sorted.ax[k]), bits(r.ax)) << k;
+      ASSERT_EQ(bits(sorted.ay[k]), bits(r.ay)) << k;
+      ASSERT_EQ(bits(sorted.az[k]), bits(r.az)) << k;
+      ASSERT_EQ(bits(sorted.density[k]), bits(r.density)) << k;
+    }
   }
 
   const auto run = [&](unsigned threads) {

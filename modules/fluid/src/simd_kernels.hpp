@@ -109,6 +109,12 @@ struct SimdKernels {
   CellCoordsFn cell_coords;
   // The box of n packed points (see BoundsFn), for the grid's choice of layout.
   BoundsFn bounds;
+  // integrate_in_box_sorted's motion of sorted particles [begin, end): one symplectic-Euler step
+  // in the box [lo, hi] (three axes) from the position and velocity in records[k] and the
+  // acceleration acc[axis][k], into pos[axis][k] and vel[axis][k] (the same operations, so the same
+  // bits, as integrate_in_box: a non-finite velocity becomes 0).
+  void (*move_in_box)(const ForceRecord* records, const float* const* acc, std::size_t begin, std::size_t end, float dt,
+                      const float* lo, const float* hi, float restitution, float* const* pos, float* const* vel);
   // SphMethod::pairs, the sorted particles k of [first, last), which share their bucket, one after
   // the other: each one's candidates are the later slots [k + 1, own_end) and then ranges[0,
   // range_count); every one within h of it is a pair, in candidate order: k to is, the candidate's

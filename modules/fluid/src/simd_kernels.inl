@@ -353,6 +353,44 @@ void bounds(const float* x, const float* y, const float* z, std::size_t n, float
   }
 }
 
+void move_in_box(const ForceRecord* records, const float* const* acc, std::size_t begin, std::size_t end, float dt,
+                 const float* lo, const float* hi, float restitution, float* const* pos, float* const* vel) {
+  std::size_t k = begin;
+  // Eight records at a time, transposed into fields (x, y, z, p/ρ, vx, vy, vz, 1/ρ).
+  const std::uint32_t lanes_of[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (; k + lanes <= end; k += lanes) {
+    f8 f[8];
+    load_transposed(records + k, lanes_of, f);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const f8 v = f[4 + a] + splat(dt) * load8(acc[a] + k);
+      const f8 p = f[a] + splat(dt) * v;
+      const f8 low = splat(lo[a]), high = splat(hi[a]);
+      const i8 below = ~(p >= low);  // also catches NaN
+      const i8 above = p > high;
+      const i8 toward_wall = (below & (v < splat(0.0f))) | (~below & above & (v > splat(0.0f)));
+      const f8 bounced = select(toward_wall, splat(-restitution) * v, v);
+      const f8 moved = select(below, low, select(above, high, p));
+      const f8 still = select((bounced - bounced) == splat(0.0f), bounced, splat(0.0f));  // finite, else 0
+      std::memcpy(pos[a] + k, &moved, sizeof moved);
+      std::memcpy(vel[a] + k, &still, sizeof still);
+    }
+  }
+  for (; k < end; ++k) {  // the same operations one particle at a time
+    const ForceRecord& r = records[k];
+    const float p0[3] = {r.x, r.y, r.z}, v0[3] = {r.vx, r.vy, r.vz};
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float v = v0[a] + dt * acc[a][k];
+      const float p = p0[a] + dt * v;
+      const bool below = !(p >= lo[a]);
+      const bool above = p > hi[a];
+      const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
+      const float bounced = toward_wall ? -restitution * v : v;
+      pos[a][k] = below ? lo[a] : (above ? hi[a] : p);
+      vel[a][k] = bounced - bounced == 0.0f ? bounced : 0.0f;
+    }
+  }
+}
+
 void cell_coords(const float* x, const float* y, const float* z, std::size_t n, float inv_cell, float limit,
                  std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) {
   std::size_t i = 0;
@@ -626,10 +664,10 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
 
 #if defined(XF_SIMD_WIDE)
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords,
-                          &bounds, &scan_ahead_run, &pair_forces};
+                          &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
 #else
 const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords,
-                          &bounds, &scan_ahead_run, &pair_forces};
+                          &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

@@ -703,19 +703,11 @@ void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, 
   const std::array<float*, 3> to_pos{spare.x.data(), spare.y.data(), spare.z.data()},
       to_vel{spare.vx.data(), spare.vy.data(), spare.vz.data()},
       to_acc{spare.ax.data(), spare.ay.data(), spare.az.data()};
-  // In the solver's blocks (its threads' shares), one axis at a time as above.
+  // In the solver's blocks (its threads' shares), eight records at a time in the compiled copy.
   for_blocks(pool, n, SphSolver::block_size, [&](std::size_t b, std::size_t e) {
-    for (std::size_t a = 0; a < 3; ++a) {
-      const float lo = box.lo[a], hi = box.hi[a];
-      for (std::size_t k = b; k < e; ++k) {
-        const detail::ForceRecord& s = state[k];
-        const float p0 = a == 0 ? s.x : a == 1 ? s.y : s.z, v0 = a == 0 ? s.vx : a == 1 ? s.vy : s.vz;
-        const Moved m = move_in_box(dt, lo, hi, box.restitution, p0, v0, acc[a][k]);
-        to_pos[a][k] = m.pos;
-        to_vel[a][k] = m.vel;
-      }
-      std::copy(acc[a] + b, acc[a] + e, to_acc[a] + b);
-    }
+    solver.simd_->move_in_box(state, acc.data(), b, e, dt, box.lo.data(), box.hi.data(), box.restitution, to_pos.data(),
+                              to_vel.data());
+    for (std::size_t a = 0; a < 3; ++a) std::copy(acc[a] + b, acc[a] + e, to_acc[a] + b);
     std::copy(r.density + b, r.density + e, spare.density.data() + b);
     std::copy(r.pressure + b, r.pressure + e, spare.pressure.data() + b);
   });
