@@ -195,7 +195,19 @@ void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
   fit(start_, buckets + 2);
   jobs::for_items(&pool, count, [&](std::size_t r, unsigned) {
     std::uint32_t next = range_first_[r];
-    for (std::uint32_t b = ranges_[r]; b < ranges_[r + 1]; ++b) {
+    // Only the buckets some slice's window covers need the slices' cursors; the empty ones around
+    // them (the padded box's first and last cells, the table past the box) start where the next
+    // particle would.
+    std::uint32_t first = ranges_[r + 1], last = ranges_[r];
+    for (std::size_t s = 0; s < count; ++s) {
+      const auto [a, b] = overlap(s, ranges_[r], ranges_[r + 1]);
+      if (a == b) continue;
+      first = std::min(first, slices_[s].lo + a);
+      last = std::max(last, slices_[s].lo + b);
+    }
+    if (first >= last) first = last = ranges_[r + 1];
+    std::fill(start_.begin() + ranges_[r], start_.begin() + first, next);
+    for (std::uint32_t b = first; b < last; ++b) {
       start_[b] = next;
       for (std::size_t s = 0; s < count; ++s) {
         SortSlice& slice = slices_[s];
@@ -205,6 +217,7 @@ void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
         next += here;
       }
     }
+    std::fill(start_.begin() + last, start_.begin() + ranges_[r + 1], next);
   });
   start_[buckets] = start_[buckets + 1] = static_cast<std::uint32_t>(n);
   // 5. Placement, each slice in input order.
