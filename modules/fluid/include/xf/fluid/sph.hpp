@@ -14,7 +14,9 @@
 //   4. pressure    — f_i = −Σ_j m (p_i + p_j)/(2ρ_j) ∇W_spiky (eq. 10), a_i = f_i / ρ_i;
 //   5. integrate   — left to the caller (a dam-break box, or the face's surface constraint), which
 //                    gets the accelerations back in its own particle order. integrate_in_box() is
-//                    the plain symplectic-Euler version for free fluid in a box.
+//                    the plain symplectic-Euler version for free fluid in a box, and
+//                    integrate_in_box_sorted() the same with the fluid kept in the solver's sorted
+//                    order (on the threads, each one's particles then stay in its own cache).
 //
 // Momentum: divided by ρ_i, the pressure and viscosity terms become m²(p_i+p_j)/(2ρ_iρ_j)∇W and
 // μm²(v_j−v_i)/(ρ_iρ_j)∇²W — symmetric in i and j — so pairwise forces cancel exactly in exact
