@@ -670,9 +670,10 @@ TEST(Sph, DenseAndHashedGridsGiveTheSameBits) {
 }
 
 // A free fluid kept in the solver's sorted order (integrate_in_box_sorted, what S1 times): each
-// particle moves exactly as integrate_in_box moves it, and lands in its sorted slot with its
-// results; over many steps any thread count gives the same bits; a solver that took another
-// number of particles is a clear error that moves nothing.
+// particle moves exactly as integrate_in_box moves it (from output arrays or from the solver, in
+// every compiled copy), and lands in its sorted slot with its results; over many steps any thread
+// count gives the same bits; a solver that took another number of particles is a clear error that
+// moves nothing.
 TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
   SphParams params = test_params();
   params.gravity = {0.0f, -9.81f, 0.0f};
@@ -692,7 +693,11 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
     return b;
   };
   SphSolver solver(params);
-  ParticleArrays spare;
+  ParticleArrays spare, from_arrays = start;  // moved from output arrays: the widest copy
+  solver.compute(start.particles(), from_arrays.forces());
+  integrate_in_box(5e-3f, box, from_arrays.size(), from_arrays.ax.data(), from_arrays.ay.data(), from_arrays.az.data(),
+                   from_arrays.x.data(), from_arrays.y.data(), from_arrays.z.data(), from_arrays.vx.data(),
+                   from_arrays.vy.data(), from_arrays.vz.data());
   for (const SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     solver.set_simd(level);
     SCOPED_TRACE(solver.simd_name());
@@ -702,6 +707,10 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
                      own.vy.data(), own.vz.data());
     integrate_in_box_sorted(5e-3f, box, solver, sorted, spare);
     ASSERT_EQ(sorted.size(), own.size());
+    for (const auto a : {&ParticleArrays::x, &ParticleArrays::y, &ParticleArrays::z, &ParticleArrays::vx,
+                         &ParticleArrays::vy, &ParticleArrays::vz})
+      ASSERT_EQ(std::memcmp((own.*a).data(), (from_arrays.*a).data(), own.size() * sizeof(float)),
+                0);  // every copy alike
     EXPECT_EQ(own.vy.back(), 0.0f);
     EXPECT_EQ(own.y.back(), 0.0f);
     EXPECT_EQ(own.x[7], 0.0f);

@@ -73,6 +73,16 @@ struct PairForceInputs {
   float pressure, viscosity, cohesion_scale;
 };
 
+// The box and step of SimdKernels::move_in_box: v += dt a, x += dt v; a particle past a wall is
+// put on it and, moving outward, bounces back with `restitution` of its speed; a non-finite
+// velocity becomes 0 (the position is always clamped into the box, NaN included).
+struct BoxStep {
+  float dt;
+  const float* lo;  // three each
+  const float* hi;
+  float restitution;
+};
+
 struct SimdKernels {
   const char* name;
   // Every candidate of ranges[0, range_count) within h of (xi, yi, zi) — the particle itself
@@ -109,12 +119,12 @@ struct SimdKernels {
   CellCoordsFn cell_coords;
   // The box of n packed points (see BoundsFn), for the grid's choice of layout.
   BoundsFn bounds;
-  // integrate_in_box_sorted's motion of sorted particles [begin, end): one symplectic-Euler step
-  // in the box [lo, hi] (three axes) from the position and velocity in records[k] and the
-  // acceleration acc[axis][k], into pos[axis][k] and vel[axis][k] (the same operations, so the same
-  // bits, as integrate_in_box: a non-finite velocity becomes 0).
-  void (*move_in_box)(const ForceRecord* records, const float* const* acc, std::size_t begin, std::size_t end, float dt,
-                      const float* lo, const float* hi, float restitution, float* const* pos, float* const* vel);
+  // One symplectic-Euler step in the box (integrate_in_box and integrate_in_box_sorted) for
+  // particles [begin, end): position and velocity from records[k] (or, with no records, from
+  // pos/vel themselves), acceleration acc[axis][k − begin], into pos[axis][k] and vel[axis][k].
+  // Exact IEEE operations in a fixed order, so every copy gives the same bits.
+  void (*move_in_box)(const BoxStep& box, const ForceRecord* records, const float* const* acc, std::size_t begin,
+                      std::size_t end, float* const* pos, float* const* vel);
   // SphMethod::pairs, the sorted particles k of [first, last), which share their bucket, one after
   // the other: each one's candidates are the later slots [k + 1, own_end) and then ranges[0,
   // range_count); every one within h of it is a pair, in candidate order: k to is, the candidate's
@@ -134,6 +144,8 @@ struct SimdKernels {
 };
 
 const SimdKernels& baseline_kernels();
+// The widest copy this CPU runs (what SimdLevel::best picks).
+const SimdKernels& widest_kernels();
 // Null where AVX2 was not compiled in (not x86-64, or a sanitizer build) or the CPU lacks it.
 const SimdKernels* avx2_kernels();
 // Null where AVX-512 (F, VL, DQ, BW) was not compiled in or the CPU lacks it.

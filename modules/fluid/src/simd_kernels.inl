@@ -353,40 +353,48 @@ void bounds(const float* x, const float* y, const float* z, std::size_t n, float
   }
 }
 
-void move_in_box(const ForceRecord* records, const float* const* acc, std::size_t begin, std::size_t end, float dt,
-                 const float* lo, const float* hi, float restitution, float* const* pos, float* const* vel) {
-  std::size_t k = begin;
-  // Eight records at a time, transposed into fields (x, y, z, p/ρ, vx, vy, vz, 1/ρ).
-  const std::uint32_t lanes_of[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-  for (; k + lanes <= end; k += lanes) {
-    f8 f[8];
-    load_transposed(records + k, lanes_of, f);
-    for (std::size_t a = 0; a < 3; ++a) {
-      const f8 v = f[4 + a] + splat(dt) * load8(acc[a] + k);
-      const f8 p = f[a] + splat(dt) * v;
-      const f8 low = splat(lo[a]), high = splat(hi[a]);
-      const i8 below = ~(p >= low);  // also catches NaN
-      const i8 above = p > high;
-      const i8 toward_wall = (below & (v < splat(0.0f))) | (~below & above & (v > splat(0.0f)));
-      const f8 bounced = select(toward_wall, splat(-restitution) * v, v);
-      const f8 moved = select(below, low, select(above, high, p));
-      const f8 still = select((bounced - bounced) == splat(0.0f), bounced, splat(0.0f));  // finite, else 0
-      std::memcpy(pos[a] + k, &moved, sizeof moved);
-      std::memcpy(vel[a] + k, &still, sizeof still);
+// One symplectic-Euler step in the box [lo, hi] for eight particles (see BoxStep), in place.
+[[gnu::always_inline]] inline void move8(const BoxStep& box, std::size_t axis, f8& pos, f8& vel, f8 acc) {
+  const f8 v = vel + splat(box.dt) * acc;
+  const f8 p = pos + splat(box.dt) * v;
+  const f8 lo = splat(box.lo[axis]), hi = splat(box.hi[axis]);
+  const i8 below = ~(p >= lo);  // also catches NaN
+  const i8 above = p > hi;
+  const i8 toward_wall = (below & (v < splat(0.0f))) | (~below & above & (v > splat(0.0f)));
+  const f8 bounced = select(toward_wall, splat(-box.restitution) * v, v);
+  pos = select(below, lo, select(above, hi, p));
+  vel = select((bounced - bounced) == splat(0.0f), bounced, splat(0.0f));  // finite, else 0
+}
+
+void move_in_box(const BoxStep& box, const ForceRecord* records, const float* const* acc, std::size_t begin,
+                 std::size_t end, float* const* pos, float* const* vel) {
+  const std::uint32_t lanes_of[lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (std::size_t k = begin; k < end; k += lanes) {
+    // The last group may be short: its particles are copied into a group of eight first (the
+    // other lanes are zeros, moved and dropped), so every particle takes the same operations.
+    const std::size_t m = end - k < lanes ? end - k : lanes;
+    float p0[3][lanes] = {}, v0[3][lanes] = {}, a[3][lanes] = {};
+    ForceRecord short_group[lanes] = {};
+    const ForceRecord* group = records + k;
+    if (records != nullptr && m < lanes) {
+      std::memcpy(short_group, records + k, m * sizeof(ForceRecord));
+      group = short_group;
     }
-  }
-  for (; k < end; ++k) {  // the same operations one particle at a time
-    const ForceRecord& r = records[k];
-    const float p0[3] = {r.x, r.y, r.z}, v0[3] = {r.vx, r.vy, r.vz};
-    for (std::size_t a = 0; a < 3; ++a) {
-      const float v = v0[a] + dt * acc[a][k];
-      const float p = p0[a] + dt * v;
-      const bool below = !(p >= lo[a]);
-      const bool above = p > hi[a];
-      const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
-      const float bounced = toward_wall ? -restitution * v : v;
-      pos[a][k] = below ? lo[a] : (above ? hi[a] : p);
-      vel[a][k] = bounced - bounced == 0.0f ? bounced : 0.0f;
+    f8 f[8];
+    if (records != nullptr) load_transposed(group, lanes_of, f);
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      std::memcpy(a[axis], acc[axis] + (k - begin), m * sizeof(float));
+      if (records == nullptr) {
+        std::memcpy(p0[axis], pos[axis] + k, m * sizeof(float));
+        std::memcpy(v0[axis], vel[axis] + k, m * sizeof(float));
+      }
+      f8 p = records != nullptr ? f[axis] : load8(p0[axis]);
+      f8 v = records != nullptr ? f[4 + axis] : load8(v0[axis]);
+      move8(box, axis, p, v, load8(a[axis]));
+      std::memcpy(p0[axis], &p, sizeof p);
+      std::memcpy(v0[axis], &v, sizeof v);
+      std::memcpy(pos[axis] + k, p0[axis], m * sizeof(float));
+      std::memcpy(vel[axis] + k, v0[axis], m * sizeof(float));
     }
   }
 }

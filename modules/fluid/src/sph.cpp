@@ -48,6 +48,14 @@ void SphSolver::set_params(const SphParams& params) {
   kernels_ = Kernels::make(params.support_radius);
 }
 
+namespace detail {
+const SimdKernels& widest_kernels() {
+  if (const SimdKernels* wide = avx512_kernels()) return *wide;
+  if (const SimdKernels* avx2 = avx2_kernels()) return *avx2;
+  return baseline_kernels();
+}
+}  // namespace detail
+
 void SphSolver::set_simd(SimdLevel level) {
   const detail::SimdKernels* wide = detail::avx512_kernels();
   const detail::SimdKernels* avx2 = detail::avx2_kernels();
@@ -633,56 +641,32 @@ void add_block(ParticleArrays& p, std::array<float, 3> lo, std::array<float, 3> 
 }
 
 namespace {
-// One symplectic-Euler step on one axis in the box [lo, hi] with damped reflection at the walls:
-// velocity v0 and position p0 with acceleration a give (position, velocity). Non-finite values
-// never come out: the box clamps the position and a non-finite velocity becomes 0.
-struct Moved {
-  float pos, vel;
-};
-inline Moved move_in_box(float dt, float lo, float hi, float restitution, float p0, float v0, float a) {
-  const float v = v0 + dt * a;
-  const float p = p0 + dt * v;
-  const bool below = !(p >= lo);  // also catches NaN
-  const bool above = p > hi;
-  const bool toward_wall = below ? v < 0.0f : (above && v > 0.0f);
-  const float bounced = toward_wall ? -restitution * v : v;
-  return {below ? lo : (above ? hi : p), std::isfinite(bounced) ? bounced : 0.0f};
-}
-
-// Particles [0, n), the acceleration of particle i on axis a read by acc(a, i): one axis of a
-// block at a time, three short loops over contiguous arrays instead of one over all three
-// (measured faster on S1). GCC does not vectorise them: under the default -ftrapping-math it will
-// not speculate the float selects.
-template <class Acceleration>
-void integrate_box(float dt, const Box& box, std::size_t n, Acceleration acc, float* x, float* y, float* z, float* vx,
-                   float* vy, float* vz, WorkerPool* pool) {
-  auto axis = [&](std::size_t b, std::size_t e, int a, float* pos, float* vel) {
-    const float lo = box.lo[static_cast<std::size_t>(a)], hi = box.hi[static_cast<std::size_t>(a)];
-    for (std::size_t i = b; i < e; ++i) {
-      const Moved m = move_in_box(dt, lo, hi, box.restitution, pos[i], vel[i], acc(a, i));
-      pos[i] = m.pos;
-      vel[i] = m.vel;
-    }
-  };
-  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
-    axis(b, e, 0, x, vx);
-    axis(b, e, 1, y, vy);
-    axis(b, e, 2, z, vz);
-  });
-}
+detail::BoxStep step_of(float dt, const Box& box) { return {dt, box.lo.data(), box.hi.data(), box.restitution}; }
 }  // namespace
 
 void integrate_in_box(float dt, const Box& box, std::size_t n, const float* ax, const float* ay, const float* az,
                       float* x, float* y, float* z, float* vx, float* vy, float* vz, WorkerPool* pool) {
-  const std::array<const float*, 3> a{ax, ay, az};
-  integrate_box(dt, box, n, [&a](int axis, std::size_t i) { return a[static_cast<std::size_t>(axis)][i]; }, x, y, z, vx,
-                vy, vz, pool);
+  const detail::BoxStep step = step_of(dt, box);
+  float *pos[3] = {x, y, z}, *vel[3] = {vx, vy, vz};
+  for_blocks(pool, n, 1024, [&](std::size_t b, std::size_t e) {
+    const float* acc[3] = {ax + b, ay + b, az + b};
+    detail::widest_kernels().move_in_box(step, nullptr, acc, b, e, pos, vel);
+  });
 }
 
 void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::size_t n, float* x, float* y, float* z,
                       float* vx, float* vy, float* vz, WorkerPool* pool) {
-  integrate_box(dt, box, n, [&solver](int axis, std::size_t i) { return solver.acceleration(axis, i); }, x, y, z, vx,
-                vy, vz, pool);
+  const detail::BoxStep step = step_of(dt, box);
+  float *pos[3] = {x, y, z}, *vel[3] = {vx, vy, vz};
+  constexpr std::size_t block = 1024;
+  for_blocks(pool, n, block, [&](std::size_t b, std::size_t e) {
+    // The block's accelerations gathered into the caller's order first (through the solver's ranks).
+    std::array<std::array<float, block>, 3> gathered;
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      for (std::size_t i = b; i < e; ++i) gathered[axis][i - b] = solver.acceleration(static_cast<int>(axis), i);
+    const float* acc[3] = {gathered[0].data(), gathered[1].data(), gathered[2].data()};
+    solver.simd_->move_in_box(step, nullptr, acc, b, e, pos, vel);
+  });
 }
 
 void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
@@ -694,20 +678,20 @@ void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, 
                                 std::to_string(solver.grid().size()) + " particles, the arrays hold " +
                                 std::to_string(n) + " (nothing was moved)");
   spare.resize(n);
-  // Each particle's position and velocity are read from the solver's sorted copy of them (the
-  // same floats as in p, copied exactly), next to its acceleration: contiguous in both, and in
-  // the cache of the thread that copied them.
-  const detail::ForceRecord* state = solver.records_.data();
+  const detail::BoxStep step = step_of(dt, box);
+  float *pos[3] = {spare.x.data(), spare.y.data(), spare.z.data()},
+        *vel[3] = {spare.vx.data(), spare.vy.data(), spare.vz.data()};
   const SphSolver::SortedResults r = solver.sorted_results();
-  const std::array<const float*, 3> acc{r.ax, r.ay, r.az};
-  const std::array<float*, 3> to_pos{spare.x.data(), spare.y.data(), spare.z.data()},
-      to_vel{spare.vx.data(), spare.vy.data(), spare.vz.data()},
-      to_acc{spare.ax.data(), spare.ay.data(), spare.az.data()};
-  // In the solver's blocks (its threads' shares), eight records at a time in the compiled copy.
+  // In the solver's blocks (its threads' shares). Each particle's position and velocity are read
+  // from the solver's sorted copy of them (the same floats as in p, copied exactly), next to its
+  // acceleration: contiguous in both, and in the cache of the thread that copied them.
   for_blocks(pool, n, SphSolver::block_size, [&](std::size_t b, std::size_t e) {
-    solver.simd_->move_in_box(state, acc.data(), b, e, dt, box.lo.data(), box.hi.data(), box.restitution, to_pos.data(),
-                              to_vel.data());
-    for (std::size_t a = 0; a < 3; ++a) std::copy(acc[a] + b, acc[a] + e, to_acc[a] + b);
+    const float* acc[3] = {r.ax + b, r.ay + b, r.az + b};
+    solver.simd_->move_in_box(step, solver.records_.data(), acc, b, e, pos, vel);
+    // The results go along with the particles.
+    std::copy(r.ax + b, r.ax + e, spare.ax.data() + b);
+    std::copy(r.ay + b, r.ay + e, spare.ay.data() + b);
+    std::copy(r.az + b, r.az + e, spare.az.data() + b);
     std::copy(r.density + b, r.density + e, spare.density.data() + b);
     std::copy(r.pressure + b, r.pressure + e, spare.pressure.data() + b);
   });

@@ -28,12 +28,11 @@
 // bounding box of the particles' cells, with one empty cell on every side, has no more cells than
 // the table has buckets, bucket = x + P y + Q z in cells from the box's corner (P = the padded box's
 // width, Q = P times its height), in the smallest table of 2^k >= 128 buckets that holds the box.
-// That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B
-// with other constants, so everything below holds for both layouts; the dense one has no
-// collisions at all, and its sorted order is (z, y, x) order, so the nine rows around a cell are
-// near each other in memory. On the threads that matters: with the hash a particle's rows lie all
-// over the sorted arrays, half of them in the other thread's share, and on a 2-vCPU VM a cache line
-// from the other core costs about as much as one from memory (S1 on 2 threads: 80 against 67 ns
+// That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B with other constants, so
+// everything below holds for both layouts; the dense one has no collisions at all, and its sorted
+// order is (z, y, x) order, so the nine rows around a cell are near each other in memory. On the threads that matters:
+// with the hash a particle's rows lie all over the sorted arrays, half of them in the other thread's share, and on a
+// 2-vCPU VM a cache line from the other core costs about as much as one from memory (S1 on 2 threads: 80 against 67 ns
 // per particle-step). A particle's candidates come in the same order in either layout (row by
 // row in (dz, dy) order, each row's three cells in x order, input order within a cell), so its
 // neighbour list, and every sum over it, is the same bit for bit; the layout changes only the
@@ -95,8 +94,8 @@ class NeighbourGrid {
   static constexpr std::size_t min_dense_particles = 4096;
 
   // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
-  // With a pool, the per-particle passes run on its threads (the counting itself stays serial: it is
-  // one increment and one store per particle); the result does not depend on the thread count.
+  // With a pool, the per-particle passes run on its threads, and from min_slice particles per
+  // thread the counting sort too (sort_on_threads); the result does not depend on the thread count.
   // `coords` works out the cells (null: cell_of(), one particle at a time).
   // `bounds` finds the box of packed positions (null: one point at a time).
   void build(const PointArrays& points, std::size_t n, float cell, WorkerPool* pool = nullptr,

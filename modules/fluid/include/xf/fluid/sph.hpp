@@ -186,7 +186,10 @@ class SphSolver {
     return {x_.data(), y_.data(), z_.data(), rho_.data(), p_.data()};
   }
 
-  // (It reads the solver's sorted copy of the positions and velocities.)
+  // (They run the solver's compiled copy of the hot loops, and the sorted one reads the solver's
+  // sorted copy of the positions and velocities.)
+  friend void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::size_t n, float* x, float* y,
+                               float* z, float* vx, float* vy, float* vz, WorkerPool* pool);
   friend void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
                                       ParticleArrays& spare, WorkerPool* pool);
 
