@@ -202,7 +202,7 @@ TEST(Grid, RangesOfASmallTableHoldTheTwentySevenCellsOnce) {
 // far off, or a layout not allowed, keeps the hash.
 TEST(Grid, CompactParticlesAreLaidOutDenselyAndSpreadOnesHashed) {
   const std::size_t n = NeighbourGrid::min_dense_particles;
-  ParticleArrays p = random_cloud(n, 0.3f, 4);  // 15 + 3 cells a side: 5,832 of 8,192 buckets
+  ParticleArrays p = random_cloud(n, 0.3f, 4);  // 14 + 3 cells a side: 4,913 of 8,192 buckets
   NeighbourGrid grid;
   grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
   EXPECT_TRUE(grid.dense());
@@ -212,7 +212,7 @@ TEST(Grid, CompactParticlesAreLaidOutDenselyAndSpreadOnesHashed) {
   grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
   EXPECT_FALSE(grid.dense()) << "not allowed";
   grid.allow_dense_layout(true);
-  p.x[n / 2] = 1.0f;  // 50 + 3 cells along x: 16,854 cells
+  p.x[n / 2] = 1.0f;  // 50 + 3 cells along x: 15,317 cells
   grid.build(p.x.data(), p.y.data(), p.z.data(), n, 0.02f);
   EXPECT_FALSE(grid.dense()) << "one particle 1 m off";
   p.x[n / 2] = -1.0e9f;  // clamped far away
@@ -298,6 +298,25 @@ TEST(Grid, SortingOnTheThreadsGivesTheSerialSort) {
           ASSERT_EQ(grid.bucket_end(b > 0 ? b - 1 : 0), serial.bucket_end(b > 0 ? b - 1 : 0)) << b;
       }
     }
+  // The same points read where they are: interleaved (x, y, z) records, and through an index (the
+  // layouts a face's Particle components are read in), on the threads.
+  std::vector<float> records(3 * n);
+  std::vector<std::uint32_t> index(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    index[i] = static_cast<std::uint32_t>(n - 1 - i);  // point i is record n − 1 − i
+    records[3 * index[i]] = sorted.x[i];
+    records[3 * index[i] + 1] = sorted.y[i];
+    records[3 * index[i] + 2] = sorted.z[i];
+  }
+  NeighbourGrid packed;
+  packed.build(sorted.x.data(), sorted.y.data(), sorted.z.data(), n, 0.02f);
+  WorkerPool pool(2);
+  NeighbourGrid strided;
+  strided.build(PointArrays{records.data(), records.data() + 1, records.data() + 2, 3 * sizeof(float), index.data()}, n,
+                0.02f, &pool);
+  EXPECT_TRUE(strided.dense());
+  EXPECT_EQ(strided.order(), packed.order());
+  EXPECT_EQ(strided.rank(), packed.rank());
 }
 
 // The dense layout's box is found by a compiled copy of the hot loops (eight lanes at a time, the
@@ -642,31 +661,54 @@ TEST(Sph, SmallDamBreakMatchesTheGoldenHash) {
   EXPECT_EQ(from_solver, golden) << std::hex << name << " from the solver: actual 0x" << from_solver;
 }
 
-// The layout changes where the particles sit in the sorted arrays, not what any particle sums in
-// which order: a dam break big enough for the dense layout (5,400 particles) gives the same bits
-// with the layout as with the hash, step after step, on one thread and on two.
-TEST(Sph, DenseAndHashedGridsGiveTheSameBits) {
+// The layout changes where the particles sit in the sorted arrays, not which neighbours a particle
+// has or the order of its force sums: on a cloud where the hash's rows collide (more candidates
+// than the dense layout examines), both find the same pairs, and every density and acceleration
+// agrees to float rounding (a density sums its terms lane by lane, and a collision moves the later
+// terms to other lanes). Each layout gives the same bits on one thread and on two, step after step.
+TEST(Sph, DenseAndHashedGridsFindTheSameNeighboursAndAgreeToRounding) {
   SphParams params = test_params();
-  params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
-  const auto run = [&](bool dense, unsigned threads) {
+  params.clamp_negative_pressure = false;
+  const ParticleArrays cloud = random_cloud(5000, 0.4f, 17);
+  ParticleArrays dense = cloud, hashed = cloud;
+  SphSolver with_dense(params), with_hash(params);
+  with_hash.allow_dense_grid(false);
+  with_dense.compute(dense.particles(), dense.forces());
+  with_hash.compute(hashed.particles(), hashed.forces());
+  ASSERT_TRUE(with_dense.grid().dense());
+  ASSERT_FALSE(with_hash.grid().dense());
+  EXPECT_GT(with_hash.last_candidate_count(), with_dense.last_candidate_count());  // the hash collided
+  EXPECT_EQ(with_dense.last_pair_count(), with_hash.last_pair_count());
+  double scale = 0.0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) scale = std::max(scale, std::abs(double(hashed.ax[i])));
+  ASSERT_GT(scale, 0.0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_NEAR(dense.density[i], hashed.density[i], 1e-6f * hashed.density[i]) << i;
+    for (const auto a : {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az})
+      EXPECT_NEAR((dense.*a)[i], (hashed.*a)[i], 1e-4 * scale) << i;
+  }
+
+  SphParams falling = test_params();
+  falling.gravity = {0.0f, -9.81f, 0.0f};
+  falling.cohesion = 1.0f;
+  const auto run = [&](bool dense_grid, unsigned threads) {
     ParticleArrays p;
-    add_block(p, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);
+    add_block(p, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);  // 5,400 particles
     const Box box{{0, 0, 0}, {0.5f, 0.4f, 0.18f}, 0.3f};
-    SphSolver solver(params);
-    solver.allow_dense_grid(dense);
+    SphSolver solver(falling);
+    solver.allow_dense_grid(dense_grid);
     WorkerPool pool(threads);
     for (int s = 0; s < 30; ++s) {
       solver.compute(p.particles(), p.forces(), &pool);
-      EXPECT_EQ(solver.grid().dense(), dense) << s;
+      EXPECT_EQ(solver.grid().dense(), dense_grid) << s;
       integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
                        p.vx.data(), p.vy.data(), p.vz.data(), &pool);
     }
     return hash_arrays(p);
   };
-  const std::uint64_t hashed = run(false, 1);
-  EXPECT_EQ(run(true, 1), hashed);
-  EXPECT_EQ(run(true, 2), hashed);
+  EXPECT_EQ(run(true, 2), run(true, 1));
+  EXPECT_EQ(run(false, 2), run(false, 1));
 }
 
 // A free fluid kept in the solver's sorted order (integrate_in_box_sorted, what S1 times): each

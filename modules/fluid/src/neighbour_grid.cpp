@@ -110,14 +110,13 @@ void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, 
   buckets = std::size_t{mask_} + 1;
   // Each particle's bucket is kept in rank_ until its rank overwrites it.
   std::uint32_t* bucket = rank_.data();
-  if (pool != nullptr && pool->threads() > 1 && n >= pool->threads() * min_slice) {
-    sort_on_threads(points, n, *pool, coords);
-    return;
-  }
+  const bool on_threads = pool != nullptr && pool->threads() > 1 && n >= pool->threads() * min_slice;
+  if (on_threads && sort_on_threads(points, n, *pool, coords)) return;
+  // Pass 1: bucket of every particle (on the threads; done already where sort_on_threads gave up).
+  if (!on_threads)
+    for_blocks(pool, n, 2048, [&](std::size_t b, std::size_t e) { buckets_of(points, b, e, coords, bucket); });
 
   start_.assign(buckets + 2, 0);  // one more than the B + 1 read: see pass 3
-  // Pass 1: bucket of every particle.
-  buckets_of(points, 0, n, coords, bucket);
   // Pass 2: counts, one entry up, and their prefix sum: start_[b + 1] = first slot of bucket b.
   for (std::size_t i = 0; i < n; ++i) ++start_[bucket[i] + 2];
   for (std::size_t b = 2; b <= buckets; ++b) start_[b] += start_[b - 1];
@@ -130,9 +129,10 @@ void NeighbourGrid::build(const PointArrays& points, std::size_t n, float cell, 
     order_[k] = static_cast<std::uint32_t>(i);
     rank_[i] = k;
   }
+  start_[buckets + 1] = static_cast<std::uint32_t>(n);  // (scratch until here; as sort_on_threads leaves it)
 }
 
-void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords) {
+bool NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords) {
   // The same stable counting sort, the same result, in one contiguous slice of the input per
   // thread. A slice counts its particles into a window of its own, only as wide as the buckets it
   // meets; a particle's slot is the first slot of its bucket, plus the bucket's particles of the
@@ -145,7 +145,12 @@ void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
   fit(slices_, count);
   std::uint32_t* bucket = rank_.data();
   const auto first_of = [&](std::size_t s) { return n * s / count; };
-  // 1. Each slice's buckets, their window [lo, hi] and their counts.
+  // 1. Each slice's buckets, their window [lo, hi] and their counts. A window wider than its
+  //    share of 2B entries (input in no order, on many threads: every slice meets nearly every
+  //    bucket) is not counted: the threads' windows together would cost threads × B entries and
+  //    as much work in passes 3 and 4, where the serial sort needs B. Then build() sorts serially
+  //    from the buckets found here (the same result).
+  const std::size_t widest = std::max<std::size_t>(2 * buckets / count, 1);
   jobs::for_items(&pool, count, [&](std::size_t s, unsigned) {
     SortSlice& slice = slices_[s];
     const std::size_t begin = first_of(s), end = first_of(s + 1);
@@ -157,10 +162,14 @@ void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
     }
     if (begin == end) lo = hi = 0;  // (no slice is empty from min_slice particles on; kept valid anyway)
     slice.lo = lo;
+    slice.counted = std::size_t{hi} - lo + 1 <= widest;
+    if (!slice.counted) return;
     fit(slice.cursor, std::size_t{hi} - lo + 1);
     std::fill(slice.cursor.begin(), slice.cursor.end(), 0u);
     for (std::size_t i = begin; i < end; ++i) ++slice.cursor[bucket[i] - lo];
   });
+  for (std::size_t s = 0; s < count; ++s)
+    if (!slices_[s].counted) return false;
   // 2. The buckets split into one range per thread, each starting halfway between the highest
   //    bucket of the slice before and the lowest of its own (kept ascending): for sorted input a
   //    range's buckets are its own slice's, for input in no order the split is about even.
@@ -229,6 +238,7 @@ void NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
       rank_[i] = k;
     }
   });
+  return true;
 }
 
 inline void NeighbourGrid::add_window(std::uint32_t first, std::uint32_t count, IndexRange* out, std::size_t& n,

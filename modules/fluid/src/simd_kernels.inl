@@ -324,8 +324,7 @@ void pair_forces(const PairForceInputs& in, const std::uint32_t* first, const st
   }
 }
 
-// floor(v · inv_cell), clamped to ±limit, as an integer (NeighbourGrid::cell_coord's arithmetic:
-// floor, min and max are exact, so the vector forms give the scalar's integers).
+// The box of n points, as BoundsFn (min and max are exact: every copy gives the same box).
 void bounds(const float* x, const float* y, const float* z, std::size_t n, float* box) {
   const float* axes[3] = {x, y, z};
   for (std::size_t a = 0; a < 3; ++a) {
@@ -399,6 +398,8 @@ void move_in_box(const BoxStep& box, const ForceRecord* records, const float* co
   }
 }
 
+// floor(v · inv_cell), clamped to ±limit, as an integer (NeighbourGrid::cell_coord's arithmetic:
+// floor, min and max are exact, so the vector forms give the scalar's integers).
 void cell_coords(const float* x, const float* y, const float* z, std::size_t n, float inv_cell, float limit,
                  std::int32_t* cx, std::int32_t* cy, std::int32_t* cz) {
   std::size_t i = 0;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "xf/fluid/fit.hpp"
 
@@ -82,7 +83,10 @@ void SphSolver::report_overfull(std::uint32_t sorted, Overfull what) const {
 void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool* pool) {
   const std::size_t n = in.n;
   pairs_ = candidates_ = 0;
-  if (n == 0) return;
+  if (n == 0) {
+    grid_.build(in.positions(), 0, kernels_.h);  // an empty grid: grid() and result() describe this call
+    return;
+  }
   // Sorted slots are 32-bit (the scan does its lane arithmetic in int32): far beyond any cap.
   if (n > max_particles)
     throw std::length_error("SphSolver::compute: " + std::to_string(n) + " particles, more than the " +
@@ -368,6 +372,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 }
 
 void SphSolver::forces(std::size_t begin, std::size_t end) {
+  if (end - begin > block_size)  // (compute() hands out blocks of block_size: the buffer below)
+    throw std::logic_error("SphSolver::forces: a block of more than block_size particles");
   const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
                                kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
@@ -672,7 +678,6 @@ void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::si
 void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
                              ParticleArrays& spare, WorkerPool* pool) {
   const std::size_t n = p.size();
-  if (n == 0) return;
   if (solver.grid().size() != n)
     throw std::invalid_argument("integrate_in_box_sorted: the solver's last compute() took " +
                                 std::to_string(solver.grid().size()) + " particles, the arrays hold " +
@@ -682,6 +687,11 @@ void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, 
   float *pos[3] = {spare.x.data(), spare.y.data(), spare.z.data()},
         *vel[3] = {spare.vx.data(), spare.vy.data(), spare.vz.data()};
   const SphSolver::SortedResults r = solver.sorted_results();
+  const std::array<std::pair<const float*, float*>, 5> results{{{r.ax, spare.ax.data()},
+                                                                {r.ay, spare.ay.data()},
+                                                                {r.az, spare.az.data()},
+                                                                {r.density, spare.density.data()},
+                                                                {r.pressure, spare.pressure.data()}}};
   // In the solver's blocks (its threads' shares). Each particle's position and velocity are read
   // from the solver's sorted copy of them (the same floats as in p, copied exactly), next to its
   // acceleration: contiguous in both, and in the cache of the thread that copied them.
@@ -689,11 +699,7 @@ void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, 
     const float* acc[3] = {r.ax + b, r.ay + b, r.az + b};
     solver.simd_->move_in_box(step, solver.records_.data(), acc, b, e, pos, vel);
     // The results go along with the particles.
-    std::copy(r.ax + b, r.ax + e, spare.ax.data() + b);
-    std::copy(r.ay + b, r.ay + e, spare.ay.data() + b);
-    std::copy(r.az + b, r.az + e, spare.az.data() + b);
-    std::copy(r.density + b, r.density + e, spare.density.data() + b);
-    std::copy(r.pressure + b, r.pressure + e, spare.pressure.data() + b);
+    for (const auto& [from, to] : results) std::copy(from + b, from + e, to + b);
   });
   std::swap(p, spare);
 }

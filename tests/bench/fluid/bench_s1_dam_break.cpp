@@ -81,7 +81,7 @@ void BM_S1_DamBreak(benchmark::State& state) {
 void BM_S1_DamBreakByCopy(benchmark::State& state) {
   run_dam_break(state, 1, static_cast<SimdLevel>(state.range(0)));
 }
-// The grid's cells always hashed, as before the dense layout (the same bits: see neighbour_grid.hpp).
+// The grid's cells always hashed, as before the dense layout (the same neighbours: see neighbour_grid.hpp).
 void BM_S1_DamBreakHashedGrid(benchmark::State& state) {
   run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, false);
 }

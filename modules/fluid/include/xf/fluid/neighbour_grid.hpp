@@ -2,7 +2,8 @@
 // Uniform neighbour grid built by a counting sort (no hash-map iteration order anywhere).
 //
 // Cells are cubes of side `cell` (= the SPH support radius h), addressed by integer coordinates
-// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= max(2n, 128) buckets as
+// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= max(2n, 128) buckets (the
+// dense layout below may take a smaller one) as
 //     bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B,   row(cy, cz) = (P cy + Q cz) mod B,
 // so the three cells cx−1, cx, cx+1 of one row are three *consecutive* buckets: after the counting
 // sort the candidates of a whole row are one contiguous range of the sorted arrays, and a particle's
@@ -30,13 +31,18 @@
 // width, Q = P times its height), in the smallest table of 2^k >= 128 buckets that holds the box.
 // That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B with other constants, so
 // everything below holds for both layouts; the dense one has no collisions at all, and its sorted
-// order is (z, y, x) order, so the nine rows around a cell are near each other in memory. On the threads that matters:
-// with the hash a particle's rows lie all over the sorted arrays, half of them in the other thread's share, and on a
-// 2-vCPU VM a cache line from the other core costs about as much as one from memory (S1 on 2 threads: 80 against 67 ns
-// per particle-step). A particle's candidates come in the same order in either layout (row by
-// row in (dz, dy) order, each row's three cells in x order, input order within a cell), so its
-// neighbour list, and every sum over it, is the same bit for bit; the layout changes only the
-// sorted order itself (and so the order SphMethod::pairs finds its pairs in).
+// order is (z, y, x) order, so the nine rows around a cell are near each other in memory. On the
+// threads that matters: with the hash a particle's rows lie all over the sorted arrays, half of
+// them in the other thread's share, and on a 2-vCPU VM a cache line from the other core costs
+// about as much as one from memory (S1 on 2 threads: 80 against 67 ns per particle-step).
+// A particle's neighbours come in the same order in either layout (row by row in (dz, dy) order,
+// each row's three cells in x order, input order within a cell), so its neighbour list, and the
+// force sums over it, are the same. Its density is not always the same bits: the scan adds each
+// candidate's term into the SIMD lane of its slot in its range, and the hash can put far cells'
+// particles into a row's window (a collision) or split a window where it wraps around the table,
+// which moves the later neighbours to other lanes. Either way the result is a function of the
+// positions alone; SphMethod::pairs finds its pairs in sorted order, so its sums follow the
+// layout too.
 //
 // The sort is stable (particles keep their input order inside a bucket), so the sorted order and
 // every range are functions of the positions alone.
@@ -207,8 +213,9 @@ class NeighbourGrid {
   // The buckets of points [begin, end) into bucket[begin, end).
   void buckets_of(const PointArrays& points, std::size_t begin, std::size_t end, CellCoordsFn coords,
                   std::uint32_t* bucket) const;
-  // build()'s counting sort on the pool's threads (the same order, ranks and starts).
-  void sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords);
+  // build()'s counting sort on the pool's threads (the same order, ranks and starts). Returns
+  // false, with every particle's bucket found, where the input is in too little order for it.
+  bool sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords);
 
   // Inline (always): called four to nine times per cell, where a call also sent the two counters
   // through memory (a tenth of a face's instructions).
@@ -224,6 +231,7 @@ class NeighbourGrid {
   // first its count, then its cursor; the threads' bucket ranges; where each range's slots begin.
   struct SortSlice {
     std::uint32_t lo = 0;
+    bool counted = false;  // its window was narrow enough to count into
     std::vector<std::uint32_t> cursor;
   };
   std::vector<SortSlice> slices_;

@@ -199,8 +199,8 @@ class SphSolver {
   // particle; with SphMethod::pairs the half ahead of it and the later slots of its own bucket).
   [[nodiscard]] std::uint64_t last_candidate_count() const { return candidates_; }
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
-  // NeighbourGrid::allow_dense_layout (the same neighbour lists and results either way; the sorted
-  // order, and so the pairs' order with SphMethod::pairs, follows the layout).
+  // NeighbourGrid::allow_dense_layout (the same neighbours, in the same order, either way; the
+  // densities may differ in the last bits, and SphMethod::pairs sums in the layout's order).
   void allow_dense_grid(bool allowed) { grid_.allow_dense_layout(allowed); }
   // Bytes of working memory the solver holds (its sorted copies, neighbour lists and grid).
   [[nodiscard]] std::size_t scratch_bytes() const;
@@ -332,8 +332,9 @@ void integrate_in_box(float dt, const Box& box, const SphSolver& solver, std::si
 // particles that drifted across the threads' shares through the other core. Each particle's
 // motion is the same bits as integrate_in_box's; the next compute() meets the particles of a cell
 // in this order instead of the old one, so its sums run in another order (the same physics, other
-// bits). A solver whose last compute() took another number of particles is a std::invalid_argument
-// (nothing moved).
+// bits). Afterwards p's own result arrays describe the new order, while solver.result(i) and
+// acceleration(i) still index the order the solver was given. A solver whose last compute() took
+// another number of particles is a std::invalid_argument (nothing moved).
 void integrate_in_box_sorted(float dt, const Box& box, const SphSolver& solver, ParticleArrays& p,
                              ParticleArrays& spare, WorkerPool* pool = nullptr);
 
