@@ -365,36 +365,51 @@ void bounds(const float* x, const float* y, const float* z, std::size_t n, float
   vel = select((bounced - bounced) == splat(0.0f), bounced, splat(0.0f));  // finite, else 0
 }
 
+// Eight particles from records[0, 8) (or from pos_in/vel_in), with accelerations acc[axis][0, 8),
+// into pos_out/vel_out[axis][0, 8).
+[[gnu::always_inline]] inline void move_group(const BoxStep& box, const ForceRecord* records, const float* const* acc,
+                                              const float* const* pos_in, const float* const* vel_in,
+                                              float* const* pos_out, float* const* vel_out) {
+  const std::uint32_t lanes_of[lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
+  f8 f[8];  // the records' fields: x, y, z, p/ρ, vx, vy, vz, 1/ρ
+  if (records != nullptr) load_transposed(records, lanes_of, f);
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    f8 p = records != nullptr ? f[axis] : load8(pos_in[axis]);
+    f8 v = records != nullptr ? f[4 + axis] : load8(vel_in[axis]);
+    move8(box, axis, p, v, load8(acc[axis]));
+    std::memcpy(pos_out[axis], &p, sizeof p);
+    std::memcpy(vel_out[axis], &v, sizeof v);
+  }
+}
+
 void move_in_box(const BoxStep& box, const ForceRecord* records, const float* const* acc, std::size_t begin,
                  std::size_t end, float* const* pos, float* const* vel) {
-  const std::uint32_t lanes_of[lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
-  for (std::size_t k = begin; k < end; k += lanes) {
-    // The last group may be short: its particles are copied into a group of eight first (the
-    // other lanes are zeros, moved and dropped), so every particle takes the same operations.
-    const std::size_t m = end - k < lanes ? end - k : lanes;
-    float p0[3][lanes] = {}, v0[3][lanes] = {}, a[3][lanes] = {};
-    ForceRecord short_group[lanes] = {};
-    const ForceRecord* group = records + k;
-    if (records != nullptr && m < lanes) {
-      std::memcpy(short_group, records + k, m * sizeof(ForceRecord));
-      group = short_group;
-    }
-    f8 f[8];
-    if (records != nullptr) load_transposed(group, lanes_of, f);
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      std::memcpy(a[axis], acc[axis] + (k - begin), m * sizeof(float));
-      if (records == nullptr) {
-        std::memcpy(p0[axis], pos[axis] + k, m * sizeof(float));
-        std::memcpy(v0[axis], vel[axis] + k, m * sizeof(float));
-      }
-      f8 p = records != nullptr ? f[axis] : load8(p0[axis]);
-      f8 v = records != nullptr ? f[4 + axis] : load8(v0[axis]);
-      move8(box, axis, p, v, load8(a[axis]));
-      std::memcpy(p0[axis], &p, sizeof p);
-      std::memcpy(v0[axis], &v, sizeof v);
-      std::memcpy(pos[axis] + k, p0[axis], m * sizeof(float));
-      std::memcpy(vel[axis] + k, v0[axis], m * sizeof(float));
-    }
+  std::size_t k = begin;
+  for (; k + lanes <= end; k += lanes) {
+    const float* a[3] = {acc[0] + (k - begin), acc[1] + (k - begin), acc[2] + (k - begin)};
+    float* p[3] = {pos[0] + k, pos[1] + k, pos[2] + k};
+    float* v[3] = {vel[0] + k, vel[1] + k, vel[2] + k};
+    move_group(box, records != nullptr ? records + k : nullptr, a, p, v, p, v);
+  }
+  if (k == end) return;
+  // A short last group: its particles copied into a group of eight (the other lanes zeros, moved
+  // and dropped), so every particle takes the same operations.
+  const std::size_t m = end - k;
+  ForceRecord group[lanes] = {};
+  float a[3][lanes] = {}, p[3][lanes] = {}, v[3][lanes] = {};
+  if (records != nullptr) std::memcpy(group, records + k, m * sizeof(ForceRecord));
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    std::memcpy(a[axis], acc[axis] + (k - begin), m * sizeof(float));
+    std::memcpy(p[axis], pos[axis] + k, m * sizeof(float));
+    std::memcpy(v[axis], vel[axis] + k, m * sizeof(float));
+  }
+  const float* a_of[3] = {a[0], a[1], a[2]};
+  float* p_of[3] = {p[0], p[1], p[2]};
+  float* v_of[3] = {v[0], v[1], v[2]};
+  move_group(box, records != nullptr ? group : nullptr, a_of, p_of, v_of, p_of, v_of);
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    std::memcpy(pos[axis] + k, p[axis], m * sizeof(float));
+    std::memcpy(vel[axis] + k, v[axis], m * sizeof(float));
   }
 }
 
