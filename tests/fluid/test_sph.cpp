@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -729,11 +730,7 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
   start.vz[8] = 5.0f;
   start.push(0.45f, 0.35f, 0.1f);  // alone (no neighbour sees its velocity), falling infinitely
   start.vy.back() = -std::numeric_limits<float>::infinity();  // fast: its velocity becomes 0
-  const auto bits = [](float v) {
-    std::uint32_t b;
-    std::memcpy(&b, &v, sizeof b);
-    return b;
-  };
+  const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
   SphSolver solver(params);
   ParticleArrays spare, from_arrays = start;  // moved from output arrays: the widest copy
   solver.compute(start.particles(), from_arrays.forces());
