@@ -112,6 +112,7 @@ float tear_film_drive(const Emotion& emotion) {
 render::FrameDesc build_frame(const World& world, render::Renderer& renderer, const RenderSettings& settings) {
   render::FrameDesc frame;
   frame.exposure = settings.exposure;
+  frame.ids = settings.ids;
   const FaceLibrary* library = world.try_resource<FaceLibrary>();
   if (library == nullptr || !world.is_registered<Face>()) return frame;
   const bool have_skin = world.is_registered<SkinColor>();

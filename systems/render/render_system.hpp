@@ -49,6 +49,7 @@ struct RenderSettings {
   // sadness above 0.4, happiness above 0.85, tears of joy only at the extreme), unless tears are off.
   bool tears = true;
   float exposure = 1.0f;
+  bool ids = false;  // also draw the ids image (Renderer::read_ids)
 };
 
 // Transient resources: the renderer the stage draws with, and its settings.

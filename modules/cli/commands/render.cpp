@@ -64,6 +64,7 @@ int run_render(const Args& args) {
   const std::string tears = args.get_or("tears", "on");
   if (tears != "on" && tears != "off") throw std::invalid_argument("--tears must be on or off");
   settings.tears = tears == "on";
+  settings.ids = args.has("ids");
   const std::string expression = args.get_or("expression", "neutral");
   const double intensity = args.number_or("intensity", 1.0);
   if (!(intensity >= 0.0 && intensity <= 1.0)) throw std::invalid_argument("--intensity must be in [0, 1]");
@@ -123,6 +124,10 @@ int run_render(const Args& args) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.png", i);
       xf::render::write_png(std::filesystem::path(*out) / name, images.back());
+      if (settings.ids) {
+        std::snprintf(name, sizeof name, "ids_%04d.png", i);
+        xf::render::write_png(std::filesystem::path(*out) / name, renderer->read_ids());
+      }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     xf::render::write_png(std::filesystem::path(*out) / "contact_sheet.png", xf::render::contact_sheet(images));
@@ -148,5 +153,5 @@ int run_render(const Args& args) {
 
 XF_COMMAND(render,
            "FILE [--expression NAME] [--intensity X] [--sweat particle|texture|dropping|off] [--tears on|off] [--skin TYPE] "
-           "[--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] --out DIR",
-           "simulate an expression on a face and render it headless to PNG frames + contact_sheet.png (JSON summary)", {}, run_render);
+           "[--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] [--ids] --out DIR",
+           "simulate an expression on a face and render it headless to PNG frames + contact_sheet.png (JSON summary)", {"ids"}, run_render);

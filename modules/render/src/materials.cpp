@@ -40,10 +40,13 @@ SurfaceMaterial default_material(SurfaceKind kind) {
       m.reflection = 0.6f;
       break;
     case SurfaceKind::iris:
-      m.albedo = {0.20f, 0.11f, 0.05f};  // brown; the pupil is darkened in the shader (per-vertex albedo)
-      m.roughness = 0.05f;
+      // The iris layer under the cornea: painted in the shader (iris, pupil, limbus); the cornea
+      // drawn over it carries the reflections.
+      m.albedo = {0.20f, 0.11f, 0.05f};
+      m.roughness = 0.35f;
+      m.specular = 0.2f;
       m.f0 = 0.025f;
-      m.reflection = 0.8f;
+      m.reflection = 0.0f;
       break;
     case SurfaceKind::teeth:
       m.albedo = {0.80f, 0.76f, 0.66f};

@@ -8,14 +8,30 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gl_util.hpp"
+#include "face_paint.hpp"
 #include "shaders.hpp"
+#include "skin_detail.hpp"
 #include "xf/render/error.hpp"
 #include "xf/render/materials.hpp"
 
 namespace xf::render {
 namespace {
 
-enum Attribute : GLuint { a_position = 0, a_normal, a_base_albedo, a_skin_albedo, a_wetness, a_sweat_uv, a_sweat_zone };
+enum Attribute : GLuint {
+  a_position = 0,
+  a_normal,
+  a_base_albedo,
+  a_skin_albedo,
+  a_wetness,
+  a_rest,
+  a_sweat_zone,
+  a_paint,
+  a_eye,
+  a_misc,
+  a_wrinkle,
+  a_fold,
+  attribute_count
+};
 
 glm::vec3 srgb_to_linear(glm::vec3 c) {
   const auto f = [](float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); };
@@ -33,11 +49,13 @@ struct DrawGroup {
 struct GpuMesh {
   GLuint vao = 0;
   GLuint ebo = 0;
-  std::array<GLuint, 7> vbo{};
+  std::array<GLuint, attribute_count> vbo{};
   std::size_t vertex_count = 0;
   std::size_t triangle_count = 0;
   std::vector<DrawGroup> groups;
   FaceFrame frame;
+  float iris_radius = 0.006f;
+  std::unique_ptr<SkinDetail> detail;
 };
 
 void upload(GLuint buffer, const void* data, std::size_t bytes, GLenum usage) {
@@ -49,127 +67,6 @@ void attribute(GLuint location, GLuint buffer, GLint components) {
   glBindBuffer(GL_ARRAY_BUFFER, buffer);
   glEnableVertexAttribArray(location);
   glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
-}
-
-// Which surface each triangle is: from its primitive (name + class) where the mesh lists
-// primitives, else from triangle_materials alone.
-std::vector<SurfaceKind> triangle_kinds(const FaceMesh& mesh) {
-  std::vector<SurfaceKind> kinds(mesh.triangles.size(), SurfaceKind::skin);
-  for (std::size_t t = 0; t < kinds.size(); ++t)
-    if (t < mesh.triangle_materials.size()) kinds[t] = surface_kind_for(mesh.triangle_materials[t], "");
-  for (const FacePrimitive& p : mesh.primitives) {
-    const SurfaceKind kind = surface_kind_for(p.material, p.material_name);
-    const std::size_t end = std::min<std::size_t>(kinds.size(), std::size_t{p.first_triangle} + p.triangle_count);
-    for (std::size_t t = p.first_triangle; t < end; ++t) kinds[t] = kind;
-  }
-  return kinds;
-}
-
-// Per-vertex material albedo: the material's colour, with the pupil and a limbal ring painted on
-// each iris from its own geometry (the iris meshes carry no texture here).
-std::vector<glm::vec3> base_albedo(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds) {
-  const std::size_t nv = mesh.rest_positions.size();
-  std::vector<glm::vec3> albedo(nv, default_material(SurfaceKind::skin).albedo);
-  std::vector<SurfaceKind> vertex_kind(nv, SurfaceKind::skin);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (std::uint32_t v : mesh.triangles[t])
-      if (v < nv) vertex_kind[v] = kinds[t];
-  for (std::size_t v = 0; v < nv; ++v) albedo[v] = default_material(vertex_kind[v]).albedo;
-  // Iris: one disc per side of the midline.
-  for (int side = 0; side < 2; ++side) {
-    glm::vec2 centre{0.0f};
-    int count = 0;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_kind[v] == SurfaceKind::iris && ((mesh.rest_positions[v].x >= 0.0f) == (side == 0)))
-        centre += glm::vec2(mesh.rest_positions[v]), ++count;
-    if (count == 0) continue;
-    centre /= static_cast<float>(count);
-    float radius = 0.0f;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_kind[v] == SurfaceKind::iris && ((mesh.rest_positions[v].x >= 0.0f) == (side == 0)))
-        radius = std::max(radius, glm::length(glm::vec2(mesh.rest_positions[v]) - centre));
-    if (radius <= 0.0f) continue;
-    const glm::vec3 iris = default_material(SurfaceKind::iris).albedo;
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (vertex_kind[v] != SurfaceKind::iris || ((mesh.rest_positions[v].x >= 0.0f) != (side == 0))) continue;
-      const glm::vec2 d = glm::vec2(mesh.rest_positions[v]) - centre;
-      const float r = glm::length(d) / radius;
-      const float fibres = 0.85f + 0.15f * std::sin(std::atan2(d.y, d.x) * 23.0f);
-      glm::vec3 c = iris * fibres * (1.0f + 0.6f * (1.0f - r));
-      if (r > 0.85f) c *= 0.45f;                        // limbal ring
-      if (r < 0.38f) c = glm::vec3(0.008f, 0.008f, 0.01f);  // pupil
-      albedo[v] = c;
-    }
-  }
-  return albedo;
-}
-
-// The forehead sweat zone, 0..1 per vertex: the forehead regions where the asset names them,
-// else the skin between the brows and the hairline that faces forward.
-std::vector<float> sweat_zone(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds, const FaceFrame& frame) {
-  const std::size_t nv = mesh.rest_positions.size();
-  std::vector<float> zone(nv, 0.0f);
-  std::vector<char> skin(nv, 0);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    if (kinds[t] == SurfaceKind::skin)
-      for (std::uint32_t v : mesh.triangles[t])
-        if (v < nv) skin[v] = 1;
-  bool from_regions = false;
-  for (const FaceRegion& r : mesh.regions) {
-    if (r.name != region_names::forehead_left && r.name != region_names::forehead_middle && r.name != region_names::forehead_right)
-      continue;
-    for (std::size_t i = 0; i < r.vertices.size(); ++i) {
-      if (r.vertices[i] >= nv) continue;
-      zone[r.vertices[i]] = std::min(1.0f, zone[r.vertices[i]] + (i < r.weights.size() ? r.weights[i] : 1.0f));
-      from_regions = true;
-    }
-  }
-  if (from_regions) return zone;
-  const auto smooth = [](float e0, float e1, float x) {
-    const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-    return t * t * (3.0f - 2.0f * t);
-  };
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (!skin[v]) continue;
-    const glm::vec3 p = mesh.rest_positions[v];
-    const glm::vec3 n = v < mesh.rest_normals.size() ? mesh.rest_normals[v] : glm::vec3(0, 0, 1);
-    const float hw = frame.forehead_half_width;
-    zone[v] = smooth(frame.brow_y + 0.002f, frame.brow_y + 0.008f, p.y) *
-              (1.0f - smooth(frame.hairline_y - 0.012f, frame.hairline_y + 0.004f, p.y)) *
-              (1.0f - smooth(hw * 0.95f, hw * 1.25f, std::abs(p.x - frame.centre.x))) * smooth(0.1f, 0.4f, n.z);
-  }
-  return zone;
-}
-
-// The eyeball meshes (ICT's sclera) are whole spheres whose front is the clear cornea over the
-// iris. Sclera vertices in front of an iris, within its radius, are marked (1) so the shader
-// leaves them undrawn and the iris shows through. Stored in the sweat-zone attribute, which only
-// skin uses.
-void mark_corneas(const FaceMesh& mesh, const std::vector<SurfaceKind>& kinds, std::vector<float>& zone) {
-  const std::size_t nv = mesh.rest_positions.size();
-  std::vector<SurfaceKind> vertex_kind(nv, SurfaceKind::skin);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (std::uint32_t v : mesh.triangles[t])
-      if (v < nv) vertex_kind[v] = kinds[t];
-  for (int side = 0; side < 2; ++side) {
-    const auto on_side = [&](std::size_t v) { return (mesh.rest_positions[v].x >= 0.0f) == (side == 0); };
-    glm::vec3 centre{0.0f};
-    int count = 0;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_kind[v] == SurfaceKind::iris && on_side(v)) centre += mesh.rest_positions[v], ++count;
-    if (count == 0) continue;
-    centre /= static_cast<float>(count);
-    float radius = 0.0f, back = centre.z;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_kind[v] == SurfaceKind::iris && on_side(v)) {
-        radius = std::max(radius, glm::length(glm::vec2(mesh.rest_positions[v]) - glm::vec2(centre)));
-        back = std::min(back, mesh.rest_positions[v].z);
-      }
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_kind[v] == SurfaceKind::sclera && on_side(v) && mesh.rest_positions[v].z > back &&
-          glm::length(glm::vec2(mesh.rest_positions[v]) - glm::vec2(centre)) < radius * 1.05f)
-        zone[v] = 1.0f;
-  }
 }
 
 GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
@@ -186,45 +83,49 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   gpu.vertex_count = nv;
   gpu.triangle_count = mesh.triangles.size();
   gpu.frame = compute_face_frame(mesh);
-  const std::vector<SurfaceKind> kinds = triangle_kinds(mesh);
+  const FacePaint paint = paint_face(mesh, gpu.frame);
+  gpu.iris_radius = paint.iris_radius;
+  gpu.detail = std::make_unique<SkinDetail>(mesh, paint);
 
   // Index buffer sorted by surface kind, so each material is one draw call; hidden shells dropped.
-  // (Blended kinds, lashes and the tear film, come after the opaque ones in SurfaceKind order.)
+  // (Blended kinds, lashes and the tear film, are drawn after the opaque ones.)
   std::vector<std::uint32_t> indices;
   indices.reserve(mesh.triangles.size() * 3);
   for (int k = 0; k <= static_cast<int>(SurfaceKind::mouth); ++k) {
     const auto kind = static_cast<SurfaceKind>(k);
     DrawGroup group{kind, static_cast<GLsizei>(indices.size()), 0};
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      if (kinds[t] == kind) indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+      if (paint.triangle_kinds[t] == kind) indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
     group.index_count = static_cast<GLsizei>(indices.size()) - group.first_index;
     if (group.index_count > 0) gpu.groups.push_back(group);
   }
 
-  std::vector<glm::vec2> sweat_uv(nv);
-  for (std::size_t v = 0; v < nv; ++v) sweat_uv[v] = glm::vec2(mesh.rest_positions[v]);
-  const std::vector<glm::vec3> albedo = base_albedo(mesh, kinds);
-  std::vector<float> zone = sweat_zone(mesh, kinds, gpu.frame);
-  mark_corneas(mesh, kinds, zone);
+  std::vector<glm::vec3> albedo(nv);
+  for (std::size_t v = 0; v < nv; ++v) albedo[v] = default_material(paint.vertex_kinds[v]).albedo;
+  const std::vector<float> zone = sweat_zone(mesh, paint, gpu.frame);
+  std::vector<glm::vec2> misc(nv);
+  for (std::size_t v = 0; v < nv; ++v) misc[v] = {paint.region[v], paint.curvature[v]};
 
   glGenVertexArrays(1, &gpu.vao);
   glBindVertexArray(gpu.vao);
   glGenBuffers(static_cast<GLsizei>(gpu.vbo.size()), gpu.vbo.data());
-  upload(gpu.vbo[a_position], mesh.rest_positions.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
-  attribute(a_position, gpu.vbo[a_position], 3);
-  upload(gpu.vbo[a_normal], mesh.rest_normals.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
-  attribute(a_normal, gpu.vbo[a_normal], 3);
-  upload(gpu.vbo[a_base_albedo], albedo.data(), nv * sizeof(glm::vec3), GL_STATIC_DRAW);
-  attribute(a_base_albedo, gpu.vbo[a_base_albedo], 3);
-  upload(gpu.vbo[a_skin_albedo], albedo.data(), nv * sizeof(glm::vec3), GL_STREAM_DRAW);
-  attribute(a_skin_albedo, gpu.vbo[a_skin_albedo], 3);
+  const auto buffer = [&](Attribute a, const void* data, std::size_t bytes, GLint components, GLenum usage) {
+    upload(gpu.vbo[a], data, bytes, usage);
+    attribute(a, gpu.vbo[a], components);
+  };
+  buffer(a_position, mesh.rest_positions.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
+  buffer(a_normal, mesh.rest_normals.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
+  buffer(a_base_albedo, albedo.data(), nv * sizeof(glm::vec3), 3, GL_STATIC_DRAW);
+  buffer(a_skin_albedo, albedo.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
   const std::vector<float> dry(nv, 0.0f);
-  upload(gpu.vbo[a_wetness], dry.data(), nv * sizeof(float), GL_STREAM_DRAW);
-  attribute(a_wetness, gpu.vbo[a_wetness], 1);
-  upload(gpu.vbo[a_sweat_uv], sweat_uv.data(), nv * sizeof(glm::vec2), GL_STATIC_DRAW);
-  attribute(a_sweat_uv, gpu.vbo[a_sweat_uv], 2);
-  upload(gpu.vbo[a_sweat_zone], zone.data(), nv * sizeof(float), GL_STATIC_DRAW);
-  attribute(a_sweat_zone, gpu.vbo[a_sweat_zone], 1);
+  buffer(a_wetness, dry.data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
+  buffer(a_rest, mesh.rest_positions.data(), nv * sizeof(glm::vec3), 3, GL_STATIC_DRAW);
+  buffer(a_sweat_zone, zone.data(), nv * sizeof(float), 1, GL_STATIC_DRAW);
+  buffer(a_paint, paint.layers.data(), nv * sizeof(glm::vec4), 4, GL_STATIC_DRAW);
+  buffer(a_eye, paint.eye.data(), nv * sizeof(glm::vec4), 4, GL_STATIC_DRAW);
+  buffer(a_misc, misc.data(), nv * sizeof(glm::vec2), 2, GL_STATIC_DRAW);
+  buffer(a_wrinkle, gpu.detail->wrinkles().data(), nv * sizeof(glm::vec4), 4, GL_STREAM_DRAW);
+  buffer(a_fold, gpu.detail->folds().data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
   glGenBuffers(1, &gpu.ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
@@ -255,11 +156,12 @@ struct Target {
 struct Renderer::Impl {
   int width = 0, height = 0, samples = 0, requested_samples = 4;
   GLuint face_program = 0, droplet_program = 0, post_program = 0;
-  GLuint sweat_texture = 0;
+  GLuint sweat_texture = 0, preintegrated_texture = 0;
   GLuint quad_vao = 0, quad_vbo = 0, instance_vbo = 0, empty_vao = 0;
-  Target msaa, resolved, scene_copy, output;
+  Target msaa, resolved, scene_copy, output, ids;
   std::map<const FaceMesh*, GpuMesh> meshes;
   FrameStats stats;
+  bool has_ids = false;
 
   void create_targets();
   void destroy_targets();
@@ -269,8 +171,10 @@ struct Renderer::Impl {
     return it->second;
   }
   void set_lights(GLuint program, const LightRig& rig) const;
-  void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig, bool transparent_pass);
-  void draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj);
+  enum class Pass { opaque, transparent, ids };
+  void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig, Pass pass);
+  void draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj, bool ids_pass);
+  void draw_ids(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj);
 };
 
 void Renderer::Impl::create_targets() {
@@ -306,6 +210,13 @@ void Renderer::Impl::create_targets() {
   texture_target(resolved, GL_RGBA16F, GL_HALF_FLOAT);
   texture_target(scene_copy, GL_RGBA16F, GL_HALF_FLOAT);
   texture_target(output, GL_RGBA8, GL_UNSIGNED_BYTE);
+  // The ids image: one sample per pixel (no blending of ids), its own depth.
+  texture_target(ids, GL_RGBA8, GL_UNSIGNED_BYTE);
+  glGenRenderbuffers(1, &ids.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, ids.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ids.depth);
+  gl::check_framebuffer("ids target");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::check("creating framebuffers");
 }
@@ -314,11 +225,12 @@ void Renderer::Impl::destroy_targets() {
   glDeleteFramebuffers(1, &msaa.fbo);
   glDeleteRenderbuffers(1, &msaa.colour);
   glDeleteRenderbuffers(1, &msaa.depth);
-  for (Target* t : {&resolved, &scene_copy, &output}) {
+  glDeleteRenderbuffers(1, &ids.depth);
+  for (Target* t : {&resolved, &scene_copy, &output, &ids}) {
     glDeleteFramebuffers(1, &t->fbo);
     glDeleteTextures(1, &t->colour);
   }
-  msaa = resolved = scene_copy = output = Target{};
+  msaa = resolved = scene_copy = output = ids = Target{};
 }
 
 void Renderer::Impl::set_lights(GLuint program, const LightRig& rig) const {
@@ -335,13 +247,14 @@ void Renderer::Impl::set_lights(GLuint program, const LightRig& rig) const {
 }
 
 void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig,
-                               bool transparent_pass) {
+                               Pass pass) {
   const FaceMesh& mesh = *face.mesh;
   GpuMesh& gpu = gpu_mesh(mesh);
   const GLuint p = face_program;
   glBindVertexArray(gpu.vao);
-  if (!transparent_pass) {
-    // Stream this frame's geometry and per-vertex inputs (rest pose where a span is empty).
+  if (pass == Pass::opaque) {
+    // Stream this frame's geometry and per-vertex inputs (rest pose where a span is empty), and the
+    // wrinkles and folds of this pose.
     const auto& positions = face.positions.empty() ? std::span<const glm::vec3>(mesh.rest_positions) : face.positions;
     const auto& normals = face.normals.empty() ? std::span<const glm::vec3>(mesh.rest_normals) : face.normals;
     stream(gpu.vbo[a_position], positions.data(), gpu.vertex_count * sizeof(glm::vec3));
@@ -354,16 +267,33 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
       glEnableVertexAttribArray(a_wetness);
       stream(gpu.vbo[a_wetness], face.wetness.data(), gpu.vertex_count * sizeof(float));
     }
+    gpu.detail->update(positions, normals);
+    stream(gpu.vbo[a_wrinkle], gpu.detail->wrinkles().data(), gpu.vertex_count * sizeof(glm::vec4));
+    stream(gpu.vbo[a_fold], gpu.detail->folds().data(), gpu.vertex_count * sizeof(float));
     stats.triangles += gpu.triangle_count;
   }
+  glUniform1i(gl::uniform(p, "u_ids"), pass == Pass::ids ? 1 : 0);
   glUniformMatrix4fv(gl::uniform(p, "u_model"), 1, GL_FALSE, glm::value_ptr(face.face_to_world));
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(face.face_to_world)));
   glUniformMatrix3fv(gl::uniform(p, "u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
+  const glm::mat3 rotation = glm::mat3(face.face_to_world);
+  glUniformMatrix3fv(gl::uniform(p, "u_model_rotation"), 1, GL_FALSE, glm::value_ptr(rotation));
   glUniformMatrix4fv(gl::uniform(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
   glUniform3fv(gl::uniform(p, "u_eye"), 1, glm::value_ptr(eye));
   const glm::vec3 face_x = glm::normalize(glm::mat3(face.face_to_world) * glm::vec3(1, 0, 0));
   glUniform3fv(gl::uniform(p, "u_face_x"), 1, glm::value_ptr(face_x));
   glUniform1i(gl::uniform(p, "u_has_skin_albedo"), face.skin_albedo.empty() ? 0 : 1);
+  // Eyes: the pupil's radius from its dilation (2–7.6 mm across on an adult iris), scaled to this
+  // head's iris, and the sclera's redness.
+  const float dilation = std::isfinite(face.pupil_dilation) ? std::clamp(face.pupil_dilation, 0.0f, 1.0f) : 0.35f;
+  const float iris_scale = gpu.iris_radius / 0.0059f;
+  glUniform1f(gl::uniform(p, "u_iris_radius"), gpu.iris_radius);
+  glUniform1f(gl::uniform(p, "u_pupil_radius"), iris_scale * (0.001f + 0.0028f * dilation));
+  glUniform1f(gl::uniform(p, "u_sclera_red"), std::isfinite(face.sclera_redness) ? std::clamp(face.sclera_redness, 0.0f, 1.0f) : 0.0f);
+  glUniform1f(gl::uniform(p, "u_max_curvature"), preintegrated_max_curvature_per_m);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, preintegrated_texture);
+  glUniform1i(gl::uniform(p, "u_preintegrated"), 1);
 
   // Texture sweat: bead map coverage and the sliding decals at this time.
   const TextureSweat& sweat = face.texture_sweat;
@@ -376,7 +306,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     decal_data[i] = {decals[i].head, decals[i].tail.y, decals[i].radius};
     decal_fade[i] = decals[i].fade;
   }
-  if (!transparent_pass) stats.sweat_decals += decal_count;
+  if (pass == Pass::opaque) stats.sweat_decals += decal_count;
   glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
   glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
   glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
@@ -393,7 +323,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
   for (const DrawGroup& g : gpu.groups) {
     const bool transparent = default_material(g.kind).opacity < 1.0f;
-    if (transparent != transparent_pass) continue;
+    if (pass != Pass::ids && transparent != (pass == Pass::transparent)) continue;
     SurfaceMaterial m = default_material(g.kind);
     float inflate = 0.0f;
     if (g.kind == SurfaceKind::skin) {
@@ -417,10 +347,20 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT,
                    reinterpret_cast<const void*>(static_cast<std::uintptr_t>(g.first_index) * sizeof(std::uint32_t)));
   }
+  // The clear corneas of the eyeball shells, blended over the irises they were cut away from.
+  if (pass == Pass::transparent)
+    for (const DrawGroup& g : gpu.groups) {
+      if (g.kind != SurfaceKind::sclera) continue;
+      glUniform1i(gl::uniform(p, "u_cornea"), 1);
+      glUniform1f(gl::uniform(p, "u_inflate"), 0.0f);
+      glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(static_cast<std::uintptr_t>(g.first_index) * sizeof(std::uint32_t)));
+      glUniform1i(gl::uniform(p, "u_cornea"), 0);
+    }
   glBindVertexArray(0);
 }
 
-void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj) {
+void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj, bool ids_pass) {
   std::vector<glm::vec4> spheres;
   spheres.reserve(frame.droplets.size());
   for (const Droplet& d : frame.droplets) {
@@ -428,16 +368,19 @@ void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view
     if (!(d.radius > 0.0f) || !std::isfinite(d.radius)) continue;
     spheres.emplace_back(d.position, d.radius);
   }
-  stats.droplets = spheres.size();
+  if (!ids_pass) stats.droplets = spheres.size();
   if (spheres.empty()) return;
-  // The droplets refract what is behind them: resolve the frame so far into the scene copy.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scene_copy.fbo);
-  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo);
+  if (!ids_pass) {
+    // The droplets refract what is behind them: resolve the frame so far into the scene copy.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scene_copy.fbo);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo);
+  }
 
   const GLuint p = droplet_program;
   glUseProgram(p);
+  glUniform1i(gl::uniform(p, "u_ids"), ids_pass ? 1 : 0);
   glUniformMatrix4fv(gl::uniform(p, "u_view"), 1, GL_FALSE, glm::value_ptr(view));
   glUniformMatrix4fv(gl::uniform(p, "u_proj"), 1, GL_FALSE, glm::value_ptr(proj));
   const glm::mat3 view_to_world = glm::transpose(glm::mat3(view));
@@ -455,6 +398,26 @@ void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.size() * sizeof(glm::vec4)), spheres.data(), GL_STREAM_DRAW);
   glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(spheres.size()));
   glBindVertexArray(0);
+}
+
+// The ids image: every face's surfaces opaque (material, region), then the droplets writing only
+// the blue channel where they cover a pixel in front of the skin.
+void Renderer::Impl::draw_ids(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj) {
+  glBindFramebuffer(GL_FRAMEBUFFER, ids.fbo);
+  glViewport(0, 0, width, height);
+  glDisable(GL_BLEND);
+  glDisable(GL_MULTISAMPLE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glUseProgram(face_program);
+  const glm::mat4 view_proj = proj * view;
+  for (const FaceInstance& f : frame.faces) draw_face(f, view_proj, frame.camera.eye, frame.lights, Pass::ids);
+  glColorMask(GL_FALSE, GL_FALSE, GL_TRUE, GL_FALSE);
+  draw_droplets(frame, view, proj, true);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -480,6 +443,16 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
 
+  constexpr int preintegrated_size = 32;
+  const std::vector<float> table = preintegrated_skin_table(preintegrated_size);
+  glGenTextures(1, &s.preintegrated_texture);
+  glBindTexture(GL_TEXTURE_2D, s.preintegrated_texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, preintegrated_size, preintegrated_size, 0, GL_RGB, GL_FLOAT, table.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
   const std::array<glm::vec2, 4> corners{glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)};
   glGenVertexArrays(1, &s.quad_vao);
   glBindVertexArray(s.quad_vao);
@@ -504,6 +477,7 @@ Renderer::~Renderer() {
   glDeleteProgram(s.droplet_program);
   glDeleteProgram(s.post_program);
   glDeleteTextures(1, &s.sweat_texture);
+  glDeleteTextures(1, &s.preintegrated_texture);
   glDeleteBuffers(1, &s.quad_vbo);
   glDeleteBuffers(1, &s.instance_vbo);
   glDeleteVertexArrays(1, &s.quad_vao);
@@ -560,16 +534,16 @@ void Renderer::render(const FrameDesc& frame) {
   if (s.samples > 0) glEnable(GL_MULTISAMPLE);
 
   glUseProgram(s.face_program);
-  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, false);
+  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::opaque);
   // The tear film, blended (premultiplied) over the opaque surfaces, depth-tested but not written.
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, true);
+  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::transparent);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 
-  s.draw_droplets(frame, view, proj);
+  s.draw_droplets(frame, view, proj, false);
 
   // Resolve the samples, then encode to sRGB over the background into the 8-bit output.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, s.msaa.fbo);
@@ -589,23 +563,33 @@ void Renderer::render(const FrameDesc& frame) {
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  s.has_ids = frame.ids;
+  if (frame.ids) s.draw_ids(frame, view, proj);
   gl::check("rendering a frame");
 }
 
-Image Renderer::read_pixels() const {
-  const Impl& s = *impl_;
-  Image image(s.width, s.height);
+namespace {
+// A target's pixels, top row first (GL's rows run bottom-up; images and PNG top-down).
+Image read_target(GLuint fbo, int width, int height) {
+  Image image(width, height);
   std::vector<std::uint8_t> rows(image.rgba.size());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, s.output.fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  gl::check("reading the frame back");
-  // GL's rows run bottom-up; images (and PNG) top-down.
-  const std::size_t stride = static_cast<std::size_t>(s.width) * 4u;
-  for (int y = 0; y < s.height; ++y)
-    std::copy_n(rows.data() + static_cast<std::size_t>(s.height - 1 - y) * stride, stride, image.rgba.data() + static_cast<std::size_t>(y) * stride);
+  gl::check("reading a frame back");
+  const std::size_t stride = static_cast<std::size_t>(width) * 4u;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride, image.rgba.data() + static_cast<std::size_t>(y) * stride);
   return image;
+}
+}  // namespace
+
+Image Renderer::read_pixels() const { return read_target(impl_->output.fbo, impl_->width, impl_->height); }
+
+Image Renderer::read_ids() const {
+  if (!impl_->has_ids) throw RenderError("no_ids", "the last frame was rendered without ids (set FrameDesc::ids)");
+  return read_target(impl_->ids.fbo, impl_->width, impl_->height);
 }
 
 void Renderer::present(int framebuffer_width, int framebuffer_height) const {

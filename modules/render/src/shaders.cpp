@@ -36,8 +36,13 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_base_albedo;
 layout(location = 3) in vec3 a_skin_albedo;
 layout(location = 4) in float a_wetness;
-layout(location = 5) in vec2 a_sweat_uv;
+layout(location = 5) in vec3 a_rest;
 layout(location = 6) in float a_sweat_zone;
+layout(location = 7) in vec4 a_paint;    // brow density, lip vermilion, mouth cavity, lash opacity
+layout(location = 8) in vec4 a_eye;      // offset from the eye's axis (m), front, eye mode
+layout(location = 9) in vec2 a_misc;     // region index + 1, curvature (1/m)
+layout(location = 10) in vec4 a_wrinkle; // squeeze direction (rest space), amount
+layout(location = 11) in float a_fold;   // fold occlusion (1 open .. 0 deep)
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
@@ -47,8 +52,14 @@ out vec3 v_normal;
 out vec3 v_albedo;
 out vec3 v_skin;
 out float v_wetness;
-out vec2 v_sweat_uv;
+out vec3 v_rest;
 out float v_sweat_zone;
+out vec4 v_paint;
+out vec4 v_eye;
+flat out float v_region;
+out float v_curvature;
+out vec4 v_wrinkle;
+out float v_fold;
 void main() {
   vec4 world = u_model * vec4(a_position + a_normal * u_inflate, 1.0);
   v_world = world.xyz;
@@ -56,8 +67,14 @@ void main() {
   v_albedo = a_base_albedo;
   v_skin = a_skin_albedo;
   v_wetness = a_wetness;
-  v_sweat_uv = a_sweat_uv;
+  v_rest = a_rest;
   v_sweat_zone = a_sweat_zone;
+  v_paint = a_paint;
+  v_eye = a_eye;
+  v_region = a_misc.x;
+  v_curvature = a_misc.y;
+  v_wrinkle = a_wrinkle;
+  v_fold = a_fold;
   gl_Position = u_view_proj * world;
 }
 )";
@@ -68,10 +85,18 @@ in vec3 v_normal;
 in vec3 v_albedo;
 in vec3 v_skin;
 in float v_wetness;
-in vec2 v_sweat_uv;
+in vec3 v_rest;
 in float v_sweat_zone;
+in vec4 v_paint;
+in vec4 v_eye;
+flat in float v_region;
+in float v_curvature;
+in vec4 v_wrinkle;
+in float v_fold;
 uniform vec3 u_eye;
-uniform int u_kind;             // SurfaceKind: 0 skin, 4 tear film, others opaque non-skin
+uniform int u_kind;             // SurfaceKind: 0 skin, 1 sclera, 2 iris, 3 teeth, 4 tear film, 5 lashes, 6 mouth
+uniform bool u_ids;             // write the ids image (material, region) instead of colour
+uniform bool u_cornea;          // the eyeball shell's clear cornea, blended over the iris
 uniform bool u_has_skin_albedo;
 uniform vec3 u_wrap;
 uniform float u_roughness;
@@ -79,7 +104,13 @@ uniform float u_specular;
 uniform float u_f0;
 uniform float u_reflection;
 uniform float u_opacity;
+uniform mat3 u_model_rotation;  // face space to world, for rest-space directions
 uniform vec3 u_face_x;          // the face's +X axis in world space (tangent of the sweat map)
+uniform float u_iris_radius;    // metres
+uniform float u_pupil_radius;   // metres
+uniform float u_sclera_red;     // 0 white .. 1 bloodshot (after crying)
+uniform sampler2D u_preintegrated;
+uniform float u_max_curvature;
 uniform float u_sweat_intensity;
 uniform float u_sweat_middle;
 uniform vec2 u_sweat_centre;    // x of the face's midline, forehead half width
@@ -92,26 +123,142 @@ out vec4 o_colour;
 
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
+const float WRINKLE_SPACING = 0.0045;  // metres between expression lines
+// Lip vermilion over the skin's own colour: a thin epidermis over dense superficial capillaries
+// (lips measure ~8-12 CIELAB a* redder and darker than the cheek).
+const vec3 VERMILION = vec3(0.92, 0.56, 0.60);
+// Material ids of the ids image (materials.hpp PixelMaterial).
+const int ID_SKIN = 1, ID_SCLERA = 2, ID_IRIS = 3, ID_PUPIL = 4, ID_TEETH = 5, ID_MOUTH = 6, ID_LASHES = 7,
+          ID_BROWS = 8, ID_TEAR_FILM = 9, ID_LIPS = 10;
+
+float hash13(vec3 p) {
+  p = fract(p * 0.1031);
+  p += dot(p, p.zyx + 31.32);
+  return fract((p.x + p.y) * p.z);
+}
+float value_noise(vec3 p) {
+  vec3 i = floor(p), f = fract(p);
+  vec3 u = f * f * (3.0 - 2.0 * f);
+  return mix(mix(mix(hash13(i), hash13(i + vec3(1, 0, 0)), u.x), mix(hash13(i + vec3(0, 1, 0)), hash13(i + vec3(1, 1, 0)), u.x), u.y),
+             mix(mix(hash13(i + vec3(0, 0, 1)), hash13(i + vec3(1, 0, 1)), u.x), mix(hash13(i + vec3(0, 1, 1)), hash13(i + vec3(1, 1, 1)), u.x), u.y),
+             u.z);
+}
+float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
+vec3 tangent_part(vec3 dir, vec3 n) { return dir - n * dot(n, dir); }
 
 void main() {
-  if (u_kind == 1 && v_sweat_zone > 0.5) discard;  // the clear cornea in front of the iris
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(u_eye - v_world);
   vec3 albedo = (u_kind == 0 && u_has_skin_albedo) ? v_skin : v_albedo;
   float wet = clamp(v_wetness, 0.0, 1.0);
-  vec3 n_water = n;
+  float opacity = u_opacity;
+  float roughness = u_roughness;
+  float occlusion = 1.0;
+  int material = u_kind == 3 ? ID_TEETH : u_kind == 4 ? ID_TEAR_FILM : u_kind == 5 ? ID_LASHES : u_kind == 6 ? ID_MOUTH : ID_SKIN;
+  float footprint = length(fwidth(v_rest));  // metres of skin under this pixel
 
-  // Texture-based sweat (seed 001): the bead normal map, masked to the sweat zone and pattern,
-  // then the sliding drop decals with their wet trails. Only on skin.
+  if (u_cornea) {
+    // The cornea: a clear, curved tear-coated dome; it shows the catchlight and the room.
+    if (!(v_eye.w < 1.5 && v_eye.z > 0.5 && length(v_eye.xy) < u_iris_radius * 0.9)) discard;
+    float nv = max(dot(n, v), 0.0);
+    float fresnel = schlick(WATER_F0, nv);
+    vec3 r = reflect(-v, n);
+    vec3 c = mix(u_ground, u_sky, smoothstep(0.3, 0.7, r.y * 0.5 + 0.5)) * fresnel;
+    for (int i = 0; i < 3; ++i) c += u_light_radiance[i] * torrance_sparrow(n, v, u_light_dir[i], 0.02, WATER_F0);
+    o_colour = vec4(c, fresnel);
+    return;
+  }
+
+  if (u_kind == 0) {
+    // Expression wrinkles: lines across the direction the skin is squeezed, a few mm apart. Each
+    // rest-space axis carries a fixed set of parallel lines, weighted by how much the squeeze points
+    // along it: the lines stay put on the skin however the direction field varies.
+    float strength = smoothstep(0.05, 0.25, v_wrinkle.w) * (1.0 - smoothstep(0.4 * WRINKLE_SPACING, WRINKLE_SPACING, footprint));
+    if (strength > 0.0) {
+      vec3 d = normalize(v_wrinkle.xyz);
+      // A slow wobble keeps the lines from looking ruled.
+      vec3 phase = 6.2831853 * v_rest / WRINKLE_SPACING + vec3(0.0, 1.7, 3.1) + 2.5 * value_noise(v_rest / 0.012);
+      vec3 along = d * d;  // weight of each axis' lines
+      vec3 slope = along * sin(phase);
+      float valley = dot(along, smoothstep(0.4, 1.0, -cos(phase)));
+      vec3 t = tangent_part(u_model_rotation * slope, n);
+      n = normalize(n + t * (0.55 * strength));
+      occlusion *= 1.0 - 0.3 * strength * valley;
+    }
+    // Pores: fine normal noise, faded out where a pixel covers more skin than a pore's size.
+    float pores = 1.0 - smoothstep(0.00025, 0.0008, footprint);
+    if (pores > 0.0) {
+      vec3 q = v_rest / 0.0006;
+      float c = value_noise(q);
+      vec3 g = vec3(value_noise(q + vec3(0.35, 0, 0)), value_noise(q + vec3(0, 0.35, 0)), value_noise(q + vec3(0, 0, 0.35))) - c;
+      n = normalize(n - (g - n * dot(n, g)) * (0.35 * pores));
+    }
+    // Lip vermilion, then eyebrow hair (strands along the brow, its colour following the skin's).
+    float lip = v_paint.y;
+    albedo = mix(albedo, albedo * VERMILION, lip);
+    roughness = mix(roughness, 0.22, lip);
+    float hairs = smoothstep(0.45, 0.7, value_noise(vec3(v_rest.x / 0.004, v_rest.y / 0.00022, v_rest.z / 0.004)));
+    hairs = mix(hairs, 0.55, smoothstep(0.00015, 0.0007, footprint));
+    float brow = smoothstep(0.15, 0.8, v_paint.x) * (0.3 + 0.7 * hairs);
+    vec3 hair = mix(vec3(0.012, 0.009, 0.008), vec3(0.10, 0.055, 0.03), smoothstep(0.05, 0.4, luminance(albedo)));
+    albedo = mix(albedo, hair, 0.92 * brow);
+    roughness = mix(roughness, 0.5, brow);
+    occlusion *= mix(0.5, 1.0, v_fold);
+    if (brow > 0.5) material = ID_BROWS;
+    else if (lip > 0.5) material = ID_LIPS;
+  } else if (u_kind == 1 || u_kind == 2) {
+    // Eyeballs: sclera, iris (fibres, a dark limbal ring), a round pupil, from the eye's own axis.
+    float r = length(v_eye.xy);
+    bool front = v_eye.z > 0.5;
+    bool shell = v_eye.w < 1.5;
+    if (shell && front && r < u_iris_radius * 0.9) discard;  // the clear cornea over the iris layer
+    if (front && r < u_iris_radius * (shell ? 1.06 : 1.0)) {
+      float k = r / u_iris_radius;
+      float angle = atan(v_eye.y, v_eye.x);
+      float fibres = 0.75 + 0.25 * value_noise(vec3(angle * 9.0, k * 6.0, 0.0));
+      vec3 iris = vec3(0.17, 0.085, 0.035) * fibres * mix(1.6, 0.9, k);
+      iris *= 1.0 - 0.7 * smoothstep(0.8, 0.97, k);  // limbal ring
+      iris = mix(iris, vec3(0.78, 0.74, 0.7), smoothstep(1.0, 1.06, k));  // blending into the sclera
+      float pupil = 1.0 - smoothstep(u_pupil_radius - 0.00012, u_pupil_radius + 0.00012, r);
+      albedo = mix(iris, vec3(0.006, 0.006, 0.007), pupil);
+      material = pupil > 0.5 ? ID_PUPIL : ID_IRIS;
+      roughness = 0.35;  // seen through the cornea, which carries the gloss
+    } else {
+      float k = front ? r / (2.0 * u_iris_radius) : 1.0;
+      float vessels = smoothstep(0.62, 0.9, value_noise(v_rest / 0.0012)) * smoothstep(0.6, 1.0, k);
+      albedo = mix(vec3(0.80, 0.76, 0.72), vec3(0.62, 0.22, 0.2), clamp(0.25 * vessels + u_sclera_red * (0.35 + 0.65 * vessels), 0.0, 1.0));
+      material = ID_SCLERA;
+    }
+  } else if (u_kind == 3 || u_kind == 6) {
+    // Teeth and the mouth's interior darken with depth behind the lips.
+    occlusion *= mix(0.04, 1.0, v_paint.z) * mix(0.6, 1.0, v_fold);
+  } else if (u_kind == 5) {
+    // Lash cards: dense at the root, strands thinning to the tip.
+    float strands = value_noise(vec3(v_rest.x / 0.0004, 0.0, v_rest.z / 0.0004));
+    strands = mix(strands, 0.5, smoothstep(0.0002, 0.0008, footprint));
+    opacity = clamp(v_paint.w * v_paint.w * (0.6 + 0.8 * strands), 0.0, 1.0) * 0.95;
+    if (opacity < 0.02) discard;
+  }
+
+  if (u_ids) {
+    if (u_kind == 5 && opacity < 0.35) discard;
+    o_colour = vec4(float(material) / 255.0, clamp(v_region, 0.0, 255.0) / 255.0, 0.0, 1.0);
+    return;
+  }
+
+  vec3 n_water = n;
+  // Texture-based sweat: the bead normal map, masked to the sweat zone and pattern, then the
+  // sliding drop decals with their wet trails. Only on skin.
   if (u_kind == 0 && v_sweat_zone > 0.0 && (u_sweat_intensity > 0.0 || u_decal_count > 0)) {
+    vec2 sweat_uv = v_rest.xy;
     vec3 t_axis = normalize(u_face_x - n * dot(n, u_face_x));
     vec3 b_axis = cross(n, t_axis);
-    float xn = abs(v_sweat_uv.x - u_sweat_centre.x) / max(u_sweat_centre.y, 1e-3);
+    float xn = abs(sweat_uv.x - u_sweat_centre.x) / max(u_sweat_centre.y, 1e-3);
     float pattern = mix(u_sweat_middle, 1.0, smoothstep(0.2, 0.6, xn));
     float zone = v_sweat_zone * pattern;
     if (u_sweat_intensity > 0.0) {
-      vec4 tex = texture(u_sweat_map, v_sweat_uv / u_sweat_tile);
+      vec4 tex = texture(u_sweat_map, sweat_uv / u_sweat_tile);
       float amount = clamp(u_sweat_intensity, 0.0, 1.0);
       float bead = zone * clamp(tex.a * (0.6 + amount), 0.0, 1.0) * amount;
       vec3 tn = tex.xyz * 2.0 - 1.0;
@@ -120,7 +267,7 @@ void main() {
     }
     for (int i = 0; i < u_decal_count; ++i) {
       vec4 d = u_decals[i];
-      vec2 p = v_sweat_uv - d.xy;
+      vec2 p = sweat_uv - d.xy;
       float r = d.w;
       vec2 q = vec2(p.x, p.y < 0.0 ? p.y / 1.3 : p.y) / r;  // drops sag: longer below their centre
       float q2 = dot(q, q);
@@ -138,31 +285,36 @@ void main() {
   }
 
   // Wet skin looks darker: light trapped by total internal reflection in the film is absorbed.
-  vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet);
+  vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet) * occlusion;
   float hemi = n.y * 0.5 + 0.5;
   vec3 colour = diffuse_albedo * mix(u_ground, u_sky, hemi);
   float skin_lobe = u_specular * (1.0 - 0.6 * wet);  // the water film covers the skin's own lobe
+  float curvature = clamp(v_curvature / u_max_curvature, 0.0, 1.0);
   for (int i = 0; i < 3; ++i) {
     vec3 l = u_light_dir[i];
     vec3 e = u_light_radiance[i];
-    // Energy-normalised wrap lighting, wider in red: a cheap pre-integrated subsurface look.
-    vec3 wrapped = clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
-    colour += diffuse_albedo * wrapped * e;
-    colour += e * skin_lobe * torrance_sparrow(n, v, l, u_roughness, u_f0);
+    vec3 diffuse;
+    if (u_kind == 0) {
+      // Pre-integrated subsurface scattering: light bleeds round the curved skin, furthest in red.
+      diffuse = texture(u_preintegrated, vec2(dot(n, l) * 0.5 + 0.5, curvature)).rgb;
+    } else {
+      diffuse = clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
+    }
+    colour += diffuse_albedo * diffuse * e;
+    colour += e * skin_lobe * occlusion * torrance_sparrow(n, v, l, roughness, u_f0);
     colour += e * wet * torrance_sparrow(n_water, v, l, WATER_M, WATER_F0);
   }
   vec3 r = reflect(-v, n_water);
   float nv = max(dot(n_water, v), 0.0);
   float mirror = u_reflection + 0.8 * wet;
-  colour += environment(r) * schlick(max(u_f0, WATER_F0), nv) * mirror;
+  colour += environment(r) * schlick(max(u_f0, WATER_F0), nv) * mirror * mix(1.0, occlusion, 0.7);
 
   if (u_kind == 4) {
     // Tear film: premultiplied, mostly clear water; more opaque at grazing angles (Fresnel).
-    float alpha = clamp(u_opacity + (1.0 - u_opacity) * schlick(WATER_F0, nv), 0.0, 1.0);
+    float alpha = clamp(opacity + (1.0 - opacity) * schlick(WATER_F0, nv), 0.0, 1.0);
     o_colour = vec4(colour, alpha);
   } else {
-    // Lashes are cards without a strand texture here: drawn see-through, they read as a fringe.
-    o_colour = vec4(colour * u_opacity, u_opacity);
+    o_colour = vec4(colour * opacity, opacity);
   }
 }
 )";
@@ -197,6 +349,7 @@ uniform sampler2D u_scene;      // resolved copy of the opaque frame (linear, pr
 uniform vec2 u_viewport;
 uniform vec3 u_bg_top;          // linear background, as the post pass composites it
 uniform vec3 u_bg_bottom;
+uniform bool u_ids;             // the ids image: blue marks droplet coverage
 out vec4 o_colour;
 void main() {
   // Exact ray–sphere hit from the eye (view space origin): a sphere impostor.
@@ -209,6 +362,10 @@ void main() {
   vec3 n_view = (hit - v_centre) / v_radius;
   vec4 clip = u_proj * vec4(hit, 1.0);
   gl_FragDepth = clamp(clip.z / clip.w * 0.5 + 0.5, 0.0, 1.0);
+  if (u_ids) {
+    o_colour = vec4(0.0, 0.0, 1.0, 1.0);
+    return;
+  }
 
   vec3 n = normalize(u_view_to_world * n_view);
   vec3 v = normalize(u_view_to_world * -d);

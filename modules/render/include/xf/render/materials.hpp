@@ -20,6 +20,23 @@ namespace xf::render {
 enum class SurfaceKind : std::uint8_t { skin, sclera, iris, teeth, tear_film, lashes, mouth, hidden };
 std::string_view surface_kind_name(SurfaceKind kind);
 
+// What a pixel of the ids image shows (its red channel). Brows and lips are painted skin, pupils
+// the middle of an iris.
+enum class PixelMaterial : std::uint8_t {
+  background = 0,
+  skin,
+  sclera,
+  iris,
+  pupil,
+  teeth,
+  mouth_interior,
+  lashes,
+  brows,
+  tear_film,
+  lips,
+  other
+};
+
 struct SurfaceMaterial {
   SurfaceKind kind = SurfaceKind::skin;
   glm::vec3 albedo{0.6f, 0.45f, 0.38f};  // linear RGB (skin uses the per-vertex skin colour when given)

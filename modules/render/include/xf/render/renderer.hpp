@@ -3,9 +3,9 @@
 // (linear half-float colour), resolves it, and writes gamma-correct sRGB 8-bit frames that can be
 // read back (PNG) or shown in the window. Needs a current GlContext (context.hpp).
 //
-// Frame order: opaque surfaces (skin, eyes, teeth, lashes, mouth) → the blended tear film → a
+// Frame order: opaque surfaces (skin, eyes, teeth, mouth) → the blended lashes and tear film → a
 // resolved copy of the scene → droplet impostors, which refract that copy → resolve → sRGB encode
-// over the background.
+// over the background; then, when asked, the ids image (what is where, for tests and artists).
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -41,6 +41,8 @@ struct FaceInstance {
   std::span<const float> wetness;         // 0..1 per vertex: water film left by sweat and tears
   float oiliness = 0.3f;                  // 0 dry .. 1 very oily (sebum)
   float tear_film = 0.0f;                 // 0 resting film .. 1 brimming (crying)
+  float pupil_dilation = 0.35f;           // 0 constricted (2 mm pupil) .. 1 dilated (7.6 mm); 0.35 indoor rest
+  float sclera_redness = 0.0f;            // 0 white .. 1 bloodshot (after crying)
   TextureSweat texture_sweat{};
 };
 
@@ -58,6 +60,7 @@ struct FrameDesc {
   float exposure = 1.0f;
   glm::vec3 background_top{0.10f, 0.11f, 0.13f};     // sRGB-encoded gradient behind the face
   glm::vec3 background_bottom{0.03f, 0.03f, 0.035f};
+  bool ids = false;  // also render the ids image (read_ids)
 };
 
 // Statistics of the last frame, for tests and the CLI.
@@ -84,6 +87,9 @@ class Renderer {
   void render(const FrameDesc& frame);
   // The last frame, top row first; alpha = coverage.
   [[nodiscard]] Image read_pixels() const;
+  // The last frame's ids image (FrameDesc::ids), same size, one sample per pixel: R = material
+  // (PixelMaterial), G = 1 + the index of the face region (0 none), B = 255 under a droplet.
+  [[nodiscard]] Image read_ids() const;
   // Copies the last frame into the current context's default framebuffer (the window), scaled to
   // the given size.
   void present(int framebuffer_width, int framebuffer_height) const;

@@ -1,0 +1,54 @@
+#pragma once
+// Skin detail the renderer derives from the deforming mesh itself, so any head gets it without an
+// artist's maps (internal to xf::render):
+//  - expression wrinkles: per-triangle strain of the current pose against the rest pose; where the
+//    skin is squeezed, lines run across the squeeze direction (see docs/rendering.md);
+//  - fold occlusion: how far the vertex sits behind its smoothed neighbourhood (a concavity
+//    measure), darkening the folds as they deepen;
+//  - the pre-integrated skin scattering table (Penner & Borshukov 2011).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <xf/assets/face_mesh.hpp>
+
+#include "face_paint.hpp"
+
+namespace xf::render {
+
+class SkinDetail {
+ public:
+  SkinDetail(const FaceMesh& mesh, const FacePaint& paint);
+
+  // Per vertex: xyz the rest-space direction the skin is squeezed along (unit), w how much
+  // (0 none .. ~0.5 strongly); and the fold occlusion (1 open .. 0 deep in a fold).
+  void update(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
+  [[nodiscard]] const std::vector<glm::vec4>& wrinkles() const { return wrinkles_; }
+  [[nodiscard]] const std::vector<float>& folds() const { return folds_; }
+
+ private:
+  struct RestTriangle {
+    std::array<std::uint32_t, 3> v;
+    glm::vec3 u, w;          // orthonormal basis of the rest triangle's plane
+    glm::mat2 inverse_rest;  // rest edge matrix (2D) inverted
+    float area;
+  };
+  std::vector<RestTriangle> triangles_;
+  std::vector<std::array<std::uint32_t, 2>> edges_;  // unique welded edges, for the smoothing
+  std::vector<std::uint32_t> weld_;
+  std::vector<float> edge_count_;
+  std::vector<glm::vec4> wrinkles_;
+  std::vector<float> folds_;
+  std::vector<glm::vec3> smooth_a_, smooth_b_;
+  std::vector<std::array<float, 7>> tensors_;  // symmetric 3x3 (6) + area
+};
+
+// RGB pre-integrated diffuse falloff, size × size texels, row-major: x = N·L mapped to 0..1,
+// y = curvature 0 .. max_curvature_per_m. From d'Eon & Luebke's six-Gaussian skin profile.
+inline constexpr float preintegrated_max_curvature_per_m = 250.0f;
+std::vector<float> preintegrated_skin_table(int size);
+
+}  // namespace xf::render
