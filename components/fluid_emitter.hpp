@@ -3,7 +3,7 @@
 // forehead sweat, left tears, right tears). Everything is settable at run time; `drive` and the
 // pores are state (hashed, snapshotted).
 //
-// Arousal (DESIGN.md "What each emotion does to the body"): the target drive is the strongest of
+// Arousal (docs/design.md, "What each emotion does to the body"): the target drive is the strongest of
 // max(0, (I_e − threshold_e) / (1 − threshold_e)) over the emotions (defaults: fear ≥ 0.6 and anger
 // ≥ 0.9 sweat; sadness ≥ 0.5 and happiness ≥ 0.9 tears); `drive` follows it with first-order lags,
 // `rise_time` when it grows (sweat and tears take seconds to come) and `fall_time` when it falls
@@ -18,6 +18,7 @@
 // a drop every few seconds; the defaults are dramatised for games — sweat 30 µL/s at full drive,
 // tears 6 µL/s per eye at full crying (≈ 360 µL/min: far above physiology, visible at once) — and
 // a game wanting physiological figures sets `rate` to them.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -78,15 +79,44 @@ constexpr auto xf_fields(const FluidEmitter*) {
                     &FluidEmitter::emitted,     &FluidEmitter::pore_triangles, &FluidEmitter::pore_barycentrics};
 }
 
-// Defaults per kind (thresholds, lags, rates) — DESIGN.md's table.
+// The emotion thresholds at which sweat and tears start (docs/design.md's emotion table): the one
+// table the emitters, the texture sweat, the tear film and the eyes all read.
+using EmotionThresholds = std::array<float, emotion_count>;  // >= 1: does not respond
+constexpr EmotionThresholds sweat_thresholds() {
+  EmotionThresholds t{};
+  t.fill(2.0f);
+  t[static_cast<std::size_t>(EmotionKind::fear)] = 0.6f;
+  t[static_cast<std::size_t>(EmotionKind::anger)] = 0.9f;
+  return t;
+}
+constexpr EmotionThresholds tear_thresholds() {
+  EmotionThresholds t{};
+  t.fill(2.0f);
+  t[static_cast<std::size_t>(EmotionKind::sadness)] = 0.5f;
+  t[static_cast<std::size_t>(EmotionKind::happiness)] = 0.9f;
+  return t;
+}
+
+// The drive an emotion asks above thresholds: max over emotions of (I − thr) / (1 − thr), 0..1;
+// intensities clamped to 0..1, NaN counts as 0.
+inline float emotion_drive(const EmotionThresholds& threshold, const Emotion& emotion) {
+  float drive = 0.0f;
+  for (std::size_t k = 0; k < emotion_count; ++k) {
+    const float thr = threshold[k];
+    const float intensity = emotion.intensity[k];
+    if (!(thr < 1.0f) || !(intensity > thr)) continue;
+    drive = std::max(drive, (std::min(intensity, 1.0f) - thr) / (1.0f - thr));
+  }
+  return drive;
+}
+
+// Defaults per kind (thresholds, lags, rates).
 inline FluidEmitter make_sweat_emitter(Entity face, SweatPattern pattern = SweatPattern::forehead) {
   FluidEmitter e;
   e.face = face;
   e.kind = FluidKind::sweat;
   e.pattern = pattern;
-  e.threshold.fill(2.0f);
-  e.threshold[static_cast<std::size_t>(EmotionKind::fear)] = 0.6f;
-  e.threshold[static_cast<std::size_t>(EmotionKind::anger)] = 0.9f;
+  e.threshold = sweat_thresholds();
   e.rate = 30.0f;
   e.rise_time = 4.0f;
   e.fall_time = 12.0f;
@@ -99,9 +129,7 @@ inline FluidEmitter make_tear_emitter(Entity face, FaceSide side) {
   e.face = face;
   e.kind = FluidKind::tears;
   e.side = side;
-  e.threshold.fill(2.0f);
-  e.threshold[static_cast<std::size_t>(EmotionKind::sadness)] = 0.5f;
-  e.threshold[static_cast<std::size_t>(EmotionKind::happiness)] = 0.9f;
+  e.threshold = tear_thresholds();
   e.rate = 6.0f;
   e.rise_time = 2.0f;
   e.fall_time = 6.0f;

@@ -99,14 +99,7 @@ bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pc
 float target_drive(const FluidEmitter& em, const Emotion* emotion) {
   if (em.manual_drive >= 0.0f) return std::min(em.manual_drive, 1.0f);
   if (emotion == nullptr) return 0.0f;
-  float target = 0.0f;
-  for (std::size_t k = 0; k < emotion_count; ++k) {
-    const float thr = em.threshold[k];
-    if (!(thr < 1.0f)) continue;
-    const float v = (std::clamp(emotion->intensity[k], 0.0f, 1.0f) - thr) / (1.0f - thr);
-    target = std::max(target, v);
-  }
-  return target;
+  return emotion_drive(em.threshold, *emotion);
 }
 
 }  // namespace

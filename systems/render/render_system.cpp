@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include <components/eyes.hpp>
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
 #include <components/particle.hpp>
@@ -15,11 +16,6 @@
 
 namespace xf {
 namespace {
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 
 render::SweatPattern texture_pattern(SweatPattern p) {
   switch (p) {
@@ -98,16 +94,9 @@ std::optional<SweatStyle> parse_sweat_style(std::string_view name) {
   return std::nullopt;
 }
 
-float texture_sweat_drive(const Emotion& emotion) {
-  const float fear = emotion[EmotionKind::fear], anger = emotion[EmotionKind::anger];
-  const float drive = std::max(smoothstep(0.6f, 1.0f, fear), 0.5f * smoothstep(0.85f, 1.0f, anger));
-  return std::isfinite(drive) ? drive : 0.0f;
-}
+float texture_sweat_drive(const Emotion& emotion) { return emotion_drive(sweat_thresholds(), emotion); }
 
-float tear_film_drive(const Emotion& emotion) {
-  const float drive = std::max(smoothstep(0.4f, 1.0f, emotion[EmotionKind::sadness]), smoothstep(0.85f, 1.0f, emotion[EmotionKind::happiness]));
-  return std::isfinite(drive) ? drive : 0.0f;
-}
+float tear_film_drive(const Emotion& emotion) { return emotion_drive(tear_thresholds(), emotion); }
 
 render::FrameDesc build_frame(const World& world, render::Renderer& renderer, const RenderSettings& settings) {
   render::FrameDesc frame;
@@ -121,6 +110,7 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
   const float aspect = static_cast<float>(renderer.width()) / static_cast<float>(renderer.height());
   const std::map<std::uint32_t, EmitterDrive> drives = emitter_drives(world);
   const bool have_wetness = world.is_registered<Wetness>();
+  const bool have_eyes = world.is_registered<Eyes>();
   bool framed = false;
   world.view<const Face>().each([&](Entity e, const Face& face) {
     if (face.mesh >= library->meshes.size() || !library->meshes[face.mesh]) return;
@@ -143,9 +133,17 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
     const Emotion* emotion = have_emotion ? world.try_get<Emotion>(e) : nullptr;
     const auto drive_it = drives.find(e.index);
     const EmitterDrive* emitters = drive_it != drives.end() ? &drive_it->second : nullptr;
-    // The emitters' lagged drives where the face has them, else the emotion directly.
+    // The eyes' own state where the face has it, else the emitters' lagged drives, else the
+    // emotion directly.
+    const Eyes* eyes = have_eyes ? world.try_get<Eyes>(e) : nullptr;
+    if (eyes != nullptr) {
+      inst.pupil_dilation = eyes->pupil_dilation;
+      inst.sclera_redness = eyes->redness;
+    }
     if (settings.tears) {
-      if (emitters != nullptr && emitters->has_tears)
+      if (eyes != nullptr)
+        inst.tear_film = std::max(eyes->tear_film, emitters != nullptr && emitters->has_tears ? emitters->tears : 0.0f);
+      else if (emitters != nullptr && emitters->has_tears)
         inst.tear_film = emitters->tears;
       else if (emotion != nullptr)
         inst.tear_film = tear_film_drive(*emotion);

@@ -38,15 +38,15 @@ struct RenderSettings {
   SweatStyle sweat = SweatStyle::particle;
   // Texture sweat: at full drive the bead map covers the zone at `texture_intensity` and
   // `texture_drops_per_second` decals slide down. The drive is the face's sweat emitters' lagged
-  // drive (and their pattern), else the emotion's (fear above 0.6, anger above 0.85, as in
-  // DESIGN.md's table), unless `texture_drive` is set (0..1).
+  // drive (and their pattern), else the emotion's (the sweat emitters' thresholds,
+  // sweat_thresholds()), unless `texture_drive` is set (0..1).
   float texture_intensity = 1.0f;
   float texture_drops_per_second = 2.0f;
   render::SweatPattern pattern = render::SweatPattern::whole_forehead;
   std::optional<float> texture_drive;
   bool draw_particles = true;
-  // Tear film on the lid margins thickens with the tear emitters' drive (else the emotion's:
-  // sadness above 0.4, happiness above 0.85, tears of joy only at the extreme), unless tears are off.
+  // Tear film on the lid margins thickens with the eyes' state, else the tear emitters' drive, else
+  // the emotion's (tear_thresholds(): tears of joy only at the extreme), unless tears are off.
   bool tears = true;
   float exposure = 1.0f;
   bool ids = false;  // also draw the ids image (Renderer::read_ids)

@@ -17,3 +17,12 @@ if(TARGET xf)
   add_dependencies(xf_render_tests xf)
   target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_CLI_PATH="$<TARGET_FILE:xf>")
 endif()
+# The face as a player sees it: the ICT head through every stage, measured with the ids image.
+if(TARGET xf::extreme_face)
+  xf_add_test(xf_face_look_tests
+    SOURCES face_look_test.cpp procedural_face.cpp render_helpers.cpp
+    DEPS xf::extreme_face xf::render xf::system_render xf::assets
+    LABELS render
+    XVFB)
+  target_compile_definitions(xf_face_look_tests PRIVATE XF_RENDER_HAVE_ASSETS=1)
+endif()

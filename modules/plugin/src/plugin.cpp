@@ -3,8 +3,10 @@
 #include <stdexcept>
 
 #include <components/emotion.hpp>
+#include <components/eyes.hpp>
 #include <components/wetness.hpp>
 #include <systems/blush/blush_system.hpp>
+#include <systems/eyes/eyes_system.hpp>
 #include <systems/expression/expression_system.hpp>
 #include <xf/assets/face_mesh.hpp>
 #include <xf/ecs/workers.hpp>
@@ -23,6 +25,7 @@ void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceCon
   install_expression(world, schedule);
   install_fluid(world, schedule, config.fluid, config.threads);
   install_blush(world, schedule);
+  install_eyes(world, schedule);
 }
 
 FaceMeshId add_face_mesh(World& world, std::shared_ptr<const FaceMesh> mesh) {
@@ -37,6 +40,7 @@ Entity spawn_character(World& world, FaceMeshId mesh_id, const CharacterOptions&
   face.face_to_world = options.face_to_world;
   world.add<Face>(e, std::move(face));
   world.add<Emotion>(e);
+  world.add<Eyes>(e);
   ensure_au_pose(world, e);
   world.add<SkinTone>(e, skin_tone_preset(options.skin));
   Wetness wetness;

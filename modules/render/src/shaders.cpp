@@ -227,7 +227,7 @@ void main() {
     } else {
       float k = front ? r / (2.0 * u_iris_radius) : 1.0;
       float vessels = smoothstep(0.62, 0.9, value_noise(v_rest / 0.0012)) * smoothstep(0.6, 1.0, k);
-      albedo = mix(vec3(0.80, 0.76, 0.72), vec3(0.62, 0.22, 0.2), clamp(0.25 * vessels + u_sclera_red * (0.35 + 0.65 * vessels), 0.0, 1.0));
+      albedo = mix(vec3(0.80, 0.76, 0.72), vec3(0.62, 0.22, 0.2), clamp(0.25 * vessels + u_sclera_red * (0.45 + 0.55 * vessels), 0.0, 1.0));
       material = ID_SCLERA;
     }
   } else if (u_kind == 3 || u_kind == 6) {

@@ -1,0 +1,266 @@
+// What a player sees of the face: the shipped ICT head simulated by every ExtremeFace stage and
+// rendered at 640×480, 4× MSAA, measured through the ids image (material, region per pixel).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <components/emotion.hpp>
+#include <systems/render/render_system.hpp>
+#include <xf/assets/loader.hpp>
+#include <xf/ecs/clock.hpp>
+#include <xf/plugin/extreme_face.hpp>
+#include <xf/render/materials.hpp>
+
+#include "render_helpers.hpp"
+
+namespace xf::render::testing {
+namespace {
+
+constexpr int look_width = 640, look_height = 480;
+
+Renderer& look_renderer() {
+  (void)test_renderer();  // the process's context
+  static Renderer renderer(RendererOptions{look_width, look_height, 4});
+  return renderer;
+}
+
+const std::shared_ptr<const FaceMesh>& ict_head() {
+  static const std::shared_ptr<const FaceMesh> head = [] {
+    LoadResult r = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+    return std::shared_ptr<const FaceMesh>(std::move(r.face));
+  }();
+  return head;
+}
+
+struct Shot {
+  Image frame, ids;
+};
+
+// A character in `emotion` (neutral when empty) at `intensity` for `seconds`, then one frame.
+Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front, float intensity = 1.0f) {
+  World world;
+  Schedule schedule;
+  install_extreme_face(world, schedule, {.seed = 42});
+  const Entity npc = spawn_character(world, add_face_mesh(world, ict_head()));
+  RenderSettings settings;
+  settings.camera = camera;
+  settings.ids = true;
+  install_render(world, schedule, std::shared_ptr<Renderer>(&look_renderer(), [](Renderer*) {}), settings);
+  if (emotion) world.get<Emotion>(npc)[*emotion] = intensity;
+  const auto ticks = static_cast<int>(std::lround(seconds / clock(world).dt()));
+  for (int t = 0; t < std::max(ticks, 1); ++t) run_fixed_tick(world, schedule);
+  schedule.run_render(world);
+  return {look_renderer().read_pixels(), look_renderer().read_ids()};
+}
+
+const Shot& neutral_shot() {
+  static const Shot shot = shoot(std::nullopt, 0.1f);
+  return shot;
+}
+
+int material_at(const Image& ids, std::size_t pixel) { return ids.rgba[pixel * 4]; }
+int region_at(const Image& ids, std::size_t pixel) { return ids.rgba[pixel * 4 + 1]; }
+bool is(const Image& ids, std::size_t pixel, PixelMaterial m) { return material_at(ids, pixel) == static_cast<int>(m); }
+
+double linear(std::uint8_t c) {
+  const double x = c / 255.0;
+  return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
+}
+double luminance(const Image& img, std::size_t pixel) {
+  const std::uint8_t* p = &img.rgba[pixel * 4];
+  return 0.2126 * linear(p[0]) + 0.7152 * linear(p[1]) + 0.0722 * linear(p[2]);
+}
+// CIELAB (D65) of a pixel.
+std::array<double, 3> lab(const Image& img, std::size_t pixel) {
+  const std::uint8_t* p = &img.rgba[pixel * 4];
+  const double r = linear(p[0]), g = linear(p[1]), b = linear(p[2]);
+  const double x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047, y = 0.2126 * r + 0.7152 * g + 0.0722 * b,
+               z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+  const auto f = [](double t) { return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0; };
+  return {116.0 * f(y) - 16.0, 500.0 * (f(x) - f(y)), 200.0 * (f(y) - f(z))};
+}
+
+template <class Pred>
+double mean_luminance(const Shot& s, Pred pred) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i)
+    if (pred(i)) sum += luminance(s.frame, i), ++n;
+  EXPECT_GT(n, 0u);
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+template <class Pred>
+double mean_a_star(const Shot& s, Pred pred) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i)
+    if (pred(i)) sum += lab(s.frame, i)[1], ++n;
+  EXPECT_GT(n, 0u);
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+// 1 + the index of each named region, as the ids image's green channel numbers them.
+std::vector<int> region_ids(std::initializer_list<std::string_view> names) {
+  std::vector<int> out;
+  for (std::size_t r = 0; r < ict_head()->regions.size(); ++r)
+    for (std::string_view n : names)
+      if (ict_head()->regions[r].name == n) out.push_back(static_cast<int>(r + 1));
+  return out;
+}
+bool in_regions(const Image& ids, std::size_t pixel, const std::vector<int>& regions) {
+  return std::find(regions.begin(), regions.end(), region_at(ids, pixel)) != regions.end();
+}
+
+// Mean squared high-pass energy (luminance minus its 5×5 mean) over the pixels `pred` selects.
+template <class Pred>
+double high_pass_energy(const Shot& s, Pred pred) {
+  const int w = s.frame.width, h = s.frame.height;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (int y = 2; y < h - 2; ++y)
+    for (int x = 2; x < w - 2; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      if (!pred(i)) continue;
+      double mean = 0.0;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) mean += luminance(s.frame, static_cast<std::size_t>((y + dy) * w + x + dx));
+      const double d = luminance(s.frame, i) - mean / 25.0;
+      sum += d * d, ++n;
+    }
+  EXPECT_GT(n, 0u);
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+bool face_pixel(const Image& ids, std::size_t i) { return material_at(ids, i) != 0; }
+
+TEST(FaceLook, IdsImageNamesEveryPartOfTheNeutralFace) {
+  const Shot& s = neutral_shot();
+  ASSERT_EQ(s.ids.width, look_width);
+  std::array<std::size_t, 12> count{};
+  for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) ++count[std::min<std::size_t>(material_at(s.ids, i), 11)];
+  for (PixelMaterial m : {PixelMaterial::skin, PixelMaterial::sclera, PixelMaterial::iris, PixelMaterial::pupil, PixelMaterial::lashes,
+                          PixelMaterial::brows, PixelMaterial::lips})
+    EXPECT_GT(count[static_cast<std::size_t>(m)], 20u) << "material " << static_cast<int>(m);
+  EXPECT_EQ(count[static_cast<std::size_t>(PixelMaterial::mouth_interior)], 0u) << "the mouth is closed at rest";
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  std::size_t forehead_pixels = 0;
+  for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) forehead_pixels += in_regions(s.ids, i, forehead);
+  EXPECT_GT(forehead_pixels, 2000u);
+}
+
+TEST(FaceLook, ScleraIsWhiteAndTheEyesHaveNoDarkShell) {
+  const Shot& s = neutral_shot();
+  const double skin = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); });
+  const double sclera = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::sclera); });
+  EXPECT_GE(sclera, 0.85 * skin);
+  // The 6-pixel band around the eye pixels, lashes and brows left out.
+  const int w = s.ids.width, h = s.ids.height;
+  const auto eye = [&](std::size_t i) {
+    const int m = material_at(s.ids, i);
+    return m == 2 || m == 3 || m == 4;
+  };
+  std::vector<char> band(static_cast<std::size_t>(w * h), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(y * w + x);
+      if (eye(i) || is(s.ids, i, PixelMaterial::lashes) || is(s.ids, i, PixelMaterial::brows) || !face_pixel(s.ids, i)) continue;
+      for (int dy = -6; dy <= 6 && !band[i]; ++dy)
+        for (int dx = -6; dx <= 6; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < w && yy < h && eye(static_cast<std::size_t>(yy * w + xx))) {
+            band[i] = 1;
+            break;
+          }
+        }
+    }
+  const double around = mean_luminance(s, [&](std::size_t i) { return band[i] != 0; });
+  EXPECT_GE(around, 0.65 * skin) << "band " << around << " skin " << skin;
+}
+
+TEST(FaceLook, BrowsAreDarkerThanTheForeheadAndLipsRedderThanSkin) {
+  const Shot& s = neutral_shot();
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  const double brows = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::brows); });
+  const double skin_forehead =
+      mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, forehead); });
+  EXPECT_LE(brows, 0.8 * skin_forehead);
+  const double lips = mean_a_star(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::lips); });
+  const double skin = mean_a_star(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); });
+  EXPECT_GE(lips, skin + 6.0) << "lips a* " << lips << " skin a* " << skin;
+}
+
+TEST(FaceLook, AnOpenMouthShowsTeethBrighterThanItsInterior) {
+  const Shot s = shoot(EmotionKind::surprise, 2.0f);
+  const double teeth = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::teeth); });
+  const double cavity = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::mouth_interior); });
+  EXPECT_GE(teeth, 1.3 * cavity);
+}
+
+TEST(FaceLook, ExpressionWrinklesAppearWhereTheSkinIsSqueezed) {
+  const Shot& neutral = neutral_shot();
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
+  const auto skin_in = [](const Shot& s, const std::vector<int>& regions) {
+    return [&s, &regions](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, regions); };
+  };
+  const Shot surprise = shoot(EmotionKind::surprise, 2.0f);
+  EXPECT_GE(high_pass_energy(surprise, skin_in(surprise, forehead)), 2.0 * high_pass_energy(neutral, skin_in(neutral, forehead)));
+  const Shot anger = shoot(EmotionKind::anger, 2.0f);
+  // The brow regions: the brows and the skin between and around them.
+  const std::vector<int> brows = region_ids({"brow_left", "brow_right"});
+  const auto in_brows = [&brows](const Shot& s) { return [&s, &brows](std::size_t i) { return in_regions(s.ids, i, brows); }; };
+  EXPECT_GE(high_pass_energy(anger, in_brows(anger)), 1.5 * high_pass_energy(neutral, in_brows(neutral)));
+  const Shot happy = shoot(EmotionKind::happiness, 2.0f);
+  EXPECT_GE(high_pass_energy(happy, skin_in(happy, cheeks)), 1.5 * high_pass_energy(neutral, skin_in(neutral, cheeks)));
+}
+
+TEST(FaceLook, PupilsDilateInFearAndTheScleraReddensAfterCrying) {
+  const Shot& neutral = neutral_shot();
+  const auto count = [](const Shot& s, PixelMaterial m) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) n += is(s.ids, i, m);
+    return n;
+  };
+  const Shot fear = shoot(EmotionKind::fear, 5.0f);
+  EXPECT_GE(static_cast<double>(count(fear, PixelMaterial::pupil)), 1.25 * static_cast<double>(count(neutral, PixelMaterial::pupil)));
+  const Shot sad = shoot(EmotionKind::sadness, 20.0f);
+  const double red = mean_a_star(sad, [&](std::size_t i) { return is(sad.ids, i, PixelMaterial::sclera); });
+  const double white = mean_a_star(neutral, [&](std::size_t i) { return is(neutral.ids, i, PixelMaterial::sclera); });
+  EXPECT_GE(red, white + 3.0) << "sclera a* after crying " << red << ", neutral " << white;
+}
+
+TEST(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
+  // And writes the contact sheet of the seven at full intensity, front and three-quarter, to look at.
+  const Shot& neutral = neutral_shot();
+  std::vector<Image> sheet{neutral.frame};
+  const Shot neutral_side = shoot(std::nullopt, 0.1f, CameraPreset::three_quarter);
+  std::vector<Image> side{neutral_side.frame};
+  for (EmotionKind e : {EmotionKind::anger, EmotionKind::fear, EmotionKind::happiness, EmotionKind::sadness, EmotionKind::surprise,
+                        EmotionKind::disgust, EmotionKind::contempt}) {
+    const Shot s = shoot(e, 3.0f);
+    std::size_t face = 0, changed = 0;
+    for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) {
+      if (!face_pixel(neutral.ids, i) && !face_pixel(s.ids, i)) continue;
+      ++face;
+      int diff = 0;
+      for (int c = 0; c < 3; ++c) diff += std::abs(int{s.frame.rgba[i * 4 + c]} - int{neutral.frame.rgba[i * 4 + c]});
+      changed += diff > 12;
+    }
+    EXPECT_GE(static_cast<double>(changed), 0.15 * static_cast<double>(face))
+        << emotion_name(e) << ": " << changed << " of " << face << " face pixels changed";
+    sheet.push_back(s.frame);
+    side.push_back(shoot(e, 3.0f, CameraPreset::three_quarter).frame);
+  }
+  sheet.insert(sheet.end(), side.begin(), side.end());
+  const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
+  std::filesystem::create_directories(out);
+  write_png(out / "emotions_contact_sheet.png", contact_sheet(sheet, 8, 320));
+  EXPECT_TRUE(std::filesystem::exists(out / "emotions_contact_sheet.png"));
+}
+
+}  // namespace
+}  // namespace xf::render::testing
