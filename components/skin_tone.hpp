@@ -12,7 +12,7 @@
 namespace xf {
 
 // Blood in the dermis: hemoglobin fraction C_h (0–0.1) and its oxygen saturation γ (0.9–0.99
-// normally, seed 000 table 1; lower is deoxygenated, bluer).
+// normally; lower is deoxygenated, bluer).
 struct BloodState {
   float hemoglobin = 0.03f;
   float oxygenation = 0.93f;
@@ -26,43 +26,47 @@ constexpr auto xf_fields(const BloodState*) { return std::tuple{&BloodState::hem
 // time constant for emotional facial blood flow was found to adopt directly, so they follow the
 // reported qualitative time course — a blush visible within seconds, fading over tens of seconds
 // (Shearn et al. 1990, "Facial coloration and temperature responses in blushing", Psychophysiology
-// 27:687; Drummond & Mirco 2004, Psychophysiology 41:281) — and DESIGN.md ("seconds to build and
-// longer to go"); sympathetic vasoconstriction (pallor) is faster than the dilation of a blush.
+// 27:687; Drummond & Mirco 2004, Psychophysiology 41:281): seconds to build and longer to go;
+// sympathetic vasoconstriction (pallor) is faster than the dilation of a blush. docs/skin.md.
 struct BlushDynamics {
-  float flush_onset_s = 4.0f;    // 95% of a blush reached in ~12 s
-  float flush_decay_s = 15.0f;   // and mostly gone ~45 s after the emotion ends
+  float flush_onset_s = 4.0f;   // 95% of a blush reached in ~12 s
+  float flush_decay_s = 15.0f;  // and mostly gone ~45 s after the emotion ends
   float pallor_onset_s = 2.0f;
   float pallor_decay_s = 8.0f;
   // Fractional rise of C_h at full intensity where the emotion acts (see region_response()).
-  float anger_flush = 2.0f;          // face-wide: C_h 0.03 → 0.09
-  float happiness_flush = 0.8f;      // cheeks
-  float embarrassment_flush = 1.2f;  // cheeks (and ears where the mesh has them)
+  float anger_flush = 2.2f;          // face-wide: C_h 0.03 → 0.096
+  float happiness_flush = 1.4f;      // cheeks
+  float embarrassment_flush = 1.8f;  // cheeks (and ears where the mesh has them)
   float sadness_flush = 0.35f;       // around the eyes and nose
   float fear_pallor = 0.5f;          // fraction of C_h lost at full fear
   float flush_oxygenation = 0.97f;   // γ approached in a strong flush (faster flow: more arterial blood)
   float fear_deoxygenation = 0.05f;  // fall of γ at full fear
-  float falloff_m = 0.015f;          // the colour fades out this far beyond a region's border (over the surface)
+  float blend_radius_m = 0.03f;      // region colours blend into each other and the surround over about this
+  // Stylised games: the skin colour's departure from rest is scaled by this (1 = physiological).
+  float exaggeration = 1.0f;
 };
 constexpr auto xf_fields(const BlushDynamics*) {
-  return std::tuple{&BlushDynamics::flush_onset_s,     &BlushDynamics::flush_decay_s,       &BlushDynamics::pallor_onset_s,
-                    &BlushDynamics::pallor_decay_s,    &BlushDynamics::anger_flush,         &BlushDynamics::happiness_flush,
-                    &BlushDynamics::embarrassment_flush, &BlushDynamics::sadness_flush,     &BlushDynamics::fear_pallor,
-                    &BlushDynamics::flush_oxygenation, &BlushDynamics::fear_deoxygenation, &BlushDynamics::falloff_m};
+  return std::tuple{
+      &BlushDynamics::flush_onset_s,       &BlushDynamics::flush_decay_s,      &BlushDynamics::pallor_onset_s,
+      &BlushDynamics::pallor_decay_s,      &BlushDynamics::anger_flush,        &BlushDynamics::happiness_flush,
+      &BlushDynamics::embarrassment_flush, &BlushDynamics::sadness_flush,      &BlushDynamics::fear_pallor,
+      &BlushDynamics::flush_oxygenation,   &BlushDynamics::fear_deoxygenation, &BlushDynamics::blend_radius_m,
+      &BlushDynamics::exaggeration};
 }
 
 struct SkinTone {
-  float melanin = 0.043f;          // C_m, epidermal melanin volume fraction
-  float eumelanin_ratio = 0.7f;    // β, eumelanin share (1 − β pheomelanin)
-  BloodState rest{};               // blood at rest (no emotion)
-  float oiliness = 0.3f;           // 0 dry – 1 oily: the renderer's Torrance–Sparrow specular weight
+  float melanin = 0.043f;        // C_m, epidermal melanin volume fraction
+  float eumelanin_ratio = 0.7f;  // β, eumelanin share (1 − β pheomelanin)
+  BloodState rest{};             // blood at rest (no emotion)
+  float oiliness = 0.3f;         // 0 dry – 1 oily: the renderer's Torrance–Sparrow specular weight
   BlushDynamics blush{};
-  // Current blood per face region, in the order of the face mesh's regions (FaceMesh::regions);
-  // the blush system sizes it (to `rest`) on first use.
+  // Current blood per face region, in the order of the face mesh's regions (FaceMesh::regions),
+  // then the surround (the rest of the head's skin); the blush system sizes it (to `rest`).
   std::vector<BloodState> regions;
 };
 constexpr auto xf_fields(const SkinTone*) {
-  return std::tuple{&SkinTone::melanin, &SkinTone::eumelanin_ratio, &SkinTone::rest,
-                    &SkinTone::oiliness, &SkinTone::blush,          &SkinTone::regions};
+  return std::tuple{&SkinTone::melanin,  &SkinTone::eumelanin_ratio, &SkinTone::rest,
+                    &SkinTone::oiliness, &SkinTone::blush,           &SkinTone::regions};
 }
 
 // Fitzpatrick skin types, with presets whose colour (through xf::skin::SkinModel) falls in the
@@ -72,6 +76,7 @@ enum class Fitzpatrick : std::uint8_t { I = 1, II, III, IV, V, VI };
 
 constexpr SkinTone skin_tone_preset(Fitzpatrick type) {
   SkinTone t;
+  // clang-format off
   switch (type) {
     case Fitzpatrick::I: t.melanin = 0.014f; t.eumelanin_ratio = 0.5f; break;
     case Fitzpatrick::II: t.melanin = 0.027f; t.eumelanin_ratio = 0.6f; break;
@@ -80,6 +85,7 @@ constexpr SkinTone skin_tone_preset(Fitzpatrick type) {
     case Fitzpatrick::V: t.melanin = 0.11f; t.eumelanin_ratio = 0.9f; break;
     case Fitzpatrick::VI: t.melanin = 0.22f; t.eumelanin_ratio = 0.95f; break;
   }
+  // clang-format on
   return t;
 }
 

@@ -25,10 +25,11 @@ RegionResponse region_response(std::string_view name) {
     r.embarrassment = 0.6f;
   } else if (starts_with(name, "brow")) {
     r.anger = 0.8f;
-  } else if (starts_with(name, "upper_lid") || starts_with(name, "lower_lid") || starts_with(name, "inner_eye_corner")) {
+  } else if (starts_with(name, "upper_lid") || starts_with(name, "lower_lid") ||
+             starts_with(name, "inner_eye_corner")) {
     r.anger = 0.5f;
   } else {
-    r.anger = 0.7f;  // lips, chin, jaw line and anything else on the face
+    r.anger = 0.7f;  // lips, chin, jaw line, the surround and anything else
   }
   // The periocular skin and the nose redden in sadness (crying).
   if (starts_with(name, "upper_lid") || starts_with(name, "lower_lid") || starts_with(name, "inner_eye_corner") ||

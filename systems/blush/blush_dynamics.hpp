@@ -10,6 +10,7 @@
 //   embarrassment  cheeks, ears 0.6                                           flush
 //   sadness        lids, inner eye corners, lid margins, nose                 slight flush
 //   fear           every region                                               pallor, γ falls
+//   (surround)     the rest of the head's skin (scalp, ears, neck): anger 0.7  flush
 // Regions with other names get anger 0.7 and fear 1 (the face-wide effects only).
 #include <string_view>
 
@@ -24,8 +25,14 @@ struct RegionResponse {
 
 RegionResponse region_response(std::string_view region_name);
 
-// Hemoglobin range the skin table covers (seed 000 table 1); targets are kept inside it.
+// The skin outside every named region; its blood state is kept after the regions' in SkinTone.
+inline constexpr std::string_view surround_region = "surround";
+
+// Hemoglobin range the skin table covers; targets are kept inside it.
 inline constexpr float max_hemoglobin = 0.1f;
+// Caps on what gameplay may set (BlushDynamics::blend_radius_m, exaggeration).
+inline constexpr float max_blend_radius_m = 0.1f;
+inline constexpr float max_exaggeration = 10.0f;
 
 // The blood state the current emotion asks of a region:
 //   flush  = Σ response_e · intensity_e · gain_e   over anger, happiness, embarrassment, sadness

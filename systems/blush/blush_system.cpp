@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <utility>
 
@@ -24,125 +23,147 @@ const SkinTableResource& default_skin_table() {
 
 namespace {
 
-struct Graph {
-  std::vector<std::uint32_t> rep;      // vertex → welded representative (or none)
-  std::vector<std::uint32_t> offsets;  // CSR over representatives
-  std::vector<std::uint32_t> neighbour;
-  std::vector<float> length;
-};
+float finite_or(float v, float fallback) { return std::isfinite(v) ? v : fallback; }
 
-constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-
-Graph skin_graph(const FaceMesh& mesh) {
-  const std::size_t n = mesh.rest_positions.size();
-  const bool has_skin = std::find(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), MaterialClass::skin) !=
-                        mesh.triangle_materials.end();
-  const auto is_skin = [&](std::size_t t) {
-    return !has_skin || (t < mesh.triangle_materials.size() && mesh.triangle_materials[t] == MaterialClass::skin);
+// Integer cell of a position on a grid of `cell` metres, packed (21 bits per axis, offset so the
+// face's bounds stay positive).
+std::uint64_t cell_key(glm::ivec3 c) {
+  const auto u = [](int v) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20)) & 0x1fffffu);
   };
-  const auto weld = [&](std::uint32_t v) { return mesh.topology.weld.size() == n ? mesh.topology.weld[v] : v; };
-  Graph g;
-  g.rep.assign(n, none);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  edges.reserve(mesh.triangles.size() * 6);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (!is_skin(t)) continue;
-    const auto& tri = mesh.triangles[t];
-    if (tri[0] >= n || tri[1] >= n || tri[2] >= n) throw std::invalid_argument("blush: triangle index out of range");
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = weld(tri[static_cast<std::size_t>(k)]), b = weld(tri[static_cast<std::size_t>((k + 1) % 3)]);
-      g.rep[tri[static_cast<std::size_t>(k)]] = a;
-      if (a != b) {
-        edges.emplace_back(a, b);
-        edges.emplace_back(b, a);
-      }
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  g.offsets.assign(n + 1, 0);
-  for (const auto& [a, b] : edges) ++g.offsets[a + 1];
-  for (std::size_t i = 0; i < n; ++i) g.offsets[i + 1] += g.offsets[i];
-  g.neighbour.reserve(edges.size());
-  g.length.reserve(edges.size());
-  for (const auto& [a, b] : edges) {  // sorted by a, so appending fills the CSR in order
-    g.neighbour.push_back(b);
-    g.length.push_back(glm::length(mesh.rest_positions[a] - mesh.rest_positions[b]));
-  }
-  return g;
+  return (u(c.x) << 42) | (u(c.y) << 21) | u(c.z);
 }
 
 }  // namespace
 
-BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float falloff_m) {
-  if (!(falloff_m > 0.0f) || !std::isfinite(falloff_m)) throw std::invalid_argument("blush: falloff must be a positive distance");
+BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float blend_radius_m) {
+  if (!(blend_radius_m > 0.0f) || !std::isfinite(blend_radius_m))
+    throw std::invalid_argument("blush: blend radius must be a positive distance");
   const std::size_t n = mesh.rest_positions.size();
-  const Graph g = skin_graph(mesh);
+  const std::size_t nr = mesh.regions.size();
+  const std::uint32_t surround = static_cast<std::uint32_t>(nr);
   BlushMeshData data;
   data.mesh = &mesh;
-  data.falloff_m = falloff_m;
+  data.blend_radius_m = blend_radius_m;
   for (const FaceRegion& r : mesh.regions) data.responses.push_back(region_response(r.name));
+  data.responses.push_back(region_response(surround_region));
 
-  // Per region: multi-source Dijkstra from its vertices, cut off at the falloff distance.
-  // Ties pop in vertex order (pairs compare the index second), so the result is deterministic.
-  std::vector<std::vector<std::pair<std::uint32_t, float>>> per_region(mesh.regions.size());
-  std::vector<float> dist(n, std::numeric_limits<float>::infinity());
-  std::vector<std::uint32_t> touched;
-  using Item = std::pair<float, std::uint32_t>;
-  for (std::size_t ri = 0; ri < mesh.regions.size(); ++ri) {
+  // Skin vertices and their area (a third of each skin triangle they touch).
+  const bool has_skin = std::find(mesh.triangle_materials.begin(), mesh.triangle_materials.end(),
+                                  MaterialClass::skin) != mesh.triangle_materials.end();
+  const auto weld = [&](std::uint32_t v) { return mesh.topology.weld.size() == n ? mesh.topology.weld[v] : v; };
+  std::vector<double> area(n, 0.0);
+  std::vector<std::uint8_t> skin(n, 0);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (has_skin && !(t < mesh.triangle_materials.size() && mesh.triangle_materials[t] == MaterialClass::skin))
+      continue;
+    const auto& tri = mesh.triangles[t];
+    if (tri[0] >= n || tri[1] >= n || tri[2] >= n) throw std::invalid_argument("blush: triangle index out of range");
+    const glm::dvec3 a(mesh.rest_positions[tri[0]]), b(mesh.rest_positions[tri[1]]), c(mesh.rest_positions[tri[2]]);
+    const double third = glm::length(glm::cross(b - a, c - a)) / 6.0;
+    for (const std::uint32_t v : tri) {
+      area[v] += third;
+      skin[v] = 1;
+    }
+  }
+  std::vector<std::uint8_t> rep_skin(n, 0);
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (skin[v]) rep_skin[weld(v)] = 1;
+
+  // Membership of each welded group in each region (the largest weight any member has), normalised
+  // so the regions and the surround sum to 1 at every skin vertex.
+  std::vector<std::vector<std::pair<std::uint32_t, float>>> member(n);
+  for (std::uint32_t ri = 0; ri < nr; ++ri) {
     const FaceRegion& region = mesh.regions[ri];
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     for (std::size_t k = 0; k < region.vertices.size(); ++k) {
       const std::uint32_t v = region.vertices[k];
-      if (v >= n || g.rep[v] == none) continue;  // not on the skin
-      const float w = k < region.weights.size() ? std::clamp(region.weights[k], 0.0f, 1.0f) : 1.0f;
-      const float d0 = (1.0f - w) * falloff_m;
-      const std::uint32_t s = g.rep[v];
-      if (d0 < dist[s]) {
-        if (std::isinf(dist[s])) touched.push_back(s);
-        dist[s] = d0;
-        queue.emplace(d0, s);
-      }
+      if (v >= n || !rep_skin[weld(v)]) continue;
+      const float w = k < region.weights.size() ? std::clamp(finite_or(region.weights[k], 0.0f), 0.0f, 1.0f) : 1.0f;
+      if (!(w > 0.0f)) continue;
+      auto& m = member[weld(v)];
+      if (!m.empty() && m.back().first == ri)
+        m.back().second = std::max(m.back().second, w);
+      else
+        m.emplace_back(ri, w);
     }
-    while (!queue.empty()) {
-      const auto [d, v] = queue.top();
-      queue.pop();
-      if (d > dist[v]) continue;
-      for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
-        const std::uint32_t u = g.neighbour[e];
-        const float nd = d + g.length[e];
-        if (nd < falloff_m && nd < dist[u]) {
-          if (std::isinf(dist[u])) touched.push_back(u);
-          dist[u] = nd;
-          queue.emplace(nd, u);
+  }
+  for (auto& m : member) {
+    float total = 0.0f;
+    for (const auto& [r, w] : m) total += w;
+    if (total > 1.0f)
+      for (auto& e : m) e.second /= total;
+    if (total < 1.0f) m.emplace_back(surround, 1.0f - total);
+  }
+
+  // Every skin vertex on a grid of cells one radius wide, in (cell, vertex) order.
+  const double radius = blend_radius_m, r2 = radius * radius;
+  const glm::dvec3 origin(mesh.bounds_min);
+  const auto cell_of = [&](glm::vec3 p) { return glm::ivec3(glm::floor((glm::dvec3(p) - origin) / radius)); };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> grid;
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (skin[v] && area[v] > 0.0) grid.emplace_back(cell_key(cell_of(mesh.rest_positions[v])), v);
+  std::sort(grid.begin(), grid.end());
+
+  // Each region's membership smoothed over the surface around every welded group:
+  //   s_r(v) = Σ_u A_u K(|p_u − p_v|) m_r(u) / Σ_u A_u K(|p_u − p_v|),  K(d) = (1 − d²/R²)³ for d < R,
+  // over skin vertices u. The s_r sum to 1, and a step in membership becomes a smooth ramp about a
+  // radius wide, across region borders, primitive borders and seams alike (positions, not edges).
+  std::vector<std::vector<std::pair<std::uint32_t, float>>> field(n);
+  std::vector<double> acc(nr + 1, 0.0);
+  std::vector<std::uint32_t> hit;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (!rep_skin[v] || weld(v) != v) continue;
+    const glm::dvec3 pv(mesh.rest_positions[v]);
+    const glm::ivec3 c = cell_of(mesh.rest_positions[v]);
+    double den = 0.0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint64_t key = cell_key(c + glm::ivec3(dx, dy, dz));
+          auto it = std::lower_bound(grid.begin(), grid.end(), std::pair{key, std::uint32_t{0}});
+          for (; it != grid.end() && it->first == key; ++it) {
+            const std::uint32_t u = it->second;
+            const glm::dvec3 d = glm::dvec3(mesh.rest_positions[u]) - pv;
+            const double q = glm::dot(d, d) / r2;
+            if (q >= 1.0) continue;
+            const double s = 1.0 - q;
+            const double k = area[u] * s * s * s;
+            den += k;
+            for (const auto& [r, w] : member[weld(u)]) {
+              if (acc[r] == 0.0) hit.push_back(r);
+              acc[r] += k * static_cast<double>(w);
+            }
+          }
         }
-      }
+    if (!(den > 0.0)) {  // no skin area around it: its own membership
+      field[v] = member[v];
+      for (const std::uint32_t r : hit) acc[r] = 0.0;
+      hit.clear();
+      continue;
     }
-    std::sort(touched.begin(), touched.end());
-    for (const std::uint32_t v : touched) {
-      const float s = 1.0f - dist[v] / falloff_m;
-      const float w = s * s * (3.0f - 2.0f * s);
-      if (w > 1e-3f) per_region[ri].emplace_back(v, w);
-      dist[v] = std::numeric_limits<float>::infinity();
+    std::sort(hit.begin(), hit.end());
+    double kept = 0.0;
+    for (const std::uint32_t r : hit)
+      if (acc[r] >= 1e-4 * den) kept += acc[r];
+    for (const std::uint32_t r : hit) {
+      if (acc[r] >= 1e-4 * den) field[v].emplace_back(r, static_cast<float>(acc[r] / kept));
+      acc[r] = 0.0;
     }
-    touched.clear();
+    hit.clear();
   }
 
   // Scatter to every vertex (all members of a welded group read their representative).
-  std::vector<std::vector<std::pair<std::uint32_t, float>>> by_rep(n);
-  for (std::size_t ri = 0; ri < per_region.size(); ++ri)
-    for (const auto& [v, w] : per_region[ri]) by_rep[v].emplace_back(static_cast<std::uint32_t>(ri), w);
   data.offsets.assign(n + 1, 0);
   for (std::size_t v = 0; v < n; ++v) {
-    const std::uint32_t count = g.rep[v] == none ? 0u : static_cast<std::uint32_t>(by_rep[g.rep[v]].size());
+    const auto count = skin[v] ? static_cast<std::uint32_t>(field[weld(static_cast<std::uint32_t>(v))].size()) : 0u;
     data.offsets[v + 1] = data.offsets[v] + count;
     if (count) ++data.influenced_vertices;
   }
   data.region.reserve(data.offsets[n]);
   data.influence.reserve(data.offsets[n]);
   for (std::size_t v = 0; v < n; ++v) {
-    if (g.rep[v] == none) continue;
-    for (const auto& [r, w] : by_rep[g.rep[v]]) {
+    if (!skin[v]) continue;
+    for (const auto& [r, w] : field[weld(static_cast<std::uint32_t>(v))]) {
       data.region.push_back(r);
       data.influence.push_back(w);
     }
@@ -150,11 +171,11 @@ BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float falloff_m) {
   return data;
 }
 
-const BlushMeshData& BlushCache::get(const std::shared_ptr<const FaceMesh>& mesh, float falloff_m) {
+const BlushMeshData& BlushCache::get(const std::shared_ptr<const FaceMesh>& mesh, float blend_radius_m) {
   std::erase_if(entries, [](const Entry& e) { return e.mesh.expired(); });
   for (const Entry& e : entries)
-    if (e.mesh.lock() == mesh && e.data->falloff_m == falloff_m) return *e.data;
-  entries.push_back({mesh, std::make_shared<const BlushMeshData>(build_blush_mesh_data(*mesh, falloff_m))});
+    if (e.mesh.lock() == mesh && e.data->blend_radius_m == blend_radius_m) return *e.data;
+  entries.push_back({mesh, std::make_shared<const BlushMeshData>(build_blush_mesh_data(*mesh, blend_radius_m))});
   return *entries.back().data;
 }
 
@@ -165,7 +186,8 @@ void update_region_blood(SkinTone& tone, std::span<const RegionResponse> respons
 }
 
 void shade_vertices(const BlushMeshData& data, std::span<const BloodState> regions, BloodState rest,
-                    const skin::BloodSlice& slice, std::vector<glm::vec3>& linear_rgb, std::vector<glm::vec2>& blood) {
+                    const skin::BloodSlice& slice, std::vector<glm::vec3>& linear_rgb, std::vector<glm::vec2>& blood,
+                    float exaggeration) {
   const std::size_t n = data.offsets.size() - 1;
   if (regions.size() != data.responses.size()) throw std::invalid_argument("shade_vertices: region count mismatch");
   linear_rgb.resize(n);
@@ -196,11 +218,13 @@ void shade_vertices(const BlushMeshData& data, std::span<const BloodState> regio
     blood[v] = b;
     linear_rgb[v] = slice.linear_rgb(b.x, b.y);
   }
+  // Stylised: the colour's departure from rest scaled in linear RGB (1 leaves the physics untouched).
+  if (exaggeration != 1.0f && std::isfinite(exaggeration))
+    for (glm::vec3& c : linear_rgb)
+      c = glm::clamp(rest_rgb + exaggeration * (c - rest_rgb), glm::vec3(0.0f), glm::vec3(1.0f));
 }
 
 namespace {
-
-float finite_or(float v, float fallback) { return std::isfinite(v) ? v : fallback; }
 
 // Gameplay may write anything into SkinTone: keep NaN and out-of-range values out of the state.
 void sanitize(SkinTone& tone) {
@@ -210,7 +234,10 @@ void sanitize(SkinTone& tone) {
   tone.rest.hemoglobin = std::clamp(finite_or(tone.rest.hemoglobin, defaults.rest.hemoglobin), 0.0f, max_hemoglobin);
   tone.rest.oxygenation = std::clamp(finite_or(tone.rest.oxygenation, defaults.rest.oxygenation), 0.0f, 1.0f);
   tone.oiliness = std::clamp(finite_or(tone.oiliness, defaults.oiliness), 0.0f, 1.0f);
-  if (!(tone.blush.falloff_m > 0.0f) || !std::isfinite(tone.blush.falloff_m)) tone.blush.falloff_m = defaults.blush.falloff_m;
+  if (!(tone.blush.blend_radius_m > 0.0f) || !std::isfinite(tone.blush.blend_radius_m))
+    tone.blush.blend_radius_m = defaults.blush.blend_radius_m;
+  tone.blush.blend_radius_m = std::min(tone.blush.blend_radius_m, max_blend_radius_m);
+  tone.blush.exaggeration = std::clamp(finite_or(tone.blush.exaggeration, 1.0f), 0.0f, max_exaggeration);
   for (BloodState& b : tone.regions)
     if (!std::isfinite(b.hemoglobin) || !std::isfinite(b.oxygenation)) b = tone.rest;
 }
@@ -229,17 +256,17 @@ void blush_system(World& world) {
   world.view<const Face, SkinTone>().each([&](Entity e, const Face& face, SkinTone& tone) {
     if (face.mesh >= library.meshes.size() || !library.meshes[face.mesh]) return;  // no mesh: nothing to colour
     sanitize(tone);
-    const BlushMeshData& data = cache.get(library.meshes[face.mesh], tone.blush.falloff_m);
+    const BlushMeshData& data = cache.get(library.meshes[face.mesh], tone.blush.blend_radius_m);
     const Emotion* emotion = has_emotion ? world.try_get<Emotion>(e) : nullptr;
     update_region_blood(tone, data.responses, emotion ? *emotion : at_rest, dt);
     const skin::BloodSlice slice = table.slice(tone.melanin, tone.eumelanin_ratio);
     if (SkinColor* out = world.try_get<SkinColor>(e)) {
-      shade_vertices(data, tone.regions, tone.rest, slice, out->linear_rgb, out->blood);
+      shade_vertices(data, tone.regions, tone.rest, slice, out->linear_rgb, out->blood, tone.blush.exaggeration);
       out->oiliness = tone.oiliness;
       ++out->revision;
     } else {
       SkinColor fresh;
-      shade_vertices(data, tone.regions, tone.rest, slice, fresh.linear_rgb, fresh.blood);
+      shade_vertices(data, tone.regions, tone.rest, slice, fresh.linear_rgb, fresh.blood, tone.blush.exaggeration);
       fresh.oiliness = tone.oiliness;
       fresh.revision = 1;
       world.commands().add<SkinColor>(e, std::move(fresh));

@@ -1,7 +1,7 @@
 #pragma once
-// The blush stage: blood follows emotion per face region (blush_dynamics.hpp), spreads smoothly
-// across region borders, and becomes a per-vertex linear-sRGB colour through the spectral skin
-// table (modules/skin).
+// The blush stage: blood follows emotion per face region (blush_dynamics.hpp), blends smoothly
+// across region and primitive borders into the rest of the head, and becomes a per-vertex linear-sRGB colour through
+// the spectral skin table (modules/skin).
 //
 //   xf::install_blush(world, schedule);      // components, resources, the "blush" system
 //   world.add<xf::SkinTone>(npc, xf::skin_tone_preset(xf::Fitzpatrick::III));
@@ -34,22 +34,28 @@ struct SkinTableResource {
 // Built once per process on first call (a few milliseconds) and shared.
 const SkinTableResource& default_skin_table();
 
-// How much each face region's blood shows at each vertex: influence(v, r) =
-// smoothstep(1 − d / falloff), d = min over the region's vertices u of (surface distance u→v +
-// (1 − w_u) · falloff), w_u the region's own membership weight. Distances run over the mesh edges of
-// skin triangles (welded across UV seams), so colour never jumps the lips or the eyelid gap.
+// How much each face region's blood shows at each vertex. Every skin vertex belongs to the mesh's
+// regions by their weights and to the "surround" (the rest of the head's skin: scalp, ears, neck)
+// by what is left; each membership is then smoothed over the rest surface with a compact kernel of
+// radius R (BlushDynamics::blend_radius_m):
+//   influence(v, r) = Σ_u A_u K(|p_u − p_v|) m_r(u) / Σ_u A_u K(|p_u − p_v|),  K(d) = (1 − d²/R²)³,
+// u over skin vertices, A_u their area. The influences at a vertex sum to 1, so region colours
+// blend into each other and into the surround over about R with no edge anywhere; distances are in
+// space, so primitive borders (M_Face / M_BackHead) and UV seams are crossed like any other place,
+// and welded vertices read their group's value. Region index nr (= mesh.regions.size()) is the
+// surround. Built once per mesh (tens of milliseconds for the ICT head).
 struct BlushMeshData {
   const FaceMesh* mesh = nullptr;
-  float falloff_m = 0.0f;
-  std::vector<RegionResponse> responses;      // per region
-  std::vector<std::uint32_t> offsets;         // CSR per vertex (size vertices + 1)
-  std::vector<std::uint32_t> region;          // region index of each influence
-  std::vector<float> influence;               // its weight in (0, 1]
-  std::size_t influenced_vertices = 0;        // vertices with at least one influence
+  float blend_radius_m = 0.0f;
+  std::vector<RegionResponse> responses;  // per region, then the surround
+  std::vector<std::uint32_t> offsets;     // CSR per vertex (size vertices + 1)
+  std::vector<std::uint32_t> region;      // region index of each influence
+  std::vector<float> influence;           // its weight in (0, 1], summing to 1 per skin vertex
+  std::size_t influenced_vertices = 0;    // skin vertices (the others keep the rest colour)
 };
-BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float falloff_m);
+BlushMeshData build_blush_mesh_data(const FaceMesh& mesh, float blend_radius_m);
 
-// Cache of BlushMeshData per mesh (and falloff): a transient resource named "blush_cache". Keyed by
+// Cache of BlushMeshData per mesh (and blend radius): a transient resource named "blush_cache". Keyed by
 // a weak reference, so a mesh dropped from the library (and another allocated where it was) can never
 // be served stale data.
 struct BlushCache {
@@ -58,16 +64,19 @@ struct BlushCache {
     std::shared_ptr<const BlushMeshData> data;
   };
   std::vector<Entry> entries;
-  const BlushMeshData& get(const std::shared_ptr<const FaceMesh>& mesh, float falloff_m);
+  const BlushMeshData& get(const std::shared_ptr<const FaceMesh>& mesh, float blend_radius_m);
 };
 
-// Advances every region of `tone` by dt towards what `emotion` asks (regions sized to `responses`).
+// Advances every region of `tone` (and the surround) by dt towards what `emotion` asks (regions
+// sized to `responses`).
 void update_region_blood(SkinTone& tone, std::span<const RegionResponse> responses, const Emotion& emotion, float dt);
 
 // Per-vertex blood and colour: blood(v) = rest + Σ_r influence(v, r) (region_r − rest) / max(1, Σ influence),
-// colour = slice(blood(v)). Vertices outside every region get the rest colour.
+// colour = slice(blood(v)), then, for exaggeration k ≠ 1, rest colour + k (colour − rest colour)
+// clamped to 0–1. Vertices that are not skin get the rest colour.
 void shade_vertices(const BlushMeshData& data, std::span<const BloodState> regions, BloodState rest,
-                    const skin::BloodSlice& slice, std::vector<glm::vec3>& linear_rgb, std::vector<glm::vec2>& blood);
+                    const skin::BloodSlice& slice, std::vector<glm::vec3>& linear_rgb, std::vector<glm::vec2>& blood,
+                    float exaggeration = 1.0f);
 
 void blush_system(World& world);
 

@@ -1,14 +1,14 @@
-// Blush dynamics (time constants, pallor, tick independence, bad input), the smooth falloff across
+// Blush dynamics (time constants, pallor, tick independence, bad input), the smooth blend across
 // region borders, and the blush system in a world — on a synthetic face patch and, when the asset
 // loader is built, on the real ICT head.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/skin_color.hpp>
 #include <components/skin_tone.hpp>
+#include <cstdio>
 #include <memory>
 #include <systems/blush/blush_dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
@@ -30,7 +30,8 @@ Emotion feeling(EmotionKind k, float intensity) {
 }
 
 // Runs the pure dynamics for one region for `seconds` at tick dt.
-BloodState run(BloodState s, const Emotion& e, const RegionResponse& r, const SkinTone& tone, double seconds, float dt) {
+BloodState run(BloodState s, const Emotion& e, const RegionResponse& r, const SkinTone& tone, double seconds,
+               float dt) {
   const auto ticks = static_cast<int>(std::lround(seconds / dt));
   for (int i = 0; i < ticks; ++i) s = blush_step(s, blush_target(e, r, tone), tone, dt);
   return s;
@@ -54,7 +55,8 @@ TEST(BlushDynamics, FlushRisesAndDecaysWithItsTimeConstants) {
   EXPECT_NEAR(peak.oxygenation, target.oxygenation, 1e-4f);
   // Emotion gone: back towards rest with the (longer) decay constant.
   const BloodState decayed = run(peak, Emotion{}, cheek, tone, tau_off, dt);
-  EXPECT_NEAR((decayed.hemoglobin - tone.rest.hemoglobin) / (peak.hemoglobin - tone.rest.hemoglobin), std::exp(-1.0), 2e-3);
+  EXPECT_NEAR((decayed.hemoglobin - tone.rest.hemoglobin) / (peak.hemoglobin - tone.rest.hemoglobin), std::exp(-1.0),
+              2e-3);
   EXPECT_GT(tau_off, tau_on);  // "seconds to build and longer to go"
 }
 
@@ -66,12 +68,14 @@ TEST(BlushDynamics, FearDrainsBloodAndOxygenQuickly) {
   EXPECT_NEAR(target.hemoglobin, tone.rest.hemoglobin * (1.0f - tone.blush.fear_pallor), 1e-6f);
   EXPECT_NEAR(target.oxygenation, tone.rest.oxygenation - tone.blush.fear_deoxygenation, 1e-6f);
   const BloodState after = run(tone.rest, fear, forehead, tone, tone.blush.pallor_onset_s, 1.0f / 60.0f);
-  EXPECT_NEAR((tone.rest.hemoglobin - after.hemoglobin) / (tone.rest.hemoglobin - target.hemoglobin), 1.0 - std::exp(-1.0), 2e-3);
+  EXPECT_NEAR((tone.rest.hemoglobin - after.hemoglobin) / (tone.rest.hemoglobin - target.hemoglobin),
+              1.0 - std::exp(-1.0), 2e-3);
   EXPECT_LT(after.oxygenation, tone.rest.oxygenation);
   // Recovery uses the pallor decay constant.
   const BloodState pale = run(tone.rest, fear, forehead, tone, 30.0, 1.0f / 60.0f);
   const BloodState back = run(pale, Emotion{}, forehead, tone, tone.blush.pallor_decay_s, 1.0f / 60.0f);
-  EXPECT_NEAR((tone.rest.hemoglobin - back.hemoglobin) / (tone.rest.hemoglobin - pale.hemoglobin), std::exp(-1.0), 2e-3);
+  EXPECT_NEAR((tone.rest.hemoglobin - back.hemoglobin) / (tone.rest.hemoglobin - pale.hemoglobin), std::exp(-1.0),
+              2e-3);
 }
 
 TEST(BlushDynamics, IndependentOfTickLength) {
@@ -104,7 +108,8 @@ TEST(BlushDynamics, RegionsFollowTheDesignTable) {
   // Sadness is a slight flush, anger a strong one.
   EXPECT_LT(blush_target(feeling(EmotionKind::sadness, 1.0f), region_response("nose"), tone).hemoglobin,
             blush_target(feeling(EmotionKind::anger, 1.0f), region_response("nose"), tone).hemoglobin);
-  EXPECT_LT(blush_target(feeling(EmotionKind::fear, 1.0f), region_response("cheek_left"), tone).hemoglobin, tone.rest.hemoglobin);
+  EXPECT_LT(blush_target(feeling(EmotionKind::fear, 1.0f), region_response("cheek_left"), tone).hemoglobin,
+            tone.rest.hemoglobin);
 }
 
 TEST(BlushDynamics, BadInputNeverBecomesNaN) {
@@ -139,7 +144,8 @@ std::shared_ptr<FaceMesh> face_patch() {
   constexpr float size = 0.2f;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
-      mesh->rest_positions.emplace_back(size * (static_cast<float>(x) / (n - 1) - 0.5f), size * (static_cast<float>(y) / (n - 1) - 0.5f), 0.0f);
+      mesh->rest_positions.emplace_back(size * (static_cast<float>(x) / (n - 1) - 0.5f),
+                                        size * (static_cast<float>(y) / (n - 1) - 0.5f), 0.0f);
       mesh->rest_normals.emplace_back(0.0f, 0.0f, 1.0f);
     }
   for (std::uint32_t y = 0; y + 1 < n; ++y)
@@ -175,25 +181,35 @@ float influence_of(const BlushMeshData& d, std::uint32_t v, std::uint32_t region
   return 0.0f;
 }
 
-TEST(BlushFalloff, SmoothAcrossRegionBorders) {
+TEST(BlushFalloff, InfluencesSumToOneAndRampSmoothlyAcrossBorders) {
   const auto mesh = face_patch();
-  const float falloff = 0.015f;
-  const BlushMeshData d = build_blush_mesh_data(*mesh, falloff);
+  const float radius = 0.03f;
+  const BlushMeshData d = build_blush_mesh_data(*mesh, radius);
   ASSERT_EQ(d.offsets.size(), mesh->rest_positions.size() + 1);
-  // Walk along the row y = -0.015 through cheek_left (x 0.03–0.07) and out past its border.
+  ASSERT_EQ(d.responses.size(), mesh->regions.size() + 1);  // the regions, then the surround
+  EXPECT_EQ(d.influenced_vertices, mesh->rest_positions.size());
+  for (std::uint32_t v = 0; v < mesh->rest_positions.size(); ++v) {
+    float total = 0.0f;
+    for (std::uint32_t k = d.offsets[v]; k < d.offsets[v + 1]; ++k) total += d.influence[k];
+    ASSERT_NEAR(total, 1.0f, 1e-5f) << v;
+  }
+  // Walk along the row y = -0.035 from inside cheek_left (x 0.03–0.07) out to the patch's edge.
   constexpr std::uint32_t n = 81;
-  const std::uint32_t row = 26;  // y = 0.2 * 26/80 - 0.1 = -0.035
+  const std::uint32_t row = 26;
   float last = 1.0f, max_step = 0.0f;
-  for (std::uint32_t x = 68; x < n; ++x) {  // from x = 0.07 (border) outwards
+  for (std::uint32_t x = 60; x < n; ++x) {  // x = 0.05 … 0.10
     const float w = influence_of(d, row * n + x, 1);
     EXPECT_LE(w, last + 1e-6f);
     max_step = std::max(max_step, last - w);
     last = w;
   }
-  EXPECT_EQ(influence_of(d, row * n + 60, 1), 1.0f);   // inside
-  EXPECT_GT(influence_of(d, row * n + 70, 1), 0.0f);   // 5 mm outside: still some colour
-  EXPECT_EQ(influence_of(d, row * n + 80, 1), 0.0f);   // 30 mm outside: none
-  EXPECT_LT(max_step, 0.3f);                           // no jump between neighbouring vertices
+  const float at_border = influence_of(d, row * n + 68, 1);  // x = 0.07
+  EXPECT_GT(at_border, 0.2f);
+  EXPECT_LT(at_border, 0.7f);
+  EXPECT_GT(influence_of(d, row * n + 72, 1), 0.0f);  // 1 cm outside: still some colour
+  EXPECT_EQ(influence_of(d, row * n + 80, 1), 0.0f);  // a blend radius from every cheek vertex: none
+  EXPECT_LT(max_step, 0.12f);                         // a ramp over centimetres, no jump between neighbours
+  EXPECT_GT(influence_of(d, row * n + 80, static_cast<std::uint32_t>(mesh->regions.size())), 0.9f);  // surround
   EXPECT_THROW((void)build_blush_mesh_data(*mesh, 0.0f), std::invalid_argument);
   EXPECT_THROW((void)build_blush_mesh_data(*mesh, std::nanf("")), std::invalid_argument);
 }
@@ -242,7 +258,7 @@ TEST(BlushSystem, ColoursEveryVertexAndFollowsEmotion) {
   const SkinColor rest = scene.color();
   ASSERT_EQ(rest.linear_rgb.size(), mesh->rest_positions.size());
   ASSERT_EQ(rest.blood.size(), mesh->rest_positions.size());
-  ASSERT_EQ(scene.world.get<SkinTone>(scene.npc).regions.size(), mesh->regions.size());
+  ASSERT_EQ(scene.world.get<SkinTone>(scene.npc).regions.size(), mesh->regions.size() + 1);  // + the surround
   scene.feel(EmotionKind::happiness, 1.0f);
   scene.run_seconds(15.0);
   const SkinColor& happy = scene.color();
@@ -296,8 +312,10 @@ TEST(BlushSystem, DeterministicAndNaNProof) {
   tone.regions[2].oxygenation = std::nanf("");
   a.feel(EmotionKind::happiness, std::nanf(""));
   a.run_seconds(0.5);
-  for (const BloodState& r : a.world.get<SkinTone>(a.npc).regions) ASSERT_TRUE(std::isfinite(r.hemoglobin) && std::isfinite(r.oxygenation));
-  for (const glm::vec3& c : a.color().linear_rgb) ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+  for (const BloodState& r : a.world.get<SkinTone>(a.npc).regions)
+    ASSERT_TRUE(std::isfinite(r.hemoglobin) && std::isfinite(r.oxygenation));
+  for (const glm::vec3& c : a.color().linear_rgb)
+    ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
 }
 
 TEST(BlushSystem, SnapshotRestoreReplaysTheSameBlush) {
@@ -330,7 +348,8 @@ TEST(BlushSystem, WithoutFaceLibraryOrEmotionItStillRuns) {
 
 #ifdef XF_HAVE_ASSET_LOADER
 TEST(BlushSystem, IctHeadAngerFloodsMoreThanHappiness) {
-  const LoadResult loaded = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+  const LoadResult loaded =
+      load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
   ASSERT_TRUE(loaded.face) << (loaded.error ? loaded.error->message : "");
   ASSERT_FALSE(loaded.face->regions.empty());
   const auto colour_after = [&](EmotionKind k) { return colour_before_after(loaded.face, k); };

@@ -58,12 +58,13 @@ void BM_IctHeadVertexColour(benchmark::State& state) {
   static const xf::LoadResult loaded =
       xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
   if (!loaded.face) {
-    state.SkipWithError(("ICT head did not load: " + (loaded.error ? loaded.error->message : std::string("?"))).c_str());
+    state.SkipWithError(
+        ("ICT head did not load: " + (loaded.error ? loaded.error->message : std::string("?"))).c_str());
     return;
   }
   const xf::FaceMesh& mesh = *loaded.face;
   xf::SkinTone tone = xf::skin_tone_preset(xf::Fitzpatrick::III);
-  const xf::BlushMeshData data = xf::build_blush_mesh_data(mesh, tone.blush.falloff_m);
+  const xf::BlushMeshData data = xf::build_blush_mesh_data(mesh, tone.blush.blend_radius_m);
   // Regions mid-blush (anger for 3 s), so every influenced vertex does real work.
   xf::Emotion anger;
   anger[xf::EmotionKind::anger] = 1.0f;
@@ -90,7 +91,8 @@ void BM_IctHeadFalloffBuild(benchmark::State& state) {
     state.SkipWithError("ICT head did not load");
     return;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(xf::build_blush_mesh_data(*loaded.face, 0.015f));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(xf::build_blush_mesh_data(*loaded.face, xf::BlushDynamics{}.blend_radius_m));
 }
 BENCHMARK(BM_IctHeadFalloffBuild)->Unit(benchmark::kMillisecond);
 #endif
