@@ -196,8 +196,9 @@ TEST(BlushFalloff, InfluencesSumToOneAndRampSmoothlyAcrossBorders) {
   // Walk along the row y = -0.035 from inside cheek_left (x 0.03–0.07) out to the patch's edge.
   constexpr std::uint32_t n = 81;
   const std::uint32_t row = 26;
-  float last = 1.0f, max_step = 0.0f;
-  for (std::uint32_t x = 60; x < n; ++x) {  // x = 0.05 … 0.10
+  float last = influence_of(d, row * n + 60, 1), max_step = 0.0f;
+  EXPECT_GT(last, 0.5f);
+  for (std::uint32_t x = 61; x < n; ++x) {  // x = 0.05 … 0.10
     const float w = influence_of(d, row * n + x, 1);
     EXPECT_LE(w, last + 1e-6f);
     max_step = std::max(max_step, last - w);
