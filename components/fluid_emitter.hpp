@@ -38,7 +38,8 @@ enum class SweatPattern : std::uint8_t { sides, sides_middle, forehead };
 enum class FaceSide : std::uint8_t { left, right };  // the character's own left (+X)
 enum class EmitMode : std::uint8_t {
   surface,   // drops form on the skin and run along it
-  dropping,  // seed 001 "dropping sweat": particles fall from the region without the surface
+  dropping,  // "dropping sweat": particles fall from the region without the surface
+  beads,     // sweat: beads grow at the pores and merge; a bead holding a particle's volume runs (xf::beads)
 };
 
 struct FluidEmitter {
@@ -55,6 +56,7 @@ struct FluidEmitter {
   float lifetime = 30.0f;      // s a particle lives at most
   float fade_out = 2.0f;       // s of fading at the end of its life (particle_opacity)
   std::uint32_t pore_count = 48;     // sweat: pores sampled over the region's area
+  std::uint32_t bead_pores = 1500;   // sweat in bead mode: pores (one bead each) over the region
 
   std::array<float, emotion_count> threshold{};  // per EmotionKind; >= 1 means "does not respond"
   float rise_time = 3.0f;      // s, lag while the drive grows
@@ -67,6 +69,8 @@ struct FluidEmitter {
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;
+  std::vector<float> bead_volumes;                      // bead mode: m³ of sweat on each pore
+  std::vector<std::array<std::uint32_t, 2>> bead_pairs;  // bead mode: pores close enough to coalesce
 };
 
 constexpr auto xf_fields(const FluidEmitter*) {
@@ -74,6 +78,7 @@ constexpr auto xf_fields(const FluidEmitter*) {
                     &FluidEmitter::side,        &FluidEmitter::region,        &FluidEmitter::mode,
                     &FluidEmitter::rate,        &FluidEmitter::rate_exponent, &FluidEmitter::initial_velocity,
                     &FluidEmitter::lifetime,    &FluidEmitter::fade_out,      &FluidEmitter::pore_count,
+                    &FluidEmitter::bead_pores,  &FluidEmitter::bead_volumes,  &FluidEmitter::bead_pairs,
                     &FluidEmitter::threshold,   &FluidEmitter::rise_time,     &FluidEmitter::fall_time,
                     &FluidEmitter::manual_drive, &FluidEmitter::drive,        &FluidEmitter::owed,
                     &FluidEmitter::emitted,     &FluidEmitter::pore_triangles, &FluidEmitter::pore_barycentrics};

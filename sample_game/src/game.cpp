@@ -114,6 +114,11 @@ BodySigns body_signs(const xf::World& w, xf::Entity npc) {
     if (p.state == xf::ParticleState::sliding) ++b.running;
     if (p.state == xf::ParticleState::free_fall) ++b.falling;
   });
+  // Sweat beads not yet running: those big enough to see (over 0.2 mm across).
+  w.view<const xf::FluidEmitter>().each([&](const xf::FluidEmitter& em) {
+    if (em.face != npc || em.kind != xf::FluidKind::sweat) return;
+    for (float v : em.bead_volumes) b.sweat_beads += v > 2.1e-12f ? 1u : 0u;
+  });
   if (const auto* wet = w.try_get<xf::Wetness>(npc))
     for (float x : wet->value) b.wet_vertices += x > 0.05f ? 1u : 0u;
   const auto* colour = w.try_get<xf::SkinColor>(npc);
@@ -159,7 +164,7 @@ std::string report_json(const GameSession& session) {
       }
     }
     const BodySigns b = body_signs(w, e);
-    out << "},\n     \"sweat_drops\": " << b.sweat_drops << ", \"tear_drops\": " << b.tear_drops
+    out << "},\n     \"sweat_beads\": " << b.sweat_beads << ", \"sweat_drops\": " << b.sweat_drops << ", \"tear_drops\": " << b.tear_drops
         << ", \"running\": " << b.running << ", \"falling\": " << b.falling << ", \"wet_vertices\": " << b.wet_vertices
         << ",\n     \"cheek_srgb\": ";
     write_rgb(out, b.cheek_srgb);

@@ -40,6 +40,7 @@ void advance(GameSession& session, double seconds);
 // What a player would notice on one NPC's body, gathered from ExtremeFace's components.
 struct BodySigns {
   std::uint32_t sweat_drops = 0, tear_drops = 0;  // particles on (or falling from) this face
+  std::uint32_t sweat_beads = 0;                  // beads on the skin over 0.2 mm across, not yet running
   std::uint32_t running = 0, falling = 0;         // of those: sliding on the skin, falling free
   std::uint32_t wet_vertices = 0;                 // skin vertices wetter than 0.05
   glm::vec3 cheek_srgb{0.0f}, forehead_srgb{0.0f};  // mean skin colour, sRGB 0-255

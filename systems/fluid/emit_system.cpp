@@ -13,12 +13,18 @@
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
 
+#include <xf/beads/bead_field.hpp>
+
 #include "systems/fluid/fluid.hpp"
 #include "systems/fluid/surface.hpp"
 
 namespace xf {
 
 namespace {
+
+constexpr std::uint32_t max_bead_pores = 20000;  // bounds a face's bead state (~0.25 MB)
+constexpr float bead_reach = 0.003f;             // m: beads further apart at rest never touch
+constexpr float bead_evaporation_s = 300.0f;     // s, e-folding time of a bead drying on warm skin
 
 const FaceRegion* region_named(const FaceMesh& mesh, std::string_view name) {
   for (const FaceRegion& r : mesh.regions)
@@ -70,6 +76,13 @@ void region_triangles(const FaceMesh& mesh, const Face& face, const FaceRegion& 
   }
 }
 
+// Where each pore of the emitter sits on `positions` (the rest pose or the current one).
+std::vector<glm::vec3> pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const FluidEmitter& em) {
+  std::vector<glm::vec3> out(em.pore_triangles.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = surface::point_on(mesh, positions, em.pore_triangles[i], em.pore_barycentrics[i]);
+  return out;
+}
+
 // Samples the emitter's pores (sweat) or lacrimal sources (tears): `count` points over the regions'
 // area, uniformly in area (Turk 1990's square-root rule inside a triangle).
 bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pcg32& rng) {
@@ -82,7 +95,10 @@ bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pc
   double total = 0.0;
   for (std::size_t i = 0; i < weights.size(); ++i) cumulative[i] = total += weights[i];
   if (!(total > 0.0)) return false;
-  const std::uint32_t count = em.kind == FluidKind::tears ? std::max(em.pore_count, 16u) : std::max(em.pore_count, 1u);
+  const bool beads = em.kind == FluidKind::sweat && em.mode == EmitMode::beads;
+  const std::uint32_t count = em.kind == FluidKind::tears ? std::max(em.pore_count, 16u)
+                              : beads                     ? std::clamp(em.bead_pores, 1u, max_bead_pores)
+                                                          : std::max(em.pore_count, 1u);
   em.pore_triangles.clear();
   em.pore_barycentrics.clear();
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -92,6 +108,12 @@ bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pc
     const float r1 = std::sqrt(rng.uniform01()), r2 = rng.uniform01();
     em.pore_triangles.push_back(tris[k]);
     em.pore_barycentrics.emplace_back(r1 * (1.0f - r2), r1 * r2);
+  }
+  em.bead_volumes.clear();
+  em.bead_pairs.clear();
+  if (beads) {
+    em.bead_volumes.assign(count, 0.0f);
+    em.bead_pairs = beads::neighbour_pairs(pore_positions(mesh, mesh.rest_positions, em), bead_reach);
   }
   return true;
 }
@@ -123,6 +145,7 @@ void emit_system(World& world) {
   }
   const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return face_entry(per_face, f).second; };
 
+  std::vector<beads::Handover> handovers;
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
     const Face* face = world.try_get<Face>(em.face);
     if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || face->positions.empty()) {
@@ -138,12 +161,19 @@ void emit_system(World& world) {
     if (!std::isfinite(em.drive)) em.drive = 0.0f;
 
     const double rate_ul = std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
-    em.owed += static_cast<float>(rate_ul * dt / particle_volume_ul);
-    if (!std::isfinite(em.owed) || em.owed < 0.0f) em.owed = 0.0f;
-    auto due = static_cast<std::uint32_t>(std::min(em.owed, 1.0e6f));
-    if (due == 0) return;
-    em.owed -= static_cast<float>(due);
-    if (em.pore_triangles.empty() && !sample_sources(mesh, *face, em, rng)) {
+    const bool bead_mode = em.kind == FluidKind::sweat && em.mode == EmitMode::beads;
+    std::uint32_t due = 0;
+    if (bead_mode) {
+      if (!(rate_ul > 0.0) && em.bead_volumes.empty()) return;  // nothing secreted yet, nothing to dry
+    } else {
+      em.owed += static_cast<float>(rate_ul * dt / particle_volume_ul);
+      if (!std::isfinite(em.owed) || em.owed < 0.0f) em.owed = 0.0f;
+      due = static_cast<std::uint32_t>(std::min(em.owed, 1.0e6f));
+      if (due == 0) return;
+      em.owed -= static_cast<float>(due);
+    }
+    const bool resample = em.pore_triangles.empty() || (bead_mode && em.bead_volumes.size() != em.pore_triangles.size());
+    if (resample && !sample_sources(mesh, *face, em, rng)) {
       ++stats.emit_errors;
       return;
     }
@@ -151,12 +181,9 @@ void emit_system(World& world) {
     std::uint32_t& on_face = face_count(em.face);
     const std::uint32_t face_cap = settings.max_particles_per_face > 0 ? settings.max_particles_per_face
                                                                   : std::numeric_limits<std::uint32_t>::max();
-    for (std::uint32_t k = 0; k < due; ++k) {
-      if (alive >= settings.max_particles || on_face >= face_cap) {  // the caps hold: refuse and count, never exceed
-        stats.refused_by_cap += due - k;
-        break;
-      }
-      const std::uint32_t pore = rng.below(static_cast<std::uint32_t>(em.pore_triangles.size()));
+    // The caps hold: emission beyond them is refused and counted, never exceeded.
+    const auto capped = [&] { return alive >= settings.max_particles || on_face >= face_cap; };
+    const auto spawn = [&](std::uint32_t pore) {
       Particle p;
       p.triangle = em.pore_triangles[pore];
       // A little spread around the pore (±1/4 of the triangle) so that particles of one bead never
@@ -187,6 +214,29 @@ void emit_system(World& world) {
       ++on_face;
       ++em.emitted;
       ++stats.emitted;
+    };
+    if (bead_mode) {
+      // The secretion feeds the pores' beads; a bead holding a particle's volume is handed over.
+      const float handover = settings.spacing * settings.spacing * settings.spacing;
+      handovers.clear();
+      beads::step(em.bead_volumes, pore_positions(mesh, mesh.rest_positions, em), em.bead_pairs, rate_ul * 1e-9 * dt, handover,
+                  std::exp(-dt / bead_evaporation_s), handovers);
+      for (const beads::Handover& h : handovers) {
+        if (capped()) {
+          em.bead_volumes[h.pore] += handover;  // refused: the volume stays on the skin
+          ++stats.refused_by_cap;
+          continue;
+        }
+        spawn(h.pore);
+      }
+      return;
+    }
+    for (std::uint32_t k = 0; k < due; ++k) {
+      if (capped()) {
+        stats.refused_by_cap += due - k;
+        break;
+      }
+      spawn(rng.below(static_cast<std::uint32_t>(em.pore_triangles.size())));
     }
   });
   record_stage_ms(world, started, &FluidTimings::emit_ms, &FluidTimings::total_emit_ms);

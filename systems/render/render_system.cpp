@@ -12,6 +12,7 @@
 #include <components/skin_color.hpp>
 #include <components/wetness.hpp>
 #include <xf/assets/face_mesh.hpp>
+#include <xf/beads/bead_field.hpp>
 #include <xf/ecs/clock.hpp>
 
 namespace xf {
@@ -56,6 +57,7 @@ std::map<std::uint32_t, EmitterDrive> emitter_drives(const World& world) {
 // of a hemisphere's volume; in free fall a sphere of the particle's volume. Fading particles shrink
 // (the impostors are opaque). Sweat particles are left out when sweat is shown as texture or off.
 void collect_droplets(const World& world, const RenderSettings& settings, render::FrameDesc& frame) {
+  const FaceLibrary* library = world.try_resource<FaceLibrary>();
   if (!settings.draw_particles || !world.is_registered<Particle>() || !world.is_registered<Face>()) return;
   const bool have_emitters = world.is_registered<FluidEmitter>();
   const bool skip_sweat = settings.sweat == SweatStyle::texture || settings.sweat == SweatStyle::off;
@@ -72,6 +74,24 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
     const bool on_skin = p.state != ParticleState::free_fall;
     const float radius = std::cbrt((on_skin ? 1.5f : 0.75f) * volume / pi) * std::cbrt(opacity);
     frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(p.position, 1.0f)), radius});
+  });
+  // The sweat beads that have not run yet: caps on the skin, drawn as the sphere of that radius
+  // centred on the skin (its outer half is the cap).
+  if (skip_sweat || !have_emitters || library == nullptr) return;
+  world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+    if (em.kind != FluidKind::sweat || em.bead_volumes.size() != em.pore_triangles.size()) return;
+    const Face* face = world.try_get<Face>(em.face);
+    if (face == nullptr || face->mesh >= library->meshes.size() || !library->meshes[face->mesh]) return;
+    const FaceMesh& mesh = *library->meshes[face->mesh];
+    if (face->positions.size() != mesh.rest_positions.size()) return;
+    for (std::size_t i = 0; i < em.bead_volumes.size(); ++i) {
+      const float radius = beads::cap_radius(em.bead_volumes[i]);
+      if (!(radius > 2.0e-5f) || em.pore_triangles[i] >= mesh.triangles.size()) continue;
+      const auto& tri = mesh.triangles[em.pore_triangles[i]];
+      const glm::vec2 bc = em.pore_barycentrics[i];
+      const glm::vec3 on_skin = face->positions[tri[0]] * (1.0f - bc.x - bc.y) + face->positions[tri[1]] * bc.x + face->positions[tri[2]] * bc.y;
+      frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(on_skin, 1.0f)), radius});
+    }
   });
 }
 
@@ -147,6 +167,11 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
         inst.tear_film = emitters->tears;
       else if (emotion != nullptr)
         inst.tear_film = tear_film_drive(*emotion);
+    }
+    // Beads and running drops leave a film over the sweating zone.
+    if (settings.sweat == SweatStyle::particle && emitters != nullptr && emitters->has_sweat) {
+      inst.sweat_sheen = 0.6f * emitters->sweat;
+      inst.texture_sweat.pattern = texture_pattern(emitters->pattern);
     }
     if (settings.sweat == SweatStyle::texture) {
       float drive = settings.texture_drive.value_or(0.0f);

@@ -124,6 +124,17 @@ TEST(GameSession, SnapshotMidConversationReplaysIdentically) {
   EXPECT_EQ(resumed->world.hash_state(), full->world.hash_state());
 }
 
+// Kept scared, Ada's beads grow, merge and run: drops on the skin and the wet trails they leave.
+TEST(EveningLong, ScaredForHalfAMinuteTheSweatRuns) {
+  std::string script;
+  for (int t = 1; t < 30; t += 2) script += std::to_string(t) + " 0 scare 1.5\n";
+  auto s = make(script, 1);
+  game::advance(*s, 30.0);
+  const auto ada = game::body_signs(s->world, s->npcs[0]);
+  EXPECT_GT(ada.sweat_drops, 10u) << "beads grown past a drop's volume run as particles";
+  EXPECT_GT(ada.wet_vertices, 50u) << "the sweat has run";
+}
+
 // The whole evening as a player watches it: Ada sweats and pales, Bram laughs until he cries,
 // Cleo flushes with anger, Dario weeps.
 TEST_F(Evening, EachNpcShowsTheBodySignsOfTheirEmotion) {
@@ -134,11 +145,11 @@ TEST_F(Evening, EachNpcShowsTheBodySignsOfTheirEmotion) {
   const auto cleo = game::body_signs(w, session_->npcs[2]);
   const auto dario = game::body_signs(w, session_->npcs[3]);
 
-  EXPECT_GT(ada.sweat_drops, 10u) << "fear: forehead sweat";
+  EXPECT_GT(ada.sweat_beads, 100u) << "fear: beads over the forehead";
   EXPECT_EQ(ada.tear_drops, 0u);
-  EXPECT_GT(ada.wet_vertices, 50u) << "the sweat has run";
   EXPECT_GT(bram.tear_drops, 0u) << "laughing until crying";
   EXPECT_EQ(bram.sweat_drops, 0u);
+  EXPECT_EQ(bram.sweat_beads, 0u);
   EXPECT_GT(dario.tear_drops, 5u) << "sadness: tears running";
   EXPECT_EQ(dario.sweat_drops, 0u);
 

@@ -38,7 +38,7 @@ inline void steer_emitters(xf::World& world, xf::Entity npc, const xf::RenderSet
     if (em.kind == xf::FluidKind::sweat) {
       if (sweat_rate >= 0.0f) em.rate = sweat_rate;
       if (settings.sweat == xf::SweatStyle::texture || settings.sweat == xf::SweatStyle::off) em.rate = 0.0f;
-      em.mode = settings.sweat == xf::SweatStyle::dropping ? xf::EmitMode::dropping : xf::EmitMode::surface;
+      em.mode = settings.sweat == xf::SweatStyle::dropping ? xf::EmitMode::dropping : xf::EmitMode::beads;
     } else {
       if (tear_rate >= 0.0f) em.rate = tear_rate;
       if (!settings.tears) em.rate = 0.0f;

@@ -308,6 +308,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   }
   if (pass == Pass::opaque) stats.sweat_decals += decal_count;
   glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
+  glUniform1f(gl::uniform(p, "u_sweat_sheen"), std::isfinite(face.sweat_sheen) ? std::clamp(face.sweat_sheen, 0.0f, 1.0f) : 0.0f);
   glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
   glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
   glUniform1f(gl::uniform(p, "u_sweat_tile"), 0.03f);

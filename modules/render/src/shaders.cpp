@@ -112,6 +112,7 @@ uniform float u_sclera_red;     // 0 white .. 1 bloodshot (after crying)
 uniform sampler2D u_preintegrated;
 uniform float u_max_curvature;
 uniform float u_sweat_intensity;
+uniform float u_sweat_sheen;    // the film between the beads
 uniform float u_sweat_middle;
 uniform vec2 u_sweat_centre;    // x of the face's midline, forehead half width
 uniform float u_sweat_tile;     // metres per repeat of the bead map
@@ -174,7 +175,7 @@ void main() {
     // Expression wrinkles: lines across the direction the skin is squeezed, a few mm apart. Each
     // rest-space axis carries a fixed set of parallel lines, weighted by how much the squeeze points
     // along it: the lines stay put on the skin however the direction field varies.
-    float strength = smoothstep(0.05, 0.25, v_wrinkle.w) * (1.0 - smoothstep(0.4 * WRINKLE_SPACING, WRINKLE_SPACING, footprint));
+    float strength = u_ids ? 0.0 : smoothstep(0.05, 0.25, v_wrinkle.w) * (1.0 - smoothstep(0.4 * WRINKLE_SPACING, WRINKLE_SPACING, footprint));
     if (strength > 0.0) {
       vec3 d = normalize(v_wrinkle.xyz);
       // A slow wobble keeps the lines from looking ruled.
@@ -187,7 +188,7 @@ void main() {
       occlusion *= 1.0 - 0.3 * strength * valley;
     }
     // Pores: fine normal noise, faded out where a pixel covers more skin than a pore's size.
-    float pores = 1.0 - smoothstep(0.00025, 0.0008, footprint);
+    float pores = u_ids ? 0.0 : 1.0 - smoothstep(0.00025, 0.0008, footprint);
     if (pores > 0.0) {
       vec3 q = v_rest / 0.0006;
       float c = value_noise(q);
@@ -198,14 +199,17 @@ void main() {
     float lip = v_paint.y;
     albedo = mix(albedo, albedo * VERMILION, lip);
     roughness = mix(roughness, 0.22, lip);
-    float hairs = smoothstep(0.45, 0.7, value_noise(vec3(v_rest.x / 0.004, v_rest.y / 0.00022, v_rest.z / 0.004)));
-    hairs = mix(hairs, 0.55, smoothstep(0.00015, 0.0007, footprint));
-    float brow = smoothstep(0.15, 0.8, v_paint.x) * (0.3 + 0.7 * hairs);
+    float brow = 0.0;
+    if (v_paint.x > 0.01) {
+      float hairs = smoothstep(0.45, 0.7, value_noise(vec3(v_rest.x / 0.004, v_rest.y / 0.00022, v_rest.z / 0.004)));
+      hairs = mix(hairs, 0.55, smoothstep(0.00015, 0.0007, footprint));
+      brow = smoothstep(0.15, 0.8, v_paint.x) * (0.3 + 0.7 * hairs);
+    }
     vec3 hair = mix(vec3(0.012, 0.009, 0.008), vec3(0.10, 0.055, 0.03), smoothstep(0.05, 0.4, luminance(albedo)));
     albedo = mix(albedo, hair, 0.92 * brow);
     roughness = mix(roughness, 0.5, brow);
     occlusion *= mix(0.5, 1.0, v_fold);
-    if (brow > 0.5) material = ID_BROWS;
+    if (v_paint.x > 0.45) material = ID_BROWS;
     else if (lip > 0.5) material = ID_LIPS;
   } else if (u_kind == 1 || u_kind == 2) {
     // Eyeballs: sclera, iris (fibres, a dark limbal ring), a round pupil, from the eye's own axis.
@@ -250,13 +254,14 @@ void main() {
   vec3 n_water = n;
   // Texture-based sweat: the bead normal map, masked to the sweat zone and pattern, then the
   // sliding drop decals with their wet trails. Only on skin.
-  if (u_kind == 0 && v_sweat_zone > 0.0 && (u_sweat_intensity > 0.0 || u_decal_count > 0)) {
+  if (u_kind == 0 && v_sweat_zone > 0.0 && (u_sweat_intensity > 0.0 || u_decal_count > 0 || u_sweat_sheen > 0.0)) {
     vec2 sweat_uv = v_rest.xy;
     vec3 t_axis = normalize(u_face_x - n * dot(n, u_face_x));
     vec3 b_axis = cross(n, t_axis);
     float xn = abs(sweat_uv.x - u_sweat_centre.x) / max(u_sweat_centre.y, 1e-3);
     float pattern = mix(u_sweat_middle, 1.0, smoothstep(0.2, 0.6, xn));
     float zone = v_sweat_zone * pattern;
+    wet = max(wet, zone * u_sweat_sheen);
     if (u_sweat_intensity > 0.0) {
       vec4 tex = texture(u_sweat_map, sweat_uv / u_sweat_tile);
       float amount = clamp(u_sweat_intensity, 0.0, 1.0);

@@ -50,7 +50,7 @@ struct CharacterOptions {
   Fitzpatrick skin = Fitzpatrick::III;           // base skin (melanin, blood) preset
   bool sweat = true;                             // a forehead sweat emitter
   SweatPattern sweat_pattern = SweatPattern::forehead;
-  EmitMode sweat_mode = EmitMode::surface;       // or seed 001's dropping sweat
+  EmitMode sweat_mode = EmitMode::beads;         // beads that grow, merge and run; or surface, or dropping sweat
   bool tears = true;                             // tear emitters at both eyes
 };
 

@@ -43,6 +43,7 @@ struct FaceInstance {
   float tear_film = 0.0f;                 // 0 resting film .. 1 brimming (crying)
   float pupil_dilation = 0.35f;           // 0 constricted (2 mm pupil) .. 1 dilated (7.6 mm); 0.35 indoor rest
   float sclera_redness = 0.0f;            // 0 white .. 1 bloodshot (after crying)
+  float sweat_sheen = 0.0f;               // 0..1: a film of sweat over the sweat zone between the beads
   TextureSweat texture_sweat{};
 };
 

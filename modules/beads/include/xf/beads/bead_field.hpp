@@ -1,0 +1,48 @@
+#pragma once
+// The sweat bead field: one bead per pore, each a volume of sweat sitting on the skin as a
+// spherical cap. Pores secrete at their own gland's rate; neighbouring beads that touch coalesce
+// into the larger one; a bead that outgrows one SPH particle's volume is handed over as a particle
+// (its volume leaves the field). Small beads (0.2–1.5 mm) stay here, where they cost a float each,
+// and the running drops are the SPH's. See docs/design.md, "Sweat beads".
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace xf::beads {
+
+// Radius (m) of a bead of `volume` (m³) sitting as a cap with a 90° contact angle (a hemisphere),
+// roughly what sweat makes on skin.
+float cap_radius(float volume_m3);
+
+// Each pore's gland output (relative; 0.25 to 4.75), fixed per pore index: sweat glands differ,
+// and the few fast ones are where the first drops run. Deterministic, no RNG state.
+float gland_weight(std::uint32_t pore);
+
+// Pairs (a < b) of pores closer than `reach` (m) at rest, sorted: the beads that can coalesce.
+std::vector<std::array<std::uint32_t, 2>> neighbour_pairs(std::span<const glm::vec3> pores, float reach);
+
+struct Handover {
+  std::uint32_t pore = 0;
+};
+
+struct StepResult {
+  double evaporated = 0.0;     // m³
+  std::uint32_t merges = 0;    // beads that coalesced into a neighbour
+};
+
+// One tick of the field. Every bead first keeps `kept_fraction` of its volume (the rest
+// evaporates; 1 keeps all). `secreted` (m³) is shared among the pores by gland weight; touching
+// beads (cap radii summing past their distance) coalesce into the larger one (ties: the lower
+// index); then every bead holding at least `handover_volume` gives that volume up as one
+// particle (at most 4 per bead and tick), appended to `out` in pore order. `volumes` and the result stay finite and
+// non-negative; volume is conserved: before + secreted = after + handovers × handover_volume +
+// the evaporated volume.
+StepResult step(std::span<float> volumes, std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs,
+                double secreted, float handover_volume, float kept_fraction, std::vector<Handover>& out);
+
+double total_volume(std::span<const float> volumes);
+
+}  // namespace xf::beads

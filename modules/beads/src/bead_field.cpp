@@ -1,0 +1,93 @@
+#include "xf/beads/bead_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xf::beads {
+
+float cap_radius(float volume_m3) {
+  if (!(volume_m3 > 0.0f)) return 0.0f;
+  return std::cbrt(1.5f * volume_m3 / 3.14159265358979f);  // V = (2/3) π r³
+}
+
+float gland_weight(std::uint32_t pore) {
+  // An integer hash (a murmur3-style finaliser) to u in [0, 1), then a heavy tail: most glands near
+  // the mean, one in twenty several times faster.
+  std::uint32_t x = pore * 0x9e3779b9u + 0x7f4a7c15u;
+  x ^= x >> 16;
+  x *= 0x85ebca6bu;
+  x ^= x >> 13;
+  x *= 0xc2b2ae35u;
+  x ^= x >> 16;
+  const float u = static_cast<float>(x >> 8) / 16777216.0f;
+  const float u4 = u * u * u * u;
+  return 0.25f + 0.5f * u + 4.0f * u4 * u4 * u4;
+}
+
+std::vector<std::array<std::uint32_t, 2>> neighbour_pairs(std::span<const glm::vec3> pores, float reach) {
+  std::vector<std::array<std::uint32_t, 2>> pairs;
+  if (!(reach > 0.0f)) return pairs;
+  // Sort by x, then sweep: each pore meets only those within `reach` in x.
+  std::vector<std::uint32_t> order(pores.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return pores[a].x < pores[b].x || (pores[a].x == pores[b].x && a < b);
+  });
+  const float reach2 = reach * reach;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (std::size_t j = i + 1; j < order.size() && pores[order[j]].x - pores[order[i]].x < reach; ++j) {
+      const glm::vec3 d = pores[order[j]] - pores[order[i]];
+      if (glm::dot(d, d) < reach2) pairs.push_back({std::min(order[i], order[j]), std::max(order[i], order[j])});
+    }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+StepResult step(std::span<float> volumes, std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs,
+                double secreted, float handover_volume, float kept_fraction, std::vector<Handover>& out) {
+  StepResult result;
+  const std::size_t n = volumes.size();
+  if (n == 0) return result;
+  double& evaporated = result.evaporated;
+  if (kept_fraction >= 0.0f && kept_fraction < 1.0f)
+    for (float& v : volumes) {
+      const float left = v * kept_fraction;
+      evaporated += static_cast<double>(v) - static_cast<double>(left);
+      v = left;
+    }
+  if (std::isfinite(secreted) && secreted > 0.0) {
+    double weight_sum = 0.0;
+    for (std::uint32_t i = 0; i < n; ++i) weight_sum += gland_weight(i);
+    for (std::uint32_t i = 0; i < n; ++i) volumes[i] += static_cast<float>(secreted * gland_weight(i) / weight_sum);
+  }
+  for (float& v : volumes)
+    if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
+  for (const auto& [a, b] : pairs) {
+    if (a >= n || b >= n || volumes[a] <= 0.0f || volumes[b] <= 0.0f) continue;
+    const float reach = cap_radius(volumes[a]) + cap_radius(volumes[b]);
+    const glm::vec3 d = pores.size() == n ? pores[b] - pores[a] : glm::vec3(0.0f);
+    if (glm::dot(d, d) >= reach * reach) continue;
+    const std::uint32_t keep = volumes[b] > volumes[a] ? b : a, gone = keep == a ? b : a;
+    volumes[keep] += volumes[gone];
+    volumes[gone] = 0.0f;
+    ++result.merges;
+  }
+  if (!(handover_volume > 0.0f)) return result;
+  // At most a few particles per bead and tick: a flood (a game's absurd rate) stays on the skin and
+  // leaves over the following ticks instead of allocating without bound.
+  constexpr int max_per_tick = 4;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (int k = 0; k < max_per_tick && volumes[i] >= handover_volume; ++k) {
+      volumes[i] -= handover_volume;
+      out.push_back({i});
+    }
+  return result;
+}
+
+double total_volume(std::span<const float> volumes) {
+  double sum = 0.0;
+  for (float v : volumes) sum += v;
+  return sum;
+}
+
+}  // namespace xf::beads

@@ -1,0 +1,96 @@
+// The bead field without a world: secretion, coalescence, hand-over, evaporation, conservation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <xf/beads/bead_field.hpp>
+
+namespace xf::beads {
+namespace {
+
+constexpr float particle_volume = 1e-9f;  // 1 mm³
+
+std::vector<glm::vec3> grid_pores(int side, float spacing) {
+  std::vector<glm::vec3> pores;
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) pores.emplace_back(x * spacing, y * spacing, 0.0f);
+  return pores;
+}
+
+TEST(BeadField, CapRadiusIsAHemisphereOfTheVolume) {
+  EXPECT_NEAR(cap_radius(particle_volume), 7.816e-4f, 1e-6f);  // 1 µL: a 1.56 mm bead
+  EXPECT_EQ(cap_radius(0.0f), 0.0f);
+  EXPECT_EQ(cap_radius(-1.0f), 0.0f);
+  EXPECT_EQ(cap_radius(std::numeric_limits<float>::quiet_NaN()), 0.0f);
+}
+
+TEST(BeadField, GlandsDifferButStayInTheirRange) {
+  float lo = 10.0f, hi = 0.0f;
+  int fast = 0;
+  for (std::uint32_t i = 0; i < 10000; ++i) {
+    const float w = gland_weight(i);
+    lo = std::min(lo, w), hi = std::max(hi, w);
+    fast += w > 2.0f;
+  }
+  EXPECT_GE(lo, 0.25f);
+  EXPECT_LE(hi, 4.75f);
+  EXPECT_GT(fast, 200);   // a few in a hundred race ahead
+  EXPECT_LT(fast, 1500);
+  EXPECT_EQ(gland_weight(7), gland_weight(7));
+}
+
+TEST(BeadField, NeighbourPairsAreThePoresWithinReachOnceEach) {
+  const auto pores = grid_pores(10, 0.002f);
+  const auto pairs = neighbour_pairs(pores, 0.0021f);  // the four grid neighbours only
+  EXPECT_EQ(pairs.size(), 2u * 10u * 9u);
+  for (const auto& [a, b] : pairs) {
+    EXPECT_LT(a, b);
+    EXPECT_LT(glm::length(pores[a] - pores[b]), 0.0021f);
+  }
+  EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end()));
+}
+
+TEST(BeadField, BeadsGrowMergeAndHandOverConservingVolume) {
+  const auto pores = grid_pores(30, 0.0015f);
+  const auto pairs = neighbour_pairs(pores, 0.003f);
+  std::vector<float> volumes(pores.size(), 0.0f);
+  std::vector<Handover> out;
+  double secreted = 0.0, evaporated = 0.0;
+  std::size_t merged_away = 0;
+  for (int t = 0; t < 1200; ++t) {  // 20 s at 60 Hz, 30 µL/s
+    const double dose = 30e-9 / 60.0;
+    secreted += dose;
+    const StepResult r = step(volumes, pores, pairs, dose, particle_volume, std::exp(-1.0f / 60.0f / 300.0f), out);
+    evaporated += r.evaporated;
+    merged_away += r.merges;
+  }
+  const double in_field = total_volume(volumes);
+  const double handed = static_cast<double>(out.size()) * particle_volume;
+  EXPECT_NEAR(in_field + handed + evaporated, secreted, 1e-5 * secreted);
+  EXPECT_GT(out.size(), 20u) << "some beads outgrew a particle";
+  EXPECT_GT(merged_away, 20u) << "touching beads coalesced";
+  EXPECT_GT(evaporated, 0.0);
+  for (float v : volumes) {
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LT(v, particle_volume);
+  }
+}
+
+TEST(BeadField, AFloodIsHandedOverAFewAtATimeAndBadInputIsIgnored) {
+  const auto pores = grid_pores(2, 0.01f);
+  std::vector<float> volumes(pores.size(), 0.0f);
+  std::vector<Handover> out;
+  step(volumes, pores, {}, 1.0, particle_volume, 1.0f, out);  // a litre
+  EXPECT_EQ(out.size(), 16u) << "at most four per bead and tick";
+  out.clear();
+  std::vector<float> bad{std::numeric_limits<float>::quiet_NaN(), -1.0f, std::numeric_limits<float>::infinity(), 0.0f};
+  step(bad, pores, {}, std::numeric_limits<double>::quiet_NaN(), particle_volume, 1.0f, out);
+  for (float v : bad) EXPECT_EQ(v, 0.0f);
+  EXPECT_TRUE(out.empty());
+}
+
+}  // namespace
+}  // namespace xf::beads
