@@ -158,8 +158,8 @@ float paint_eyes(const FaceMesh& mesh, const std::vector<SurfaceKind>& vertex_ki
     for (std::size_t v = 0; v < nv; ++v) {
       if (!is_eye(v) || !on_side(v)) continue;
       const glm::vec3 q = mesh.rest_positions[v] - centre;
-      const bool shell = has_iris_layer && vertex_kinds[v] == SurfaceKind::sclera;
-      eye[v] = {q.x, q.y, q.z > 0.0f ? 1.0f : 0.0f, shell ? 1.0f : 2.0f};
+      const float mode = !has_iris_layer ? 2.0f : vertex_kinds[v] == SurfaceKind::sclera ? 1.0f : 3.0f;
+      eye[v] = {q.x, q.y, q.z > 0.0f ? 1.0f : 0.0f, mode};
     }
     // An adult iris is ~11.8 mm across on a ~12 mm-radius globe.
     iris_radius += 0.49f * static_cast<float>(radius);

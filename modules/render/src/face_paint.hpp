@@ -24,7 +24,7 @@ struct FacePaint {
   std::vector<glm::vec4> layers;
   // Per eyeball vertex: xy its offset from the eye's optical axis (metres, rest pose), z 1 on the
   // front half, w 0 not an eye, 1 an outer shell over an iris layer (clear cornea in front), 2 a
-  // whole eyeball (sclera, iris and pupil painted on it).
+  // whole eyeball (sclera, iris and pupil painted on it), 3 the iris layer under a shell.
   std::vector<glm::vec4> eye;
   std::vector<float> region;     // 1 + index of the region with the largest weight (0: none)
   std::vector<float> curvature;  // 1/m, mean over the vertex's edges, rest pose

@@ -20,7 +20,6 @@ namespace {
 enum Attribute : GLuint {
   a_position = 0,
   a_normal,
-  a_base_albedo,
   a_skin_albedo,
   a_wetness,
   a_rest,
@@ -36,6 +35,17 @@ enum Attribute : GLuint {
 glm::vec3 srgb_to_linear(glm::vec3 c) {
   const auto f = [](float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); };
   return {f(c.r), f(c.g), f(c.b)};
+}
+
+constexpr std::size_t program_families = 3;
+// Which specialised face program draws a surface: its code and varyings only.
+shaders::FaceFamily program_family(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::skin: return shaders::FaceFamily::skin;
+    case SurfaceKind::sclera:
+    case SurfaceKind::iris: return shaders::FaceFamily::eye;
+    default: return shaders::FaceFamily::other;
+  }
 }
 
 struct DrawGroup {
@@ -115,7 +125,6 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   };
   buffer(a_position, mesh.rest_positions.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
   buffer(a_normal, mesh.rest_normals.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
-  buffer(a_base_albedo, albedo.data(), nv * sizeof(glm::vec3), 3, GL_STATIC_DRAW);
   buffer(a_skin_albedo, albedo.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
   const std::vector<float> dry(nv, 0.0f);
   buffer(a_wetness, dry.data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
@@ -155,8 +164,9 @@ struct Target {
 
 struct Renderer::Impl {
   int width = 0, height = 0, samples = 0, requested_samples = 4;
-  GLuint face_program = 0, droplet_program = 0, post_program = 0;
-  GLuint sweat_texture = 0, preintegrated_texture = 0;
+  std::array<GLuint, program_families> face_programs{};  // skin, eyes, the rest (shaders.hpp)
+  GLuint droplet_program = 0, post_program = 0;
+  GLuint sweat_texture = 0, preintegrated_texture = 0, noise_texture = 0;
   GLuint quad_vao = 0, quad_vbo = 0, instance_vbo = 0, empty_vao = 0;
   Target msaa, resolved, scene_copy, output, ids;
   std::map<const FaceMesh*, GpuMesh> meshes;
@@ -250,7 +260,6 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
                                Pass pass) {
   const FaceMesh& mesh = *face.mesh;
   GpuMesh& gpu = gpu_mesh(mesh);
-  const GLuint p = face_program;
   glBindVertexArray(gpu.vao);
   if (pass == Pass::opaque) {
     // Stream this frame's geometry and per-vertex inputs (rest pose where a span is empty), and the
@@ -272,29 +281,6 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     stream(gpu.vbo[a_fold], gpu.detail->folds().data(), gpu.vertex_count * sizeof(float));
     stats.triangles += gpu.triangle_count;
   }
-  glUniform1i(gl::uniform(p, "u_ids"), pass == Pass::ids ? 1 : 0);
-  glUniformMatrix4fv(gl::uniform(p, "u_model"), 1, GL_FALSE, glm::value_ptr(face.face_to_world));
-  const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(face.face_to_world)));
-  glUniformMatrix3fv(gl::uniform(p, "u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
-  const glm::mat3 rotation = glm::mat3(face.face_to_world);
-  glUniformMatrix3fv(gl::uniform(p, "u_model_rotation"), 1, GL_FALSE, glm::value_ptr(rotation));
-  glUniformMatrix4fv(gl::uniform(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
-  glUniform3fv(gl::uniform(p, "u_eye"), 1, glm::value_ptr(eye));
-  const glm::vec3 face_x = glm::normalize(glm::mat3(face.face_to_world) * glm::vec3(1, 0, 0));
-  glUniform3fv(gl::uniform(p, "u_face_x"), 1, glm::value_ptr(face_x));
-  glUniform1i(gl::uniform(p, "u_has_skin_albedo"), face.skin_albedo.empty() ? 0 : 1);
-  // Eyes: the pupil's radius from its dilation (2–7.6 mm across on an adult iris), scaled to this
-  // head's iris, and the sclera's redness.
-  const float dilation = std::isfinite(face.pupil_dilation) ? std::clamp(face.pupil_dilation, 0.0f, 1.0f) : 0.35f;
-  const float iris_scale = gpu.iris_radius / 0.0059f;
-  glUniform1f(gl::uniform(p, "u_iris_radius"), gpu.iris_radius);
-  glUniform1f(gl::uniform(p, "u_pupil_radius"), iris_scale * (0.001f + 0.0028f * dilation));
-  glUniform1f(gl::uniform(p, "u_sclera_red"), std::isfinite(face.sclera_redness) ? std::clamp(face.sclera_redness, 0.0f, 1.0f) : 0.0f);
-  glUniform1f(gl::uniform(p, "u_max_curvature"), preintegrated_max_curvature_per_m);
-  glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D, preintegrated_texture);
-  glUniform1i(gl::uniform(p, "u_preintegrated"), 1);
-
   // Texture sweat: bead map coverage and the sliding decals at this time.
   const TextureSweat& sweat = face.texture_sweat;
   const float intensity = std::isfinite(sweat.intensity) ? std::clamp(sweat.intensity, 0.0f, 1.0f) : 0.0f;
@@ -307,24 +293,61 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     decal_fade[i] = decals[i].fade;
   }
   if (pass == Pass::opaque) stats.sweat_decals += decal_count;
-  glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
-  glUniform1f(gl::uniform(p, "u_sweat_sheen"), std::isfinite(face.sweat_sheen) ? std::clamp(face.sweat_sheen, 0.0f, 1.0f) : 0.0f);
-  glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
-  glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
-  glUniform1f(gl::uniform(p, "u_sweat_tile"), 0.03f);
-  glUniform1i(gl::uniform(p, "u_decal_count"), static_cast<GLint>(decal_count));
-  glUniform4fv(gl::uniform(p, "u_decals"), shaders::max_decals, glm::value_ptr(decal_data[0]));
-  glUniform1fv(gl::uniform(p, "u_decal_fade"), shaders::max_decals, decal_fade.data());
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, sweat_texture);
-  glUniform1i(gl::uniform(p, "u_sweat_map"), 0);
-  set_lights(p, rig);
+  // The face's uniforms, set on each of the face programs the groups use.
+  const auto set_face_uniforms = [&](GLuint p) {
+    glUniform1i(gl::uniform(p, "u_ids"), pass == Pass::ids ? 1 : 0);
+    glUniformMatrix4fv(gl::uniform(p, "u_model"), 1, GL_FALSE, glm::value_ptr(face.face_to_world));
+    const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(face.face_to_world)));
+    glUniformMatrix3fv(gl::uniform(p, "u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
+    const glm::mat3 rotation = glm::mat3(face.face_to_world);
+    glUniformMatrix3fv(gl::uniform(p, "u_model_rotation"), 1, GL_FALSE, glm::value_ptr(rotation));
+    glUniformMatrix4fv(gl::uniform(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
+    glUniform3fv(gl::uniform(p, "u_eye"), 1, glm::value_ptr(eye));
+    const glm::vec3 face_x = glm::normalize(glm::mat3(face.face_to_world) * glm::vec3(1, 0, 0));
+    glUniform3fv(gl::uniform(p, "u_face_x"), 1, glm::value_ptr(face_x));
+    glUniform1i(gl::uniform(p, "u_has_skin_albedo"), face.skin_albedo.empty() ? 0 : 1);
+    // Eyes: the pupil's radius from its dilation (2–7.6 mm across on an adult iris), scaled to this
+    // head's iris, and the sclera's redness.
+    const float dilation = std::isfinite(face.pupil_dilation) ? std::clamp(face.pupil_dilation, 0.0f, 1.0f) : 0.35f;
+    const float iris_scale = gpu.iris_radius / 0.0059f;
+    glUniform1f(gl::uniform(p, "u_iris_radius"), gpu.iris_radius);
+    glUniform1f(gl::uniform(p, "u_pupil_radius"), iris_scale * (0.001f + 0.0028f * dilation));
+    glUniform1f(gl::uniform(p, "u_sclera_red"), std::isfinite(face.sclera_redness) ? std::clamp(face.sclera_redness, 0.0f, 1.0f) : 0.0f);
+    glUniform1f(gl::uniform(p, "u_max_curvature"), preintegrated_max_curvature_per_m);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, preintegrated_texture);
+    glUniform1i(gl::uniform(p, "u_preintegrated"), 1);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, noise_texture);
+    glUniform1i(gl::uniform(p, "u_noise"), 2);
 
+    glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
+    glUniform1f(gl::uniform(p, "u_sweat_sheen"), std::isfinite(face.sweat_sheen) ? std::clamp(face.sweat_sheen, 0.0f, 1.0f) : 0.0f);
+    glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
+    glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
+    glUniform1f(gl::uniform(p, "u_sweat_tile"), 0.03f);
+    glUniform1i(gl::uniform(p, "u_decal_count"), static_cast<GLint>(decal_count));
+    glUniform4fv(gl::uniform(p, "u_decals"), shaders::max_decals, glm::value_ptr(decal_data[0]));
+    glUniform1fv(gl::uniform(p, "u_decal_fade"), shaders::max_decals, decal_fade.data());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, sweat_texture);
+    glUniform1i(gl::uniform(p, "u_sweat_map"), 0);
+    set_lights(p, rig);
+  };
   const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
   const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
+  GLuint p = 0;
+  const auto use = [&](SurfaceKind kind) {
+    const GLuint wanted = face_programs[static_cast<std::size_t>(program_family(kind))];
+    if (wanted == p) return;
+    p = wanted;
+    glUseProgram(p);
+    set_face_uniforms(p);
+  };
   for (const DrawGroup& g : gpu.groups) {
     const bool transparent = default_material(g.kind).opacity < 1.0f;
     if (pass != Pass::ids && transparent != (pass == Pass::transparent)) continue;
+    use(g.kind);
     SurfaceMaterial m = default_material(g.kind);
     float inflate = 0.0f;
     if (g.kind == SurfaceKind::skin) {
@@ -339,6 +362,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     }
     glUniform1i(gl::uniform(p, "u_kind"), static_cast<GLint>(g.kind));
     glUniform3fv(gl::uniform(p, "u_wrap"), 1, glm::value_ptr(m.wrap));
+    glUniform3fv(gl::uniform(p, "u_albedo"), 1, glm::value_ptr(m.albedo));
     glUniform1f(gl::uniform(p, "u_roughness"), m.roughness);
     glUniform1f(gl::uniform(p, "u_specular"), m.specular);
     glUniform1f(gl::uniform(p, "u_f0"), m.f0);
@@ -352,6 +376,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   if (pass == Pass::transparent)
     for (const DrawGroup& g : gpu.groups) {
       if (g.kind != SurfaceKind::sclera) continue;
+      use(g.kind);
       glUniform1i(gl::uniform(p, "u_cornea"), 1);
       glUniform1f(gl::uniform(p, "u_inflate"), 0.0f);
       glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT,
@@ -412,7 +437,6 @@ void Renderer::Impl::draw_ids(const FrameDesc& frame, const glm::mat4& view, con
   glDepthMask(GL_TRUE);
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(face_program);
   const glm::mat4 view_proj = proj * view;
   for (const FaceInstance& f : frame.faces) draw_face(f, view_proj, frame.camera.eye, frame.lights, Pass::ids);
   glColorMask(GL_FALSE, GL_FALSE, GL_TRUE, GL_FALSE);
@@ -430,7 +454,9 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   s.width = options.width;
   s.height = options.height;
   s.requested_samples = options.msaa_samples;
-  s.face_program = gl::make_program("face", shaders::face_vertex, shaders::face_fragment);
+  for (std::size_t f = 0; f < program_families; ++f)
+    s.face_programs[f] = gl::make_program(shaders::face_family_names[f], shaders::face_vertex,
+                                          shaders::face_fragment(static_cast<shaders::FaceFamily>(f)).c_str());
   s.droplet_program = gl::make_program("droplet", shaders::droplet_vertex, shaders::droplet_fragment);
   s.post_program = gl::make_program("post", shaders::post_vertex, shaders::post_fragment);
 
@@ -454,6 +480,16 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 
+  const std::vector<std::uint8_t> noise = xf::render::noise_texture();
+  glGenTextures(1, &s.noise_texture);
+  glBindTexture(GL_TEXTURE_2D, s.noise_texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, noise_texture_size, noise_texture_size, 0, GL_RGBA, GL_UNSIGNED_BYTE, noise.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+
   const std::array<glm::vec2, 4> corners{glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)};
   glGenVertexArrays(1, &s.quad_vao);
   glBindVertexArray(s.quad_vao);
@@ -474,11 +510,12 @@ Renderer::~Renderer() {
   Impl& s = *impl_;
   for (auto& [mesh, gpu] : s.meshes) destroy(gpu);
   s.destroy_targets();
-  glDeleteProgram(s.face_program);
+  for (GLuint program : s.face_programs) glDeleteProgram(program);
   glDeleteProgram(s.droplet_program);
   glDeleteProgram(s.post_program);
   glDeleteTextures(1, &s.sweat_texture);
   glDeleteTextures(1, &s.preintegrated_texture);
+  glDeleteTextures(1, &s.noise_texture);
   glDeleteBuffers(1, &s.quad_vbo);
   glDeleteBuffers(1, &s.instance_vbo);
   glDeleteVertexArrays(1, &s.quad_vao);
@@ -534,7 +571,6 @@ void Renderer::render(const FrameDesc& frame) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (s.samples > 0) glEnable(GL_MULTISAMPLE);
 
-  glUseProgram(s.face_program);
   for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::opaque);
   // The tear film, blended (premultiplied) over the opaque surfaces, depth-tested but not written.
   glEnable(GL_BLEND);

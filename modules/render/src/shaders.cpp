@@ -30,26 +30,25 @@ namespace xf::render::shaders {
   "  return c;\n"                                                                                       \
   "}\n"
 
+// Attribute locations: renderer.cpp's Attribute enum, in the same order.
 const char* const face_vertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec3 a_base_albedo;
-layout(location = 3) in vec3 a_skin_albedo;
-layout(location = 4) in float a_wetness;
-layout(location = 5) in vec3 a_rest;
-layout(location = 6) in float a_sweat_zone;
-layout(location = 7) in vec4 a_paint;    // brow density, lip vermilion, mouth cavity, lash opacity
-layout(location = 8) in vec4 a_eye;      // offset from the eye's axis (m), front, eye mode
-layout(location = 9) in vec2 a_misc;     // region index + 1, curvature (1/m)
-layout(location = 10) in vec4 a_wrinkle; // squeeze direction (rest space), amount
-layout(location = 11) in float a_fold;   // fold occlusion (1 open .. 0 deep)
+layout(location = 2) in vec3 a_skin_albedo;
+layout(location = 3) in float a_wetness;
+layout(location = 4) in vec3 a_rest;
+layout(location = 5) in float a_sweat_zone;
+layout(location = 6) in vec4 a_paint;    // brow density, lip vermilion, mouth cavity, lash opacity
+layout(location = 7) in vec4 a_eye;      // offset from the eye's axis (m), front, eye mode (face_paint.hpp)
+layout(location = 8) in vec2 a_misc;     // region index + 1, curvature (1/m)
+layout(location = 9) in vec4 a_wrinkle; // squeeze direction (rest space), amount
+layout(location = 10) in float a_fold;   // fold occlusion (1 open .. 0 deep)
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
 uniform float u_inflate;  // metres along the normal (the tear film thickens when crying)
 out vec3 v_world;
 out vec3 v_normal;
-out vec3 v_albedo;
 out vec3 v_skin;
 out float v_wetness;
 out vec3 v_rest;
@@ -64,7 +63,6 @@ void main() {
   vec4 world = u_model * vec4(a_position + a_normal * u_inflate, 1.0);
   v_world = world.xyz;
   v_normal = u_normal_matrix * a_normal;
-  v_albedo = a_base_albedo;
   v_skin = a_skin_albedo;
   v_wetness = a_wetness;
   v_rest = a_rest;
@@ -79,10 +77,10 @@ void main() {
 }
 )";
 
-const char* const face_fragment = "#version 330 core\n" XF_GLSL_COMMON R"(
+namespace {
+const char* const face_fragment_body = XF_GLSL_COMMON R"(
 in vec3 v_world;
 in vec3 v_normal;
-in vec3 v_albedo;
 in vec3 v_skin;
 in float v_wetness;
 in vec3 v_rest;
@@ -98,6 +96,7 @@ uniform int u_kind;             // SurfaceKind: 0 skin, 1 sclera, 2 iris, 3 teet
 uniform bool u_ids;             // write the ids image (material, region) instead of colour
 uniform bool u_cornea;          // the eyeball shell's clear cornea, blended over the iris
 uniform bool u_has_skin_albedo;
+uniform vec3 u_albedo;          // the material's albedo (skin: where no skin colour is given)
 uniform vec3 u_wrap;
 uniform float u_roughness;
 uniform float u_specular;
@@ -110,6 +109,7 @@ uniform float u_iris_radius;    // metres
 uniform float u_pupil_radius;   // metres
 uniform float u_sclera_red;     // 0 white .. 1 bloodshot (after crying)
 uniform sampler2D u_preintegrated;
+uniform sampler2D u_noise;      // tileable value noise (skin_detail.hpp noise_texture)
 uniform float u_max_curvature;
 uniform float u_sweat_intensity;
 uniform float u_sweat_sheen;    // the film between the beads
@@ -125,6 +125,7 @@ out vec4 o_colour;
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
 const float WRINKLE_SPACING = 0.0045;  // metres between expression lines
+const float NOISE_CELLS = 32.0;        // lattice cells per repeat of u_noise
 // Lip vermilion over the skin's own colour: a thin epidermis over dense superficial capillaries
 // (lips measure ~8-12 CIELAB a* redder and darker than the cheek).
 const vec3 VERMILION = vec3(0.92, 0.56, 0.60);
@@ -132,18 +133,9 @@ const vec3 VERMILION = vec3(0.92, 0.56, 0.60);
 const int ID_SKIN = 1, ID_SCLERA = 2, ID_IRIS = 3, ID_PUPIL = 4, ID_TEETH = 5, ID_MOUTH = 6, ID_LASHES = 7,
           ID_BROWS = 8, ID_TEAR_FILM = 9, ID_LIPS = 10;
 
-float hash13(vec3 p) {
-  p = fract(p * 0.1031);
-  p += dot(p, p.zyx + 31.32);
-  return fract((p.x + p.y) * p.z);
-}
-float value_noise(vec3 p) {
-  vec3 i = floor(p), f = fract(p);
-  vec3 u = f * f * (3.0 - 2.0 * f);
-  return mix(mix(mix(hash13(i), hash13(i + vec3(1, 0, 0)), u.x), mix(hash13(i + vec3(0, 1, 0)), hash13(i + vec3(1, 1, 0)), u.x), u.y),
-             mix(mix(hash13(i + vec3(0, 0, 1)), hash13(i + vec3(1, 0, 1)), u.x), mix(hash13(i + vec3(0, 1, 1)), hash13(i + vec3(1, 1, 1)), u.x), u.y),
-             u.z);
-}
+// Value noise with one cell per unit, and its gradient, from the tileable noise texture.
+float vnoise(vec2 p) { return texture(u_noise, p / NOISE_CELLS).b; }
+vec2 vnoise_gradient(vec2 p) { return texture(u_noise, p / NOISE_CELLS).rg * 3.0 - 1.5; }
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
 vec3 tangent_part(vec3 dir, vec3 n) { return dir - n * dot(n, dir); }
 
@@ -151,7 +143,11 @@ void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(u_eye - v_world);
-  vec3 albedo = (u_kind == 0 && u_has_skin_albedo) ? v_skin : v_albedo;
+#ifdef XF_SKIN
+  vec3 albedo = u_has_skin_albedo ? v_skin : u_albedo;
+#else
+  vec3 albedo = u_albedo;
+#endif
   float wet = clamp(v_wetness, 0.0, 1.0);
   float opacity = u_opacity;
   float roughness = u_roughness;
@@ -159,6 +155,7 @@ void main() {
   int material = u_kind == 3 ? ID_TEETH : u_kind == 4 ? ID_TEAR_FILM : u_kind == 5 ? ID_LASHES : u_kind == 6 ? ID_MOUTH : ID_SKIN;
   float footprint = length(fwidth(v_rest));  // metres of skin under this pixel
 
+#ifdef XF_EYE
   if (u_cornea) {
     // The cornea: a clear, curved tear-coated dome; it shows the catchlight and the room.
     if (!(v_eye.w < 1.5 && v_eye.z > 0.5 && length(v_eye.xy) < u_iris_radius * 0.9)) discard;
@@ -170,8 +167,10 @@ void main() {
     o_colour = vec4(c, fresnel);
     return;
   }
+#endif
 
-  if (u_kind == 0) {
+#if defined(XF_SKIN)
+  {
     // Expression wrinkles: lines across the direction the skin is squeezed, a few mm apart. Each
     // rest-space axis carries a fixed set of parallel lines, weighted by how much the squeeze points
     // along it: the lines stay put on the skin however the direction field varies.
@@ -179,7 +178,7 @@ void main() {
     if (strength > 0.0) {
       vec3 d = normalize(v_wrinkle.xyz);
       // A slow wobble keeps the lines from looking ruled.
-      vec3 phase = 6.2831853 * v_rest / WRINKLE_SPACING + vec3(0.0, 1.7, 3.1) + 2.5 * value_noise(v_rest / 0.012);
+      vec3 phase = 6.2831853 * v_rest / WRINKLE_SPACING + vec3(0.0, 1.7, 3.1) + 2.5 * vnoise(v_rest.xy / 0.012);
       vec3 along = d * d;  // weight of each axis' lines
       vec3 slope = along * sin(phase);
       float valley = dot(along, smoothstep(0.4, 1.0, -cos(phase)));
@@ -190,10 +189,13 @@ void main() {
     // Pores: fine normal noise, faded out where a pixel covers more skin than a pore's size.
     float pores = u_ids ? 0.0 : 1.0 - smoothstep(0.00025, 0.0008, footprint);
     if (pores > 0.0) {
+      // Triplanar in rest space: the noise's gradient on the three axis planes, weighted by the normal.
       vec3 q = v_rest / 0.0006;
-      float c = value_noise(q);
-      vec3 g = vec3(value_noise(q + vec3(0.35, 0, 0)), value_noise(q + vec3(0, 0.35, 0)), value_noise(q + vec3(0, 0, 0.35))) - c;
-      n = normalize(n - (g - n * dot(n, g)) * (0.35 * pores));
+      vec3 w = abs(transpose(u_model_rotation) * n);
+      w = w * w / dot(w, w);
+      vec2 gx = vnoise_gradient(q.yz), gy = vnoise_gradient(q.xz), gz = vnoise_gradient(q.xy);
+      vec3 g = u_model_rotation * (w.x * vec3(0.0, gx) + w.y * vec3(gy.x, 0.0, gy.y) + w.z * vec3(gz, 0.0));
+      n = normalize(n - (g - n * dot(n, g)) * (0.12 * pores));
     }
     // Lip vermilion, then eyebrow hair (strands along the brow, its colour following the skin's).
     float lip = v_paint.y;
@@ -201,9 +203,13 @@ void main() {
     roughness = mix(roughness, 0.22, lip);
     float brow = 0.0;
     if (v_paint.x > 0.01) {
-      float hairs = smoothstep(0.45, 0.7, value_noise(vec3(v_rest.x / 0.004, v_rest.y / 0.00022, v_rest.z / 0.004)));
+      // Brow hairs grow up and out beside the nose, then lie along the brow towards the tail.
+      float lean = mix(1.0, 0.12, clamp(abs(v_rest.x) / 0.05, 0.0, 1.0)) * sign(v_rest.x);
+      vec2 along = vec2(cos(lean), sin(lean));
+      vec2 p = vec2(dot(v_rest.xy, along), dot(v_rest.xy, vec2(-along.y, along.x)));
+      float hairs = smoothstep(0.4, 0.75, vnoise(vec2(p.x / 0.0025, p.y / 0.00025)));
       hairs = mix(hairs, 0.55, smoothstep(0.00015, 0.0007, footprint));
-      brow = smoothstep(0.15, 0.8, v_paint.x) * (0.3 + 0.7 * hairs);
+      brow = smoothstep(0.15, 0.8, v_paint.x) * (0.45 + 0.55 * hairs);
     }
     vec3 hair = mix(vec3(0.012, 0.009, 0.008), vec3(0.10, 0.055, 0.03), smoothstep(0.05, 0.4, luminance(albedo)));
     albedo = mix(albedo, hair, 0.92 * brow);
@@ -211,16 +217,22 @@ void main() {
     occlusion *= mix(0.5, 1.0, v_fold);
     if (v_paint.x > 0.45) material = ID_BROWS;
     else if (lip > 0.5) material = ID_LIPS;
-  } else if (u_kind == 1 || u_kind == 2) {
+  }
+#elif defined(XF_EYE)
+  {
     // Eyeballs: sclera, iris (fibres, a dark limbal ring), a round pupil, from the eye's own axis.
     float r = length(v_eye.xy);
     bool front = v_eye.z > 0.5;
     bool shell = v_eye.w < 1.5;
     if (shell && front && r < u_iris_radius * 0.9) discard;  // the clear cornea over the iris layer
-    if (front && r < u_iris_radius * (shell ? 1.06 : 1.0)) {
+    if (!front && (v_eye.w > 2.5 || r < u_iris_radius)) {
+      // The inside of the globe, seen through the pupil's opening: dark.
+      albedo = vec3(0.006, 0.006, 0.007);
+      material = ID_PUPIL;
+    } else if (front && r < u_iris_radius * (shell ? 1.06 : 1.0)) {
       float k = r / u_iris_radius;
       float angle = atan(v_eye.y, v_eye.x);
-      float fibres = 0.75 + 0.25 * value_noise(vec3(angle * 9.0, k * 6.0, 0.0));
+      float fibres = 0.75 + 0.25 * vnoise(vec2(angle / 6.2831853 * 32.0, k * 6.0));
       vec3 iris = vec3(0.17, 0.085, 0.035) * fibres * mix(1.6, 0.9, k);
       iris *= 1.0 - 0.7 * smoothstep(0.8, 0.97, k);  // limbal ring
       iris = mix(iris, vec3(0.78, 0.74, 0.7), smoothstep(1.0, 1.06, k));  // blending into the sclera
@@ -230,20 +242,23 @@ void main() {
       roughness = 0.35;  // seen through the cornea, which carries the gloss
     } else {
       float k = front ? r / (2.0 * u_iris_radius) : 1.0;
-      float vessels = smoothstep(0.62, 0.9, value_noise(v_rest / 0.0012)) * smoothstep(0.6, 1.0, k);
+      float vessels = smoothstep(0.62, 0.9, vnoise((v_rest.xy + v_rest.zz) / 0.0012)) * smoothstep(0.6, 1.0, k);
       albedo = mix(vec3(0.80, 0.76, 0.72), vec3(0.62, 0.22, 0.2), clamp(0.25 * vessels + u_sclera_red * (0.45 + 0.55 * vessels), 0.0, 1.0));
       material = ID_SCLERA;
     }
-  } else if (u_kind == 3 || u_kind == 6) {
+  }
+#else
+  if (u_kind == 3 || u_kind == 6) {
     // Teeth and the mouth's interior darken with depth behind the lips.
     occlusion *= mix(0.04, 1.0, v_paint.z) * mix(0.6, 1.0, v_fold);
   } else if (u_kind == 5) {
     // Lash cards: dense at the root, strands thinning to the tip.
-    float strands = value_noise(vec3(v_rest.x / 0.0004, 0.0, v_rest.z / 0.0004));
+    float strands = vnoise(vec2(v_rest.x, v_rest.z) / 0.0004);
     strands = mix(strands, 0.5, smoothstep(0.0002, 0.0008, footprint));
     opacity = clamp(v_paint.w * v_paint.w * (0.6 + 0.8 * strands), 0.0, 1.0) * 0.95;
     if (opacity < 0.02) discard;
   }
+#endif
 
   if (u_ids) {
     if (u_kind == 5 && opacity < 0.35) discard;
@@ -252,6 +267,7 @@ void main() {
   }
 
   vec3 n_water = n;
+#ifdef XF_SKIN
   // Texture-based sweat: the bead normal map, masked to the sweat zone and pattern, then the
   // sliding drop decals with their wet trails. Only on skin.
   if (u_kind == 0 && v_sweat_zone > 0.0 && (u_sweat_intensity > 0.0 || u_decal_count > 0 || u_sweat_sheen > 0.0)) {
@@ -288,6 +304,7 @@ void main() {
         wet = max(wet, fade * 0.75 * (1.0 - p.y / len) * (1.0 - abs(p.x) / w));
     }
   }
+#endif
 
   // Wet skin looks darker: light trapped by total internal reflection in the film is absorbed.
   vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet) * occlusion;
@@ -298,13 +315,14 @@ void main() {
   for (int i = 0; i < 3; ++i) {
     vec3 l = u_light_dir[i];
     vec3 e = u_light_radiance[i];
-    vec3 diffuse;
-    if (u_kind == 0) {
-      // Pre-integrated subsurface scattering: light bleeds round the curved skin, furthest in red.
-      diffuse = texture(u_preintegrated, vec2(dot(n, l) * 0.5 + 0.5, curvature)).rgb;
-    } else {
-      diffuse = clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
-    }
+#ifdef XF_SKIN
+    // Pre-integrated subsurface scattering for the key light: light bleeds round the curved skin,
+    // furthest in red. The fill and rim, dimmer, keep the cheaper red-wide wrap.
+    vec3 diffuse = i == 0 ? texture(u_preintegrated, vec2(dot(n, l) * 0.5 + 0.5, curvature)).rgb
+                          : clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
+#else
+    vec3 diffuse = clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
+#endif
     colour += diffuse_albedo * diffuse * e;
     colour += e * skin_lobe * occlusion * torrance_sparrow(n, v, l, roughness, u_f0);
     colour += e * wet * torrance_sparrow(n_water, v, l, WATER_M, WATER_F0);
@@ -323,6 +341,13 @@ void main() {
   }
 }
 )";
+
+}  // namespace
+
+std::string face_fragment(FaceFamily family) {
+  const char* define = family == FaceFamily::skin ? "#define XF_SKIN 1\n" : family == FaceFamily::eye ? "#define XF_EYE 1\n" : "#define XF_OTHER 1\n";
+  return std::string("#version 330 core\n") + define + face_fragment_body;
+}
 
 const char* const droplet_vertex = R"(#version 330 core
 layout(location = 0) in vec2 a_corner;

@@ -1,8 +1,15 @@
 #pragma once
 // GLSL 3.30 core sources of the renderer's programs (internal to xf::render).
+#include <string>
+
 namespace xf::render::shaders {
 extern const char* const face_vertex;
-extern const char* const face_fragment;
+// The face program comes in three specialisations (one source, #if'd): skin (wrinkles, pores,
+// brows, lips, sweat, pre-integrated scattering), eyes (sclera, iris, pupil, cornea) and the rest
+// (teeth, mouth, lashes, tear film). Each carries only its own code and varyings.
+enum class FaceFamily { skin, eye, other };
+inline constexpr const char* face_family_names[] = {"face (skin)", "face (eyes)", "face (other)"};
+std::string face_fragment(FaceFamily family);
 extern const char* const droplet_vertex;
 extern const char* const droplet_fragment;
 extern const char* const post_vertex;

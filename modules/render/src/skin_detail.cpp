@@ -161,4 +161,36 @@ std::vector<float> preintegrated_skin_table(int size) {
   return table;
 }
 
+std::vector<std::uint8_t> noise_texture() {
+  constexpr int size = noise_texture_size, cells = noise_texture_cells, per_cell = size / cells;
+  const auto lattice = [](int i, int j) {
+    std::uint32_t x = static_cast<std::uint32_t>((i & (cells - 1)) * 73856093) ^ static_cast<std::uint32_t>((j & (cells - 1)) * 19349663);
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return static_cast<float>(x >> 8) / 16777216.0f;
+  };
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(size) * size * 4u);
+  const auto to_byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const float fx = (static_cast<float>(x) + 0.5f) / per_cell, fy = (static_cast<float>(y) + 0.5f) / per_cell;
+      const int i = static_cast<int>(std::floor(fx)), j = static_cast<int>(std::floor(fy));
+      const float tx = fx - static_cast<float>(i), ty = fy - static_cast<float>(j);
+      const float sx = tx * tx * (3.0f - 2.0f * tx), sy = ty * ty * (3.0f - 2.0f * ty);
+      const float dsx = 6.0f * tx * (1.0f - tx), dsy = 6.0f * ty * (1.0f - ty);
+      const float a = lattice(i, j), b = lattice(i + 1, j), c = lattice(i, j + 1), d = lattice(i + 1, j + 1);
+      const float value = a + (b - a) * sx + (c - a) * sy + (a - b - c + d) * sx * sy;
+      const float ddx = ((b - a) + (a - b - c + d) * sy) * dsx, ddy = ((c - a) + (a - b - c + d) * sx) * dsy;
+      std::uint8_t* texel = &rgba[(static_cast<std::size_t>(y) * size + static_cast<std::size_t>(x)) * 4u];
+      texel[0] = to_byte(ddx / 3.0f + 0.5f);
+      texel[1] = to_byte(ddy / 3.0f + 0.5f);
+      texel[2] = to_byte(value);
+      texel[3] = 255;
+    }
+  return rgba;
+}
+
 }  // namespace xf::render

@@ -51,4 +51,11 @@ class SkinDetail {
 inline constexpr float preintegrated_max_curvature_per_m = 250.0f;
 std::vector<float> preintegrated_skin_table(int size);
 
+// A tileable value-noise texture for the shaders' fine detail (pores, hairs, vessels, fibres):
+// size × size RGBA8, `cells` lattice cells per side; B = the noise (0..1), R and G = its x and y
+// derivatives (per cell, mapped from −1.5..1.5 to 0..255). One fetch instead of hashing per pixel.
+inline constexpr int noise_texture_size = 256;
+inline constexpr int noise_texture_cells = 32;
+std::vector<std::uint8_t> noise_texture();
+
 }  // namespace xf::render
