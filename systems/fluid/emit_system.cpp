@@ -1,6 +1,6 @@
-// emit: each FluidEmitter follows its face's emotions with a lag and spawns particles — sweat at
-// pores sampled over the forehead pattern's area, tears from the lacrimal lake along the lower lid
-// margin and the inner eye corner — through the command buffer, with the world's RNG.
+// emit: each FluidEmitter follows its face's emotions with a lag and spawns particles (sweat at pores
+// over the forehead pattern, tears along the lower lid margin and the inner eye corner) through the
+// command buffer, with the world's RNG.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,25 +9,22 @@
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
 
-#include "systems/fluid/fluid.hpp"
-#include "systems/fluid/surface.hpp"
+#include <xf/surface/geometry.hpp>
+#include <xf/surface/sampling.hpp>
+
+#include "systems/fluid/scratch.hpp"
 
 namespace xf {
 
 namespace {
 
-const FaceRegion* region_named(const FaceMesh& mesh, std::string_view name) {
-  for (const FaceRegion& r : mesh.regions)
-    if (r.name == name) return &r;
-  return nullptr;
-}
-
 // The regions an emitter draws from, with a weight each.
-std::vector<std::pair<std::string_view, float>> source_regions(const FluidEmitter& em) {
+std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
   if (!em.region.empty()) return {{em.region, 1.0f}};
   if (em.kind == FluidKind::tears) {
     if (em.side == FaceSide::left)
@@ -38,62 +35,21 @@ std::vector<std::pair<std::string_view, float>> source_regions(const FluidEmitte
     case SweatPattern::sides:
       return {{region_names::forehead_left, 1.0f}, {region_names::forehead_right, 1.0f}};
     case SweatPattern::sides_middle:  // "a little bit in the middle": a quarter of the density
-      return {{region_names::forehead_left, 1.0f}, {region_names::forehead_right, 1.0f},
+      return {{region_names::forehead_left, 1.0f},
+              {region_names::forehead_right, 1.0f},
               {region_names::forehead_middle, 0.25f}};
     case SweatPattern::forehead:
       break;
   }
-  return {{region_names::forehead_left, 1.0f}, {region_names::forehead_middle, 1.0f}, {region_names::forehead_right, 1.0f}};
+  return {
+      {region_names::forehead_left, 1.0f}, {region_names::forehead_middle, 1.0f}, {region_names::forehead_right, 1.0f}};
 }
 
-// Skin triangles of a region with their sampling weight (area × region weight). Thin regions (a lid
-// margin) may list no whole triangle: then the skin triangles around its vertices are used.
-void region_triangles(const FaceMesh& mesh, const Face& face, const FaceRegion& r, float weight,
-                      std::vector<std::uint32_t>& tris, std::vector<double>& weights) {
-  auto push = [&](std::uint32_t t, float w) {
-    if (!surface::walkable(mesh, t)) return;
-    const auto& k = mesh.triangles[t];
-    const float area = 0.5f * glm::length(glm::cross(face.positions[k[1]] - face.positions[k[0]],
-                                                     face.positions[k[2]] - face.positions[k[0]]));
-    tris.push_back(t);
-    weights.push_back(double(area) * w * weight);
-  };
-  if (!r.triangles.empty()) {
-    for (std::uint32_t t : r.triangles) push(t, 1.0f);
-    return;
-  }
-  const auto& off = mesh.topology.vertex_triangle_offsets;
-  for (std::size_t i = 0; i < r.vertices.size(); ++i) {
-    const std::uint32_t v = r.vertices[i];
-    if (v + 1 >= off.size()) continue;
-    for (std::uint32_t q = off[v]; q < off[v + 1]; ++q) push(mesh.topology.vertex_triangles[q], r.weights[i]);
-  }
-}
-
-// Samples the emitter's pores (sweat) or lacrimal sources (tears): `count` points over the regions'
-// area, uniformly in area (Turk 1990's square-root rule inside a triangle).
+// The emitter's pores (sweat) or lacrimal sources (tears), sampled once.
 bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pcg32& rng) {
-  std::vector<std::uint32_t> tris;
-  std::vector<double> weights;
-  for (const auto& [name, w] : source_regions(em))
-    if (const FaceRegion* r = region_named(mesh, name)) region_triangles(mesh, face, *r, w, tris, weights);
-  if (tris.empty()) return false;
-  std::vector<double> cumulative(weights.size());
-  double total = 0.0;
-  for (std::size_t i = 0; i < weights.size(); ++i) cumulative[i] = total += weights[i];
-  if (!(total > 0.0)) return false;
   const std::uint32_t count = em.kind == FluidKind::tears ? std::max(em.pore_count, 16u) : std::max(em.pore_count, 1u);
-  em.pore_triangles.clear();
-  em.pore_barycentrics.clear();
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const double u = double(rng.uniform01()) * total;
-    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
-    const std::size_t k = std::min(static_cast<std::size_t>(it - cumulative.begin()), tris.size() - 1);
-    const float r1 = std::sqrt(rng.uniform01()), r2 = rng.uniform01();
-    em.pore_triangles.push_back(tris[k]);
-    em.pore_barycentrics.emplace_back(r1 * (1.0f - r2), r1 * r2);
-  }
-  return true;
+  const std::vector<surface::WeightedRegion> regions = source_regions(em);
+  return surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics);
 }
 
 float target_drive(const FluidEmitter& em, const Emotion* emotion) {
@@ -115,13 +71,13 @@ void emit_system(World& world) {
   const float mass = particle_mass(settings);
   std::size_t alive = world.storage<Particle>().size();
   // Alive particles per face, kept up to date as this stage emits (by ascending face).
-  std::vector<std::pair<Entity, std::uint32_t>> per_face;
+  surface::FaceCounts<Entity> per_face;
   if (settings.max_particles_per_face > 0) {
     FluidScratch* scratch = world.try_resource<FluidScratch>();
-    (void)count_particles_by_face(world.storage<Particle>().values(), per_face, workers(world),
-                                  scratch != nullptr ? &scratch->counting : nullptr);
+    (void)surface::count_by_face(world.storage<Particle>().values(), per_face, workers(world),
+                                 scratch != nullptr ? &scratch->grouping.counting : nullptr);
   }
-  const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return face_entry(per_face, f).second; };
+  const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return surface::face_entry(per_face, f).second; };
 
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
     const Face* face = world.try_get<Face>(em.face);
@@ -137,7 +93,8 @@ void emit_system(World& world) {
     em.drive = std::clamp(em.drive, 0.0f, 1.0f);
     if (!std::isfinite(em.drive)) em.drive = 0.0f;
 
-    const double rate_ul = std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
+    const double rate_ul =
+        std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
     em.owed += static_cast<float>(rate_ul * dt / particle_volume_ul);
     if (!std::isfinite(em.owed) || em.owed < 0.0f) em.owed = 0.0f;
     auto due = static_cast<std::uint32_t>(std::min(em.owed, 1.0e6f));
@@ -150,7 +107,7 @@ void emit_system(World& world) {
     const std::vector<glm::vec3>& positions = face->positions;
     std::uint32_t& on_face = face_count(em.face);
     const std::uint32_t face_cap = settings.max_particles_per_face > 0 ? settings.max_particles_per_face
-                                                                  : std::numeric_limits<std::uint32_t>::max();
+                                                                       : std::numeric_limits<std::uint32_t>::max();
     for (std::uint32_t k = 0; k < due; ++k) {
       if (alive >= settings.max_particles || on_face >= face_cap) {  // the caps hold: refuse and count, never exceed
         stats.refused_by_cap += due - k;
@@ -159,10 +116,8 @@ void emit_system(World& world) {
       const std::uint32_t pore = rng.below(static_cast<std::uint32_t>(em.pore_triangles.size()));
       Particle p;
       p.triangle = em.pore_triangles[pore];
-      // A little spread around the pore (±1/4 of the triangle) so that particles of one bead never
-      // coincide (coincident particles exert no pressure on each other: no direction).
-      // (Drawn one statement each: the order in which a call's arguments are evaluated is up to the
-      // compiler, and the state must not be.)
+      // Spread ±1/4 of the triangle around the pore: coincident particles exert no pressure on each
+      // other. Drawn one statement each (argument evaluation order is unspecified).
       const float spread_c = rng.uniform(-0.25f, 0.25f);
       const float spread_b = rng.uniform(-0.25f, 0.25f);
       glm::vec2 bc = em.pore_barycentrics[pore] + glm::vec2(spread_b, spread_c);

@@ -3,21 +3,18 @@
 // stage (standing in for the expression system: morph weights as a function of the tick).
 #include <functional>
 #include <memory>
-#include <optional>
-#include <string_view>
 #include <vector>
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
 #include <systems/fluid/fluid.hpp>
-#include <xf/assets/face_mesh.hpp>
 #include <xf/ecs/clock.hpp>
 
-namespace xf::test {
+#include "face_fixture.hpp"
 
-// The ICT head (tests/data/assets/ict-facekit), loaded once per process; null (with the reason in
-// `error`) when it cannot be loaded.
-std::shared_ptr<const FaceMesh> ict_head(std::string* error = nullptr);
+namespace xf::test {
 
 struct FluidScene {
   World world;
@@ -41,22 +38,5 @@ struct FluidScene {
   std::vector<Entity> place_drop(glm::vec3 centre, int count);
   Entity add_emitter(const FluidEmitter& emitter);
 };
-
-// Skin triangle whose centroid is nearest p (brute force).
-std::uint32_t nearest_skin_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 p);
-// Signed distance from p to the skin (brute force over every skin triangle; sign by the nearest
-// triangle's normal: negative = inside the head).
-float signed_distance_to_skin(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 p);
-// First triangle (any material, either side) hit by the ray origin + t·dir, t > 0 (brute force,
-// independent of the fluid's collider).
-struct RayHit {
-  std::uint32_t triangle = 0;
-  float t = 0.0f;
-  glm::vec3 point{0.0f};
-};
-std::optional<RayHit> first_hit(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, glm::vec3 origin, glm::vec3 dir);
-// Mean position of a region's vertices at rest.
-glm::vec3 region_centre(const FaceMesh& mesh, std::string_view name);
-std::vector<float> morph(const FaceMesh& mesh, std::initializer_list<std::pair<std::string_view, float>> weights);
 
 }  // namespace xf::test

@@ -9,9 +9,10 @@
 #include <map>
 
 #include <components/wetness.hpp>
-#include <systems/fluid/surface.hpp>
+#include <systems/fluid/scratch.hpp>
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
+#include <xf/surface/geometry.hpp>
 
 #include "test_face_fixture.hpp"
 
@@ -20,9 +21,9 @@ namespace {
 using namespace xf;
 using xf::test::FluidScene;
 
-#define REQUIRE_HEAD(scene)                                                      \
-  do {                                                                           \
-    std::string why;                                                             \
+#define REQUIRE_HEAD(scene)                                                          \
+  do {                                                                               \
+    std::string why;                                                                 \
     if (!xf::test::ict_head(&why)) GTEST_FAIL() << "ICT head did not load: " << why; \
   } while (0)
 
@@ -290,7 +291,8 @@ TEST(FluidFace, DroppingSweatFallsFromThePoresAndLandsOnTheFaceBelow) {
   s.add_emitter(sweat);
   float pores_bottom = 1e9f;
   for (std::string_view name : {region_names::forehead_left, region_names::forehead_right})
-    for (std::uint32_t v : s.mesh->find_region(name)->vertices) pores_bottom = std::min(pores_bottom, s.mesh->rest_positions[v].y);
+    for (std::uint32_t v : s.mesh->find_region(name)->vertices)
+      pores_bottom = std::min(pores_bottom, s.mesh->rest_positions[v].y);
   int falling = 0;
   for (int k = 0; k < 150; ++k) {
     s.tick();
@@ -401,109 +403,7 @@ TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
 }
 
-// Counting particles by face on the worker threads (each thread one contiguous share of the
-// storage) gives the serial pass's counts and "grouped" answer for any thread count, where a run
-// continues across a share boundary and where a face comes back after another's run there.
-TEST(FaceGroups, CountingOnTheThreadsMatchesTheSerialCountAtEveryShareBoundary) {
-  World world;
-  const Entity a = world.create(), b = world.create(), c = world.create();
-  struct Layout {
-    std::vector<std::pair<Entity, std::size_t>> runs;
-    bool grouped;
-  };
-  const std::vector<Layout> layouts = {
-      {{{a, 3000}, {b, 7000}}, true},              // a share boundary inside b's run
-      {{{a, 5000}, {b, 5000}}, true},              // a boundary where b's run starts
-      {{{a, 3000}, {b, 2000}, {a, 5000}}, false},  // a comes back right at the 2-thread boundary
-      {{{a, 4000}, {c, 10}, {b, 6000}}, false},    // c before b: runs out of face order
-      {{{a, 9000}, {a, 1000}, {c, 3000}}, true},   // (two runs of a are one run)
-  };
-  for (const Layout& layout : layouts) {
-    std::vector<Particle> particles;
-    for (const auto& [face, count] : layout.runs)
-      for (std::size_t i = 0; i < count; ++i) particles.push_back(Particle{.face = face});
-    std::vector<std::pair<Entity, std::uint32_t>> serial;
-    EXPECT_EQ(count_particles_by_face(particles, serial), layout.grouped);
-    for (const unsigned threads : {2u, 3u, 4u}) {
-      jobs::WorkerPool pool(threads);
-      FaceCountScratch scratch;
-      std::vector<std::pair<Entity, std::uint32_t>> shared;
-      EXPECT_EQ(count_particles_by_face(particles, shared, &pool, &scratch), layout.grouped) << threads;
-      EXPECT_EQ(shared, serial) << threads;
-    }
-  }
-}
-
-// The sort by face before 2026-12-22, one serial pass over every position (American flag sort):
-// the order the state hash, the goldens and the SPH sums were made with, kept as the reference.
-std::vector<std::size_t> reference_face_sort(std::vector<Entity> faces) {
-  std::vector<std::size_t> id(faces.size());
-  for (std::size_t i = 0; i < id.size(); ++i) id[i] = i;
-  std::map<Entity, std::pair<std::size_t, std::size_t>> range;  // face -> [begin, end)
-  for (const Entity f : faces) ++range[f].second;
-  std::size_t begin = 0;
-  for (auto& [f, r] : range) {
-    r = {begin, begin + r.second};
-    begin = r.second;
-  }
-  std::map<Entity, std::size_t> next;
-  for (const auto& [f, r] : range) next[f] = r.first;
-  for (const auto& [face, r] : range) {
-    std::size_t& at = next[face];
-    while (at < r.second) {
-      if (faces[at] == face) {
-        ++at;
-        continue;
-      }
-      const Entity owner = faces[at];
-      std::size_t& there = next[owner];
-      while (faces[there] == owner) ++there;
-      std::swap(faces[at], faces[there]);
-      std::swap(id[at], id[there]);
-      ++there;
-    }
-  }
-  return id;
-}
-
-// The sort by face moves the same particles to the same places as the serial sort it replaced,
-// whether its passes over the storage run on one thread or several: the order (which the state
-// hash and the SPH sums follow) depends on the state alone, and is the one the goldens were made
-// with.
-TEST(FaceGroups, SortingByFaceGivesTheOrderOfTheSerialSortForAnyThreadCount) {
-  std::vector<Entity> reference;
-  for (const unsigned threads : {1u, 2u, 3u}) {
-    World world;
-    world.register_component<Particle>("Particle");
-    std::vector<Entity> faces;
-    for (int k = 0; k < 5; ++k) faces.push_back(world.create());
-    Pcg32 rng = Pcg32::seeded(5);
-    for (int i = 0; i < 9000; ++i) {
-      Particle p;
-      p.face = faces[rng.below(5)];
-      world.add<Particle>(world.create(), p);
-    }
-    jobs::WorkerPool pool(threads);
-    FluidScratch scratch;
-    auto& storage = world.storage<Particle>();
-    const std::vector<Entity> before = storage.entities();
-    std::vector<Entity> faces_before;
-    for (const Particle& p : storage.values()) faces_before.push_back(p.face);
-    sort_particles_by_face(storage, scratch, threads > 1 ? &pool : nullptr);
-    const std::vector<std::size_t> expected = reference_face_sort(faces_before);
-    for (std::size_t i = 0; i < storage.size(); ++i) ASSERT_EQ(storage.entities()[i], before[expected[i]]) << i;
-    ASSERT_TRUE(scratch.grouped);
-    for (std::size_t i = 1; i < storage.size(); ++i) ASSERT_LE(storage.values()[i - 1].face, storage.values()[i].face);
-    for (std::size_t i = 0; i < storage.size(); ++i)
-      ASSERT_EQ(&storage.values()[i], &world.get<Particle>(storage.entities()[i]));
-    if (threads == 1)
-      reference = storage.entities();
-    else
-      EXPECT_EQ(storage.entities(), reference) << threads;
-  }
-}
-
-// The SPH stage keeps the Particle storage grouped by face (sort_particles_by_face): each face's
+// The SPH stage keeps the Particle storage grouped by face (xf::surface::sort_by_face): each face's
 // particles one run, the runs by ascending face, every particle still found through its entity.
 // Three faces, the storage first shuffled (interleaved runs of all three, so particles travel in
 // chains between the faces' ranges); a storage already grouped is left exactly as it is.
@@ -517,7 +417,7 @@ TEST(FluidFace, SphStageGroupsTheStorageByFaceAndLeavesAGroupedOneAlone) {
   const auto n = static_cast<std::uint32_t>(storage.size());
   Pcg32 rng = Pcg32::seeded(9);
   for (std::uint32_t i = n; i > 1; --i) storage.swap_dense(i - 1, rng.below(i));  // Fisher–Yates
-  std::map<Entity, std::vector<Entity>> by_face;  // each face's particles, as a set
+  std::map<Entity, std::vector<Entity>> by_face;                                  // each face's particles, as a set
   std::size_t runs = 1;
   for (std::size_t i = 0; i < storage.size(); ++i) {
     by_face[storage.values()[i].face].push_back(storage.entities()[i]);
@@ -528,12 +428,13 @@ TEST(FluidFace, SphStageGroupsTheStorageByFaceAndLeavesAGroupedOneAlone) {
   ASSERT_GT(runs, 20u) << "the shuffle should have interleaved the faces";
   sph_step_system(s->world);
   ASSERT_EQ(storage.size(), n);
-  EXPECT_TRUE(s->world.resource<FluidScratch>().grouped);
+  EXPECT_TRUE(s->world.resource<FluidScratch>().grouping.grouped);
   std::size_t at = 0;
   for (auto& [face, members] : by_face) {  // ascending face entity
     std::vector<Entity> run(storage.entities().begin() + static_cast<std::ptrdiff_t>(at),
                             storage.entities().begin() + static_cast<std::ptrdiff_t>(at + members.size()));
-    for (std::size_t i = at; i < at + members.size(); ++i) EXPECT_EQ(storage.values()[i].face, face) << "position " << i;
+    for (std::size_t i = at; i < at + members.size(); ++i)
+      EXPECT_EQ(storage.values()[i].face, face) << "position " << i;
     std::sort(run.begin(), run.end());
     std::sort(members.begin(), members.end());
     EXPECT_EQ(run, members);
@@ -570,11 +471,12 @@ TEST(FluidFace, AParticleStorageAnOwningGroupKeepsInOrderIsLeftInItsOrder) {
     EXPECT_EQ(st.emitted, storage.size() + st.removed);
     // Emission interleaves the faces and nothing groups them: the stage has to use the index.
     bool mixed = false;
-    for (std::size_t i = 1; i < storage.size(); ++i) mixed = mixed || storage.values()[i].face < storage.values()[i - 1].face;
+    for (std::size_t i = 1; i < storage.size(); ++i)
+      mixed = mixed || storage.values()[i].face < storage.values()[i - 1].face;
     ASSERT_TRUE(mixed);
     const std::vector<Entity> before = storage.entities();
     sph_step_system(s->world);
-    EXPECT_FALSE(s->world.resource<FluidScratch>().grouped);
+    EXPECT_FALSE(s->world.resource<FluidScratch>().grouping.grouped);
     EXPECT_EQ(storage.entities(), before);
     hashes[threads - 1] = s->world.hash_state();
   }

@@ -21,9 +21,9 @@
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <systems/fluid/fluid.hpp>
-#include <systems/fluid/surface.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/surface/geometry.hpp>
 
 #include <components/character.hpp>
 #include <xf/plugin/extreme_face.hpp>
@@ -61,7 +61,8 @@ float local_surface_distance(const xf::FaceMesh& mesh, const std::vector<glm::ve
     if (v + 1 >= off.size()) continue;
     for (std::uint32_t q = off[v]; q < off[v + 1]; ++q) {
       const std::uint32_t t = mesh.topology.vertex_triangles[q];
-      if (xf::surface::walkable(mesh, t)) best = std::min(best, xf::surface::distance_to_triangle(mesh, pos, t, p.position));
+      if (xf::surface::walkable(mesh, t))
+        best = std::min(best, xf::surface::distance_to_triangle(mesh, pos, t, p.position));
     }
   }
   return best;
@@ -72,13 +73,15 @@ int run_simulate(const xf::cli::Args& args) {
   if (args.positional().size() != 1) throw std::invalid_argument("simulate takes exactly one FILE");
   const std::string file = args.positional()[0];
   const std::string expression = args.get_or("expression", "");
-  if (expression.empty()) throw std::invalid_argument("give --expression NAME (fear, sadness, happiness, anger, ... or neutral)");
+  if (expression.empty())
+    throw std::invalid_argument("give --expression NAME (fear, sadness, happiness, anger, ... or neutral)");
   std::optional<EmotionKind> kind;
   if (expression != "neutral") {
     kind = emotion_named(expression);
     if (!kind) {
       std::string known = "neutral";
-      for (std::size_t k = 0; k < emotion_count; ++k) known += ", " + std::string(emotion_name(static_cast<EmotionKind>(k)));
+      for (std::size_t k = 0; k < emotion_count; ++k)
+        known += ", " + std::string(emotion_name(static_cast<EmotionKind>(k)));
       cli::print_error("unknown_expression", "no expression '" + expression + "' (known: " + known + ")");
       return 2;
     }
@@ -86,20 +89,26 @@ int run_simulate(const xf::cli::Args& args) {
   const double intensity = args.number_or("intensity", 1.0);
   if (!(intensity >= 0.0 && intensity <= 1.0)) throw std::invalid_argument("--intensity must be in 0..1");
   const std::string emit = args.get_or("emit", "both");
-  if (emit != "sweat" && emit != "tears" && emit != "both") throw std::invalid_argument("--emit must be sweat, tears or both");
+  if (emit != "sweat" && emit != "tears" && emit != "both")
+    throw std::invalid_argument("--emit must be sweat, tears or both");
   const std::string pattern_name = args.get_or("pattern", "forehead");
   SweatPattern pattern = SweatPattern::forehead;
-  if (pattern_name == "sides") pattern = SweatPattern::sides;
-  else if (pattern_name == "sides-middle") pattern = SweatPattern::sides_middle;
-  else if (pattern_name != "forehead") throw std::invalid_argument("--pattern must be sides, sides-middle or forehead");
+  if (pattern_name == "sides")
+    pattern = SweatPattern::sides;
+  else if (pattern_name == "sides-middle")
+    pattern = SweatPattern::sides_middle;
+  else if (pattern_name != "forehead")
+    throw std::invalid_argument("--pattern must be sides, sides-middle or forehead");
   const std::string mode_name = args.get_or("mode", "surface");
-  if (mode_name != "surface" && mode_name != "dropping") throw std::invalid_argument("--mode must be surface or dropping");
+  if (mode_name != "surface" && mode_name != "dropping")
+    throw std::invalid_argument("--mode must be surface or dropping");
   const double drive = args.number_or("drive", -1.0);
   if (args.has("drive") && !(drive >= 0.0 && drive <= 1.0)) throw std::invalid_argument("--drive must be in 0..1");
   const double seconds = args.number_or("seconds", 10.0);
   if (!(seconds > 0.0 && seconds <= 3600.0)) throw std::invalid_argument("--seconds must be in (0, 3600]");
   const double tick_s = parse_tick(args.get_or("tick", "1/60"));
-  if (!(tick_s >= 1e-4 && tick_s <= 0.1)) throw std::invalid_argument("--tick must be between 1/10000 and 1/10 s (e.g. 1/60)");
+  if (!(tick_s >= 1e-4 && tick_s <= 0.1))
+    throw std::invalid_argument("--tick must be between 1/10000 and 1/10 s (e.g. 1/60)");
   const double seed_d = args.number_or("seed", 1.0);
   if (!(seed_d >= 0.0 && seed_d < 1.8e19)) throw std::invalid_argument("--seed must be a non-negative integer");
   const double threads_d = args.number_or("threads", 2.0);
@@ -168,12 +177,14 @@ int run_simulate(const xf::cli::Args& args) {
       if (!surface::walkable(mesh, t)) continue;
       const auto& k = mesh.triangles[t];
       if ((w->value[k[0]] + w->value[k[1]] + w->value[k[2]]) / 3.0f < 0.05f) continue;
-      wet_area += 0.5 * glm::length(glm::cross(fc.positions[k[1]] - fc.positions[k[0]], fc.positions[k[2]] - fc.positions[k[0]]));
+      wet_area += 0.5 * glm::length(glm::cross(fc.positions[k[1]] - fc.positions[k[0]],
+                                               fc.positions[k[2]] - fc.positions[k[0]]));
     }
   }
   const std::uint64_t on_skin = attached + sliding;
   json left = json::object();
-  for (std::size_t i = 0; i < st.left_region_names.size(); ++i) left[st.left_region_names[i]] = st.left_region_counts[i];
+  for (std::size_t i = 0; i < st.left_region_names.size(); ++i)
+    left[st.left_region_names[i]] = st.left_region_counts[i];
   const double per_tick = ticks > 0 ? 1.0 / static_cast<double>(ticks) : 0.0;
   char hash[32];
   std::snprintf(hash, sizeof hash, "0x%016llx", static_cast<unsigned long long>(world.hash_state()));

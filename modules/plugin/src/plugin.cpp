@@ -4,10 +4,9 @@
 
 #include <components/emotion.hpp>
 #include <components/eyes.hpp>
-#include <components/wetness.hpp>
 #include <systems/blush/blush_system.hpp>
-#include <systems/eyes/eyes_system.hpp>
 #include <systems/expression/expression_system.hpp>
+#include <systems/eyes/eyes_system.hpp>
 #include <xf/assets/face_mesh.hpp>
 #include <xf/ecs/workers.hpp>
 
@@ -43,9 +42,6 @@ Entity spawn_character(World& world, FaceMeshId mesh_id, const CharacterOptions&
   world.add<Eyes>(e);
   ensure_au_pose(world, e);
   world.add<SkinTone>(e, skin_tone_preset(options.skin));
-  Wetness wetness;
-  wetness.value.assign(mesh.rest_positions.size(), 0.0f);
-  world.add<Wetness>(e, std::move(wetness));
 
   Character parts;
   if (options.sweat) {

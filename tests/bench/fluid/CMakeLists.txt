@@ -2,8 +2,9 @@
 xf_add_benchmark(xf_bench_fluid_s1 SOURCES bench_s1_dam_break.cpp DEPS xf::fluid)
 if(TARGET xf::system_fluid AND TARGET xf::assets AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_s2_face_scene.cpp)
   xf_add_benchmark(xf_bench_fluid_s2 SOURCES bench_s2_face_scene.cpp DEPS xf::system_fluid xf::fluid)
-  target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid)
-  target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid/test_face_fixture.cpp)
+  target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid ${PROJECT_SOURCE_DIR}/tests/surface)
+  target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid/test_face_fixture.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/surface/face_fixture.cpp)
   if(TARGET xf::assets)
     target_link_libraries(xf_bench_fluid_s2 PRIVATE xf::assets)
     target_compile_definitions(xf_bench_fluid_s2 PRIVATE XF_HAVE_ASSETS=1)

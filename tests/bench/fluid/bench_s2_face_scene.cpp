@@ -16,7 +16,9 @@
 
 #include <vector>
 
+#include <systems/fluid/scratch.hpp>
 #include <xf/ecs/workers.hpp>
+#include <xf/fluid/sph.hpp>
 
 #include "test_face_fixture.hpp"
 
@@ -105,6 +107,7 @@ struct FaceScene {
     sph_step_system(world);
     world.apply_commands();
     surface_constraint_system(world);
+    drying_system(world);
     world.apply_commands();
     ++clock(world).tick;
   }
@@ -190,7 +193,7 @@ void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform
     falling += p.state == ParticleState::free_fall ? 1 : 0;
     attached += p.state == ParticleState::attached ? 1 : 0;
   }
-  state.counters["falling"] = static_cast<double>(falling);  // each tested against its face by the collider
+  state.counters["falling"] = static_cast<double>(falling);    // each tested against its face by the collider
   state.counters["attached"] = static_cast<double>(attached);  // held on the skin (the rest slide)
   // The neighbourhoods the SPH stage works on: one solve of the first face's particles as they are.
   {
@@ -201,23 +204,23 @@ void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform
     state.counters["neighbours"] = static_cast<double>(solver.last_pair_count()) / m;
     state.counters["candidates"] = static_cast<double>(solver.last_candidate_count()) / m;
   }
-  state.counters["ms_per_tick"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
-                                                               benchmark::Counter::kInvert);
+  state.counters["ms_per_tick"] =
+      benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   // The SPH working sets (one per thread, each sized for the largest face it solved): the normals
   // and states of the face's particles through the substeps (the substeps move the Particle
   // components in place), the collider's posed boxes and the solver's own sorted copies,
   // neighbour lists and grid.
   const auto& scratch = scene->world.resource<FluidScratch>();
   double scratch_bytes = 0.0;
-  for (const FluidFaceScratch& s : scratch.per_thread) scratch_bytes += static_cast<double>(s.bytes());
+  for (const surface::Workspace& s : scratch.per_thread) scratch_bytes += static_cast<double>(s.bytes());
   // The grouping's index of particles (none while the storage is grouped by face, as the SPH stage
   // keeps it; one entry per particle when a game's owning group decides the storage's order).
-  scratch_bytes += static_cast<double>(scratch.members.capacity() * sizeof(std::uint32_t));
+  scratch_bytes += static_cast<double>(scratch.grouping.members.capacity() * sizeof(std::uint32_t));
   // The sort's lists of particles out of their face's range (the few that emission and removal
   // moved), and the threads' counts by face.
-  for (const std::vector<std::uint32_t>& list : scratch.misplaced)
+  for (const std::vector<std::uint32_t>& list : scratch.grouping.misplaced)
     scratch_bytes += static_cast<double>(list.capacity() * sizeof(std::uint32_t));
-  for (const auto& share : scratch.counting.shares)
+  for (const auto& share : scratch.grouping.counting.shares)
     scratch_bytes += static_cast<double>(share.capacity() * sizeof(std::pair<Entity, std::uint32_t>));
   // The collider is mesh data like the topology (one per FaceMesh, shared by the 8 faces): shown
   // on its own, not per particle.
@@ -229,7 +232,7 @@ void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform
   state.counters["bytes_per_particle"] = per_particle + (n > 0 ? scratch_bytes / n : 0.0);
   state.counters["state_bytes_per_particle"] = per_particle;  // of which the component and the ECS's entries
   double solver_bytes = 0.0;
-  for (const FluidFaceScratch& s : scratch.per_thread) solver_bytes += static_cast<double>(s.solver.scratch_bytes());
+  for (const surface::Workspace& s : scratch.per_thread) solver_bytes += static_cast<double>(s.solver.scratch_bytes());
   state.counters["solver_bytes_per_particle"] = n > 0 ? solver_bytes / n : 0.0;  // and the SPH core's own scratch
 }
 // A fixed number of ticks (6 s of game time after the 6 s fill), so that every run times the same

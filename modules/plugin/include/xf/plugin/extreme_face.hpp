@@ -46,16 +46,17 @@ void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceCon
 FaceMeshId add_face_mesh(World& world, std::shared_ptr<const FaceMesh> mesh);
 
 struct CharacterOptions {
-  glm::mat4 face_to_world{1.0f};                 // where the head stands
-  Fitzpatrick skin = Fitzpatrick::III;           // base skin (melanin, blood) preset
-  bool sweat = true;                             // a forehead sweat emitter
+  glm::mat4 face_to_world{1.0f};        // where the head stands
+  Fitzpatrick skin = Fitzpatrick::III;  // base skin (melanin, blood) preset
+  bool sweat = true;                    // a forehead sweat emitter
   SweatPattern sweat_pattern = SweatPattern::forehead;
-  EmitMode sweat_mode = EmitMode::surface;       // or seed 001's dropping sweat
-  bool tears = true;                             // tear emitters at both eyes
+  EmitMode sweat_mode = EmitMode::surface;  // or dropping sweat (falls from the pores)
+  bool tears = true;                        // tear emitters at both eyes
 };
 
 // Creates a character wearing `mesh`, at rest, with every component the installed stages need:
-// Face, Emotion, AuPose, SkinTone, Wetness, Character, and its emitters as entities of their own.
+// Face, Emotion, AuPose, SkinTone, Eyes, Character, and its emitters as entities of their own (the
+// fluid stages give the face its Wetness on the first tick).
 Entity spawn_character(World& world, FaceMeshId mesh, const CharacterOptions& options = {});
 
 }  // namespace xf

@@ -1,6 +1,6 @@
 #pragma once
 // Geometry of drops on a triangle mesh: barycentric points, closest points, the walk across
-// triangle edges through FaceTopology, and the face region a triangle belongs to.
+// triangle edges through FaceTopology, and the face region a triangle belongs to. No ECS.
 #include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -11,10 +11,8 @@
 
 namespace xf::surface {
 
-// A triangle's corners, by reference, not copied: GCC moves a copied 12-byte vec3 through integer
-// registers and the stack, and reading it back into vector registers then waits on store-to-load
-// forwarding (most of the time these small functions took). The references live as long as
-// `positions`, which therefore cannot be a temporary.
+// A triangle's corners, by reference (copies cost store-to-load stalls: tests/bench/fluid/README.md);
+// they live as long as `positions`, which therefore cannot be a temporary.
 struct Corners {
   const glm::vec3 &a, &b, &c;
 };
@@ -24,9 +22,7 @@ inline Corners corners(const FaceMesh& mesh, const std::vector<glm::vec3>& posit
 }
 Corners corners(const FaceMesh&, const std::vector<glm::vec3>&&, std::uint32_t) = delete;
 
-// The three below are inline: called per particle and substep from the stages' loops, where a
-// call also moved each vec3 argument and result through the calling convention's registers.
-
+// Inline: called per particle and substep.
 // Point of triangle t at barycentric (b, c) (corner a has weight 1 − b − c).
 inline glm::vec3 point_on(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t,
                           glm::vec2 bc) {
@@ -38,7 +34,7 @@ inline glm::vec3 triangle_normal(const FaceMesh& mesh, const std::vector<glm::ve
   const Corners k = corners(mesh, positions, t);
   const glm::vec3 n = glm::cross(k.b - k.a, k.c - k.a);
   const float len = glm::length(n);
-  return len > 0.0f ? n * (1.0f / len) : glm::vec3(0.0f, 0.0f, 1.0f);  // one division, not three
+  return len > 0.0f ? n * (1.0f / len) : glm::vec3(0.0f, 0.0f, 1.0f);
 }
 // Barycentric (b, c) of p projected onto the plane of triangle (a, b, c); may lie outside it.
 inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p) {
@@ -47,7 +43,7 @@ inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, con
   const float d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
   const float den = d00 * d11 - d01 * d01;
   if (!(std::abs(den) > 0.0f)) return {1.0f / 3.0f, 1.0f / 3.0f};  // degenerate triangle: its centre
-  const float inv = 1.0f / den;  // one division, not two (every step of every walk)
+  const float inv = 1.0f / den;
   return {(d11 * d20 - d01 * d21) * inv, (d00 * d21 - d01 * d20) * inv};
 }
 // Barycentric (b, c) of the point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
@@ -55,7 +51,6 @@ inline glm::vec2 project_barycentric(const glm::vec3& a, const glm::vec3& b, con
 glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& p);
 
 // Whether a drop may stand on triangle t: skin only (never the eyeball, teeth, lashes, tear film).
-// Inline: the walk asks it at every edge it crosses.
 inline bool walkable(const FaceMesh& mesh, std::uint32_t t) {
   return t < mesh.triangles.size() &&
          (t >= mesh.triangle_materials.size() || mesh.triangle_materials[t] == MaterialClass::skin);
@@ -70,8 +65,8 @@ struct WalkResult {
 // From triangle `start`, moves towards `target` (a point near the surface) across triangle edges,
 // each step projecting the target onto the current triangle's plane (the mesh unfolded locally)
 // and crossing the edge whose barycentric weight is most negative; at most `max_steps` crossings.
-WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, const glm::vec3& target,
-                int max_steps = 12);
+WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start,
+                const glm::vec3& target, int max_steps = 12);
 
 // Name of the first region of the mesh containing corner a of triangle t, or "other".
 std::string_view region_of_triangle(const FaceMesh& mesh, std::uint32_t t);

@@ -1,4 +1,4 @@
-#include "systems/fluid/face_collider.hpp"
+#include "xf/surface/collider.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -7,13 +7,13 @@
 #include <limits>
 #include <numeric>
 
-#include "systems/fluid/surface.hpp"
+#include "xf/surface/geometry.hpp"
 
 namespace xf::surface {
 
 namespace {
 
-constexpr float box_pad = 1.0e-5f;       // m: rounding of the morph sums (µm-scale) with room to spare
+constexpr float box_pad = 1.0e-5f;          // m: rounding of the morph sums (µm-scale) with room to spare
 constexpr float barycentric_slack = 1e-5f;  // a path through a shared edge hits one of its two triangles
 
 Box point_box(glm::vec3 p) { return {p, p}; }
@@ -256,7 +256,9 @@ void FaceCollider::pose(const std::vector<float>& weights, PosedBoxes& boxes) co
   boxes.unbounded = false;
   if (nodes_.empty()) return;
   const std::size_t targets = std::min(weights.size(), shift_offsets_.empty() ? 0 : shift_offsets_.size() - 1);
-  auto active = [&](std::size_t k) { return weights[k] != 0.0f && std::isfinite(weights[k]); };  // as apply_morph_targets
+  auto active = [&](std::size_t k) {
+    return weights[k] != 0.0f && std::isfinite(weights[k]);
+  };  // as apply_morph_targets
   // The frame: the rest pose's root box grown by every active target's reach.
   glm::vec3 grow(0.0f);
   for (std::size_t k = 0; k < targets; ++k)
@@ -322,8 +324,8 @@ Contact FaceCollider::collide(const FaceMesh& mesh, const std::vector<glm::vec3>
   auto node_meets_query = [&](std::uint32_t i) {
     if (boxes.unbounded) return true;
     const PosedBoxes::Node &b = boxes.nodes[i], &q = in_steps;
-    return b.lo[0] <= q.hi[0] && q.lo[0] <= b.hi[0] && b.lo[1] <= q.hi[1] && q.lo[1] <= b.hi[1] &&
-           b.lo[2] <= q.hi[2] && q.lo[2] <= b.hi[2];
+    return b.lo[0] <= q.hi[0] && q.lo[0] <= b.hi[0] && b.lo[1] <= q.hi[1] && q.lo[1] <= b.hi[1] && b.lo[2] <= q.hi[2] &&
+           q.lo[2] <= b.hi[2];
   };
   const glm::vec3 dir = to - from;
 

@@ -1,4 +1,4 @@
-#include "systems/fluid/surface.hpp"
+#include "xf/surface/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,8 +37,8 @@ glm::vec2 closest_barycentric(const glm::vec3& a, const glm::vec3& b, const glm:
   return {vb / sum, vc / sum};
 }
 
-WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start, const glm::vec3& target,
-                int max_steps) {
+WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t start,
+                const glm::vec3& target, int max_steps) {
   WalkResult out;
   std::uint32_t t = start;
   std::uint32_t previous = no_neighbour;
@@ -59,8 +59,10 @@ WalkResult walk(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, s
     }
     // The edge to cross: opposite the most negative weight. Edges are ab (0), bc (1), ca (2).
     int edge = 0;
-    if (wa <= bc.x && wa <= bc.y) edge = 1;       // opposite a
-    else if (bc.x <= bc.y) edge = 2;              // opposite b
+    if (wa <= bc.x && wa <= bc.y)
+      edge = 1;  // opposite a
+    else if (bc.x <= bc.y)
+      edge = 2;  // opposite b
     const std::uint32_t next = t < neighbours.size() ? neighbours[t][static_cast<std::size_t>(edge)] : no_neighbour;
     const bool cannot = next == no_neighbour || !walkable(mesh, next);
     // Stepping straight back (target outside both triangles across a fold) ends the walk too.
@@ -87,9 +89,9 @@ std::string_view region_of_triangle(const FaceMesh& mesh, std::uint32_t t) {
 bool near_eye(const FaceMesh& mesh, std::uint32_t t) {
   if (t >= mesh.triangles.size()) return false;
   static constexpr std::string_view eye_regions[] = {
-      region_names::upper_lid_left,         region_names::upper_lid_right,        region_names::lower_lid_left,
-      region_names::lower_lid_right,        region_names::lower_lid_margin_left,  region_names::lower_lid_margin_right,
-      region_names::inner_eye_corner_left,  region_names::inner_eye_corner_right};
+      region_names::upper_lid_left,        region_names::upper_lid_right,       region_names::lower_lid_left,
+      region_names::lower_lid_right,       region_names::lower_lid_margin_left, region_names::lower_lid_margin_right,
+      region_names::inner_eye_corner_left, region_names::inner_eye_corner_right};
   for (const FaceRegion& r : mesh.regions) {
     if (std::find(std::begin(eye_regions), std::end(eye_regions), r.name) == std::end(eye_regions)) continue;
     for (std::uint32_t v : mesh.triangles[t])
@@ -98,7 +100,8 @@ bool near_eye(const FaceMesh& mesh, std::uint32_t t) {
   return false;
 }
 
-float distance_to_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t, glm::vec3 p) {
+float distance_to_triangle(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, std::uint32_t t,
+                           glm::vec3 p) {
   const Corners k = corners(mesh, positions, t);
   const glm::vec2 bc = closest_barycentric(k.a, k.b, k.c, p);
   return glm::length(p - (k.a * (1.0f - bc.x - bc.y) + k.b * bc.x + k.c * bc.y));
