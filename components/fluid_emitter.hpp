@@ -38,45 +38,45 @@ enum class SweatPattern : std::uint8_t { sides, sides_middle, forehead };
 enum class FaceSide : std::uint8_t { left, right };  // the character's own left (+X)
 enum class EmitMode : std::uint8_t {
   surface,   // drops form on the skin and run along it
-  dropping,  // seed 001 "dropping sweat": particles fall from the region without the surface
+  dropping,  // "dropping sweat": particles fall from the region without the surface
 };
 
 struct FluidEmitter {
-  Entity face{};                          // the Face entity it emits on
+  Entity face{};  // the Face entity it emits on
   FluidKind kind = FluidKind::sweat;
   SweatPattern pattern = SweatPattern::forehead;  // sweat
-  FaceSide side = FaceSide::left;         // tears: which eye
-  std::string region;                     // non-empty: emit over this region instead of the default
+  FaceSide side = FaceSide::left;                 // tears: which eye
+  std::string region;                             // non-empty: emit over this region instead of the default
   EmitMode mode = EmitMode::surface;
 
-  float rate = 30.0f;          // µL/s at full drive (see above)
-  float rate_exponent = 1.5f;  // rate × drive^exponent
+  float rate = 30.0f;                // µL/s at full drive (see above)
+  float rate_exponent = 1.5f;        // rate × drive^exponent
   glm::vec3 initial_velocity{0.0f};  // face space, m/s, added to every new particle
-  float lifetime = 30.0f;      // s a particle lives at most
-  float fade_out = 2.0f;       // s of fading at the end of its life (particle_opacity)
+  float lifetime = 30.0f;            // s a particle lives at most
+  float fade_out = 2.0f;             // s of fading at the end of its life (particle_opacity)
   std::uint32_t pore_count = 48;     // sweat: pores sampled over the region's area
 
   std::array<float, emotion_count> threshold{};  // per EmotionKind; >= 1 means "does not respond"
-  float rise_time = 3.0f;      // s, lag while the drive grows
-  float fall_time = 8.0f;      // s, lag while it falls
-  float manual_drive = -1.0f;  // >= 0: use this target instead of the emotions (tools, tests)
+  float rise_time = 3.0f;                        // s, lag while the drive grows
+  float fall_time = 8.0f;                        // s, lag while it falls
+  float manual_drive = -1.0f;                    // >= 0: use this target instead of the emotions (tools, tests)
 
   // State.
-  float drive = 0.0f;          // 0..1, lagged arousal
-  float owed = 0.0f;           // particles owed (fraction carried between ticks)
+  float drive = 0.0f;  // 0..1, lagged arousal
+  float owed = 0.0f;   // particles owed (fraction carried between ticks)
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;
 };
 
 constexpr auto xf_fields(const FluidEmitter*) {
-  return std::tuple{&FluidEmitter::face,        &FluidEmitter::kind,          &FluidEmitter::pattern,
-                    &FluidEmitter::side,        &FluidEmitter::region,        &FluidEmitter::mode,
-                    &FluidEmitter::rate,        &FluidEmitter::rate_exponent, &FluidEmitter::initial_velocity,
-                    &FluidEmitter::lifetime,    &FluidEmitter::fade_out,      &FluidEmitter::pore_count,
-                    &FluidEmitter::threshold,   &FluidEmitter::rise_time,     &FluidEmitter::fall_time,
-                    &FluidEmitter::manual_drive, &FluidEmitter::drive,        &FluidEmitter::owed,
-                    &FluidEmitter::emitted,     &FluidEmitter::pore_triangles, &FluidEmitter::pore_barycentrics};
+  return std::tuple{&FluidEmitter::face,         &FluidEmitter::kind,           &FluidEmitter::pattern,
+                    &FluidEmitter::side,         &FluidEmitter::region,         &FluidEmitter::mode,
+                    &FluidEmitter::rate,         &FluidEmitter::rate_exponent,  &FluidEmitter::initial_velocity,
+                    &FluidEmitter::lifetime,     &FluidEmitter::fade_out,       &FluidEmitter::pore_count,
+                    &FluidEmitter::threshold,    &FluidEmitter::rise_time,      &FluidEmitter::fall_time,
+                    &FluidEmitter::manual_drive, &FluidEmitter::drive,          &FluidEmitter::owed,
+                    &FluidEmitter::emitted,      &FluidEmitter::pore_triangles, &FluidEmitter::pore_barycentrics};
 }
 
 // The emotion thresholds at which sweat and tears start (docs/design.md's emotion table): the one

@@ -174,7 +174,7 @@ void SphSolver::compute(const SphParticles& in, const SphForces& out, WorkerPool
 // The per-particle ends of the two passes, inline in their callers (three call sites each; on a
 // face, where a particle has a handful of neighbours, a call per particle would show).
 inline std::uint32_t SphSolver::finish_density(std::size_t k, const detail::ScanResult& found, std::uint32_t* list,
-                                        std::size_t list_offset) {
+                                               std::size_t list_offset) {
   constexpr auto lanes = static_cast<std::uint32_t>(detail::lanes);
   // Padding to a multiple of 8 with the particle itself (contributes exactly 0 to the forces).
   // A particle with no neighbour keeps no list (the force pass skips it).
@@ -257,8 +257,8 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
       // List offsets are 32-bit: particles piled into a few cells (every pair a neighbour) could
       // need more entries than that long before a solve runs out of particles.
       if (need > std::numeric_limits<std::uint32_t>::max() - need / 8)
-        throw std::length_error("SphSolver::compute: neighbour lists of more than 2^32 entries (" + std::to_string(need) +
-                                "): the particles are packed far denser than the rest spacing");
+        throw std::length_error("SphSolver::compute: neighbour lists of more than 2^32 entries (" +
+                                std::to_string(need) + "): the particles are packed far denser than the rest spacing");
       data.reserve(need + need / 8);
       data.resize(need + need / 8);
     }
@@ -374,8 +374,9 @@ void SphSolver::neighbours_and_density(std::size_t begin, std::size_t end) {
 void SphSolver::forces(std::size_t begin, std::size_t end) {
   if (end - begin > block_size)  // (compute() hands out blocks of block_size: the buffer below)
     throw std::logic_error("SphSolver::forces: a block of more than block_size particles");
-  const detail::ForceInputs in{records_.data(), rho_.data(), p_.data(), kernels_.h,
-                               kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f, params_.cohesion != 0.0f};
+  const detail::ForceInputs in{
+      records_.data(),         rho_.data(), p_.data(), kernels_.h, kernels_.h2 * kernels_.h2 * kernels_.h2 / 64.0f,
+      params_.cohesion != 0.0f};
   const NeighbourBlock& blk = blocks_[begin / block_size];
   const std::uint32_t* data = lists_of(begin / block_size).data();
   // A block's lists follow each other, so a list's padded length is where the next one starts
@@ -384,9 +385,8 @@ void SphSolver::forces(std::size_t begin, std::size_t end) {
     return (k + 1 < end ? nb_offset_[k + 1] : static_cast<std::uint32_t>(blk.used)) - nb_offset_[k];
   };
   const auto list = [&](std::size_t k) { return data + nb_offset_[k]; };
-  // The block's accelerations are collected here and stored at the end, in one burst per axis:
-  // stored one particle at a time amid the sums' loads, each store into a line the core does not
-  // hold waited in the store queue, and on 2 threads that cost S1 ~2 ns per particle-step.
+  // The block's accelerations are collected here and stored at the end, in one burst per axis
+  // (stores amid the sums' loads waited in the store queue).
   BlockAccelerations acc;
   const auto finish = [&](std::size_t k, bool alone, const detail::ForceSums& s) {
     finish_forces(k - begin, k, alone, s, acc);

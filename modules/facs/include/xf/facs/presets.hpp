@@ -18,14 +18,14 @@
 namespace xf::facs {
 
 struct PresetAu {
-  std::size_t au = 0;         // catalogue index
+  std::size_t au = 0;  // catalogue index
   Side side = Side::both;
-  float intensity = 0.0f;     // 0..1 at full emotion intensity
+  float intensity = 0.0f;  // 0..1 at full emotion intensity
 };
 
 struct PresetFamily {
   std::string name;
-  std::string source;         // where the AU sets come from
+  std::string source;                                           // where the AU sets come from
   std::array<std::vector<PresetAu>, emotion_count> emotions{};  // by EmotionKind
   std::array<bool, emotion_count> defined{};                    // emotions the family names
 };
@@ -43,7 +43,8 @@ struct PresetLibrary {
 // Throws FacsError with the JSON pointer of the bad entry.
 PresetLibrary parse_presets(std::string_view json_text, std::string_view origin);
 PresetLibrary load_presets_file(const std::filesystem::path& file);
-// The shipped families: "seed" (seed paper 000, Table 3) and "emfacs" (EMFACS prototypes).
+// The shipped families: "seed" (the first paper's expression table, docs/design.md) and "emfacs"
+// (EMFACS prototypes).
 const PresetLibrary& builtin_presets();
 
 // Emotion -> per-slot AU targets. Several emotions blend as a "screen" (1 - prod(1 - e_k * w_k)):
@@ -52,7 +53,8 @@ void emotion_targets(const PresetFamily& family, const Emotion& emotion, float g
                      std::array<float, au_slot_count>& targets);
 
 // A single preset at intensity x (the CLI's --expression NAME --intensity X).
-void preset_targets(const PresetFamily& family, EmotionKind emotion, float x, std::array<float, au_slot_count>& targets);
+void preset_targets(const PresetFamily& family, EmotionKind emotion, float x,
+                    std::array<float, au_slot_count>& targets);
 
 std::optional<EmotionKind> emotion_from_name(std::string_view name);
 

@@ -4,10 +4,8 @@
 
 namespace xf::fluid {
 
-// Sizes v to n. When n does not fit, the capacity grows to n plus 1/16 instead of doubling (what
-// std::vector's own growth does), so a working set follows the largest input it has seen, not up
-// to twice it: these sets are most of the fluid's memory per particle (S2 counts them), and they
-// stop growing once the faces are full.
+// Sizes v to n, growing the capacity to n plus 1/16 instead of doubling: a working set follows the
+// largest input it has seen (these sets are most of the fluid's memory per particle).
 template <class Vector>
 void fit(Vector& v, std::size_t n) {
   if (n > v.capacity()) v.reserve(n + n / 16);

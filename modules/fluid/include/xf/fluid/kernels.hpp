@@ -1,6 +1,6 @@
 #pragma once
 // SPH smoothing kernels of Müller, Charypar & Gross 2003, "Particle-Based Fluid Simulation for
-// Interactive Applications" (seed 000 eq. 1 and its references), plus the cohesion kernel of
+// Interactive Applications", plus the cohesion kernel of
 // Akinci, Akinci & Teschner 2013, "Versatile Surface Tension and Adhesion for SPH Fluids".
 // All take the support radius h; every kernel is zero for r >= h.
 //
@@ -20,10 +20,10 @@ inline constexpr float pi = 3.14159265358979323846f;
 struct Kernels {
   float h = 0.0f;
   float h2 = 0.0f;
-  float poly6 = 0.0f;      // 315 / (64 π h^9)
-  float spiky_grad = 0.0f; // 45 / (π h^6): |∇W_spiky| = spiky_grad (h − r)²
-  float visc_lap = 0.0f;   // 45 / (π h^6): ∇²W_visc = visc_lap (h − r)
-  float cohesion = 0.0f;   // 32 / (π h^9)
+  float poly6 = 0.0f;       // 315 / (64 π h^9)
+  float spiky_grad = 0.0f;  // 45 / (π h^6): |∇W_spiky| = spiky_grad (h − r)²
+  float visc_lap = 0.0f;    // 45 / (π h^6): ∇²W_visc = visc_lap (h − r)
+  float cohesion = 0.0f;    // 32 / (π h^9)
 
   static Kernels make(float support_radius) {
     Kernels k;

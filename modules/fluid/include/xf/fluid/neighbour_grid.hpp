@@ -1,51 +1,10 @@
 #pragma once
-// Uniform neighbour grid built by a counting sort (no hash-map iteration order anywhere).
-//
-// Cells are cubes of side `cell` (= the SPH support radius h), addressed by integer coordinates
-// floor(x / cell). A cell maps to a bucket of a table of B = 2^k >= max(2n, 128) buckets (the
-// dense layout below may take a smaller one) as
-//     bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B,   row(cy, cz) = (P cy + Q cz) mod B,
-// so the three cells cx−1, cx, cx+1 of one row are three *consecutive* buckets: after the counting
-// sort the candidates of a whole row are one contiguous range of the sorted arrays, and a particle's
-// 27-cell neighbourhood is at most 9 ranges (a few more where a row wraps around the table). Rows of
-// far-apart (cy, cz) may share buckets (it is a hash): their candidates fail the distance test.
-// The nine rows around one cell never do: the row hash is linear, so two of them differ by
-// (Δy P + Δz Q) mod B with |Δy|, |Δz| <= 2 whatever the cell, and with P, Q Teschner et al.
-// 2003's primes every such difference is at least 3 buckets either way in every table of 128
-// buckets or more (checked at compile time below). So their windows are disjoint, and no
-// candidate is ever visited twice, with no test for it per cell. (The xor-ed hash this replaced
-// needed a 36-pair test per row of cells, a tenth of a face's solve, and collided more: S1
-// examined 213 candidates per particle with it, 175 now.) Unlike a dense bounding-box grid, memory
-// is O(n) however far the particles spread (drops falling off a face).
-//
-// Measured and rejected (S1 dam break): trimming each particle's rows to the part of its sphere
-// they can reach (with half-width cells in x: 25 % fewer candidates) cost more per particle in
-// range arithmetic than the vectorised distance test saved; half-width cells in x alone, with the
-// windows still per cell, examined more candidates, not fewer (222 against 213 per particle, with
-// the xor-ed hash). As it is, the ranges are worked out once per cell and shared by its ~7
-// particles.
-//
-// Where the particles are compact enough, the grid lays its cells out densely instead: where the
-// bounding box of the particles' cells, with one empty cell on every side, has no more cells than
-// the table has buckets, bucket = x + P y + Q z in cells from the box's corner (P = the padded box's
-// width, Q = P times its height), in the smallest table of 2^k >= 128 buckets that holds the box.
-// That is the same bucket(cx, cy, cz) = (row(cy, cz) + cx) mod B with other constants, so
-// everything below holds for both layouts; the dense one has no collisions at all, and its sorted
-// order is (z, y, x) order, so the nine rows around a cell are near each other in memory. On the
-// threads that matters: with the hash a particle's rows lie all over the sorted arrays, half of
-// them in the other thread's share, and on a 2-vCPU VM a cache line from the other core costs
-// about as much as one from memory (S1 on 2 threads: 80 against 67 ns per particle-step).
-// A particle's neighbours come in the same order in either layout (row by row in (dz, dy) order,
-// each row's three cells in x order, input order within a cell), so its neighbour list, and the
-// force sums over it, are the same. Its density is not always the same bits: the scan adds each
-// candidate's term into the SIMD lane of its slot in its range, and the hash can put far cells'
-// particles into a row's window (a collision) or split a window where it wraps around the table,
-// which moves the later neighbours to other lanes. Either way the result is a function of the
-// positions alone; SphMethod::pairs finds its pairs in sorted order, so its sums follow the
-// layout too.
-//
-// The sort is stable (particles keep their input order inside a bucket), so the sorted order and
-// every range are functions of the positions alone.
+// Uniform neighbour grid built by a stable counting sort (no hash-map iteration order anywhere).
+// Cells of side h map to buckets so that the three cells of a row are consecutive buckets: a
+// particle's 27 cells are at most 9 contiguous ranges of the sorted arrays, the nine rows around a
+// cell never share a bucket (checked at compile time), and memory is O(n). Compact particles get a
+// dense (z, y, x) layout instead, with no collisions. The sorted order, every range and the
+// neighbours' order are functions of the positions alone. Design: docs/design.md, Fluid.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -83,7 +42,8 @@ struct PointArrays {
   [[nodiscard]] bool packed() const { return (stride == 0 || stride == sizeof(float)) && index == nullptr; }
   [[nodiscard]] float read(const float* base, std::size_t i) const {
     const std::size_t e = index != nullptr ? index[i] : i;
-    return *reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + e * (stride == 0 ? sizeof(float) : stride));
+    return *reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) +
+                                           e * (stride == 0 ? sizeof(float) : stride));
   }
 };
 
@@ -94,9 +54,8 @@ using BoundsFn = void (*)(const float* x, const float* y, const float* z, std::s
 class NeighbourGrid {
  public:
   static constexpr std::size_t max_ranges = 18;
-  // Fewest particles for which build() looks for the dense layout. Smaller solves (a face's, ~1,500
-  // drops) fit one core's cache and run on one thread, where the layout gains nothing measurable
-  // and the pass over the positions that finds their box would cost ~1 % of the solve.
+  // Fewest particles for which build() looks for the dense layout (a face's solve fits one core's
+  // cache and gains nothing from it).
   static constexpr std::size_t min_dense_particles = 4096;
 
   // Sorts n particles given by coordinate arrays. Positions must be finite (the caller checks).
@@ -217,8 +176,7 @@ class NeighbourGrid {
   // false, with every particle's bucket found, where the input is in too little order for it.
   bool sort_on_threads(const PointArrays& points, std::size_t n, WorkerPool& pool, CellCoordsFn coords);
 
-  // Inline (always): called four to nine times per cell, where a call also sent the two counters
-  // through memory (a tenth of a face's instructions).
+  // Inline (always): called four to nine times per cell.
   [[gnu::always_inline]] inline void add_window(std::uint32_t first, std::uint32_t count, IndexRange* out,
                                                 std::size_t& n, std::uint32_t& slots) const;
 
@@ -237,7 +195,8 @@ class NeighbourGrid {
   std::vector<SortSlice> slices_;
   std::vector<std::uint32_t> ranges_, range_first_;
   float inv_cell_ = 1.0f;
-  std::vector<std::uint32_t> start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
+  std::vector<std::uint32_t>
+      start_;  // bucket -> first sorted slot (B + 1 of them; one more entry is the sort's scratch)
   std::vector<std::uint32_t> order_, rank_;  // rank_ holds each particle's bucket while sorting
 };
 

@@ -1,35 +1,10 @@
 #pragma once
-// The SPH step of Müller, Charypar & Gross 2003 as seed 000 writes it (its eqs. 2, 10, 11, 13 with
-// the typos fixed: ρ_j where P_j is printed, rest density ρ0), plus Akinci 2013 cohesion, on float
-// structure-of-arrays. Readable top to bottom, one pass per stage of the method:
-//
-//   1. neighbours  — counting-sort the particles into the grid (NeighbourGrid), copy them into
-//                    sorted order, and build each particle's compact neighbour list (r < h) ...
-//   2. density     — ... in the same pass: ρ_i = Σ_j m W_poly6(r_ij) (self included), then the
-//                    equation of state p_i = k (ρ_i − ρ0) (eq. 11), negative pressure clamped to 0
-//                    (a free surface is density-deficient; letting it pull produces the tensile
-//                    instability and clumping; cohesion provides the attraction instead);
-//   3. non-pressure forces — viscosity (eq. 13 in Müller's symmetric form μ Σ m (v_j − v_i)/ρ_j ∇²W)
-//                    and cohesion (Akinci 2013: −γ m_i m_j K_ij C(r) r̂, K_ij = 2ρ0/(ρ_i+ρ_j));
-//   4. pressure    — f_i = −Σ_j m (p_i + p_j)/(2ρ_j) ∇W_spiky (eq. 10), a_i = f_i / ρ_i;
-//   5. integrate   — left to the caller (a dam-break box, or the face's surface constraint), which
-//                    gets the accelerations back in its own particle order. integrate_in_box() is
-//                    the plain symplectic-Euler version for free fluid in a box, and
-//                    integrate_in_box_sorted() the same with the fluid kept in the solver's sorted
-//                    order (on the threads, each one's particles then stay in its own cache).
-//
-// Momentum: divided by ρ_i, the pressure and viscosity terms become m²(p_i+p_j)/(2ρ_iρ_j)∇W and
-// μm²(v_j−v_i)/(ρ_iρ_j)∇²W — symmetric in i and j — so pairwise forces cancel exactly in exact
-// arithmetic (the tests check the sum to float round-off).
-//
-// Determinism: with neighbour lists each particle's sums run over its list in a fixed order (grid
-// order) and are written only to its own slot; with pairs (SphMethod) the pairs are summed on one
-// thread in the order they were found. Either way 1 and 2 threads give bit-identical results.
-//
-// Stability (what stable_substep() returns): the explicit step meets
-//   Δt ≤ 0.4 h / (c + v_max)   (CFL, c = sqrt(k) the speed of sound of p = k(ρ − ρ0)),
-//   Δt ≤ 0.125 h² ρ0 / μ       (explicit viscosity),
-//   Δt ≤ 0.25 sqrt(h / a_max)  (force criterion, Monaghan 1992) when an acceleration cap is set.
+// The SPH step of Müller, Charypar & Gross 2003 (density by poly6, p = k(ρ − ρ0) with negative
+// pressure clamped, symmetric pressure and viscosity forces), plus Akinci 2013 cohesion, on float
+// structure-of-arrays: neighbours (NeighbourGrid), density and pressure, forces; the caller
+// integrates. Pairwise forces are symmetric, and every sum runs in a fixed order, so any thread
+// count gives the same bits. stable_substep() gives the CFL, viscosity and force-criterion limit.
+// The equations and their derivation: docs/design.md, Fluid.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -47,14 +22,14 @@ using jobs::for_items;
 using jobs::runs_serially;  // (jobs::WorkerPool is xf::fluid::WorkerPool too: neighbour_grid.hpp)
 
 struct SphParams {
-  float support_radius = 0.02f;    // h, metres
-  float rest_density = 1000.0f;    // ρ0, kg/m³ (water)
-  float stiffness = 100.0f;        // k in p = k(ρ − ρ0), m²/s² (= c², c the speed of sound)
-  float viscosity = 0.1f;          // μ of Müller's force density, Pa·s-like
-  float cohesion = 0.0f;           // γ of Akinci 2013 (0 = off), 1/s²-like
-  float particle_mass = 0.001f;    // kg
+  float support_radius = 0.02f;  // h, metres
+  float rest_density = 1000.0f;  // ρ0, kg/m³ (water)
+  float stiffness = 100.0f;      // k in p = k(ρ − ρ0), m²/s² (= c², c the speed of sound)
+  float viscosity = 0.1f;        // μ of Müller's force density, Pa·s-like
+  float cohesion = 0.0f;         // γ of Akinci 2013 (0 = off), 1/s²-like
+  float particle_mass = 0.001f;  // kg
   std::array<float, 3> gravity{0.0f, -9.81f, 0.0f};
-  float max_acceleration = 0.0f;   // cap on |a_SPH| (m/s²) before gravity; 0 = no cap
+  float max_acceleration = 0.0f;  // cap on |a_SPH| (m/s²) before gravity; 0 = no cap
   bool clamp_negative_pressure = true;
 };
 
@@ -78,7 +53,7 @@ struct SphParticles {
   const float* vy = nullptr;
   const float* vz = nullptr;
   std::size_t n = 0;
-  std::size_t stride = 0;  // bytes between consecutive elements; 0: sizeof(float)
+  std::size_t stride = 0;                // bytes between consecutive elements; 0: sizeof(float)
   const std::uint32_t* index = nullptr;  // particle i is element index[i] (null: element i)
 
   [[nodiscard]] PointArrays positions() const { return {x, y, z, stride, index}; }
@@ -112,24 +87,14 @@ struct alignas(32) ForceRecord {
 };
 }  // namespace detail
 
-// How compute() finds and sums the neighbours (the physics is the same; the bits are not, since the
-// sums run in different orders — a simulation picks one and keeps it):
-//   neighbour_lists  each particle lists its neighbours and sums over its own list, in SIMD lanes
-//                    (the dam break: ~28 neighbours fill them). Every distance test, density
-//                    term and force term is worked out twice, once from each side of a pair.
-//   pairs            each pair is found once, from the particle whose cell comes first
-//                    (NeighbourGrid::forward_ranges: half the candidates), its density term and its
-//                    force computed once, eight pairs to the lanes with no padding, and added to
-//                    both particles (the force with opposite signs) in the order the pairs were
-//                    found: for sparse drops on a face (2–3 neighbours each), where a particle's
-//                    own list would leave most of the lanes empty. The pairs are found and their
-//                    forces worked out block by block on the threads; adding them up runs on one,
-//                    in pair order, so any thread count gives the same bits.
+// How compute() finds and sums the neighbours (the same physics, other bits: a simulation keeps
+// one). neighbour_lists: each particle sums over its own list, in SIMD lanes (dense fluid, ~28
+// neighbours). pairs: each pair found once and its terms added to both particles in the order
+// found (sparse drops on a face, 2–3 neighbours each; the fluid stages use it).
 enum class SphMethod { neighbour_lists, pairs };
 
-// Which compiled copy of the hot loops runs (all give the same bits; `best` is the widest the CPU
-// has). A level the CPU (or the build) lacks gives the widest one below it. For tests and for
-// measuring; games keep the default.
+// Which compiled copy of the hot loops runs (all give the same bits; `best`, the default, is the
+// widest the CPU has; a level it lacks gives the widest one below).
 enum class SimdLevel { baseline, avx2, avx512, best };
 
 struct Box;
@@ -302,7 +267,9 @@ struct ParticleArrays {
   [[nodiscard]] std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
   void push(float px, float py, float pz);  // at rest
-  [[nodiscard]] SphParticles particles() const { return {x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), x.size()}; }
+  [[nodiscard]] SphParticles particles() const {
+    return {x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), x.size()};
+  }
   [[nodiscard]] SphForces forces() { return {ax.data(), ay.data(), az.data(), density.data(), pressure.data()}; }
 };
 // Fills the box [lo, hi) with a cube lattice of the given spacing (the dam-break block).
