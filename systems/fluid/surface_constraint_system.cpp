@@ -51,20 +51,10 @@ void surface_constraint_system(World& world) {
     for (const auto& [at, why] : r.removals) {
       world.commands().destroy(storage.entities()[at]);
       ++stats.removed;
-      switch (why) {
-        case surface::Removal::lifetime:
-          ++stats.removed_lifetime;
-          break;
-        case surface::Removal::below:
-          ++stats.removed_below;
-          break;
-        case surface::Removal::invalid:
-          ++stats.removed_invalid;
-          break;
-        case surface::Removal::absorbed:
-          ++stats.removed_absorbed;
-          break;
-      }
+      static constexpr std::uint64_t FluidStats::*by_reason[] = {
+          &FluidStats::removed_lifetime, &FluidStats::removed_below, &FluidStats::removed_invalid,
+          &FluidStats::removed_absorbed};  // in surface::Removal's order
+      ++(stats.*by_reason[static_cast<std::size_t>(why)]);
     }
     stats.detached += r.detached;
     stats.ever_inside += r.ever_inside;

@@ -20,6 +20,9 @@
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
+#include <components/wetness.hpp>
 #include <systems/fluid/fluid.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
