@@ -43,29 +43,29 @@ enum class EmitMode : std::uint8_t {
 };
 
 struct FluidEmitter {
-  Entity face{};                          // the Face entity it emits on
+  Entity face{};  // the Face entity it emits on
   FluidKind kind = FluidKind::sweat;
   SweatPattern pattern = SweatPattern::forehead;  // sweat
-  FaceSide side = FaceSide::left;         // tears: which eye
-  std::string region;                     // non-empty: emit over this region instead of the default
+  FaceSide side = FaceSide::left;                 // tears: which eye
+  std::string region;                             // non-empty: emit over this region instead of the default
   EmitMode mode = EmitMode::surface;
 
-  float rate = 30.0f;          // µL/s at full drive (see above)
-  float rate_exponent = 1.5f;  // rate × drive^exponent
+  float rate = 30.0f;                // µL/s at full drive (see above)
+  float rate_exponent = 1.5f;        // rate × drive^exponent
   glm::vec3 initial_velocity{0.0f};  // face space, m/s, added to every new particle
-  float lifetime = 30.0f;      // s a particle lives at most
-  float fade_out = 2.0f;       // s of fading at the end of its life (particle_opacity)
+  float lifetime = 30.0f;            // s a particle lives at most
+  float fade_out = 2.0f;             // s of fading at the end of its life (particle_opacity)
   std::uint32_t pore_count = 48;     // sweat: pores sampled over the region's area
   std::uint32_t bead_pores = 1500;   // sweat in bead mode: pores (one bead each) over the region
 
   std::array<float, emotion_count> threshold{};  // per EmotionKind; >= 1 means "does not respond"
-  float rise_time = 3.0f;      // s, lag while the drive grows
-  float fall_time = 8.0f;      // s, lag while it falls
-  float manual_drive = -1.0f;  // >= 0: use this target instead of the emotions (tools, tests)
+  float rise_time = 3.0f;                        // s, lag while the drive grows
+  float fall_time = 8.0f;                        // s, lag while it falls
+  float manual_drive = -1.0f;                    // >= 0: use this target instead of the emotions (tools, tests)
 
   // State.
-  float drive = 0.0f;          // 0..1, lagged arousal
-  float owed = 0.0f;           // particles owed (fraction carried between ticks)
+  float drive = 0.0f;  // 0..1, lagged arousal
+  float owed = 0.0f;   // particles owed (fraction carried between ticks)
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;
