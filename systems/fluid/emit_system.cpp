@@ -62,12 +62,8 @@ void region_triangles(const FaceMesh& mesh, const Face& face, const FaceRegion& 
     for (std::uint32_t t : r.triangles) push(t, 1.0f);
     return;
   }
-  const auto& off = mesh.topology.vertex_triangle_offsets;
-  for (std::size_t i = 0; i < r.vertices.size(); ++i) {
-    const std::uint32_t v = r.vertices[i];
-    if (v + 1 >= off.size()) continue;
-    for (std::uint32_t q = off[v]; q < off[v + 1]; ++q) push(mesh.topology.vertex_triangles[q], r.weights[i]);
-  }
+  for (std::size_t i = 0; i < r.vertices.size(); ++i)
+    for (const std::uint32_t t : mesh.topology.triangles_around(r.vertices[i])) push(t, r.weights[i]);
 }
 
 // Samples the emitter's pores (sweat) or lacrimal sources (tears): `count` points over the regions'

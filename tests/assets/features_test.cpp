@@ -162,7 +162,7 @@ TEST(Features, TriangleStripsAndSplitVerticesWeld) {
   // Normals were absent (zeros): computed from the geometry, +Z.
   EXPECT_NEAR(w.face->rest_normals[0].z, 1.0f, 1e-5f);
   // Vertex 3 (a copy of 0) sees both triangles through the weld.
-  EXPECT_EQ(w.face->topology.vertex_triangle_offsets[4] - w.face->topology.vertex_triangle_offsets[3], 2u);
+  EXPECT_EQ(w.face->topology.triangles_around(3).size(), 2u);
 }
 
 TEST(Features, IctWeldsAcrossUvSeams) {

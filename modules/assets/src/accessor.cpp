@@ -93,6 +93,7 @@ void read_sparse_part(const tinygltf::Model& model, const tinygltf::Accessor& a,
   if (isize == 0 || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
     fail(error_codes::invalid_gltf, "sparse indices must be unsigned", ip);
   const std::uint8_t* ib = checked_range(model, sp.indices.bufferView, static_cast<std::size_t>(sp.indices.byteOffset), isize, n, isize, ip);
+  charge(static_cast<std::uint64_t>(n) * (sizeof(std::uint32_t) + comps * sizeof(float)), "sparse substitutions", ptr);
   indices.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     indices[i] = index_value(ib + i * isize, sp.indices.componentType);
@@ -113,6 +114,7 @@ FloatArray read_floats(const tinygltf::Model& model, int index, const std::strin
   FloatArray out;
   out.components = components_of(a, ptr);
   out.count = a.count;
+  charge(static_cast<std::uint64_t>(out.count) * out.components * sizeof(float), "accessor values", ptr);
   out.values.assign(out.count * out.components, 0.0f);
   if (a.bufferView >= 0)
     read_elements(model, a.bufferView, a.byteOffset, view_stride(model, a.bufferView), out.count, out.components, a.componentType,
@@ -153,6 +155,7 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index,
     fail(error_codes::invalid_gltf, "sparse index accessors are not supported", ptr);
   }
   const std::size_t csize = size_of(a.componentType);
+  charge(static_cast<std::uint64_t>(a.count) * sizeof(std::uint32_t), "indices", ptr);
   std::vector<std::uint32_t> out(a.count);
   if (a.bufferView < 0) return out;  // all zero, as the spec says
   const std::size_t stride = view_stride(model, a.bufferView) ? view_stride(model, a.bufferView) : csize;

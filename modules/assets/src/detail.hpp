@@ -23,6 +23,26 @@ struct LoadFailure : std::runtime_error {
 };
 [[noreturn]] void fail(std::string code, std::string message, std::string json_pointer = {});
 
+// The per-load memory budget (limits::max_load_bytes): every large allocation the loader makes or
+// causes (file bytes, decoded buffers, tinygltf's copies, accessor arrays, the face mesh and its
+// topology) is charged before it is made, where its size is known, and a load that would pass the
+// cap fails with too_large. Charges are cumulative (a conservative peak). One budget per load, on
+// the loading thread; with none active (internal tests) charging is free.
+struct LoadBudget {
+  std::uint64_t used = 0;
+};
+class BudgetScope {
+ public:
+  explicit BudgetScope(LoadBudget& b);
+  ~BudgetScope();
+  BudgetScope(const BudgetScope&) = delete;
+  BudgetScope& operator=(const BudgetScope&) = delete;
+
+ private:
+  LoadBudget* previous_;
+};
+void charge(std::uint64_t bytes, const std::string& what, const std::string& json_pointer);
+
 // A KHR_draco_mesh_compression primitive, taken out of the JSON that tinygltf sees and decoded by
 // us (see document.cpp for why).
 struct DracoPrimitive {
@@ -37,6 +57,7 @@ struct DracoPrimitive {
 // nothing from disk itself: its file callbacks serve only `files`).
 struct Document {
   std::filesystem::path path, folder;
+  bool from_memory = false;                    // no folder: relative URIs name files that do not exist
   std::string base_dir;                        // folder as the string handed to tinygltf
   bool glb = false;
   std::vector<std::uint8_t> bytes;             // the whole file
@@ -51,6 +72,7 @@ struct Document {
 };
 
 Document read_document(const std::filesystem::path& file, const LoadOptions& options);
+Document read_document_from_memory(std::vector<std::uint8_t> bytes, const LoadOptions& options);
 void parse_with_tinygltf(Document& doc, tinygltf::Model& model);
 
 // JSON pointer helpers: "/meshes/0/primitives/1".

@@ -17,6 +17,25 @@ void fail(std::string code, std::string message, std::string json_pointer) {
   throw LoadFailure(LoadError{std::move(code), std::move(message), std::move(json_pointer)});
 }
 
+namespace {
+thread_local LoadBudget* active_budget = nullptr;
+}  // namespace
+
+BudgetScope::BudgetScope(LoadBudget& b) : previous_(active_budget) { active_budget = &b; }
+BudgetScope::~BudgetScope() { active_budget = previous_; }
+
+void charge(std::uint64_t bytes, const std::string& what, const std::string& json_pointer) {
+  LoadBudget* b = active_budget;
+  if (!b) return;
+  if (bytes > limits::max_load_bytes - std::min(b->used, limits::max_load_bytes))
+    fail(error_codes::too_large,
+         what + " needs " + std::to_string(bytes) + " bytes; with the " + std::to_string(b->used) +
+             " this load already holds that passes its memory cap of " + std::to_string(limits::max_load_bytes) +
+             " bytes",
+         json_pointer);
+  b->used += bytes;
+}
+
 std::string pointer(std::initializer_list<std::string_view> parts) {
   std::string out;
   for (std::string_view p : parts) out = pointer_join(out, p);
@@ -63,6 +82,7 @@ std::vector<std::uint8_t> read_whole_file(const fs::path& path, std::uint64_t ca
   if (size > cap)
     fail(error_codes::too_large, path.filename().string() + " is " + std::to_string(size) + " bytes, over the cap of " +
                                      std::to_string(cap), ptr);
+  charge(size, path.filename().string(), ptr);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(error_codes::io_error, "cannot open " + path.string(), ptr);
@@ -214,6 +234,7 @@ std::vector<std::uint8_t> decode_base64(std::string_view s, const std::string& p
     for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(a[i])] = i;
     return t;
   }();
+  charge(s.size() / 4 * 3, "a decoded data: URI", ptr);
   std::vector<std::uint8_t> out;
   out.reserve(s.size() / 4 * 3);
   std::uint32_t acc = 0;
@@ -261,6 +282,12 @@ fs::path resolve_relative_uri(const Document& doc, const std::string& uri, const
       fail(error_codes::path_escape, "\"" + uri + "\" climbs out of the asset's folder with \"..\"", ptr);
     start = end + 1;
   }
+  if (doc.from_memory)
+    fail(error_codes::file_not_found,
+         "\"" + uri +
+             "\" names an external file, but this asset was loaded from memory: there is no folder to read it from "
+             "(embed it as a data: URI or in the GLB's BIN chunk)",
+         ptr);
   const fs::path resolved = doc.folder / fs::path(decoded);
   // Symbolic links may still lead outside: compare canonical paths.
   std::error_code ec;
@@ -658,17 +685,21 @@ void check_nodes(const json& root) {
   index_into(root, "scene", "", scenes.size(), "scene", false);
 }
 
-// EXT_meshopt_compression: decode each compressed bufferView into its fallback buffer, which then
-// reaches tinygltf as a file like any other.
+// EXT_meshopt_compression: decode each compressed bufferView into its target buffer, which then
+// reaches tinygltf as a file like any other. A fallback buffer (fallback: true) holds nothing but
+// what is decoded into it, so it is rebuilt from the decoded views alone: each packed after the
+// previous (16-byte aligned), its byteLength cut to the decoded size (count x byteStride). Nothing
+// is allocated for a stated byteLength, and the decoded size is checked against what the
+// compressed bytes can hold before any allocation.
 void decode_meshopt(Document& doc, json& root, Checked& c) {
   const json& buffers = root["buffers"];
   json& views = root["bufferViews"];
   // Source buffers' bytes.
-  std::vector<std::vector<std::uint8_t>> decoded(buffers.size());
   auto source = [&](std::size_t b, const std::string& ptr) -> const std::vector<std::uint8_t>& {
     if (c.buffer_bytes[b].empty()) {
       if (c.meshopt_fallback[b]) fail(error_codes::meshopt_error, "compressed data is in a fallback buffer", ptr);
       const json* uri = member(buffers[b], "uri");
+      charge(c.buffer_lengths[b], "a copy of buffer " + std::to_string(b) + " for the meshopt decoder", ptr);
       if (!uri) {
         c.buffer_bytes[b].assign(doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset),
                                  doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset + c.buffer_lengths[b]));
@@ -681,35 +712,96 @@ void decode_meshopt(Document& doc, json& root, Checked& c) {
     }
     return c.buffer_bytes[b];
   };
+
+  // Pass 1: every compressed view, checked, and where its decoded bytes go.
+  struct Job {
+    std::size_t view = 0;
+    std::string ptr;
+    std::uint64_t source_buffer = 0, offset = 0, length = 0, stride = 0, count = 0;
+    std::uint64_t target_buffer = 0, target_offset = 0;
+    std::string mode, filter;
+  };
+  std::vector<Job> jobs;
+  std::vector<std::uint64_t> packed(buffers.size(), 0);  // fallback buffers: bytes laid out so far
   for (std::size_t i = 0; i < views.size(); ++i) {
+    const std::string vp = pointer_join("/bufferViews", i);
     const json* ext = member(views[i], "extensions");
     const json* mo = ext ? member(*ext, "EXT_meshopt_compression") : nullptr;
-    if (!mo) continue;
-    const std::string ptr = pointer_join(pointer_join(pointer_join("/bufferViews", i), "extensions"), "EXT_meshopt_compression");
-    const std::uint64_t sb = index_into(*mo, "buffer", ptr, buffers.size(), "buffer", true);
-    const std::uint64_t off = uint_member(*mo, "byteOffset", ptr, 0, limits::max_file_bytes);
-    const std::uint64_t len = uint_member(*mo, "byteLength", ptr, 0, limits::max_file_bytes, true);
-    const std::uint64_t stride = uint_member(*mo, "byteStride", ptr, 0, 256, true);
-    const std::uint64_t count = uint_member(*mo, "count", ptr, 0, limits::max_accessor_count, true);
+    const std::uint64_t target = uint_member(views[i], "buffer", vp, 0, UINT64_MAX);
+    if (!mo) {
+      if (c.meshopt_fallback[target])
+        fail(error_codes::meshopt_error,
+             "bufferView " + std::to_string(i) + " reads fallback buffer " + std::to_string(target) +
+                 " without EXT_meshopt_compression: a fallback buffer has no data of its own",
+             vp);
+      continue;
+    }
+    Job j;
+    j.view = i;
+    j.ptr = pointer_join(pointer_join(vp, "extensions"), "EXT_meshopt_compression");
+    j.source_buffer = index_into(*mo, "buffer", j.ptr, buffers.size(), "buffer", true);
+    j.offset = uint_member(*mo, "byteOffset", j.ptr, 0, limits::max_file_bytes);
+    j.length = uint_member(*mo, "byteLength", j.ptr, 0, limits::max_file_bytes, true);
+    j.stride = uint_member(*mo, "byteStride", j.ptr, 0, 256, true);
+    j.count = uint_member(*mo, "count", j.ptr, 0, limits::max_accessor_count, true);
     const json* mode = member(*mo, "mode");
     const json* filter = member(*mo, "filter");
-    const std::string mode_s = mode && mode->is_string() ? mode->get<std::string>() : "";
-    const std::string filter_s = filter && filter->is_string() ? filter->get<std::string>() : "NONE";
-    const std::vector<std::uint8_t>& src = source(sb, ptr);
-    if (off + len > src.size()) fail(error_codes::out_of_bounds, "compressed bytes past the end of their buffer", ptr);
-    const std::uint64_t target_buffer = uint_member(views[i], "buffer", pointer_join("/bufferViews", i), 0, UINT64_MAX);
-    const std::uint64_t target_off = uint_member(views[i], "byteOffset", pointer_join("/bufferViews", i), 0, UINT64_MAX);
-    if (stride * count > c.view_lengths[i])
-      fail(error_codes::out_of_bounds, "decoded data (count x byteStride) larger than the bufferView", ptr);
-    std::vector<std::uint8_t>& out = decoded[target_buffer];
-    if (out.empty()) {
-      // A fallback buffer starts empty; a real one keeps its uncompressed views.
-      if (c.meshopt_fallback[target_buffer]) out.assign(static_cast<std::size_t>(c.buffer_lengths[target_buffer]), 0);
-      else out = source(target_buffer, ptr);
-      out.resize(static_cast<std::size_t>(c.buffer_lengths[target_buffer]));
+    j.mode = mode && mode->is_string() ? mode->get<std::string>() : "";
+    j.filter = filter && filter->is_string() ? filter->get<std::string>() : "NONE";
+    if (c.meshopt_fallback[j.source_buffer])
+      fail(error_codes::meshopt_error, "compressed data is in a fallback buffer", j.ptr);
+    if (j.offset + j.length > c.buffer_lengths[j.source_buffer])
+      fail(error_codes::out_of_bounds, "compressed bytes past the end of their buffer", j.ptr);
+    if (j.stride * j.count > c.view_lengths[i])
+      fail(error_codes::out_of_bounds, "decoded data (count x byteStride) larger than the bufferView", j.ptr);
+    // meshoptimizer's codecs expand at most ~64:1 (vertex data of one repeated value; index data
+    // far less): a count that the compressed bytes cannot hold is refused before allocating it.
+    if (j.stride * j.count > 64 * j.length + 4096)
+      fail(error_codes::meshopt_error,
+           "count x byteStride = " + std::to_string(j.stride * j.count) + " bytes cannot come from " +
+               std::to_string(j.length) + " compressed bytes (meshopt expands at most 64:1)",
+           j.ptr);
+    j.target_buffer = target;
+    if (c.meshopt_fallback[target]) {
+      j.target_offset = (packed[target] + 15) / 16 * 16;
+      packed[target] = j.target_offset + j.stride * j.count;
+      views[i]["byteOffset"] = j.target_offset;
+      views[i]["byteLength"] = std::max<std::uint64_t>(j.stride * j.count, 1);
+      packed[target] = std::max(packed[target], j.target_offset + 1);
+    } else {
+      j.target_offset = uint_member(views[i], "byteOffset", vp, 0, UINT64_MAX);
     }
-    std::uint8_t* dst = out.data() + target_off;
-    const unsigned char* data = src.data() + off;
+    jobs.push_back(std::move(j));
+  }
+
+  // Pass 2: target buffers allocated at their final size, then decoded into.
+  std::vector<std::vector<std::uint8_t>> decoded(buffers.size());
+  std::vector<bool> made(buffers.size(), false);
+  for (const Job& j : jobs) {
+    std::vector<std::uint8_t>& out = decoded[j.target_buffer];
+    if (!made[j.target_buffer]) {
+      made[j.target_buffer] = true;
+      const bool fallback = c.meshopt_fallback[j.target_buffer];
+      const std::uint64_t size = fallback ? packed[j.target_buffer] : c.buffer_lengths[j.target_buffer];
+      charge(size, "decoded meshopt buffer " + std::to_string(j.target_buffer), j.ptr);
+      if (fallback)
+        out.assign(static_cast<std::size_t>(size), 0);
+      else
+        out = source(j.target_buffer, j.ptr);  // a real buffer keeps its uncompressed views
+      out.resize(static_cast<std::size_t>(size));
+    }
+    const std::vector<std::uint8_t>& src = source(j.source_buffer, j.ptr);
+    if (j.offset + j.length > src.size())
+      fail(error_codes::out_of_bounds, "compressed bytes past the end of their buffer", j.ptr);
+    if (j.target_offset + j.stride * j.count > out.size())
+      fail(error_codes::out_of_bounds, "decoded data past the end of its buffer", j.ptr);
+    std::uint8_t* dst = out.data() + j.target_offset;
+    const unsigned char* data = src.data() + j.offset;
+    const std::string& mode_s = j.mode;
+    const std::string& filter_s = j.filter;
+    const std::size_t count = static_cast<std::size_t>(j.count), stride = static_cast<std::size_t>(j.stride);
+    const std::size_t len = static_cast<std::size_t>(j.length);
+    const std::string& ptr = j.ptr;
     int rc = -1;
     if (mode_s == "ATTRIBUTES") {
       if (stride == 0 || stride % 4 != 0) fail(error_codes::meshopt_error, "ATTRIBUTES byteStride must be a multiple of 4", ptr);
@@ -729,29 +821,24 @@ void decode_meshopt(Document& doc, json& root, Checked& c) {
       fail(error_codes::meshopt_error, "unknown mode \"" + mode_s + "\"", ptr);
     }
     if (rc != 0) fail(error_codes::meshopt_error, "meshoptimizer could not decode this bufferView (error " + std::to_string(rc) + ")", ptr);
-    views[i]["extensions"].erase("EXT_meshopt_compression");
+    views[j.view]["extensions"].erase("EXT_meshopt_compression");
   }
   // Decoded buffers reach tinygltf as files with names no asset can use.
   for (std::size_t b = 0; b < decoded.size(); ++b) {
-    if (decoded[b].empty()) continue;
+    if (!made[b]) continue;
     const std::string name = "xf-meshopt-decoded-" + std::to_string(b) + ".bin";
     root["buffers"][b]["uri"] = name;
+    if (c.meshopt_fallback[b]) root["buffers"][b]["byteLength"] = decoded[b].size();
     doc.files[tinygltf_path(doc, name)] = std::move(decoded[b]);
   }
 }
-
 }  // namespace
 
-Document read_document(const std::filesystem::path& file, const LoadOptions& options) {
-  Document doc;
-  doc.path = file;
-  doc.folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  doc.base_dir = doc.folder.string();
-  doc.bytes = read_whole_file(file, limits::max_file_bytes, "");
-  if (doc.bytes.empty()) fail(error_codes::empty_file, "file is empty: " + file.string(), "");
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  doc.glb = ext == ".glb" || (doc.bytes.size() >= 4 && read_u32(doc.bytes.data()) == glb_magic);
+namespace {
+
+// Everything after the bytes are in doc.bytes (and doc.glb says whether a .glb was named).
+void check_document(Document& doc, const LoadOptions& options) {
+  doc.glb = doc.glb || (doc.bytes.size() >= 4 && read_u32(doc.bytes.data()) == glb_magic);
   if (doc.glb) {
     split_glb(doc);
   } else {
@@ -761,6 +848,8 @@ Document read_document(const std::filesystem::path& file, const LoadOptions& opt
   }
   const char* text = reinterpret_cast<const char*>(doc.bytes.data() + doc.json_offset);
   check_json_depth(text, doc.json_size);
+  // Parsed twice (here and by tinygltf), each DOM some ten times the text.
+  charge(20 * static_cast<std::uint64_t>(doc.json_size), "the parsed JSON", "");
   doc.json = json::parse(text, text + doc.json_size, nullptr, /*allow_exceptions=*/false);
   if (doc.json.is_discarded()) fail(error_codes::bad_json, "the glTF JSON does not parse", "");
   if (!doc.json.is_object()) fail(error_codes::invalid_gltf, "the glTF JSON is not an object", "");
@@ -788,6 +877,35 @@ Document read_document(const std::filesystem::path& file, const LoadOptions& opt
         std::vector<std::uint8_t>(doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset),
                                   doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset + c.buffer_lengths[0]));
   }
+}
+
+}  // namespace
+
+Document read_document(const std::filesystem::path& file, const LoadOptions& options) {
+  Document doc;
+  doc.path = file;
+  doc.folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  doc.base_dir = doc.folder.string();
+  doc.bytes = read_whole_file(file, limits::max_file_bytes, "");
+  if (doc.bytes.empty()) fail(error_codes::empty_file, "file is empty: " + file.string(), "");
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  doc.glb = ext == ".glb";
+  check_document(doc, options);
+  return doc;
+}
+
+Document read_document_from_memory(std::vector<std::uint8_t> bytes, const LoadOptions& options) {
+  Document doc;
+  doc.from_memory = true;
+  doc.path = "<memory>";
+  doc.folder = fs::path();
+  doc.base_dir = "";
+  charge(bytes.size(), "the asset's bytes", "");
+  doc.bytes = std::move(bytes);
+  if (doc.bytes.empty()) fail(error_codes::empty_file, "no bytes to load", "");
+  check_document(doc, options);
   return doc;
 }
 

@@ -61,6 +61,10 @@ DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d)
   if (mesh.num_points() > limits::max_face_vertices || mesh.num_faces() > limits::max_face_triangles)
     fail(error_codes::too_large, "Draco mesh has " + std::to_string(mesh.num_points()) + " points and " +
                                      std::to_string(mesh.num_faces()) + " faces, over the caps", ptr);
+  charge((static_cast<std::uint64_t>(mesh.num_faces()) * 3 +
+          static_cast<std::uint64_t>(mesh.num_points()) * 4 * d.attributes.size()) *
+             sizeof(float),
+         "the decoded Draco mesh", ptr);
   DracoDecoded out;
   out.has_indices = d.indices >= 0;
   out.indices.resize(static_cast<std::size_t>(mesh.num_faces()) * 3);
@@ -154,7 +158,12 @@ glm::dmat4 node_local(const tinygltf::Node& n) {
 }
 
 // World matrix of the first node (depth first, default scene first) that instances mesh m.
-std::optional<glm::dmat4> mesh_transform(const tinygltf::Model& model, int m) {
+struct Placement {
+  int node = -1;  // -1: the mesh is in no node (identity)
+  glm::dmat4 world{1.0};
+};
+
+std::optional<Placement> mesh_transform(const tinygltf::Model& model, int m) {
   std::vector<int> roots;
   const int scene = model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
   if (scene >= 0 && static_cast<std::size_t>(scene) < model.scenes.size()) roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
@@ -174,7 +183,7 @@ std::optional<glm::dmat4> mesh_transform(const tinygltf::Model& model, int m) {
     if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || ++visits > 4 * model.nodes.size() + 16) continue;
     const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
     const glm::dmat4 world = parent * node_local(node);
-    if (node.mesh == m) return world;
+    if (node.mesh == m) return Placement{ni, world};
     for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, world);
   }
   return std::nullopt;
@@ -209,8 +218,22 @@ struct Built {
   std::vector<std::string> names;
 };
 
-Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t m, const std::vector<DracoDecoded*>& draco_of,
-                 const glm::dmat4& transform, std::vector<std::string>& warnings) {
+Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t m,
+                 const std::vector<DracoDecoded*>& draco_of, const Placement& placement,
+                 std::vector<std::string>& warnings) {
+  const glm::dmat4& transform = placement.world;
+  // Values finite in the file may overflow float once the node transform is applied (a scale of
+  // 1e39 is a finite double): checked on the transformed values, naming the node.
+  const std::string node_ptr =
+      placement.node >= 0 ? pointer_join("/nodes", static_cast<std::size_t>(placement.node)) : "";
+  auto check_transformed = [&](const glm::vec3& v, std::size_t element, const std::string& ptr, const char* what) {
+    if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) return;
+    fail(error_codes::non_finite,
+         std::string(what) + " element " + std::to_string(element) + " (" + ptr +
+             ") is not finite after the transform of node " + std::to_string(placement.node) +
+             ": its matrix, translation, rotation or scale takes the value past float range",
+         placement.node >= 0 ? node_ptr : ptr);
+  };
   const tinygltf::Mesh& mesh = model.meshes[m];
   Built b;
   b.face = std::make_shared<FaceMesh>();
@@ -257,6 +280,9 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     const std::size_t nv = pos->count;
     const std::size_t first = f.rest_positions.size();
     if (first + nv > limits::max_face_vertices) fail(error_codes::too_large, "face mesh has more than " + std::to_string(limits::max_face_vertices) + " vertices", pos_ptr);
+    // The face's per-vertex arrays (positions, normals, UVs, weld, topology scratch, the morph
+    // slot map, the rig and render copies made from it): some 128 bytes a vertex.
+    charge(static_cast<std::uint64_t>(nv) * 128, "the face mesh's vertices", pos_ptr);
     std::vector<std::uint32_t> idx;
     std::string idx_ptr = pointer_join(pp, "indices");
     if (dr && dr->has_indices) idx = dr->indices;
@@ -271,8 +297,13 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
                                                   " is past the vertex count " + std::to_string(nv), idx_ptr);
     if (prim.mode == TINYGLTF_MODE_TRIANGLES && idx.size() % 3 != 0)
       warnings.push_back(idx_ptr + ": " + std::to_string(idx.size() % 3) + " trailing indices ignored");
+    if (f.triangles.size() + triangles_for(prim.mode, idx.size()) > limits::max_face_triangles)
+      fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
+    charge(triangles_for(prim.mode, idx.size()) * 3 * sizeof(std::uint32_t), "the triangulated indices", idx_ptr);
     const std::vector<std::uint32_t> tris = triangulate(prim.mode, idx);
     if (f.triangles.size() + tris.size() / 3 > limits::max_face_triangles) fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
+    // Triangles, materials, neighbours, edges and the vertex->triangle table: some 96 bytes each.
+    charge(static_cast<std::uint64_t>(tris.size() / 3) * 96, "the face mesh's triangles", idx_ptr);
 
     FacePrimitive fp;
     fp.name = f.name + "/" + std::to_string(p);
@@ -289,6 +320,7 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     for (std::size_t i = 0; i < nv; ++i) {
       const glm::dvec4 q = transform * glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0);
       f.rest_positions.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
+      check_transformed(f.rest_positions.back(), i, pos_ptr, "POSITION");
     }
     for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
       f.triangles.push_back({static_cast<std::uint32_t>(first + tris[i]), static_cast<std::uint32_t>(first + tris[i + 1]),
@@ -306,7 +338,7 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
       for (std::size_t i = 0; i < nv; ++i) {
         const glm::dvec3 q = nrm * glm::dvec3(n->values[3 * i], n->values[3 * i + 1], n->values[3 * i + 2]);
         const double len = glm::length(q);
-        file_normals.push_back(len > 0.0 ? glm::vec3(q / len) : glm::vec3(0.0f));
+        file_normals.push_back(len > 0.0 && std::isfinite(len) ? glm::vec3(q / len) : glm::vec3(0.0f));
       }
     } else {
       all_normals = false;
@@ -361,6 +393,7 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
             for (auto& dk : deltas) dk.emplace_back(0.0f);
           }
           deltas[k][slot] = glm::vec3(mtx * glm::dvec3(d[0], d[1], d[2]));
+          check_transformed(deltas[k][slot], which[e], ap, "morph delta");
         }
       }
       // A kind this primitive has but an earlier one lacked: zeros for the earlier entries.
@@ -412,11 +445,16 @@ void to_face_space(FaceMesh& f, double scale, UpAxis up) {
 }  // namespace
 
 // Fills `result` as it goes, so a failure still reports the scene info gathered before it.
-void load_impl(const std::filesystem::path& file, const LoadOptions& options, LoadResult& result) {
-  result.scene.file = file.string();
-  Document doc = read_document(file, options);
+void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   tinygltf::Model model;
   parse_with_tinygltf(doc, model);
+  {
+    // tinygltf's own copies of every buffer and image (it has made them: their bytes exist).
+    std::uint64_t copies = 0;
+    for (const tinygltf::Buffer& b : model.buffers) copies += b.data.size();
+    for (const tinygltf::Image& im : model.images) copies += im.image.size();
+    charge(copies, "tinygltf's copies of the buffers and images", "");
+  }
   SceneInfo& scene = result.scene;
   scene.generator = model.asset.generator;
   scene.extensions_used = model.extensionsUsed;
@@ -476,9 +514,9 @@ void load_impl(const std::filesystem::path& file, const LoadOptions& options, Lo
     decoded.push_back(decode_draco(model, d));
     draco_of[d.primitive] = &decoded.back();
   }
-  const std::optional<glm::dmat4> placed = mesh_transform(model, static_cast<int>(chosen));
+  const std::optional<Placement> placed = mesh_transform(model, static_cast<int>(chosen));
   if (!placed) result.warnings.push_back("mesh " + model.meshes[chosen].name + " is not in any node; used without a transform");
-  Built built = build_face(doc, model, chosen, draco_of, placed.value_or(glm::dmat4(1.0)), result.warnings);
+  Built built = build_face(doc, model, chosen, draco_of, placed.value_or(Placement{}), result.warnings);
   FaceMesh& face = *built.face;
 
   // Up axis: the caller's, else evidence from jawOpen (the jaw drops along -up), else glTF's +Y.
@@ -541,11 +579,11 @@ void load_impl(const std::filesystem::path& file, const LoadOptions& options, Lo
   }
 
   RegionInputs rin;
-  rin.asset_path = file;
+  rin.asset_path = doc.from_memory ? std::filesystem::path() : doc.path;
   const json& jm = doc.json["meshes"][chosen];
   rin.mesh_extras = jm.contains("extras") ? &jm["extras"] : nullptr;
   rin.original_index = built.original_index;
-  rin.use_sidecar = options.use_sidecar;
+  rin.use_sidecar = options.use_sidecar && !doc.from_memory;  // no folder to hold a sidecar
   rin.use_landmarks = options.use_landmarks;
   build_regions(face, rin, result.warnings);
 
@@ -558,10 +596,17 @@ void load_impl(const std::filesystem::path& file, const LoadOptions& options, Lo
 
 }  // namespace detail
 
-LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options) {
+namespace {
+
+// Runs one load under its own memory budget and turns every failure into LoadResult::error.
+template <class ReadDocument>
+LoadResult guarded_load(const LoadOptions& options, const std::string& name, ReadDocument&& read) {
   LoadResult result;
+  result.scene.file = name;
+  detail::LoadBudget budget;
   try {
-    detail::load_impl(file, options, result);
+    const detail::BudgetScope scope(budget);
+    detail::load_impl(read(), options, result);
   } catch (const detail::LoadFailure& f) {
     result.face.reset();
     result.error = f.error;
@@ -574,7 +619,24 @@ LoadResult load_face(const std::filesystem::path& file, const LoadOptions& optio
     result.face.reset();
     result.error = LoadError{error_codes::invalid_gltf, std::string("malformed glTF: ") + e.what(), ""};
   }
+  result.memory_bytes = budget.used;
   return result;
+}
+
+}  // namespace
+
+LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options) {
+  return guarded_load(options, file.string(), [&] { return detail::read_document(file, options); });
+}
+
+LoadResult load_face_from_memory(std::span<const std::uint8_t> bytes, const LoadOptions& options) {
+  return guarded_load(options, "<memory>", [&] {
+    if (bytes.size() > limits::max_file_bytes)
+      detail::fail(error_codes::too_large,
+                   std::to_string(bytes.size()) + " bytes, over the cap of " + std::to_string(limits::max_file_bytes),
+                   "");
+    return detail::read_document_from_memory(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), options);
+  });
 }
 
 }  // namespace xf

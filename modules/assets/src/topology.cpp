@@ -92,7 +92,12 @@ void build_topology(FaceMesh& mesh, const std::vector<std::int64_t>& original_in
     i = j;
   }
 
-  // Vertex -> triangles CSR over welded groups: count per representative, then expand.
+  // Representative -> triangles CSR: each welded group's triangles listed once, under its
+  // representative (other members read it through weld[]; FaceTopology::triangles_around). Linear
+  // in the triangles (at most three entries each) however large a group is: a copy per member made
+  // a group of n vertices cost n^2 (a degenerate strip of 65,538 vertices at one point wrapped the
+  // 32-bit offsets).
+  static_assert(3 * limits::max_face_triangles <= 0xffffffffull, "32-bit offsets hold three entries per triangle");
   std::vector<std::uint32_t> rep_count(nv, 0);
   for (const auto& tri : mesh.triangles) {
     const std::uint32_t a = topo.weld[tri[0]], b = topo.weld[tri[1]], c = topo.weld[tri[2]];
@@ -100,25 +105,17 @@ void build_topology(FaceMesh& mesh, const std::vector<std::int64_t>& original_in
     if (b != a) ++rep_count[b];
     if (c != a && c != b) ++rep_count[c];
   }
-  std::vector<std::uint32_t> rep_offset(nv + 1, 0);
-  for (std::size_t v = 0; v < nv; ++v) rep_offset[v + 1] = rep_offset[v] + rep_count[v];
-  std::vector<std::uint32_t> rep_tris(rep_offset[nv]);
-  std::vector<std::uint32_t> fill(rep_offset.begin(), rep_offset.end() - 1);
+  topo.vertex_triangle_offsets.assign(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v)
+    topo.vertex_triangle_offsets[v + 1] = topo.vertex_triangle_offsets[v] + rep_count[v];
+  topo.vertex_triangles.resize(topo.vertex_triangle_offsets[nv]);
+  std::vector<std::uint32_t> fill(topo.vertex_triangle_offsets.begin(), topo.vertex_triangle_offsets.end() - 1);
   for (std::uint32_t t = 0; t < nt; ++t) {
     const auto& tri = mesh.triangles[t];
     const std::uint32_t a = topo.weld[tri[0]], b = topo.weld[tri[1]], c = topo.weld[tri[2]];
-    rep_tris[fill[a]++] = t;
-    if (b != a) rep_tris[fill[b]++] = t;
-    if (c != a && c != b) rep_tris[fill[c]++] = t;
-  }
-  topo.vertex_triangle_offsets.assign(nv + 1, 0);
-  for (std::size_t v = 0; v < nv; ++v)
-    topo.vertex_triangle_offsets[v + 1] = topo.vertex_triangle_offsets[v] + rep_count[topo.weld[v]];
-  topo.vertex_triangles.resize(topo.vertex_triangle_offsets[nv]);
-  for (std::size_t v = 0; v < nv; ++v) {
-    const std::uint32_t r = topo.weld[v];
-    std::copy(rep_tris.begin() + rep_offset[r], rep_tris.begin() + rep_offset[r + 1],
-              topo.vertex_triangles.begin() + topo.vertex_triangle_offsets[v]);
+    topo.vertex_triangles[fill[a]++] = t;
+    if (b != a) topo.vertex_triangles[fill[b]++] = t;
+    if (c != a && c != b) topo.vertex_triangles[fill[c]++] = t;
   }
 }
 

@@ -56,14 +56,10 @@ double parse_tick(const std::string& s) {
 // corners of the triangle it sits on.
 float local_surface_distance(const xf::FaceMesh& mesh, const std::vector<glm::vec3>& pos, const xf::Particle& p) {
   float best = xf::surface::distance_to_triangle(mesh, pos, p.triangle, p.position);
-  const auto& off = mesh.topology.vertex_triangle_offsets;
-  for (std::uint32_t v : mesh.triangles[p.triangle]) {
-    if (v + 1 >= off.size()) continue;
-    for (std::uint32_t q = off[v]; q < off[v + 1]; ++q) {
-      const std::uint32_t t = mesh.topology.vertex_triangles[q];
-      if (xf::surface::walkable(mesh, t)) best = std::min(best, xf::surface::distance_to_triangle(mesh, pos, t, p.position));
-    }
-  }
+  for (std::uint32_t v : mesh.triangles[p.triangle])
+    for (const std::uint32_t t : mesh.topology.triangles_around(v))
+      if (xf::surface::walkable(mesh, t))
+        best = std::min(best, xf::surface::distance_to_triangle(mesh, pos, t, p.position));
   return best;
 }
 

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -78,10 +79,20 @@ struct FaceTopology {
   // seams) are crossed.
   std::vector<std::array<std::uint32_t, 3>> triangle_neighbours;
   std::vector<std::uint32_t> weld;            // vertex -> representative vertex of its welded group
-  // CSR: triangles around each vertex's welded group (vertex v: vertex_triangles[offsets[v] ..
-  // offsets[v + 1]), so a split seam vertex sees the triangles on both sides). Size vertices + 1.
+  // CSR over welded groups, indexed by representative: the triangles around group r are
+  // vertex_triangles[offsets[r] .. offsets[r + 1]) (empty for a vertex that is not its group's
+  // representative). Size vertices + 1. Each group's list is stored once, so the table stays
+  // linear in the triangles however many vertices weld together; read a vertex's triangles with
+  // triangles_around(v), which goes through weld[] (a split seam vertex sees both sides).
   std::vector<std::uint32_t> vertex_triangle_offsets;
   std::vector<std::uint32_t> vertex_triangles;
+
+  [[nodiscard]] std::span<const std::uint32_t> triangles_around(std::uint32_t v) const {
+    if (v >= weld.size() || std::size_t{weld[v]} + 1 >= vertex_triangle_offsets.size()) return {};
+    const std::uint32_t r = weld[v];
+    return {vertex_triangles.data() + vertex_triangle_offsets[r],
+            vertex_triangle_offsets[r + 1] - vertex_triangle_offsets[r]};
+  }
 };
 
 struct FaceMesh {

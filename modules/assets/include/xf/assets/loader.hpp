@@ -8,10 +8,19 @@
 // The file is validated by our own code before tinygltf sees it (paths stay inside the asset's own
 // folder, sizes are checked against the caps below before anything is allocated, GLB chunks,
 // accessor ranges, index ranges, NaN), and every refusal is a LoadError with a stable code.
+//
+// Memory: nothing is allocated for a size the file merely states (a buffer's byteLength, a meshopt
+// fallback buffer, an accessor count) before the bytes that justify it exist, and one load holds at
+// most limits::max_load_bytes (2 GiB), counted over every large allocation it makes or causes (the
+// file, decoded buffers, tinygltf's copies, accessor arrays, the face mesh and its topology); a
+// load that would pass it fails with too_large. LoadResult::memory_bytes is what a load counted:
+// the ICT head (6.6 MB) counts about a hundred MB. A file close to the 1 GiB file cap is refused
+// by this budget (its bytes and tinygltf's copy of them alone fill it).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -77,6 +86,7 @@ inline constexpr std::uint64_t max_face_triangles = 1ull << 23;    // triangles 
 inline constexpr std::uint64_t max_morph_targets = 1024;
 inline constexpr std::uint64_t max_array_entries = 1ull << 20;     // entries in any top-level glTF array
 inline constexpr std::uint32_t max_node_depth = 256;
+inline constexpr std::uint64_t max_load_bytes = 2ull << 30;  // memory one load may hold: 2 GiB (see above)
 }  // namespace limits
 
 // What `xf inspect` reports about the file beyond the face itself.
@@ -115,8 +125,15 @@ struct LoadResult {
   std::optional<LoadError> error;        // set on failure
   std::vector<std::string> warnings;
   SceneInfo scene;                       // filled as far as loading got
+  std::uint64_t memory_bytes = 0;        // memory the load counted against limits::max_load_bytes
 };
 
 LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// The same from bytes in memory (a .glb, or .gltf JSON; told apart by the GLB magic), with the same
+// checks and error codes. There is no folder: a relative URI (an external .bin or image) names a
+// file that does not exist (file_not_found, after the same path checks as load_face), so buffers
+// must be embedded (GLB BIN chunk or data: URI); no sidecar is read. The bytes are copied.
+LoadResult load_face_from_memory(std::span<const std::uint8_t> bytes, const LoadOptions& options = {});
 
 }  // namespace xf
