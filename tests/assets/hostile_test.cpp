@@ -304,3 +304,117 @@ TEST(Hostile, RandomByteFlipsNeverCrash) {
   EXPECT_EQ(refused + loaded, 450);
 }
 }  // namespace
+
+// Regression files in tests/data/hostile/ (tests/data/hostile/make_hostile.py makes them), one per
+// defect found against the landed importer: each is refused with a clear error or loads within
+// bounds, from a file and from memory alike.
+namespace {
+using namespace xf_test;
+
+const std::string hostile = XF_TEST_ASSETS_DIR "/../hostile";
+
+xf::LoadResult load_both_ways(const fs::path& file) {
+  const xf::LoadResult from_file = xf::load_face(file);
+  const std::vector<std::uint8_t> bytes = read_bytes(file);
+  const xf::LoadResult from_memory = xf::load_face_from_memory(bytes);
+  EXPECT_EQ(static_cast<bool>(from_file.face), static_cast<bool>(from_memory.face)) << file;
+  EXPECT_EQ(from_file.error.has_value(), from_memory.error.has_value()) << file;
+  if (from_file.error && from_memory.error) {
+    EXPECT_EQ(from_file.error->code, from_memory.error->code) << file;
+    EXPECT_EQ(from_file.error->json_pointer, from_memory.error->json_pointer) << file;
+  }
+  return from_file;
+}
+
+// Every vertex of a 65,538-vertex strip welds to one point: the vertex->triangle table once wrapped
+// its 32-bit offsets (65,538 x 65,536) and wrote past its end.
+TEST(HostileRegression, WeldGroupOfEveryVertexDoesNotOverflowTheTriangleTable) {
+  for (const char* name : {"weld_group_overflow.gltf", "weld_group_overflow.glb"}) {
+    const xf::LoadResult r = load_both_ways(hostile + "/" + name);
+    ASSERT_TRUE(r.face) << name << ": " << r.error->message;
+    const xf::FaceTopology& topo = r.face->topology;
+    EXPECT_EQ(r.face->rest_positions.size(), 65538u);
+    EXPECT_EQ(r.face->triangles.size(), 65536u);
+    EXPECT_LE(topo.vertex_triangles.size(), 3 * r.face->triangles.size());
+    EXPECT_EQ(topo.vertex_triangle_offsets.size(), r.face->rest_positions.size() + 1);
+    for (std::uint32_t v : {0u, 1u, 65537u}) {
+      EXPECT_EQ(topo.weld[v], 0u);
+      EXPECT_EQ(topo.triangles_around(v).size(), 65536u) << v;  // the whole group's triangles, through the weld
+    }
+  }
+}
+
+// The same strip of 30,000 vertices once took 3.5 GB (a copy of the group's triangles per member).
+TEST(HostileRegression, WeldGroupTopologyIsLinearInTheTriangles) {
+  const xf::LoadResult r = load_both_ways(hostile + "/weld_group_quadratic.gltf");
+  ASSERT_TRUE(r.face) << r.error->message;
+  EXPECT_EQ(r.face->triangles.size(), 29998u);
+  EXPECT_LE(r.face->topology.vertex_triangles.size(), 3 * r.face->triangles.size());
+  EXPECT_LT(r.memory_bytes, 64ull << 20);
+}
+
+// BoxMeshopt with its fallback buffer's byteLength at 2^30 - 228 (the buffers then total exactly the
+// 1 GiB cap): the fallback was zero-filled at that size, then copied (2.1 GB resident). Now it holds
+// only the decoded views, and the box is the same box.
+TEST(HostileRegression, MeshoptFallbackHoldsOnlyTheDecodedBytes) {
+  const xf::LoadResult r = load_both_ways(hostile + "/meshopt_huge_fallback.glb");
+  ASSERT_TRUE(r.face) << r.error->message;
+  EXPECT_LT(r.memory_bytes, 1ull << 20);
+  const xf::LoadResult box = xf::load_face(assets + "/unsupported-ext/BoxMeshopt.glb");
+  ASSERT_TRUE(box.face) << box.error->message;
+  EXPECT_EQ(r.face->rest_positions, box.face->rest_positions);
+  EXPECT_EQ(r.face->triangles, box.face->triangles);
+}
+
+// A count x byteStride that the compressed bytes cannot hold is refused before it is allocated,
+// and a view of a fallback buffer that is not compressed has nothing to read.
+TEST(HostileRegression, MeshoptStatedSizesNeedTheirBytes) {
+  TempDir dir;
+  const auto glb = read_bytes(assets + "/unsupported-ext/BoxMeshopt.glb");
+  {
+    json g = gltf_json(assets + "/unsupported-ext/BoxMeshopt.glb");
+    g["buffers"][1]["byteLength"] = (1ull << 30) - 228;
+    g["bufferViews"][0]["byteLength"] = 1ull << 29;
+    g["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = (1ull << 29) / 4;
+    write_bytes(dir.path() / "count.glb", replace_glb_json(glb, g));
+    expect_refused(dir.path() / "count.glb", "too_large", "/bufferViews/0/extensions/EXT_meshopt_compression/count");
+    g["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = 1 << 20;  // within the accessor cap
+    write_bytes(dir.path() / "ratio.glb", replace_glb_json(glb, g));
+    expect_refused(dir.path() / "ratio.glb", "meshopt_error", "/bufferViews/0/extensions/EXT_meshopt_compression");
+  }
+  {
+    json g = gltf_json(assets + "/unsupported-ext/BoxMeshopt.glb");
+    g["bufferViews"][2]["extensions"].erase("EXT_meshopt_compression");
+    write_bytes(dir.path() / "plain.glb", replace_glb_json(glb, g));
+    expect_refused(dir.path() / "plain.glb", "meshopt_error", "/bufferViews/2");
+  }
+}
+
+// The Box with its mesh node scaled by 1e39 (a finite double) loaded with every position +-inf:
+// the non-finite check ran before the node transform.
+TEST(HostileRegression, NodeScaleOverflowingFloatIsNonFinite) {
+  const xf::LoadResult r = load_both_ways(hostile + "/box_scale_1e39.glb");
+  ASSERT_FALSE(r.face);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(r.error->code, "non_finite");
+  EXPECT_EQ(r.error->json_pointer, "/nodes/1");
+  EXPECT_NE(r.error->message.find("POSITION"), std::string::npos) << r.error->message;
+  EXPECT_NE(r.error->message.find("node 1"), std::string::npos) << r.error->message;
+  // A morph delta overflowing under the transform is caught the same way.
+  TempDir dir;
+  Quad q;
+  q.gltf["nodes"][0]["scale"] = {1.0, 1e37, 1.0};  // positions 0.25 * 1e37 fit in float; deltas 0.01 * 1e37 too
+  ASSERT_TRUE(xf::load_face(q.write(dir.path(), "fits")).face);
+  q.gltf["nodes"][0]["scale"] = {1.0, 1e40, 1.0};  // 0.25 * 1e40 is past FLT_MAX
+  expect_refused(q.write(dir.path(), "overflow"), "non_finite", "/nodes/0");
+}
+
+// The ICT head fits well inside the per-load memory cap.
+TEST(HostileRegression, IctHeadFitsWellInsideTheMemoryCap) {
+  const xf::LoadResult r = xf::load_face(assets + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+  ASSERT_TRUE(r.face) << r.error->message;
+  EXPECT_GT(r.memory_bytes, fs::file_size(assets + "/ict-facekit/ICTFaceModel_57targets_sparse.glb"));
+  EXPECT_LT(r.memory_bytes, xf::limits::max_load_bytes / 8);
+  RecordProperty("memory_bytes", std::to_string(r.memory_bytes));
+}
+}  // namespace

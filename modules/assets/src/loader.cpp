@@ -374,12 +374,16 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
         if (it == prim.targets[t].end()) continue;
         present[k] = true;
         const std::string ap = pointer_join(tp, kinds[k].first);
+        // The count first: an accessor of the wrong size is refused before it is read.
+        if (it->second < 0 || static_cast<std::size_t>(it->second) >= model.accessors.size())
+          fail(error_codes::index_out_of_range, "accessor " + std::to_string(it->second) + " does not exist", ap);
+        if (model.accessors[static_cast<std::size_t>(it->second)].count != nv)
+          fail(error_codes::invalid_gltf, "morph target has a different element count than POSITION", ap);
         std::vector<std::uint32_t> which;
         FloatArray vals;
         read_sparse_or_dense(model, it->second, ap, which, vals);
-        if (vals.components < 3) fail(error_codes::invalid_gltf, "morph target deltas must be VEC3 (or VEC4 tangents)", ap);
-        if (model.accessors[static_cast<std::size_t>(it->second)].count != nv)
-          fail(error_codes::invalid_gltf, "morph target has a different element count than POSITION", ap);
+        if (vals.components < 3)
+          fail(error_codes::invalid_gltf, "morph target deltas must be VEC3 (or VEC4 tangents)", ap);
         const glm::dmat3& mtx = k == 1 ? nrm : lin;
         for (std::size_t e = 0; e < which.size(); ++e) {
           const float* d = &vals.values[e * vals.components];

@@ -14,7 +14,7 @@
 // most limits::max_load_bytes (2 GiB), counted over every large allocation it makes or causes (the
 // file, decoded buffers, tinygltf's copies, accessor arrays, the face mesh and its topology); a
 // load that would pass it fails with too_large. LoadResult::memory_bytes is what a load counted:
-// the ICT head (6.6 MB) counts about a hundred MB. A file close to the 1 GiB file cap is refused
+// the ICT head (6.6 MB) counts about 35 MB, under 2 % of it. A file close to the 1 GiB file cap is refused
 // by this budget (its bytes and tinygltf's copy of them alone fill it).
 #include <cstdint>
 #include <filesystem>
