@@ -14,6 +14,7 @@ option(XF_BUILD_SAMPLE_GAME "Build the sample game" ${PROJECT_IS_TOP_LEVEL})
 option(XF_BUILD_BENCHMARKS "Build the Google Benchmark executables (not run by ctest)" ${PROJECT_IS_TOP_LEVEL})
 option(XF_BUILD_TOOLS "Build the xf command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(XF_SANITIZE "Build every target with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(XF_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; instruments every target)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/scripts/cmake")
 include(XfTargets)
@@ -22,6 +23,17 @@ include(GNUInstallDirs)
 if(XF_SANITIZE)
   # Applied to every target, ours and test frameworks' objects we compile, so reports are complete.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(XF_BUILD_FUZZERS)
+  # libFuzzer needs clang. Every target gets coverage instrumentation and ASan + UBSan, so the
+  # fuzzers see (and stop at) any memory error or undefined behaviour in the code they reach;
+  # tests/fuzz links the fuzzer runtime. scripts/fuzz.sh configures such a build in build/fuzz.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "XF_BUILD_FUZZERS needs clang (libFuzzer); configure with CXX=clang++ CC=clang "
+                        "(this is ${CMAKE_CXX_COMPILER_ID})")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
@@ -43,6 +55,9 @@ endif()
 if(XF_BUILD_TESTS OR XF_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(XF_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 xf_install_package()
