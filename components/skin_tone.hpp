@@ -11,6 +11,9 @@
 
 namespace xf {
 
+// Hemoglobin range the skin table covers (seed 000 table 1).
+inline constexpr float max_hemoglobin = 0.1f;
+
 // Blood in the dermis: hemoglobin fraction C_h (0–0.1) and its oxygen saturation γ (0.9–0.99
 // normally, seed 000 table 1; lower is deoxygenated, bluer).
 struct BloodState {

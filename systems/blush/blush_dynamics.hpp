@@ -24,8 +24,8 @@ struct RegionResponse {
 
 RegionResponse region_response(std::string_view region_name);
 
-// Hemoglobin range the skin table covers (seed 000 table 1); targets are kept inside it.
-inline constexpr float max_hemoglobin = 0.1f;
+// Hemoglobin range the skin table covers: max_hemoglobin (components/skin_tone.hpp); targets are
+// kept inside it.
 
 // The blood state the current emotion asks of a region:
 //   flush  = Σ response_e · intensity_e · gain_e   over anger, happiness, embarrassment, sadness

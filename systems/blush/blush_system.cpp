@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <components/sanitize.hpp>
 #include <xf/ecs/clock.hpp>
 
 namespace xf {
@@ -198,25 +199,6 @@ void shade_vertices(const BlushMeshData& data, std::span<const BloodState> regio
   }
 }
 
-namespace {
-
-float finite_or(float v, float fallback) { return std::isfinite(v) ? v : fallback; }
-
-// Gameplay may write anything into SkinTone: keep NaN and out-of-range values out of the state.
-void sanitize(SkinTone& tone) {
-  const SkinTone defaults;
-  tone.melanin = std::clamp(finite_or(tone.melanin, defaults.melanin), 0.0f, 1.0f);
-  tone.eumelanin_ratio = std::clamp(finite_or(tone.eumelanin_ratio, defaults.eumelanin_ratio), 0.0f, 1.0f);
-  tone.rest.hemoglobin = std::clamp(finite_or(tone.rest.hemoglobin, defaults.rest.hemoglobin), 0.0f, max_hemoglobin);
-  tone.rest.oxygenation = std::clamp(finite_or(tone.rest.oxygenation, defaults.rest.oxygenation), 0.0f, 1.0f);
-  tone.oiliness = std::clamp(finite_or(tone.oiliness, defaults.oiliness), 0.0f, 1.0f);
-  if (!(tone.blush.falloff_m > 0.0f) || !std::isfinite(tone.blush.falloff_m)) tone.blush.falloff_m = defaults.blush.falloff_m;
-  for (BloodState& b : tone.regions)
-    if (!std::isfinite(b.hemoglobin) || !std::isfinite(b.oxygenation)) b = tone.rest;
-}
-
-}  // namespace
-
 void blush_system(World& world) {
   const FaceLibrary* library_ptr = world.try_resource<FaceLibrary>();
   if (!library_ptr) return;  // no faces loaded yet: nothing to colour
@@ -228,9 +210,10 @@ void blush_system(World& world) {
   const bool has_emotion = world.is_registered<Emotion>();
   world.view<const Face, SkinTone>().each([&](Entity e, const Face& face, SkinTone& tone) {
     if (face.mesh >= library.meshes.size() || !library.meshes[face.mesh]) return;  // no mesh: nothing to colour
-    sanitize(tone);
+    sanitize(tone);  // gameplay may write anything into SkinTone and Emotion (components/sanitize.hpp)
     const BlushMeshData& data = cache.get(library.meshes[face.mesh], tone.blush.falloff_m);
-    const Emotion* emotion = has_emotion ? world.try_get<Emotion>(e) : nullptr;
+    Emotion* emotion = has_emotion ? world.try_get<Emotion>(e) : nullptr;
+    if (emotion) sanitize(*emotion);
     update_region_blood(tone, data.responses, emotion ? *emotion : at_rest, dt);
     const skin::BloodSlice slice = table.slice(tone.melanin, tone.eumelanin_ratio);
     if (SkinColor* out = world.try_get<SkinColor>(e)) {

@@ -8,6 +8,7 @@
 #include <components/au_pose.hpp>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/sanitize.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
@@ -103,7 +104,10 @@ void expression_system(World& world) {
   std::vector<FaceToDeform>& todo = rt.todo;
   todo.clear();
   world.view<AuPose>().each([&](Entity e, AuPose& pose) {
-    const Emotion* emotion = world.try_get<Emotion>(e);
+    // Gameplay may write anything into AuPose and Emotion: made sane before use (components/sanitize.hpp).
+    sanitize(pose);
+    Emotion* emotion = world.try_get<Emotion>(e);
+    if (emotion) sanitize(*emotion);
     facs::step_pose(lib, pose, emotion, t0, t1, rng);
     if (!faces) return;
     Face* face = world.try_get<Face>(e);

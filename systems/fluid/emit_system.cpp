@@ -9,6 +9,7 @@
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/sanitize.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
@@ -133,8 +134,12 @@ void emit_system(World& world) {
       return;
     }
     const FaceMesh& mesh = library->get(face->mesh);
+    // Gameplay may write anything into FluidEmitter and Emotion: made sane before use (components/sanitize.hpp).
+    sanitize(em, mesh.triangles.size());
+    Emotion* emotion = world.try_get<Emotion>(em.face);
+    if (emotion) sanitize(*emotion);
     // Lagged arousal: first-order response, rise and fall times of their own.
-    const float target = target_drive(em, world.try_get<Emotion>(em.face));
+    const float target = target_drive(em, emotion);
     const float tau = target > em.drive ? em.rise_time : em.fall_time;
     em.drive += (target - em.drive) * (tau > 0.0f ? 1.0f - std::exp(-dt / tau) : 1.0f);
     em.drive = std::clamp(em.drive, 0.0f, 1.0f);

@@ -1,7 +1,9 @@
 // The expression stage in a world: registration, deformation, determinism, snapshot/replay.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <components/au_pose.hpp>
 #include <components/emotion.hpp>
@@ -57,6 +59,54 @@ struct Scene {
     }
   }
 };
+
+// Every Emotion and AuPose field a game might fill with NaN, an infinity or an out-of-range value:
+// after a tick the pose, the emotion and the deformed face are finite and in range.
+TEST(ExpressionSystem, HostileEmotionAndAuPoseValuesAreClampedBeforeTheyReachTheState) {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float bad : {std::nanf(""), inf, -inf, -3.0f, 1e30f}) {
+    Scene s;
+    s.run(3);
+    Emotion& emotion = s.world.get<Emotion>(s.a);
+    for (float& e : emotion.intensity) e = bad;
+    AuPose& pose = s.world.get<AuPose>(s.a);
+    for (AuChannel& c : pose.channels) {
+      c.from = c.target = c.value = c.duration_s = bad;
+      c.start_ns = std::numeric_limits<std::int64_t>::min();
+    }
+    for (std::size_t i = 0; i < au_slot_count; ++i) {
+      pose.intensity[i] = pose.manual[i] = bad;
+      pose.manual_active[i] = static_cast<std::uint8_t>(i % 2 ? 1 : 200);
+    }
+    pose.manual_blend = static_cast<ManualBlend>(77);
+    pose.emotion_gain = bad;
+    pose.next_blink_ns = std::numeric_limits<std::int64_t>::min();
+    pose.blink_start_ns = std::numeric_limits<std::int64_t>::min();
+    s.run(5);
+    for (float e : s.world.get<Emotion>(s.a).intensity) EXPECT_TRUE(e >= 0.0f && e <= 1.0f) << bad << ": " << e;
+    const AuPose& p = s.world.get<AuPose>(s.a);
+    for (const AuChannel& c : p.channels) {
+      for (float f : {c.from, c.target, c.value}) EXPECT_TRUE(f >= 0.0f && f <= 1.0f) << bad << ": " << f;
+      EXPECT_TRUE(std::isfinite(c.duration_s) && c.duration_s >= 0.0f) << bad;
+      EXPECT_GE(c.start_ns, 0);
+    }
+    for (std::size_t i = 0; i < au_slot_count; ++i) {
+      EXPECT_TRUE(p.intensity[i] >= 0.0f && p.intensity[i] <= 1.0f) << bad << ": " << p.intensity[i];
+      EXPECT_TRUE(p.manual[i] >= 0.0f && p.manual[i] <= 1.0f) << bad << ": " << p.manual[i];
+      EXPECT_LE(p.manual_active[i], 1u);
+    }
+    EXPECT_LE(p.manual_blend, ManualBlend::replace);
+    EXPECT_TRUE(std::isfinite(p.emotion_gain) && p.emotion_gain >= 0.0f) << bad;
+    EXPECT_GE(p.next_blink_ns, -1);
+    EXPECT_GE(p.blink_start_ns, -1);
+    const Face& f = s.world.get<Face>(s.a);
+    for (float w : f.morph_weights) ASSERT_TRUE(std::isfinite(w)) << bad;
+    for (const glm::vec3& v : f.positions)
+      ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) << bad;
+    for (const glm::vec3& n : f.normals)
+      ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)) << bad;
+  }
+}
 
 TEST(ExpressionSystem, InstallsIntoTheExpressionStage) {
   Scene s;

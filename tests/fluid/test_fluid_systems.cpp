@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
+#include <components/sanitize.hpp>
 #include <components/wetness.hpp>
 #include <systems/fluid/surface.hpp>
 #include <xf/ecs/workers.hpp>
@@ -328,6 +330,50 @@ std::unique_ptr<FluidScene> busy_scene(unsigned threads) {
   s->add_emitter(make_tear_emitter(s->face, FaceSide::left));
   s->add_emitter(make_tear_emitter(s->face, FaceSide::right));
   return s;
+}
+
+// Every FluidEmitter field a game might fill with NaN, an infinity or an out-of-range value (rates,
+// times, thresholds, drive, pores naming triangles that do not exist), and the face's emotion:
+// after some ticks the emitter, the emotion and every particle are finite and in range.
+TEST(FluidFace, HostileEmitterAndEmotionValuesAreClampedBeforeTheyReachTheState) {
+  REQUIRE_HEAD();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float bad : {std::nanf(""), inf, -inf, -3.0f, 1e30f}) {
+    FluidScene s;
+    FluidEmitter em = make_sweat_emitter(s.face);
+    em.manual_drive = 1.0f;
+    em.rise_time = 0.0f;  // full drive at once
+    const Entity e = s.add_emitter(em);
+    s.tick(20);  // pores sampled, particles out
+    FluidEmitter& h = s.world.get<FluidEmitter>(e);
+    for (float* f : {&h.rate, &h.rate_exponent, &h.lifetime, &h.fade_out, &h.rise_time, &h.fall_time, &h.drive, &h.owed,
+                     &h.initial_velocity.x, &h.initial_velocity.y, &h.initial_velocity.z})
+      *f = bad;
+    for (float& t : h.threshold) t = bad;
+    h.manual_drive = bad;
+    h.pore_count = std::numeric_limits<std::uint32_t>::max();
+    ASSERT_FALSE(h.pore_triangles.empty());
+    h.pore_triangles[0] = std::numeric_limits<std::uint32_t>::max();
+    for (float& x : s.world.get<Emotion>(s.face).intensity) x = bad;
+    s.tick(20);
+    const FluidEmitter& g = s.world.get<FluidEmitter>(e);
+    for (float f : {g.rate, g.rate_exponent, g.lifetime, g.fade_out, g.rise_time, g.fall_time, g.owed})
+      EXPECT_TRUE(std::isfinite(f) && f >= 0.0f) << bad << ": " << f;
+    EXPECT_TRUE(g.drive >= 0.0f && g.drive <= 1.0f) << bad << ": " << g.drive;
+    EXPECT_TRUE(g.manual_drive >= -1.0f && g.manual_drive <= 1.0f) << bad << ": " << g.manual_drive;
+    for (float t : g.threshold) EXPECT_TRUE(std::isfinite(t)) << bad;
+    EXPECT_TRUE(std::isfinite(g.initial_velocity.x + g.initial_velocity.y + g.initial_velocity.z)) << bad;
+    EXPECT_LE(g.pore_count, max_emitter_pores);
+    EXPECT_EQ(g.pore_triangles.size(), g.pore_barycentrics.size());
+    for (std::uint32_t t : g.pore_triangles) EXPECT_LT(t, s.mesh->triangles.size());
+    for (float x : s.world.get<Emotion>(s.face).intensity) EXPECT_TRUE(x >= 0.0f && x <= 1.0f) << bad << ": " << x;
+    for (const Particle* p : particles_of(s.world)) {
+      ASSERT_TRUE(std::isfinite(p->position.x + p->position.y + p->position.z)) << bad;
+      ASSERT_TRUE(std::isfinite(p->velocity.x + p->velocity.y + p->velocity.z)) << bad;
+      ASSERT_TRUE(std::isfinite(p->lifetime) && std::isfinite(p->density)) << bad;
+      ASSERT_LT(p->triangle, s.mesh->triangles.size());
+    }
+  }
 }
 
 TEST(FluidFace, TwoRunsHashTheSame) {

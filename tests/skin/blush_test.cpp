@@ -4,11 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/skin_color.hpp>
 #include <components/skin_tone.hpp>
+#include <cstdio>
+#include <limits>
 #include <memory>
 #include <systems/blush/blush_dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
@@ -298,6 +299,45 @@ TEST(BlushSystem, DeterministicAndNaNProof) {
   a.run_seconds(0.5);
   for (const BloodState& r : a.world.get<SkinTone>(a.npc).regions) ASSERT_TRUE(std::isfinite(r.hemoglobin) && std::isfinite(r.oxygenation));
   for (const glm::vec3& c : a.color().linear_rgb) ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+}
+
+// Every SkinTone field and every emotion a game might fill with NaN, an infinity or an out-of-range
+// value: after a tick the tone, its regions, the emotion and the colour are finite and in range.
+TEST(BlushSystem, HostileSkinToneAndEmotionValuesAreClampedBeforeTheyReachTheState) {
+  const auto mesh = face_patch();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float bad : {std::nanf(""), inf, -inf, -3.0f, 1e30f}) {
+    Scene s(mesh);
+    s.run_seconds(0.1);  // the regions exist
+    SkinTone& tone = s.world.get<SkinTone>(s.npc);
+    for (float* f : {&tone.melanin, &tone.eumelanin_ratio, &tone.rest.hemoglobin, &tone.rest.oxygenation,
+                     &tone.oiliness, &tone.blush.flush_onset_s, &tone.blush.flush_decay_s, &tone.blush.pallor_onset_s,
+                     &tone.blush.pallor_decay_s, &tone.blush.anger_flush, &tone.blush.happiness_flush,
+                     &tone.blush.embarrassment_flush, &tone.blush.sadness_flush, &tone.blush.fear_pallor,
+                     &tone.blush.flush_oxygenation, &tone.blush.fear_deoxygenation, &tone.blush.falloff_m})
+      *f = bad;
+    ASSERT_FALSE(tone.regions.empty());
+    for (BloodState& r : tone.regions) r = {bad, bad};
+    for (float& e : s.world.get<Emotion>(s.npc).intensity) e = bad;
+    s.run_seconds(0.5);
+    const SkinTone& t = s.world.get<SkinTone>(s.npc);
+    for (float f :
+         {t.melanin, t.eumelanin_ratio, t.rest.oxygenation, t.oiliness, t.blush.fear_pallor, t.blush.flush_oxygenation})
+      EXPECT_TRUE(f >= 0.0f && f <= 1.0f) << bad << ": " << f;
+    EXPECT_TRUE(t.rest.hemoglobin >= 0.0f && t.rest.hemoglobin <= max_hemoglobin) << bad;
+    for (float f : {t.blush.flush_onset_s, t.blush.flush_decay_s, t.blush.pallor_onset_s, t.blush.pallor_decay_s,
+                    t.blush.anger_flush, t.blush.happiness_flush, t.blush.embarrassment_flush, t.blush.sadness_flush,
+                    t.blush.fear_deoxygenation})
+      EXPECT_TRUE(std::isfinite(f) && f >= 0.0f) << bad << ": " << f;
+    EXPECT_TRUE(std::isfinite(t.blush.falloff_m) && t.blush.falloff_m > 0.0f) << bad;
+    for (const BloodState& r : t.regions) {
+      EXPECT_TRUE(r.hemoglobin >= 0.0f && r.hemoglobin <= max_hemoglobin) << bad << ": " << r.hemoglobin;
+      EXPECT_TRUE(r.oxygenation >= 0.0f && r.oxygenation <= 1.0f) << bad << ": " << r.oxygenation;
+    }
+    for (float e : s.world.get<Emotion>(s.npc).intensity) EXPECT_TRUE(e >= 0.0f && e <= 1.0f) << bad << ": " << e;
+    for (const glm::vec3& c : s.color().linear_rgb)
+      ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)) << bad;
+  }
 }
 
 TEST(BlushSystem, SnapshotRestoreReplaysTheSameBlush) {
