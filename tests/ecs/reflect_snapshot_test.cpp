@@ -145,3 +145,110 @@ TEST(Snapshot, UnlistedStateComponentIsRejected) {
   xf::World w;
   EXPECT_THROW(w.register_component<NoFields>("NoFields"), std::logic_error);
 }
+
+// World::restore is all or nothing, and accepts only a registry and storages the world could have
+// made (found by fuzzing restore: a buffer refused part-way left the storages it had loaded, a
+// component could name an entity that was not alive or name one twice, and an entity index of
+// 2^32 - 1 grew a storage's sparse array to 8 MB for good).
+namespace {
+
+// Offset of the first entity index of storage `name` in a snapshot: after the name (u64 length +
+// characters) comes the entity count (u64), then each entity (index u32, generation u32).
+std::size_t first_entity_at(const std::vector<std::byte>& bytes, const std::string& name) {
+  for (std::size_t i = 0; i + name.size() <= bytes.size(); ++i)
+    if (std::memcmp(bytes.data() + i, name.data(), name.size()) == 0) return i + name.size() + 8;
+  return 0;
+}
+
+struct TwoWorlds {
+  xf::World a, b;
+  xf::Entity a0, a1;
+  TwoWorlds() {
+    for (xf::World* w : {&a, &b}) {
+      xf::install_core(*w, 1);
+      w->register_component<Padded>("Padded");
+    }
+    a0 = a.create();
+    a1 = a.create();
+    a.add<Padded>(a0, Padded{1, 1.0});
+    a.add<Padded>(a1, Padded{2, 2.0});
+    const xf::Entity b0 = b.create();
+    b.add<Padded>(b0, Padded{7, 7.0});
+  }
+  // b refuses `bytes` and is exactly as it was.
+  void expect_refused_without_damage(const std::vector<std::byte>& bytes) {
+    const std::uint64_t before = b.hash_state();
+    const std::vector<std::byte> state = b.snapshot();
+    EXPECT_THROW(b.restore(bytes), xf::SnapshotError);
+    EXPECT_EQ(b.hash_state(), before);
+    EXPECT_EQ(b.snapshot(), state);
+    EXPECT_EQ(b.storage<Padded>().size(), 1u);
+    EXPECT_EQ(b.storage<Padded>().values()[0].flag, 7);
+  }
+};
+
+}  // namespace
+
+TEST(Snapshot, ARefusedBufferLeavesTheWorldAsItWas) {
+  TwoWorlds w;
+  const auto bytes = w.a.snapshot();
+  // Cut at every length: the storages load before the resources, so most cuts fail after the
+  // components were read.
+  for (std::size_t n = 0; n < bytes.size(); ++n)
+    w.expect_refused_without_damage(
+        std::vector<std::byte>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n)));
+  auto longer = bytes;
+  longer.push_back(std::byte{0});
+  w.expect_refused_without_damage(longer);
+  w.b.restore(bytes);
+  EXPECT_EQ(w.b.hash_state(), w.a.hash_state());
+}
+
+TEST(Snapshot, ComponentsOfDeadRepeatedOrMissingEntitiesAreRefused) {
+  TwoWorlds w;
+  w.a.destroy(w.a1);                              // slot 1 is dead (and on the free list)
+  w.a.add<Padded>(w.a.create(), Padded{3, 3.0});  // reuses slot 1, generation 1
+  const auto bytes = w.a.snapshot();
+  const std::size_t at = first_entity_at(bytes, "Padded");
+  ASSERT_GT(at, 0u);
+  auto put = [&](std::size_t offset, std::uint32_t v) {
+    auto out = bytes;
+    std::memcpy(out.data() + offset, &v, 4);
+    return out;
+  };
+  w.expect_refused_without_damage(put(at + 8 + 4, 0));        // second component: slot 1 at generation 0 (dead)
+  w.expect_refused_without_damage(put(at + 8, 0));            // second component: slot 0 again (repeated)
+  w.expect_refused_without_damage(put(at + 8, 0xffffffffu));  // a slot the registry does not have
+  w.expect_refused_without_damage(put(at, 5));                // a slot past the registry
+  EXPECT_EQ(w.b.storage<Padded>().dense_index(0xffffffffu), xf::StorageBase::absent);
+  w.b.restore(bytes);
+  EXPECT_EQ(w.b.hash_state(), w.a.hash_state());
+}
+
+TEST(Snapshot, AnInconsistentEntityRegistryIsRefused) {
+  TwoWorlds w;
+  w.a.destroy(w.a1);
+  const auto bytes = w.a.snapshot();
+  // Layout: magic (8) | generations (u64 n=2, 2 x u32) | alive flags (u64 n=2, 2 x u8) |
+  // free list (u64 n=1, u32) | alive count (u64).
+  const std::size_t flags = 8 + 8 + 8, free_list = flags + 8 + 2, alive = free_list + 8 + 4;
+  auto set8 = [&](std::size_t offset, std::uint8_t v) {
+    auto out = bytes;
+    std::memcpy(out.data() + offset, &v, 1);
+    return out;
+  };
+  auto set32 = [&](std::size_t offset, std::uint32_t v) {
+    auto out = bytes;
+    std::memcpy(out.data() + offset, &v, 4);
+    return out;
+  };
+  ASSERT_EQ(std::to_integer<int>(bytes[flags + 8]), 1);
+  ASSERT_EQ(std::to_integer<int>(bytes[flags + 9]), 0);
+  w.expect_refused_without_damage(set8(flags + 8, 2));       // an alive flag of 2
+  w.expect_refused_without_damage(set8(flags + 9, 1));       // the count says 1 alive, the flags 2
+  w.expect_refused_without_damage(set32(free_list + 8, 0));  // the free list hands out alive slot 0
+  w.expect_refused_without_damage(set32(free_list + 8, 9));  // a slot past the registry
+  w.expect_refused_without_damage(set32(alive, 2));
+  w.b.restore(bytes);
+  EXPECT_EQ(w.b.hash_state(), w.a.hash_state());
+}

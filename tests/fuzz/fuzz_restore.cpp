@@ -1,7 +1,8 @@
 // libFuzzer target: World::restore over arbitrary bytes, into a world with everything ExtremeFace
 // installs (every component and state resource registered) and one character on a small quad face.
 // A corrupt buffer must be refused with SnapshotError and leave no crash behind; a buffer it accepts
-// must snapshot and restore again to the same state hash. With XF_FUZZ_WRITE_SEED=<file> in the
+// must leave every component on an alive entity and snapshot and restore again to the same state
+// hash; a refused one must leave the world as it was. With XF_FUZZ_WRITE_SEED=<file> in the
 // environment the harness first writes its own world's snapshot there (a seed that always matches
 // this build's layout: scripts/fuzz.sh uses it).
 #include <cstddef>
@@ -70,18 +71,34 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+namespace {
+
+// Every component of every storage belongs to an alive entity that the storage finds again.
+void require_consistent(const xf::World& world) {
+  for (const xf::StorageBase* s : world.storages())
+    for (const xf::Entity e : s->entities()) {
+      require(world.alive(e));
+      require(s->contains(e));
+    }
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   xf::World& world = scene().world;
+  const std::uint64_t before = world.hash_state();
   const std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data),
                                      reinterpret_cast<const std::byte*>(data) + size);
   try {
     world.restore(bytes);
   } catch (const xf::SnapshotError&) {
-    return 0;  // refused: the world keeps a consistent state (checked by the next input's restore)
+    require(world.hash_state() == before);  // refused: all or nothing, the world is as it was
+    require_consistent(world);
+    return 0;
   }
+  require_consistent(world);
   const std::uint64_t hash = world.hash_state();
-  const std::vector<std::byte> again = world.snapshot();
-  world.restore(again);
+  world.restore(world.snapshot());
   require(world.hash_state() == hash);
   return 0;
 }

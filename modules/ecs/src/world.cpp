@@ -23,6 +23,18 @@ void StorageBase::set_sparse(std::uint32_t entity_index, std::uint32_t pos) {
   (*sparse_[page])[entity_index & (page_size - 1)] = pos;
 }
 
+void StorageBase::check_loaded_entities(const std::vector<Entity>& loaded, const EntityRegistry& registry) const {
+  std::vector<bool> seen(registry.slot_count(), false);
+  for (const Entity e : loaded) {
+    if (!registry.alive(e))
+      throw SnapshotError("xf snapshot: component '" + name_ + "' belongs to entity " + std::to_string(e.index) + "v" +
+                          std::to_string(e.generation) + ", which is not alive in the snapshot");
+    if (seen[e.index])
+      throw SnapshotError("xf snapshot: component '" + name_ + "' appears twice for entity " + std::to_string(e.index));
+    seen[e.index] = true;
+  }
+}
+
 void StorageBase::swap_dense(std::uint32_t a, std::uint32_t b) {
   if (a == b) return;
   std::swap(entities_[a], entities_[b]);

@@ -54,7 +54,9 @@ class StorageBase {
   // State hashing and snapshots, in dense order.
   virtual void hash(Hasher64& h) const = 0;
   virtual void save(WriteArchive& ar) const = 0;
-  virtual void load(ReadArchive& ar) = 0;
+  // Replaces the contents with what `ar` holds, all or nothing: every entity must be alive in
+  // `registry` (the one being restored) and appear once, else SnapshotError and nothing changes.
+  virtual void load(ReadArchive& ar, const EntityRegistry& registry) = 0;
 
   // Swap two dense positions: owning groups keep their members packed at the front with it, and a
   // system may lay out a storage no group owns (owner_group == nullptr) in an order of its own.
@@ -64,6 +66,8 @@ class StorageBase {
 
  protected:
   void set_sparse(std::uint32_t entity_index, std::uint32_t pos);
+  // Throws SnapshotError unless every entity is alive in `registry` and none repeats.
+  void check_loaded_entities(const std::vector<Entity>& loaded, const EntityRegistry& registry) const;
   virtual void swap_values(std::uint32_t a, std::uint32_t b) = 0;
   virtual void pop_value_into(std::uint32_t pos) = 0;  // move last value to pos, then pop
 
@@ -124,14 +128,17 @@ class Storage final : public StorageBase {
       for (const T& v : values_) io(ar, v);
     }
   }
-  void load(ReadArchive& ar) override {
+  void load(ReadArchive& ar, const EntityRegistry& registry) override {
     if constexpr (Reflected<T>) {
-      clear();
+      // Read and checked in full before anything is replaced.
       std::vector<Entity> loaded;
       io(ar, loaded);
       ar.check_count(loaded.size(), 0);
-      values_.resize(loaded.size());
-      for (auto& v : values_) io(ar, v);
+      std::vector<T> values(loaded.size());
+      for (auto& v : values) io(ar, v);
+      check_loaded_entities(loaded, registry);
+      clear();
+      values_ = std::move(values);
       for (std::uint32_t i = 0; i < loaded.size(); ++i) set_sparse(loaded[i].index, i);
       entities_ = std::move(loaded);
     }

@@ -217,7 +217,10 @@ class World {
   // registration order and dense order (float bit patterns, field by field, never padding), every
   // state resource (tick count, RNG) in registration order.
   [[nodiscard]] std::uint64_t hash_state() const;
-  // Whole-world snapshot to bytes, and restore into a world with the same registrations.
+  // Whole-world snapshot to bytes, and restore into a world with the same registrations. restore()
+  // is all or nothing: a buffer it refuses (SnapshotError: corrupt, truncated, another world's, or
+  // naming components of entities that are not alive) leaves the world as it was; on success the
+  // transient components are cleared and pending commands dropped.
   [[nodiscard]] std::vector<std::byte> snapshot() const;
   void restore(const std::vector<std::byte>& bytes);
 
@@ -225,6 +228,8 @@ class World {
   [[nodiscard]] const std::vector<StorageBase*>& storages() const { return storage_order_; }
 
  private:
+  void restore_state(const std::vector<std::byte>& bytes);  // restore() without the rollback
+
   struct ResourceBase {
     ResourceBase(std::string n, bool p) : name(std::move(n)), persistent(p) {}
     virtual ~ResourceBase() = default;
