@@ -11,6 +11,12 @@
 
 namespace xf {
 
+// Hemoglobin range the skin table covers (seed 000 table 1).
+inline constexpr float max_hemoglobin = 0.1f;
+// Caps on what gameplay may set in BlushDynamics (blend_radius_m, exaggeration).
+inline constexpr float max_blend_radius_m = 0.1f;
+inline constexpr float max_exaggeration = 10.0f;
+
 // Blood in the dermis: hemoglobin fraction C_h (0–0.1) and its oxygen saturation γ (0.9–0.99
 // normally; lower is deoxygenated, bluer).
 struct BloodState {

@@ -28,11 +28,8 @@ RegionResponse region_response(std::string_view region_name);
 // The skin outside every named region; its blood state is kept after the regions' in SkinTone.
 inline constexpr std::string_view surround_region = "surround";
 
-// Hemoglobin range the skin table covers; targets are kept inside it.
-inline constexpr float max_hemoglobin = 0.1f;
-// Caps on what gameplay may set (BlushDynamics::blend_radius_m, exaggeration).
-inline constexpr float max_blend_radius_m = 0.1f;
-inline constexpr float max_exaggeration = 10.0f;
+// Hemoglobin range the skin table covers: max_hemoglobin (components/skin_tone.hpp); targets are
+// kept inside it. The caps on what gameplay may set (max_blend_radius_m, max_exaggeration) are there too.
 
 // The blood state the current emotion asks of a region:
 //   flush  = Σ response_e · intensity_e · gain_e   over anger, happiness, embarrassment, sadness

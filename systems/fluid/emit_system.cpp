@@ -10,6 +10,7 @@
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
+#include <components/sanitize.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/workers.hpp>
 #include <xf/math/rng.hpp>
@@ -24,7 +25,6 @@ namespace xf {
 
 namespace {
 
-constexpr std::uint32_t max_bead_pores = 20000;  // bounds a face's bead state (~0.25 MB)
 constexpr float bead_reach = 0.003f;             // m: beads further apart at rest never touch
 constexpr float bead_evaporation_s = 300.0f;     // s, e-folding time of a bead drying on warm skin
 
@@ -64,7 +64,7 @@ bool bead_mode(const FluidEmitter& em) { return em.kind == FluidKind::sweat && e
 // gets an empty bead and its neighbours within reach.
 bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pcg32& rng) {
   const std::uint32_t count = em.kind == FluidKind::tears ? std::max(em.pore_count, 16u)
-                              : bead_mode(em)             ? std::clamp(em.bead_pores, 1u, max_bead_pores)
+                              : bead_mode(em)             ? std::clamp(em.bead_pores, 1u, max_emitter_pores)
                                                           : std::max(em.pore_count, 1u);
   const std::vector<surface::WeightedRegion> regions = source_regions(em);
   if (!surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics)) return false;
@@ -112,8 +112,12 @@ void emit_system(World& world) {
       return;
     }
     const FaceMesh& mesh = library->get(face->mesh);
+    // Gameplay may write anything into FluidEmitter and Emotion: made sane before use (components/sanitize.hpp).
+    sanitize(em, mesh.triangles.size());
+    Emotion* emotion = world.try_get<Emotion>(em.face);
+    if (emotion) sanitize(*emotion);
     // Lagged arousal: first-order response, rise and fall times of their own.
-    const float target = target_drive(em, world.try_get<Emotion>(em.face));
+    const float target = target_drive(em, emotion);
     const float tau = target > em.drive ? em.rise_time : em.fall_time;
     em.drive += (target - em.drive) * (tau > 0.0f ? 1.0f - std::exp(-dt / tau) : 1.0f);
     em.drive = std::clamp(em.drive, 0.0f, 1.0f);
