@@ -56,7 +56,7 @@ struct FluidEmitter {
   float lifetime = 30.0f;            // s a particle lives at most
   float fade_out = 2.0f;             // s of fading at the end of its life (particle_opacity)
   std::uint32_t pore_count = 48;     // sweat: pores sampled over the region's area
-  std::uint32_t bead_pores = 1500;   // sweat in bead mode: pores (one bead each) over the region
+  std::uint32_t bead_pores = 1800;   // sweat in bead mode: pores (one bead each) over the region
 
   std::array<float, emotion_count> threshold{};  // per EmotionKind; >= 1 means "does not respond"
   float rise_time = 3.0f;                        // s, lag while the drive grows
@@ -135,7 +135,7 @@ inline FluidEmitter make_tear_emitter(Entity face, FaceSide side) {
   e.kind = FluidKind::tears;
   e.side = side;
   e.threshold = tear_thresholds();
-  e.rate = 6.0f;
+  e.rate = 10.0f;  // µL/s per eye at full drive: crying overflows the lid (rest secretion is ~1–2 µL/min)
   e.rise_time = 2.0f;
   e.fall_time = 6.0f;
   e.lifetime = 30.0f;

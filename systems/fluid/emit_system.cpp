@@ -27,6 +27,8 @@ namespace {
 
 constexpr float bead_reach = 0.003f;             // m: beads further apart at rest never touch
 constexpr float bead_evaporation_s = 300.0f;     // s, e-folding time of a bead drying on warm skin
+// Particles a bead is handed over as once it holds their volume (1: the SPH merges them into runs).
+constexpr std::uint32_t bead_run_particles = 1;
 
 // The regions an emitter draws from, with a weight each.
 std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
@@ -178,19 +180,22 @@ void emit_system(World& world) {
       ++stats.emitted;
     };
     if (beads_here) {
-      // The secretion feeds the pores' beads; a bead holding a particle's volume is handed over.
-      const float handover = settings.spacing * settings.spacing * settings.spacing;
+      // The secretion feeds the pores' beads; a bead big enough to run (bead_run_particles
+      // particles' volume) is handed over as that many particles, together.
+      const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
+      const float handover = bead_run_particles * particle_volume;
       handovers.clear();
       beads::step(em.bead_volumes, pore_positions(mesh, mesh.rest_positions, em), em.bead_pairs, rate_ul * 1e-9 * dt, handover,
                   std::exp(-dt / bead_evaporation_s), handovers);
-      for (const beads::Handover& h : handovers) {
-        if (capped()) {
-          em.bead_volumes[h.pore] += handover;  // refused: the volume stays on the skin
-          ++stats.refused_by_cap;
-          continue;
+      for (const beads::Handover& h : handovers)
+        for (std::uint32_t k = 0; k < bead_run_particles; ++k) {
+          if (capped()) {
+            em.bead_volumes[h.pore] += particle_volume;  // refused: the volume stays on the skin
+            ++stats.refused_by_cap;
+            continue;
+          }
+          spawn(h.pore);
         }
-        spawn(h.pore);
-      }
       return;
     }
     for (std::uint32_t k = 0; k < due; ++k) {

@@ -570,6 +570,41 @@ TEST(FluidFace, InstallFluidKeepsTheWorldsWorkersUnlessGivenACount) {
   EXPECT_EQ(workers(counted)->threads(), 4u);
 }
 
+// Sweat in bead mode, full fear: beads grow at every pore, the fast glands' beads run; the bead
+// field is state like the particles (same hash on 1 and 2 threads, and after a snapshot replay).
+std::unique_ptr<FluidScene> bead_scene(unsigned threads) {
+  auto s = std::make_unique<FluidScene>(FluidSettings{}, threads, 91);
+  s->world.get<Emotion>(s->face)[EmotionKind::fear] = 1.0f;
+  FluidEmitter sweat = make_sweat_emitter(s->face);
+  sweat.mode = EmitMode::beads;
+  sweat.rise_time = 0.5f;
+  s->add_emitter(sweat);
+  return s;
+}
+
+TEST(FluidFace, BeadFieldGrowsHandsOverAndIsDeterministic) {
+  REQUIRE_HEAD();
+  auto a = bead_scene(1), b = bead_scene(2);
+  a->tick(900);
+  b->tick(900);
+  double in_beads = 0.0;
+  std::size_t beads = 0;
+  a->world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+    ASSERT_EQ(em.bead_volumes.size(), em.pore_triangles.size());
+    for (float v : em.bead_volumes) in_beads += v, beads += v > 0.0f;
+  });
+  EXPECT_GT(beads, 1000u) << "beads at the pores";
+  EXPECT_GT(in_beads, 50e-9) << "tens of µL on the skin";
+  EXPECT_GT(a->world.storage<Particle>().size(), 5u) << "the biggest beads ran as particles";
+  EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+  const auto snap = a->world.snapshot();
+  a->tick(60);
+  auto c = bead_scene(1);
+  c->world.restore(snap);
+  c->tick(60);
+  EXPECT_EQ(c->world.hash_state(), a->world.hash_state());
+}
+
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {
   REQUIRE_HEAD();
   auto a = busy_scene(1);

@@ -5,10 +5,14 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 
 #include <components/emotion.hpp>
+#include <components/fluid_emitter.hpp>
+#include <components/particle.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
@@ -40,20 +44,34 @@ struct Shot {
   Image frame, ids;
 };
 
+struct Fluids {
+  bool sweat = true, tears = true;
+  xf::SweatPattern pattern = xf::SweatPattern::forehead;
+};
+
 // A character in `emotion` (neutral when empty) at `intensity` for `seconds`, then one frame.
-Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front, float intensity = 1.0f) {
+// Sweat or tears off: their emitters make nothing (the same seed and time otherwise). `inspect`
+// sees the world before it is dropped.
+Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front, float intensity = 1.0f,
+           Fluids fluids = {}, const std::function<void(const World&)>& inspect = {}) {
   World world;
   Schedule schedule;
   install_extreme_face(world, schedule, {.seed = 42});
-  const Entity npc = spawn_character(world, add_face_mesh(world, ict_head()));
+  const Entity npc = spawn_character(world, add_face_mesh(world, ict_head()), {.sweat_pattern = fluids.pattern});
   RenderSettings settings;
   settings.camera = camera;
   settings.ids = true;
+  settings.sweat = fluids.sweat ? SweatStyle::particle : SweatStyle::off;
+  settings.tears = fluids.tears;
   install_render(world, schedule, std::shared_ptr<Renderer>(&look_renderer(), [](Renderer*) {}), settings);
+  world.view<FluidEmitter>().each([&](FluidEmitter& em) {
+    if ((em.kind == FluidKind::sweat && !fluids.sweat) || (em.kind == FluidKind::tears && !fluids.tears)) em.rate = 0.0f;
+  });
   if (emotion) world.get<Emotion>(npc)[*emotion] = intensity;
   const auto ticks = static_cast<int>(std::lround(seconds / clock(world).dt()));
   for (int t = 0; t < std::max(ticks, 1); ++t) run_fixed_tick(world, schedule);
   schedule.run_render(world);
+  if (inspect) inspect(world);
   return {look_renderer().read_pixels(), look_renderer().read_ids()};
 }
 
@@ -260,6 +278,114 @@ TEST(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
   std::filesystem::create_directories(out);
   write_png(out / "emotions_contact_sheet.png", contact_sheet(sheet, 8, 320));
   EXPECT_TRUE(std::filesystem::exists(out / "emotions_contact_sheet.png"));
+}
+
+// Fraction of `region` pixels (in the `off` shot's ids) whose colour differs by more than 12 in
+// summed |ΔRGB| between the two shots, and the fraction covered by droplets in `on`.
+struct RegionChange {
+  double changed = 0.0, covered = 0.0;
+  std::size_t pixels = 0;
+};
+RegionChange region_change(const Shot& on, const Shot& off, const std::vector<int>& regions) {
+  RegionChange r;
+  std::size_t changed = 0, covered = 0;
+  for (std::size_t i = 0; i < off.ids.rgba.size() / 4; ++i) {
+    if (!in_regions(off.ids, i, regions)) continue;
+    ++r.pixels;
+    int diff = 0;
+    for (int c = 0; c < 3; ++c) diff += std::abs(int{on.frame.rgba[i * 4 + c]} - int{off.frame.rgba[i * 4 + c]});
+    changed += diff > 12;
+    covered += on.ids.rgba[i * 4 + 2] == 255;
+  }
+  r.changed = r.pixels ? static_cast<double>(changed) / static_cast<double>(r.pixels) : 0.0;
+  r.covered = r.pixels ? static_cast<double>(covered) / static_cast<double>(r.pixels) : 0.0;
+  return r;
+}
+
+TEST(SweatLook, FullFearCoversTheForeheadInBeadsAndSheen) {
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  const Shot on = shoot(EmotionKind::fear, 10.0f, CameraPreset::forehead, 1.0f, {.sweat = true, .tears = false});
+  const Shot off = shoot(EmotionKind::fear, 10.0f, CameraPreset::forehead, 1.0f, {.sweat = false, .tears = false});
+  const RegionChange r = region_change(on, off, forehead);
+  ASSERT_GT(r.pixels, 10000u);
+  EXPECT_GE(r.changed, 0.30) << "forehead pixels changed by the sweat";
+  EXPECT_GE(r.covered, 0.08) << "forehead pixels covered by droplets";
+}
+
+TEST(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
+  const std::array<std::pair<xf::SweatPattern, std::vector<std::string_view>>, 3> patterns{{
+      {xf::SweatPattern::sides, {"forehead_left", "forehead_right"}},
+      {xf::SweatPattern::sides_middle, {"forehead_left", "forehead_right", "forehead_middle"}},
+      {xf::SweatPattern::forehead, {"forehead_left", "forehead_middle", "forehead_right"}},
+  }};
+  for (const auto& [pattern, names] : patterns) {
+    std::size_t beads = 0, inside = 0;
+    (void)shoot(EmotionKind::fear, 4.0f, CameraPreset::forehead, 1.0f, {.sweat = true, .tears = false, .pattern = pattern},
+                [&](const World& w) {
+                  w.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+                    if (em.kind != FluidKind::sweat) return;
+                    for (std::size_t i = 0; i < em.bead_volumes.size(); ++i) {
+                      if (!(em.bead_volumes[i] > 0.0f)) continue;
+                      ++beads;
+                      for (std::string_view n : names)
+                        if (const FaceRegion* r = ict_head()->find_region(n);
+                            r && std::binary_search(r->triangles.begin(), r->triangles.end(), em.pore_triangles[i])) {
+                          ++inside;
+                          break;
+                        }
+                    }
+                  });
+                });
+    ASSERT_GT(beads, 100u);
+    EXPECT_GE(static_cast<double>(inside), 0.8 * static_cast<double>(beads)) << "pattern " << static_cast<int>(pattern);
+  }
+}
+
+TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
+  const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
+  const std::vector<int> lid_margins = region_ids({"lower_lid_margin_left", "lower_lid_margin_right", "lower_lid_left",
+                                                   "lower_lid_right"});
+  const Shot on = shoot(EmotionKind::sadness, 10.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = true});
+  const Shot off = shoot(EmotionKind::sadness, 10.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = false});
+  const RegionChange r = region_change(on, off, cheeks);
+  ASSERT_GT(r.pixels, 10000u);
+  EXPECT_GE(r.changed, 0.10) << "cheek pixels changed by the tears";
+  // A connected streak: changed pixels reachable from the lower lid reach the lower half of the cheek.
+  const int w = on.frame.width, h = on.frame.height;
+  std::vector<char> changed(static_cast<std::size_t>(w * h), 0), seen(changed.size(), 0);
+  int cheek_top = h, cheek_bottom = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(y * w + x);
+      int diff = 0;
+      for (int c = 0; c < 3; ++c) diff += std::abs(int{on.frame.rgba[i * 4 + c]} - int{off.frame.rgba[i * 4 + c]});
+      changed[i] = diff > 12;
+      if (in_regions(off.ids, i, cheeks)) cheek_top = std::min(cheek_top, y), cheek_bottom = std::max(cheek_bottom, y);
+    }
+  std::vector<std::size_t> queue;
+  for (std::size_t i = 0; i < changed.size(); ++i)
+    if (changed[i] && in_regions(off.ids, i, lid_margins)) queue.push_back(i), seen[i] = 1;
+  ASSERT_FALSE(queue.empty()) << "the tears change the lower lid";
+  int lowest = 0;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const int x = static_cast<int>(queue[q] % static_cast<std::size_t>(w)), y = static_cast<int>(queue[q] / static_cast<std::size_t>(w));
+    if (in_regions(off.ids, queue[q], cheeks)) lowest = std::max(lowest, y);
+    for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+      const auto j = static_cast<std::size_t>(yy * w + xx);
+      if (changed[j] && !seen[j]) seen[j] = 1, queue.push_back(j);
+    }
+  }
+  EXPECT_GE(lowest, (cheek_top + cheek_bottom) / 2) << "the streak from the lid reaches the lower half of the cheek";
+}
+
+TEST(TearLook, By20SecondsTearsFallFromTheFace) {
+  std::size_t falling = 0;
+  (void)shoot(EmotionKind::sadness, 20.0f, CameraPreset::front, 1.0f, {.sweat = false, .tears = true}, [&](const World& w) {
+    w.view<const Particle>().each([&](const Particle& p) { falling += p.state == ParticleState::free_fall; });
+  });
+  EXPECT_GE(falling, 1u) << "drops off the jaw or chin";
 }
 
 }  // namespace

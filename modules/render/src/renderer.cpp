@@ -355,10 +355,10 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
       m.roughness = s.roughness;
       m.specular = s.scale;
     } else if (g.kind == SurfaceKind::tear_film) {
-      // A brimming eye: the film swells (up to ~0.6 mm proud of the lid margin) and turns glassy.
-      m.opacity = m.opacity + 0.1f * tear;
-      m.reflection = m.reflection + 0.5f * tear;
-      inflate = 0.0006f * tear;
+      // A brimming eye: the meniscus swells (up to ~1 mm proud of the lid margin) and turns glassy.
+      m.opacity = m.opacity + 0.15f * tear;
+      m.reflection = m.reflection + 0.8f * tear;
+      inflate = 0.001f * tear;
     }
     glUniform1i(gl::uniform(p, "u_kind"), static_cast<GLint>(g.kind));
     glUniform3fv(gl::uniform(p, "u_wrap"), 1, glm::value_ptr(m.wrap));
