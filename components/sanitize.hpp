@@ -120,6 +120,7 @@ inline void sanitize(FluidEmitter& em, std::size_t triangle_count) {
     em.pore_barycentrics.clear();
     em.bead_volumes.clear();
     em.bead_pairs.clear();
+    em.bead_pair_distances.clear();
   }
 }
 

@@ -72,9 +72,12 @@ bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pc
   if (!surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics)) return false;
   em.bead_volumes.clear();
   em.bead_pairs.clear();
+  em.bead_pair_distances.clear();
   if (bead_mode(em)) {
+    const std::vector<glm::vec3> rest = pore_positions(mesh, mesh.rest_positions, em);
     em.bead_volumes.assign(em.pore_triangles.size(), 0.0f);
-    em.bead_pairs = beads::neighbour_pairs(pore_positions(mesh, mesh.rest_positions, em), bead_reach);
+    em.bead_pairs = beads::neighbour_pairs(rest, bead_reach);
+    em.bead_pair_distances = beads::pair_distances(rest, em.bead_pairs);
   }
   return true;
 }
@@ -138,7 +141,8 @@ void emit_system(World& world) {
       if (due == 0) return;
       em.owed -= static_cast<float>(due);
     }
-    const bool resample = em.pore_triangles.empty() || (beads_here && em.bead_volumes.size() != em.pore_triangles.size());
+    const bool resample = em.pore_triangles.empty() || (beads_here && (em.bead_volumes.size() != em.pore_triangles.size() ||
+                                                                         em.bead_pair_distances.size() != em.bead_pairs.size()));
     if (resample && !sample_sources(mesh, *face, em, rng)) {
       ++stats.emit_errors;
       return;
@@ -185,7 +189,7 @@ void emit_system(World& world) {
       const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
       const float handover = bead_run_particles * particle_volume;
       handovers.clear();
-      beads::step(em.bead_volumes, pore_positions(mesh, mesh.rest_positions, em), em.bead_pairs, rate_ul * 1e-9 * dt, handover,
+      beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, rate_ul * 1e-9 * dt, handover,
                   std::exp(-dt / bead_evaporation_s), handovers);
       for (const beads::Handover& h : handovers)
         for (std::uint32_t k = 0; k < bead_run_particles; ++k) {

@@ -15,7 +15,7 @@ constexpr float particle_volume = 1e-9f;  // 1 mm³
 std::vector<glm::vec3> grid_pores(int side, float spacing) {
   std::vector<glm::vec3> pores;
   for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) pores.emplace_back(x * spacing, y * spacing, 0.0f);
+    for (int x = 0; x < side; ++x) pores.emplace_back(static_cast<float>(x) * spacing, static_cast<float>(y) * spacing, 0.0f);
   return pores;
 }
 
@@ -55,6 +55,7 @@ TEST(BeadField, NeighbourPairsAreThePoresWithinReachOnceEach) {
 TEST(BeadField, BeadsGrowMergeAndHandOverConservingVolume) {
   const auto pores = grid_pores(30, 0.0015f);
   const auto pairs = neighbour_pairs(pores, 0.003f);
+  const auto distances = pair_distances(pores, pairs);
   std::vector<float> volumes(pores.size(), 0.0f);
   std::vector<Handover> out;
   double secreted = 0.0, evaporated = 0.0;
@@ -62,7 +63,7 @@ TEST(BeadField, BeadsGrowMergeAndHandOverConservingVolume) {
   for (int t = 0; t < 1200; ++t) {  // 20 s at 60 Hz, 30 µL/s
     const double dose = 30e-9 / 60.0;
     secreted += dose;
-    const StepResult r = step(volumes, pores, pairs, dose, particle_volume, std::exp(-1.0f / 60.0f / 300.0f), out);
+    const StepResult r = step(volumes, pairs, distances, dose, particle_volume, std::exp(-1.0f / 60.0f / 300.0f), out);
     evaporated += r.evaporated;
     merged_away += r.merges;
   }
@@ -80,14 +81,13 @@ TEST(BeadField, BeadsGrowMergeAndHandOverConservingVolume) {
 }
 
 TEST(BeadField, AFloodIsHandedOverAFewAtATimeAndBadInputIsIgnored) {
-  const auto pores = grid_pores(2, 0.01f);
-  std::vector<float> volumes(pores.size(), 0.0f);
+  std::vector<float> volumes(4, 0.0f);
   std::vector<Handover> out;
-  step(volumes, pores, {}, 1.0, particle_volume, 1.0f, out);  // a litre
+  step(volumes, {}, {}, 1.0, particle_volume, 1.0f, out);  // a litre
   EXPECT_EQ(out.size(), 16u) << "at most four per bead and tick";
   out.clear();
   std::vector<float> bad{std::numeric_limits<float>::quiet_NaN(), -1.0f, std::numeric_limits<float>::infinity(), 0.0f};
-  step(bad, pores, {}, std::numeric_limits<double>::quiet_NaN(), particle_volume, 1.0f, out);
+  step(bad, {}, {}, std::numeric_limits<double>::quiet_NaN(), particle_volume, 1.0f, out);
   for (float v : bad) EXPECT_EQ(v, 0.0f);
   EXPECT_TRUE(out.empty());
 }

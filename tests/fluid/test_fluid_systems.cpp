@@ -440,12 +440,12 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // that is meant to leave the fluid's results alone (speed, memory) must leave it alone; one that
 // means to change them updates it and says why in its commit. (GCC 12, Debian 12; every copy of
 // the SPH hot loops gives the same bits.)
-// 0xaffb1eda36773f12 -> 0x86bbac8d39d1650f: FluidEmitter lists its bead fields (bead_pores,
-// bead_volumes, bead_pairs) in the hash; this scene's emitters are in surface mode, so with those
+// 0xaffb1eda36773f12 -> 0x38ffad77d9e3c648: FluidEmitter lists its bead fields (bead_pores,
+// bead_volumes, bead_pairs, bead_pair_distances) in the hash; the scene's emitters are in surface mode, so with those
 // fields left out the state still hashes to the old value (checked when the fields were added).
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0x86bbac8d39d1650fULL;
+  constexpr std::uint64_t golden = 0x38ffad77d9e3c648ULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);

@@ -370,7 +370,7 @@ TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const int x = static_cast<int>(queue[q] % static_cast<std::size_t>(w)), y = static_cast<int>(queue[q] / static_cast<std::size_t>(w));
     if (in_regions(off.ids, queue[q], cheeks)) lowest = std::max(lowest, y);
-    for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+    for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
       const int xx = x + dx, yy = y + dy;
       if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
       const auto j = static_cast<std::size_t>(yy * w + xx);

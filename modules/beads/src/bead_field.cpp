@@ -43,7 +43,14 @@ std::vector<std::array<std::uint32_t, 2>> neighbour_pairs(std::span<const glm::v
   return pairs;
 }
 
-StepResult step(std::span<float> volumes, std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs,
+std::vector<float> pair_distances(std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs) {
+  std::vector<float> out(pairs.size(), 0.0f);
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (pairs[i][0] < pores.size() && pairs[i][1] < pores.size()) out[i] = glm::length(pores[pairs[i][1]] - pores[pairs[i][0]]);
+  return out;
+}
+
+StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32_t, 2>> pairs, std::span<const float> distances,
                 double secreted, float handover_volume, float kept_fraction, std::vector<Handover>& out) {
   StepResult result;
   const std::size_t n = volumes.size();
@@ -62,11 +69,10 @@ StepResult step(std::span<float> volumes, std::span<const glm::vec3> pores, std:
   }
   for (float& v : volumes)
     if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
-  for (const auto& [a, b] : pairs) {
+  for (std::size_t k = 0; k < pairs.size() && k < distances.size(); ++k) {
+    const auto [a, b] = pairs[k];
     if (a >= n || b >= n || volumes[a] <= 0.0f || volumes[b] <= 0.0f) continue;
-    const float reach = cap_radius(volumes[a]) + cap_radius(volumes[b]);
-    const glm::vec3 d = pores.size() == n ? pores[b] - pores[a] : glm::vec3(0.0f);
-    if (glm::dot(d, d) >= reach * reach) continue;
+    if (!(cap_radius(volumes[a]) + cap_radius(volumes[b]) > distances[k])) continue;
     const std::uint32_t keep = volumes[b] > volumes[a] ? b : a, gone = keep == a ? b : a;
     volumes[keep] += volumes[gone];
     volumes[gone] = 0.0f;
