@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include <xf/assets/loader.hpp>
@@ -44,3 +45,29 @@ TEST(Loader, IctSparseTargetsApplyExactly) {
   for (const xf::MorphTarget& t : f.morph_targets) EXPECT_FALSE(t.vertices.empty()) << t.name;
 }
 }  // namespace
+
+// A head whose height fits no unit (the Lee Perry-Smith scan stands 7.9 units tall) is scaled to a
+// human head from its anatomy, with a warning naming the rule; a head in metres keeps scale 1.
+TEST(Loader, AHeadInNoUnitIsScaledFromItsAnatomy) {
+  const auto lps = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/leeperrysmith/LeePerrySmith.glb");
+  ASSERT_TRUE(lps.face) << (lps.error ? lps.error->message : "");
+  const float height = lps.face->bounds_max.y - lps.face->bounds_min.y;
+  EXPECT_GE(height, 0.18f);
+  EXPECT_LE(height, 0.30f);
+  EXPECT_EQ(lps.scene.scale_rule, "head height") << "the scan has no eye meshes";
+  EXPECT_NEAR(lps.scene.scale, 0.23 / 7.945, 1e-3);
+  const bool warned = std::any_of(lps.warnings.begin(), lps.warnings.end(),
+                                  [](const std::string& w) { return w.find("scaled by") != std::string::npos && w.find("head height") != std::string::npos; });
+  EXPECT_TRUE(warned);
+  const auto ict = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+  ASSERT_TRUE(ict.face);
+  EXPECT_EQ(ict.scene.scale, 1.0);
+  EXPECT_EQ(ict.scene.scale_rule, "unit");
+  // The caller's unit wins over anatomy.
+  xf::LoadOptions metres;
+  metres.units = xf::Units::metres;
+  const auto kept = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/leeperrysmith/LeePerrySmith.glb", metres);
+  ASSERT_TRUE(kept.face);
+  EXPECT_EQ(kept.scene.scale_rule, "caller");
+  EXPECT_GT(kept.face->bounds_max.y - kept.face->bounds_min.y, 7.0f);
+}

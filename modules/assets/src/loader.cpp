@@ -430,6 +430,37 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
 }
 
 // Face space is metres with +Y up: scale and rotate positions, deltas and normals in place.
+namespace anatomy {
+constexpr double eye_distance_m = 0.062;  // adult interpupillary distance, mean of both sexes
+constexpr double head_height_m = 0.23;    // chin to crown, adult
+}  // namespace anatomy
+
+// Distance between the centroids of the eye-material vertices either side of the midline (x = 0
+// or the eyes' own middle), in file units; none when the face has no eyes on both sides.
+std::optional<double> eye_distance(const FaceMesh& f) {
+  glm::dvec3 sum[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};
+  std::size_t count[2] = {0, 0};
+  double mid = 0.0;
+  std::size_t all = 0;
+  std::vector<char> eye(f.rest_positions.size(), 0);
+  for (std::size_t t = 0; t < f.triangles.size() && t < f.triangle_materials.size(); ++t)
+    if (f.triangle_materials[t] == MaterialClass::eye)
+      for (std::uint32_t v : f.triangles[t])
+        if (v < eye.size()) eye[v] = 1;
+  for (std::size_t v = 0; v < eye.size(); ++v)
+    if (eye[v]) mid += f.rest_positions[v].x, ++all;
+  if (all == 0) return std::nullopt;
+  mid /= static_cast<double>(all);
+  for (std::size_t v = 0; v < eye.size(); ++v)
+    if (eye[v]) {
+      const int side = f.rest_positions[v].x >= mid ? 0 : 1;
+      sum[side] += glm::dvec3(f.rest_positions[v]);
+      ++count[side];
+    }
+  if (count[0] == 0 || count[1] == 0) return std::nullopt;
+  return glm::length(sum[0] / static_cast<double>(count[0]) - sum[1] / static_cast<double>(count[1]));
+}
+
 void to_face_space(FaceMesh& f, double scale, UpAxis up) {
   auto conv = [&](glm::vec3 v, double s) {
     glm::dvec3 d(v);
@@ -551,11 +582,25 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   } else if (height >= 150.0 && height <= 600.0) {
     scene.units = Units::millimetres;
     scene.units_detected = true;
-  } else {
-    result.warnings.push_back("the face is " + std::to_string(height) +
-                              " units tall, not a head's height in m, cm or mm: kept as metres (glTF's unit); pass units to override");
   }
-  const double scale = scene.units == Units::centimetres ? 0.01 : scene.units == Units::millimetres ? 0.001 : 1.0;
+  double scale = scene.units == Units::centimetres ? 0.01 : scene.units == Units::millimetres ? 0.001 : 1.0;
+  scene.scale_rule = options.units ? "caller" : "unit";
+  if (!options.units && !scene.units_detected && height > 0.0 && std::isfinite(height)) {
+    // No unit fits: scale from anatomy. The eyes (two eye-material clusters, one each side of the
+    // midline) are ~62 mm apart in adults; without them a head is ~0.23 m from chin to crown.
+    const double by_height = anatomy::head_height_m / height;
+    const std::optional<double> eye_gap = eye_distance(face);
+    const double by_eyes = eye_gap && *eye_gap > 0.0 ? anatomy::eye_distance_m / *eye_gap : 0.0;
+    const bool eyes_agree = by_eyes > 0.0 && by_eyes / by_height > 0.5 && by_eyes / by_height < 2.0;
+    scale = eyes_agree ? by_eyes : by_height;
+    scene.scale_rule = eyes_agree ? "eye distance" : "head height";
+    std::string found = "the face is " + std::to_string(height) + " units tall";
+    if (eye_gap) found += ", its eyes " + std::to_string(*eye_gap) + " units apart";
+    result.warnings.push_back(found + ": not a head in m, cm or mm, so scaled by " + std::to_string(scale) + " to metres by its " +
+                              scene.scale_rule + (eyes_agree || !eye_gap ? "" : " (the eye distance disagreed)") +
+                              "; pass units to override");
+  }
+  scene.scale = scale;
   if (scale != 1.0 || scene.up != UpAxis::y) to_face_space(face, scale, scene.up);
 
   // Which primitive is skin: named so, else the one with the most triangles (a single-material scan).

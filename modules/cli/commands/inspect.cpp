@@ -88,6 +88,8 @@ int run_inspect(const xf::cli::Args& args) {
   out["regions"] = regions;
   out["units"] = {{"unit", std::string(xf::units_name(s.units))},
                   {"detected", s.units_detected},
+                  {"scale", s.scale},
+                  {"scale_rule", s.scale_rule},
                   {"up", std::string(xf::up_axis_name(s.up))},
                   {"up_detected", s.up_detected}};
   out["bounds_m"] = {{"min", vec3(f.bounds_min)}, {"max", vec3(f.bounds_max)}};

@@ -35,7 +35,8 @@ std::string_view up_axis_name(UpAxis u);
 
 struct LoadOptions {
   std::string mesh_name;                 // empty: the mesh with the most morph targets
-  std::optional<Units> units;            // empty: detect (glTF metres; a 20-35 cm tall head is a head)
+  std::optional<Units> units;            // empty: detect (glTF metres; a 15-60 cm tall head is a head; a
+                                         // height fitting no unit is scaled from the face's anatomy)
   std::optional<UpAxis> up;              // empty: detect (glTF is +Y up)
   bool skip_unsupported_textures = false;  // load geometry of files that require texture-only extensions we lack
   bool use_sidecar = true;               // <asset>.regions.json beside the file
@@ -116,6 +117,10 @@ struct SceneInfo {
   Units units = Units::metres;
   UpAxis up = UpAxis::y;
   bool units_detected = false, up_detected = false;  // false: given by the caller or assumed
+  // Metres per file unit applied to the face, and the rule that chose it: "caller", "unit" (the
+  // height fits m, cm or mm), "eye distance" (the eyes ~62 mm apart), "head height" (~0.23 m).
+  double scale = 1.0;
+  std::string scale_rule = "unit";
   std::string rig_convention = "unknown";  // arkit52, facs, unknown (see rig.hpp)
   std::vector<std::string> expressible_aus;
 };
