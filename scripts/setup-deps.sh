@@ -14,6 +14,8 @@ packages=(
   libimgui-dev                    # live tuning panel (Dear ImGui with GLFW/OpenGL3 backends)
   libgtest-dev libgmock-dev googletest libbenchmark-dev  # tests and benchmarks
   xvfb xauth libgl1-mesa-dri mesa-utils  # headless rendering: Xvfb + Mesa llvmpipe
+  libegl-mesa0 fonts-dejavu-core  # the playthrough: EGL on Mesa's surfaceless platform (no display), the HUD's font
+  ffmpeg                          # the playthrough's MP4 (optional: without it, pictures only)
 )
 
 missing=()

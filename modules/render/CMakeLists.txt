@@ -13,7 +13,7 @@ pkg_check_modules(XF_IMGUI REQUIRED imgui)
 
 xf_add_library(render
   SOURCES src/context.cpp src/renderer.cpp src/face_paint.cpp src/skin_detail.cpp src/shaders.cpp src/gl_util.cpp src/image.cpp src/camera.cpp
-          src/face_frame.cpp src/sweat_texture.cpp src/materials.cpp src/lights.cpp src/imgui_layer.cpp
+          src/face_frame.cpp src/sweat_texture.cpp src/materials.cpp src/lights.cpp src/imgui_layer.cpp src/props.cpp
   DEPS xf::components xf::math glm::glm glfw PkgConfig::XF_EPOXY)
 # ImGui by absolute library path and include directory (system paths), so the exported target
 # needs no pkg-config target of its own in the consumer.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <components/au_pose.hpp>
@@ -14,6 +15,9 @@
 #include <xf/facs/catalogue.hpp>
 #include <xf/skin/color.hpp>
 
+#include "breathing.hpp"
+#include "scene.hpp"
+
 namespace game {
 
 namespace {
@@ -21,16 +25,17 @@ namespace {
 struct RosterEntry {
   const char* name;
   Temperament temperament;  // fearfulness, humour, sensitivity, temper
+  xf::Fitzpatrick skin;
 };
 // The regulars at the inn: each one's temperament makes them the one who sweats, laughs till they
-// cry, flushes with anger, or weeps.
+// cry, flushes with anger, or weeps; Edda (jumpy and merry) and Finn (tender) catch it from their
+// neighbours. The first six cover the Fitzpatrick skin types I–VI.
 constexpr RosterEntry roster[] = {
-    {"Ada", {0.95f, 0.40f, 0.50f, 0.30f}},  {"Bram", {0.30f, 0.95f, 0.40f, 0.30f}},
-    {"Cleo", {0.40f, 0.30f, 0.40f, 0.95f}}, {"Dario", {0.50f, 0.50f, 0.95f, 0.20f}},
-    {"Edda", {0.70f, 0.70f, 0.50f, 0.50f}}, {"Finn", {0.20f, 0.60f, 0.80f, 0.60f}},
-    {"Greta", {0.60f, 0.20f, 0.70f, 0.80f}}, {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}},
+    {"Ada", {0.95f, 0.40f, 0.50f, 0.30f}, xf::Fitzpatrick::I},     {"Bram", {0.30f, 0.95f, 0.40f, 0.30f}, xf::Fitzpatrick::III},
+    {"Cleo", {0.40f, 0.30f, 0.40f, 0.95f}, xf::Fitzpatrick::IV},   {"Dario", {0.50f, 0.50f, 0.95f, 0.20f}, xf::Fitzpatrick::VI},
+    {"Edda", {0.85f, 0.80f, 0.50f, 0.40f}, xf::Fitzpatrick::II},   {"Finn", {0.30f, 0.50f, 0.90f, 0.40f}, xf::Fitzpatrick::V},
+    {"Greta", {0.60f, 0.20f, 0.70f, 0.80f}, xf::Fitzpatrick::III}, {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}, xf::Fitzpatrick::IV},
 };
-constexpr float seat_spacing_m = 0.4f;
 
 }  // namespace
 
@@ -70,18 +75,31 @@ std::unique_ptr<GameSession> create_session(const GameOptions& options, std::str
     return nullptr;
   }
   session->warnings = head.warnings;
+  session->head_frame = xf::render::compute_face_frame(*head.face);
+  session->head_min = glm::vec3(1e30f);
+  session->head_max = glm::vec3(-1e30f);
+  for (const glm::vec3& p : head.face->rest_positions) {
+    session->head_min = glm::min(session->head_min, p);
+    session->head_max = glm::max(session->head_max, p);
+  }
+  if (std::getenv("XF_PROFILE"))
+    std::fprintf(stderr, "head box %.3f %.3f %.3f .. %.3f %.3f %.3f, face centre %.3f %.3f %.3f, chin %.3f %.3f %.3f\n", session->head_min.x,
+                 session->head_min.y, session->head_min.z, session->head_max.x, session->head_max.y, session->head_max.z,
+                 session->head_frame.centre.x, session->head_frame.centre.y, session->head_frame.centre.z, session->head_frame.chin.x,
+                 session->head_frame.chin.y, session->head_frame.chin.z);
   session->mesh = xf::add_face_mesh(session->world, head.face);
 
   for (std::uint32_t seat = 0; seat < options.npc_count; ++seat) {
     xf::CharacterOptions character;
-    const float x = (static_cast<float>(seat) - 0.5f * static_cast<float>(options.npc_count - 1)) * seat_spacing_m;
-    character.face_to_world = glm::mat4(1.0f);
-    character.face_to_world[3] = glm::vec4(x, 0.0f, 0.0f, 1.0f);
+    character.face_to_world = seat_pose(seat, options.npc_count, session->head_frame).face_to_world;
+    character.skin = roster[seat].skin;
     const xf::Entity npc = xf::spawn_character(session->world, session->mesh, character);
-    session->world.add<Npc>(npc, Npc{roster[seat].name, seat, roster[seat].temperament});
+    session->world.add<Npc>(npc, Npc{roster[seat].name, seat, roster[seat].temperament, roster[seat].skin});
+    session->world.add<Breathing>(npc);
     session->npcs.push_back(npc);
   }
   queue_script(session->world, script, xf::clock(session->world).tick_ns);
+  session->script = std::move(script);
   return session;
 }
 

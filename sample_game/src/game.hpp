@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <xf/plugin/extreme_face.hpp>
+#include <xf/render/face_frame.hpp>
 
 #include "conversation.hpp"
 #include "npc.hpp"
@@ -17,7 +18,7 @@ namespace game {
 struct GameOptions {
   std::uint64_t seed = 1;
   std::uint32_t ticks_per_second = 60;
-  std::uint32_t npc_count = 4;                 // 1..8; seats 0.. get the roster below in order
+  std::uint32_t npc_count = 6;                 // 1..8; seats 0.. get the roster (game.cpp) in order
   std::filesystem::path head = std::filesystem::path(XF_GAME_ASSETS_DIR) / "ict-facekit" / "ICTFaceModel_57targets_sparse.glb";
   std::string script = std::string(default_script());
 };
@@ -27,7 +28,10 @@ struct GameSession {
   xf::Schedule schedule;
   std::vector<xf::Entity> npcs;                // by seat
   xf::FaceMeshId mesh = xf::invalid_face_mesh;
+  xf::render::FaceFrame head_frame;            // where the head's face parts are, at rest (face space)
+  glm::vec3 head_min{0.0f}, head_max{0.0f};    // the head mesh's bounding box at rest (face space)
   std::vector<std::string> warnings;
+  std::vector<ScriptedAction> script;          // the conversation being played (for captions)
 };
 
 // Builds the session; on failure returns null and says why in `error` (bad script line, head that

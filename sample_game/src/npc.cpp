@@ -6,6 +6,9 @@
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/schedule.hpp>
 
+#include "breathing.hpp"
+#include "contagion.hpp"
+
 namespace game {
 
 const char* action_name(PlayerAction a) {
@@ -28,6 +31,23 @@ bool parse_action(const std::string& text, PlayerAction& out) {
       return true;
     }
   return false;
+}
+
+const char* fitzpatrick_name(xf::Fitzpatrick type) {
+  constexpr const char* names[] = {"I", "II", "III", "IV", "V", "VI"};
+  const auto i = static_cast<unsigned>(type);
+  return i >= 1 && i <= 6 ? names[i - 1] : "?";
+}
+
+std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count) {
+  if (npc_count <= 4 || seat >= npc_count) return seat;
+  // Slots, left to right: [Greta] Edda Ada Bram Cleo Dario Finn [Hugo].
+  const std::uint32_t left = npc_count >= 7 ? 1u : 0u;
+  if (seat < 4) return left + 1 + seat;
+  if (seat == 4) return left;
+  if (seat == 5) return left + 5;
+  if (seat == 6) return 0;
+  return left + 6;  // seat 7
 }
 
 void queue_action(xf::World& world, PlayerEvent event) {
@@ -119,6 +139,10 @@ void install_game(xf::World& world, xf::Schedule& schedule) {
   world.set_resource<PlayerEvents>("game.player_events", {}, xf::Persistence::state);
   world.set_resource<EmotionDecay>("game.emotion_decay", {}, xf::Persistence::state);
   schedule.add_system(xf::stage::gameplay, "game.npc_appraisal", &npc_appraisal_system);
+  install_contagion(world);
+  schedule.add_system(xf::stage::gameplay, "game.contagion", &contagion_system);
+  install_breathing(world);
+  schedule.add_system(xf::stage::gameplay, "game.breathing", &breathing_system);
 }
 
 }  // namespace game

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <components/emotion.hpp>
+#include <components/skin_tone.hpp>
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
 
@@ -27,10 +28,20 @@ constexpr auto xf_fields(const Temperament*) {
 
 struct Npc {
   std::string name;
-  std::uint32_t seat = 0;  // where the NPC stands in the scene (0..)
+  std::uint32_t seat = 0;  // where the NPC sits at the table (0..); see arc_slot
   Temperament temperament;
+  xf::Fitzpatrick skin = xf::Fitzpatrick::III;
 };
-constexpr auto xf_fields(const Npc*) { return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament}; }
+constexpr auto xf_fields(const Npc*) { return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament, &Npc::skin}; }
+
+// "I".."VI".
+const char* fitzpatrick_name(xf::Fitzpatrick type);
+
+// The place on the arc round the table (0 = the player's far left) of each seat when `npc_count`
+// NPCs sit there: the four regulars in the middle (Ada, Bram, Cleo, Dario from the left), Edda on
+// the far left next to Ada, Finn on the far right next to Dario, Greta and Hugo outside them.
+// Neighbours on the arc catch each other's emotions most (contagion.hpp).
+std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count);
 
 enum class PlayerAction : std::uint8_t { talk, scare, amuse, insult, bad_news, comfort };
 const char* action_name(PlayerAction a);
@@ -64,7 +75,8 @@ constexpr auto xf_fields(const EmotionDecay*) { return std::tuple{&EmotionDecay:
 // Queue an action (gameplay/UI side). Events for the same tick keep the order they were queued in.
 void queue_action(xf::World& world, PlayerEvent event);
 
-// Registers the game's components/resources and adds npc_appraisal_system to the gameplay stage.
+// Registers the game's components/resources and adds, in this order, npc_appraisal_system,
+// contagion_system (contagion.hpp) and breathing_system (breathing.hpp) to the gameplay stage.
 void install_game(xf::World& world, xf::Schedule& schedule);
 
 // Gameplay stage: appraise due player events into each NPC's Emotion, then let emotions fade.

@@ -1,6 +1,7 @@
 #include "systems/render/render_system.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <map>
@@ -98,6 +99,36 @@ float texture_sweat_drive(const Emotion& emotion) { return emotion_drive(sweat_t
 
 float tear_film_drive(const Emotion& emotion) { return emotion_drive(tear_thresholds(), emotion); }
 
+namespace {
+
+// Drops the faces whose bounding sphere (of the rest pose, grown by a quarter for expressions)
+// lies wholly outside one of the view frustum's planes.
+void cull_offscreen(render::FrameDesc& frame, float aspect) {
+  const glm::mat4 m = frame.camera.projection(aspect) * frame.camera.view();
+  std::array<glm::vec4, 6> planes{};
+  for (int i = 0; i < 3; ++i) {
+    planes[2 * i] = glm::vec4(m[0][3] + m[0][i], m[1][3] + m[1][i], m[2][3] + m[2][i], m[3][3] + m[3][i]);
+    planes[2 * i + 1] = glm::vec4(m[0][3] - m[0][i], m[1][3] - m[1][i], m[2][3] - m[2][i], m[3][3] - m[3][i]);
+  }
+  std::erase_if(frame.faces, [&](const render::FaceInstance& f) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : f.mesh->rest_positions) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const glm::vec3 centre = glm::vec3(f.face_to_world * glm::vec4(0.5f * (lo + hi), 1.0f));
+    const float scale = glm::length(glm::vec3(f.face_to_world[0]));
+    const float radius = 0.5f * glm::length(hi - lo) * 1.25f * scale;
+    for (const glm::vec4& p : planes) {
+      const float len = glm::length(glm::vec3(p));
+      if (len > 0.0f && (glm::dot(glm::vec3(p), centre) + p.w) / len < -radius) return true;
+    }
+    return false;
+  });
+}
+
+}  // namespace
+
 render::FrameDesc build_frame(const World& world, render::Renderer& renderer, const RenderSettings& settings) {
   render::FrameDesc frame;
   frame.exposure = settings.exposure;
@@ -174,6 +205,10 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
     }
   });
   collect_droplets(world, settings, frame);
+  frame.props = settings.props;
+  frame.lamp = settings.lamp;
+  if (settings.lights) frame.lights = *settings.lights;
+  if (settings.cull_offscreen_faces) cull_offscreen(frame, aspect);
   return frame;
 }
 

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include <components/emotion.hpp>
 #include <xf/ecs/schedule.hpp>
@@ -50,6 +51,13 @@ struct RenderSettings {
   bool tears = true;
   float exposure = 1.0f;
   bool ids = false;  // also draw the ids image (Renderer::read_ids)
+  // The scene around the faces (a room, furniture, bodies: xf/render/props.hpp), its lamp, and the
+  // light rig (the renderer's three-point rig when unset).
+  std::vector<render::Prop> props;
+  render::PropLamp lamp{};
+  std::optional<render::LightRig> lights;
+  // Skip faces whose bounding sphere lies wholly outside the camera's view (crowds, close-ups).
+  bool cull_offscreen_faces = false;
 };
 
 // Transient resources: the renderer the stage draws with, and its settings.

@@ -9,6 +9,7 @@
 
 #include "gl_util.hpp"
 #include "face_paint.hpp"
+#include "props.hpp"
 #include "shaders.hpp"
 #include "skin_detail.hpp"
 #include "xf/render/error.hpp"
@@ -162,6 +163,7 @@ struct Renderer::Impl {
   std::map<const FaceMesh*, GpuMesh> meshes;
   FrameStats stats;
   bool has_ids = false;
+  std::unique_ptr<PropPass> props;  // created on the first frame with props
 
   void create_targets();
   void destroy_targets();
@@ -411,8 +413,9 @@ void Renderer::Impl::draw_ids(const FrameDesc& frame, const glm::mat4& view, con
   glDepthMask(GL_TRUE);
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(face_program);
   const glm::mat4 view_proj = proj * view;
+  if (props) props->draw(frame.props, frame.lamp, frame.lights, view_proj, frame.camera.eye, true);
+  glUseProgram(face_program);
   for (const FaceInstance& f : frame.faces) draw_face(f, view_proj, frame.camera.eye, frame.lights, Pass::ids);
   glColorMask(GL_FALSE, GL_FALSE, GL_TRUE, GL_FALSE);
   draw_droplets(frame, view, proj, true);
@@ -535,6 +538,10 @@ void Renderer::render(const FrameDesc& frame) {
 
   glUseProgram(s.face_program);
   for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::opaque);
+  // The room (props.cpp), after the faces so the depth test skips what they hide.
+  if (!frame.props.empty() && !s.props) s.props = std::make_unique<PropPass>();
+  if (s.props) s.props->draw(frame.props, frame.lamp, frame.lights, view_proj, frame.camera.eye, false);
+  glUseProgram(s.face_program);
   // The tear film, blended (premultiplied) over the opaque surfaces, depth-tested but not written.
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

@@ -20,6 +20,7 @@
 #include "xf/render/face_frame.hpp"
 #include "xf/render/image.hpp"
 #include "xf/render/lights.hpp"
+#include "xf/render/props.hpp"
 #include "xf/render/sweat_texture.hpp"
 
 namespace xf::render {
@@ -61,6 +62,8 @@ struct FrameDesc {
   glm::vec3 background_top{0.10f, 0.11f, 0.13f};     // sRGB-encoded gradient behind the face
   glm::vec3 background_bottom{0.03f, 0.03f, 0.035f};
   bool ids = false;  // also render the ids image (read_ids)
+  std::vector<Prop> props;  // the room around the faces (xf/render/props.hpp), drawn opaque before them
+  PropLamp lamp{};          // a point light for the props only (the faces keep the light rig)
 };
 
 // Statistics of the last frame, for tests and the CLI.
