@@ -136,6 +136,13 @@ float depth_of(const BreathingTuning& t, BreathMode mode) {
   return t.calm_depth;
 }
 
+// Sobbing: 2–4 convulsive gasps per inhalation; laughing: 4–6 "ha" pulses per exhalation.
+std::uint32_t gasps_for(BreathMode mode, xf::Pcg32& rng) {
+  if (mode == BreathMode::sobbing) return 2u + rng.below(3u);
+  if (mode == BreathMode::laughing) return 4u + rng.below(3u);
+  return 1u;
+}
+
 // Draws the next breath: length (the mode's mean ± jitter), depth, gasps.
 void begin_breath(Breathing& b, const BreathingTuning& t, const xf::Emotion& e, xf::Pcg32& rng) {
   const float bpm = std::clamp(breathing_rate_bpm(t, b.mode, e), 4.0f, 60.0f);
@@ -143,7 +150,7 @@ void begin_breath(Breathing& b, const BreathingTuning& t, const xf::Emotion& e, 
   const float u = rng.uniform01() * 2.0f - 1.0f;  // -1..1
   b.period_s = 60.0f / bpm * (1.0f + jitter * u);
   b.depth = depth_of(t, b.mode) * (0.85f + 0.3f * rng.uniform01());
-  b.gasps = b.mode == BreathMode::sobbing ? 2u + rng.below(3u) : b.mode == BreathMode::laughing ? 4u + rng.below(3u) : 1u;
+  b.gasps = gasps_for(b.mode, rng);
   ++b.breaths;
 }
 
@@ -161,8 +168,16 @@ void breathing_system(xf::World& world) {
   auto& rng = world.resource<xf::Pcg32>();
   const float keep = std::exp(-dt / 0.08f);
   static const std::size_t au25 = xf::facs::au_index("25"), au26 = xf::facs::au_index("26"), au38 = xf::facs::au_index("38");
+  const bool faces = world.is_registered<xf::AuPose>();
   world.view<Breathing, const xf::Emotion>().each([&](xf::Entity e, Breathing& b, const xf::Emotion& emotion) {
-    b.mode = breathing_mode(emotion);
+    const BreathMode mode = breathing_mode(emotion);
+    if (mode != b.mode) {
+      // A new way of breathing takes over at once: this breath keeps its phase, takes the new
+      // mode's mean length and its gasps (the volume's lag smooths the change of shape).
+      b.mode = mode;
+      b.period_s = 60.0f / std::clamp(breathing_rate_bpm(tuning, mode, emotion), 4.0f, 60.0f);
+      b.gasps = gasps_for(mode, rng);
+    }
     if (!(b.period_s > 0.0f) || !std::isfinite(b.phase)) begin_breath(b, tuning, emotion, rng);
     b.phase += dt / b.period_s;
     while (b.phase >= 1.0f) {
@@ -176,7 +191,7 @@ void breathing_system(xf::World& world) {
     const float gain = std::isfinite(tuning.mouth_gain) ? std::clamp(tuning.mouth_gain, 0.0f, 2.0f) : 0.0f;
     b.mouth = std::clamp(w.mouth * gain, 0.0f, 1.0f);
     b.nostrils = std::clamp(w.inflow * (b.mode == BreathMode::calm ? 0.15f : 0.7f), 0.0f, 1.0f);
-    if (auto* pose = world.try_get<xf::AuPose>(e)) {
+    if (auto* pose = faces ? world.try_get<xf::AuPose>(e) : nullptr) {
       xf::facs::set_au(*pose, au25, xf::facs::Side::both, std::min(1.0f, 0.6f * b.mouth + (b.mouth > 0.0f ? 0.1f : 0.0f)));
       xf::facs::set_au(*pose, au26, xf::facs::Side::both, 0.5f * b.mouth);
       xf::facs::set_au(*pose, au38, xf::facs::Side::both, b.nostrils);

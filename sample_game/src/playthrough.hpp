@@ -20,7 +20,7 @@ struct PlaythroughOptions {
   double seconds = 20.0;                                             // how long the evening runs
   // Seconds: the calm before, then just after each provocation worth seeing (the script's).
   std::vector<double> beats = {1.0, 3.2, 5.2, 7.2, 10.5, 12.5, 15.5, 20.0};
-  double video_fps = 4.0;                                            // 0: no video frames
+  double video_fps = 3.0;                                            // 0: no video frames
   bool encode_mp4 = true;                                            // when ffmpeg is on PATH
   bool ids = false;                                                  // also write ids_*.png of the focus frames
 };

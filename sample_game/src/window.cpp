@@ -1,7 +1,11 @@
 // The windowed game. Keys: 1–8 pick an NPC; T talk, S scare, A amuse, I insult, B bad news,
-// C comfort; F1–F4 camera (front, three-quarter, forehead, eye and cheek); P pause; Esc quits.
-// The panel shows what each NPC feels and what their body does, and offers the same actions.
+// C comfort; F5 the NPC in focus at the table (the default), F6 the whole table, F1–F4 a close-up
+// camera (front, three-quarter, forehead, eye and cheek); P pause; Esc quits. The inn (room, table,
+// bodies) and the HUD are the headless playthrough's (scene.cpp); the panel shows what each NPC
+// feels and what their body does, and offers the same actions.
 #include "window.hpp"
+
+#include "scene.hpp"
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -25,6 +29,7 @@ namespace {
 struct Controls {
   std::uint32_t selected = 0;
   bool paused = false;
+  enum class View { focus, table, preset } view = View::focus;
   xf::render::CameraPreset camera = xf::render::CameraPreset::front;
   std::array<bool, GLFW_KEY_LAST + 1> was_down{};
 };
@@ -55,17 +60,23 @@ void keyboard(GLFWwindow* window, GameSession& s, Controls& c) {
                                                            {GLFW_KEY_F3, xf::render::CameraPreset::forehead},
                                                            {GLFW_KEY_F4, xf::render::CameraPreset::eye_cheek}};
   for (const auto& [key, preset] : cams)
-    if (pressed(window, c, key)) c.camera = preset;
+    if (pressed(window, c, key)) {
+      c.camera = preset;
+      c.view = Controls::View::preset;
+    }
+  if (pressed(window, c, GLFW_KEY_F5)) c.view = Controls::View::focus;
+  if (pressed(window, c, GLFW_KEY_F6)) c.view = Controls::View::table;
   if (pressed(window, c, GLFW_KEY_P)) c.paused = !c.paused;
   if (pressed(window, c, GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
 }
 
 void panel(GameSession& s, Controls& c, double fps) {
-  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 520), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(10, 40), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(300, 420), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
   ImGui::Begin("The inn");
   ImGui::Text("%.0f fps, t = %.1f s%s", fps, xf::clock(s.world).seconds(), c.paused ? " (paused)" : "");
-  ImGui::TextWrapped("1-8 pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F1-F4 camera, P pause");
+  ImGui::TextWrapped("1-8 pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F5 focus, F6 table, F1-F4 close-ups, P pause");
   for (std::uint32_t i = 0; i < s.npcs.size(); ++i) {
     const xf::Entity e = s.npcs[i];
     const Npc& npc = s.world.get<Npc>(e);
@@ -106,7 +117,7 @@ int run_window(GameSession& s, const WindowOptions& options) {
     int fb_w = options.width, fb_h = options.height;
     context.framebuffer_size(fb_w, fb_h);
     auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{fb_w, fb_h, 4});
-    xf::render::ImGuiLayer ui(context);
+    xf::render::ImGuiLayer ui(context, xf::render::ImGuiOptions{15.0f});
     xf::install_render(s.world, s.schedule, renderer);
     Controls controls;
     const xf::FaceMesh& mesh = s.world.resource<xf::FaceLibrary>().get(s.mesh);
@@ -121,12 +132,19 @@ int run_window(GameSession& s, const WindowOptions& options) {
       if (!ui.wants_keyboard()) keyboard(context.window(), s, controls);
       panel(s, controls, timer.fps());
 
-      // Frame the selected NPC with the chosen camera.
+      // Frame the selected NPC with the chosen camera, in the inn.
       const xf::Face& face = s.world.get<xf::Face>(s.npcs[controls.selected]);
       auto& settings = s.world.resource<xf::RenderSettings>();
-      settings.camera_override = xf::render::preset_camera(controls.camera, renderer->face_frame(mesh),
-                                                           static_cast<float>(fb_w) / static_cast<float>(std::max(fb_h, 1)),
-                                                           face.face_to_world);
+      const float aspect = static_cast<float>(fb_w) / static_cast<float>(std::max(fb_h, 1));
+      dress_the_inn(s, settings);
+      if (controls.view == Controls::View::focus) settings.camera_override = focus_camera(s, controls.selected, aspect);
+      else if (controls.view == Controls::View::table) settings.camera_override = table_camera(s, aspect);
+      else
+        settings.camera_override = xf::render::preset_camera(controls.camera, renderer->face_frame(mesh), aspect, face.face_to_world);
+      char caption[96];
+      std::snprintf(caption, sizeof caption, "t = %.1f s%s   %s", xf::clock(s.world).seconds(), controls.paused ? " (paused)" : "",
+                    s.world.get<Npc>(s.npcs[controls.selected]).name.c_str());
+      draw_hud(s, *settings.camera_override, fb_w, fb_h, caption, static_cast<int>(controls.selected));
       // Real time drives the fixed ticks (the clock clamps hitches); paused: no ticks, still drawn.
       const std::int64_t frame_ns = controls.paused ? 0 : static_cast<std::int64_t>(dt * 1e9);
       context.framebuffer_size(fb_w, fb_h);
@@ -134,10 +152,13 @@ int run_window(GameSession& s, const WindowOptions& options) {
       xf::run_frame(s.world, s.schedule, frame_ns);
       renderer->present(fb_w, fb_h);
       ui.end_frame();
+      const bool last = options.max_frames > 0 && ++frames >= options.max_frames;
+      // The screenshot is what the window shows: the frame, the HUD and the panel.
+      if (last && options.screenshot) xf::render::write_png(*options.screenshot, context.read_framebuffer());
       context.swap_buffers();
-      if (options.max_frames > 0 && ++frames >= options.max_frames) break;
+      if (last) break;
     }
-    if (options.screenshot) xf::render::write_png(*options.screenshot, renderer->read_pixels());
+    if (options.screenshot && options.max_frames <= 0) xf::render::write_png(*options.screenshot, renderer->read_pixels());
     // The world outlives this window: drop its handle on the renderer while the GL context that
     // owns the renderer's objects is still current.
     s.world.resource<xf::RenderTarget>().renderer.reset();
