@@ -14,23 +14,30 @@ namespace game {
 
 const char* breathing_mode_name(BreathMode mode) {
   switch (mode) {
-    case BreathMode::calm: return "calm";
-    case BreathMode::panting: return "panting";
-    case BreathMode::sobbing: return "sobbing";
-    case BreathMode::laughing: return "laughing";
+    case BreathMode::calm:
+      return "calm";
+    case BreathMode::panting:
+      return "panting";
+    case BreathMode::sobbing:
+      return "sobbing";
+    case BreathMode::laughing:
+      return "laughing";
   }
   return "?";
 }
 
-const char* breathing_mode_word(BreathMode mode) { return mode == BreathMode::calm ? nullptr : breathing_mode_name(mode); }
+const char* breathing_mode_word(BreathMode mode) {
+  return mode == BreathMode::calm ? nullptr : breathing_mode_name(mode);
+}
 
 BreathMode breathing_mode(const xf::Emotion& e) {
   const auto v = [&](xf::EmotionKind k) { return std::isfinite(e[k]) ? e[k] : 0.0f; };
   BreathMode mode = BreathMode::calm;
   float best = 0.0f;
-  const std::pair<float, BreathMode> asks[] = {{v(xf::EmotionKind::fear) >= 0.4f ? v(xf::EmotionKind::fear) : 0.0f, BreathMode::panting},
-                                               {v(xf::EmotionKind::sadness) >= 0.5f ? v(xf::EmotionKind::sadness) : 0.0f, BreathMode::sobbing},
-                                               {v(xf::EmotionKind::happiness) >= 0.6f ? v(xf::EmotionKind::happiness) : 0.0f, BreathMode::laughing}};
+  const std::pair<float, BreathMode> asks[] = {
+      {v(xf::EmotionKind::fear) >= 0.4f ? v(xf::EmotionKind::fear) : 0.0f, BreathMode::panting},
+      {v(xf::EmotionKind::sadness) >= 0.5f ? v(xf::EmotionKind::sadness) : 0.0f, BreathMode::sobbing},
+      {v(xf::EmotionKind::happiness) >= 0.6f ? v(xf::EmotionKind::happiness) : 0.0f, BreathMode::laughing}};
   for (const auto& [score, m] : asks)
     if (score > best) {
       best = score;
@@ -42,13 +49,16 @@ BreathMode breathing_mode(const xf::Emotion& e) {
 float breathing_rate_bpm(const BreathingTuning& t, BreathMode mode, const xf::Emotion& e) {
   const auto v = [&](xf::EmotionKind k) { return std::isfinite(e[k]) ? std::clamp(e[k], 0.0f, 1.0f) : 0.0f; };
   switch (mode) {
-    case BreathMode::calm: return t.calm_bpm + t.anger_bpm * v(xf::EmotionKind::anger);
+    case BreathMode::calm:
+      return t.calm_bpm + t.anger_bpm * v(xf::EmotionKind::anger);
     case BreathMode::panting: {
       const float f = std::clamp((v(xf::EmotionKind::fear) - 0.4f) / 0.6f, 0.0f, 1.0f);
       return t.panting_bpm_low + (t.panting_bpm_high - t.panting_bpm_low) * f;
     }
-    case BreathMode::sobbing: return t.sobbing_bpm;
-    case BreathMode::laughing: return t.laughing_bpm;
+    case BreathMode::sobbing:
+      return t.sobbing_bpm;
+    case BreathMode::laughing:
+      return t.laughing_bpm;
   }
   return t.calm_bpm;
 }
@@ -118,20 +128,28 @@ Wave wave(BreathMode mode, float phase, std::uint32_t gasps) {
 
 float jitter_of(const BreathingTuning& t, BreathMode mode) {
   switch (mode) {
-    case BreathMode::calm: return t.calm_jitter;
-    case BreathMode::panting: return t.panting_jitter;
-    case BreathMode::sobbing: return t.sobbing_jitter;
-    case BreathMode::laughing: return t.laughing_jitter;
+    case BreathMode::calm:
+      return t.calm_jitter;
+    case BreathMode::panting:
+      return t.panting_jitter;
+    case BreathMode::sobbing:
+      return t.sobbing_jitter;
+    case BreathMode::laughing:
+      return t.laughing_jitter;
   }
   return 0.0f;
 }
 
 float depth_of(const BreathingTuning& t, BreathMode mode) {
   switch (mode) {
-    case BreathMode::calm: return t.calm_depth;
-    case BreathMode::panting: return t.panting_depth;
-    case BreathMode::sobbing: return t.sobbing_depth;
-    case BreathMode::laughing: return t.laughing_depth;
+    case BreathMode::calm:
+      return t.calm_depth;
+    case BreathMode::panting:
+      return t.panting_depth;
+    case BreathMode::sobbing:
+      return t.sobbing_depth;
+    case BreathMode::laughing:
+      return t.laughing_depth;
   }
   return t.calm_depth;
 }
@@ -167,7 +185,8 @@ void breathing_system(xf::World& world) {
   const auto& tuning = world.resource<BreathingTuning>();
   auto& rng = world.resource<xf::Pcg32>();
   const float keep = std::exp(-dt / 0.08f);
-  static const std::size_t au25 = xf::facs::au_index("25"), au26 = xf::facs::au_index("26"), au38 = xf::facs::au_index("38");
+  static const std::size_t au25 = xf::facs::au_index("25"), au26 = xf::facs::au_index("26"),
+                           au38 = xf::facs::au_index("38");
   const bool faces = world.is_registered<xf::AuPose>();
   world.view<Breathing, const xf::Emotion>().each([&](xf::Entity e, Breathing& b, const xf::Emotion& emotion) {
     const BreathMode mode = breathing_mode(emotion);
@@ -192,7 +211,8 @@ void breathing_system(xf::World& world) {
     b.mouth = std::clamp(w.mouth * gain, 0.0f, 1.0f);
     b.nostrils = std::clamp(w.inflow * (b.mode == BreathMode::calm ? 0.15f : 0.7f), 0.0f, 1.0f);
     if (auto* pose = faces ? world.try_get<xf::AuPose>(e) : nullptr) {
-      xf::facs::set_au(*pose, au25, xf::facs::Side::both, std::min(1.0f, 0.6f * b.mouth + (b.mouth > 0.0f ? 0.1f : 0.0f)));
+      xf::facs::set_au(*pose, au25, xf::facs::Side::both,
+                       std::min(1.0f, 0.6f * b.mouth + (b.mouth > 0.0f ? 0.1f : 0.0f)));
       xf::facs::set_au(*pose, au26, xf::facs::Side::both, 0.5f * b.mouth);
       xf::facs::set_au(*pose, au38, xf::facs::Side::both, b.nostrils);
     }

@@ -40,32 +40,33 @@ struct Breathing {
   float nostrils = 0.0f;       // AU38 drive
 };
 constexpr auto xf_fields(const Breathing*) {
-  return std::tuple{&Breathing::mode,    &Breathing::phase,         &Breathing::period_s, &Breathing::depth,
-                    &Breathing::gasps,   &Breathing::breaths,       &Breathing::last_period_s,
-                    &Breathing::volume,  &Breathing::mouth,         &Breathing::nostrils};
+  return std::tuple{&Breathing::mode,  &Breathing::phase,   &Breathing::period_s,      &Breathing::depth,
+                    &Breathing::gasps, &Breathing::breaths, &Breathing::last_period_s, &Breathing::volume,
+                    &Breathing::mouth, &Breathing::nostrils};
 }
 
 // The rates and shapes (a state resource "game.breathing_tuning": in the hash, a game may retune).
 struct BreathingTuning {
-  float calm_bpm = 14.0f;          // ± calm_jitter; anger adds up to anger_bpm
-  float calm_jitter = 0.08f;       // relative spread of one breath's length
+  float calm_bpm = 14.0f;     // ± calm_jitter; anger adds up to anger_bpm
+  float calm_jitter = 0.08f;  // relative spread of one breath's length
   float anger_bpm = 4.0f;
   float panting_bpm_low = 26.0f;   // at fear 0.4
   float panting_bpm_high = 38.0f;  // at fear 1
   float panting_jitter = 0.08f;
   float sobbing_bpm = 20.0f;
-  float sobbing_jitter = 0.45f;    // sobs are irregular
+  float sobbing_jitter = 0.45f;  // sobs are irregular
   float laughing_bpm = 17.0f;
   float laughing_jitter = 0.10f;
   float calm_depth = 0.5f, panting_depth = 0.28f, sobbing_depth = 0.8f, laughing_depth = 0.7f;
-  float mouth_gain = 1.0f;         // scales AU25/26; 0 leaves the face to the emotions alone
+  float mouth_gain = 1.0f;  // scales AU25/26; 0 leaves the face to the emotions alone
 };
 constexpr auto xf_fields(const BreathingTuning*) {
-  return std::tuple{&BreathingTuning::calm_bpm,        &BreathingTuning::calm_jitter,    &BreathingTuning::anger_bpm,
-                    &BreathingTuning::panting_bpm_low, &BreathingTuning::panting_bpm_high, &BreathingTuning::panting_jitter,
-                    &BreathingTuning::sobbing_bpm,     &BreathingTuning::sobbing_jitter, &BreathingTuning::laughing_bpm,
-                    &BreathingTuning::laughing_jitter, &BreathingTuning::calm_depth,     &BreathingTuning::panting_depth,
-                    &BreathingTuning::sobbing_depth,   &BreathingTuning::laughing_depth, &BreathingTuning::mouth_gain};
+  return std::tuple{
+      &BreathingTuning::calm_bpm,        &BreathingTuning::calm_jitter,      &BreathingTuning::anger_bpm,
+      &BreathingTuning::panting_bpm_low, &BreathingTuning::panting_bpm_high, &BreathingTuning::panting_jitter,
+      &BreathingTuning::sobbing_bpm,     &BreathingTuning::sobbing_jitter,   &BreathingTuning::laughing_bpm,
+      &BreathingTuning::laughing_jitter, &BreathingTuning::calm_depth,       &BreathingTuning::panting_depth,
+      &BreathingTuning::sobbing_depth,   &BreathingTuning::laughing_depth,   &BreathingTuning::mouth_gain};
 }
 
 // The mode an emotion asks for (pure).

@@ -11,7 +11,9 @@
 
 namespace game {
 
-void install_contagion(xf::World& world) { world.set_resource<Contagion>("game.contagion", {}, xf::Persistence::state); }
+void install_contagion(xf::World& world) {
+  world.set_resource<Contagion>("game.contagion", {}, xf::Persistence::state);
+}
 
 void contagion_system(xf::World& world) {
   const auto& c = world.resource<Contagion>();
@@ -29,7 +31,9 @@ void contagion_system(xf::World& world) {
   world.view<const Npc, xf::Emotion>().each([&](const Npc& npc, xf::Emotion& e) {
     table.push_back({arc_slot(npc.seat, count), npc.temperament, e, &e});
   });
-  const auto v = [](const xf::Emotion& e, xf::EmotionKind k) { return std::isfinite(e[k]) ? std::clamp(e[k], 0.0f, 1.0f) : 0.0f; };
+  const auto v = [](const xf::Emotion& e, xf::EmotionKind k) {
+    return std::isfinite(e[k]) ? std::clamp(e[k], 0.0f, 1.0f) : 0.0f;
+  };
   // Pull `value` up towards `target` at `rate` for dt (exact for a held target); never down.
   const auto pull = [dt](float value, float target, float rate) {
     if (!(target > value) || !(rate > 0.0f)) return value;

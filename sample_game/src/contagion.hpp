@@ -31,15 +31,15 @@ constexpr auto xf_fields(const ContagionChannel*) {
 // A state resource ("game.contagion"): in the hash, tunable at run time.
 struct Contagion {
   bool enabled = true;
-  ContagionChannel fear{0.3f, 0.7f, 0.35f};           // fear → fear, by fearfulness
-  ContagionChannel laughter{0.45f, 0.6f, 0.3f};       // happiness → happiness, by humour
-  ContagionChannel crying{0.5f, 0.8f, 0.25f};         // sadness (tears) → sadness, by sensitivity
-  ContagionChannel outburst{0.5f, 0.75f, 0.5f};       // anger → fear, by fearfulness
+  ContagionChannel fear{0.3f, 0.7f, 0.35f};                   // fear → fear, by fearfulness
+  ContagionChannel laughter{0.45f, 0.6f, 0.3f};               // happiness → happiness, by humour
+  ContagionChannel crying{0.5f, 0.8f, 0.25f};                 // sadness (tears) → sadness, by sensitivity
+  ContagionChannel outburst{0.5f, 0.75f, 0.5f};               // anger → fear, by fearfulness
   std::array<float, 3> neighbour_weights{1.0f, 0.5f, 0.25f};  // one seat apart, two, further
 };
 constexpr auto xf_fields(const Contagion*) {
-  return std::tuple{&Contagion::enabled, &Contagion::fear, &Contagion::laughter, &Contagion::crying, &Contagion::outburst,
-                    &Contagion::neighbour_weights};
+  return std::tuple{&Contagion::enabled, &Contagion::fear,     &Contagion::laughter,
+                    &Contagion::crying,  &Contagion::outburst, &Contagion::neighbour_weights};
 }
 
 void install_contagion(xf::World& world);

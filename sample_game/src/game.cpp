@@ -31,10 +31,14 @@ struct RosterEntry {
 // cry, flushes with anger, or weeps; Edda (jumpy and merry) and Finn (tender) catch it from their
 // neighbours. The first six cover the Fitzpatrick skin types I–VI.
 constexpr RosterEntry roster[] = {
-    {"Ada", {0.95f, 0.40f, 0.50f, 0.30f}, xf::Fitzpatrick::I},     {"Bram", {0.30f, 0.95f, 0.40f, 0.30f}, xf::Fitzpatrick::III},
-    {"Cleo", {0.40f, 0.30f, 0.40f, 0.95f}, xf::Fitzpatrick::IV},   {"Dario", {0.50f, 0.50f, 0.95f, 0.20f}, xf::Fitzpatrick::VI},
-    {"Edda", {0.85f, 0.80f, 0.50f, 0.40f}, xf::Fitzpatrick::II},   {"Finn", {0.30f, 0.50f, 0.90f, 0.40f}, xf::Fitzpatrick::V},
-    {"Greta", {0.60f, 0.20f, 0.70f, 0.80f}, xf::Fitzpatrick::III}, {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}, xf::Fitzpatrick::IV},
+    {"Ada", {0.95f, 0.40f, 0.50f, 0.30f}, xf::Fitzpatrick::I},
+    {"Bram", {0.30f, 0.95f, 0.40f, 0.30f}, xf::Fitzpatrick::III},
+    {"Cleo", {0.40f, 0.30f, 0.40f, 0.95f}, xf::Fitzpatrick::IV},
+    {"Dario", {0.50f, 0.50f, 0.95f, 0.20f}, xf::Fitzpatrick::VI},
+    {"Edda", {0.85f, 0.80f, 0.50f, 0.40f}, xf::Fitzpatrick::II},
+    {"Finn", {0.30f, 0.50f, 0.90f, 0.40f}, xf::Fitzpatrick::V},
+    {"Greta", {0.60f, 0.20f, 0.70f, 0.80f}, xf::Fitzpatrick::III},
+    {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}, xf::Fitzpatrick::IV},
 };
 
 }  // namespace
@@ -83,10 +87,11 @@ std::unique_ptr<GameSession> create_session(const GameOptions& options, std::str
     session->head_max = glm::max(session->head_max, p);
   }
   if (std::getenv("XF_PROFILE"))
-    std::fprintf(stderr, "head box %.3f %.3f %.3f .. %.3f %.3f %.3f, face centre %.3f %.3f %.3f, chin %.3f %.3f %.3f\n", session->head_min.x,
-                 session->head_min.y, session->head_min.z, session->head_max.x, session->head_max.y, session->head_max.z,
-                 session->head_frame.centre.x, session->head_frame.centre.y, session->head_frame.centre.z, session->head_frame.chin.x,
-                 session->head_frame.chin.y, session->head_frame.chin.z);
+    std::fprintf(stderr, "head box %.3f %.3f %.3f .. %.3f %.3f %.3f, face centre %.3f %.3f %.3f, chin %.3f %.3f %.3f\n",
+                 session->head_min.x, session->head_min.y, session->head_min.z, session->head_max.x,
+                 session->head_max.y, session->head_max.z, session->head_frame.centre.x, session->head_frame.centre.y,
+                 session->head_frame.centre.z, session->head_frame.chin.x, session->head_frame.chin.y,
+                 session->head_frame.chin.z);
   session->mesh = xf::add_face_mesh(session->world, head.face);
 
   for (std::uint32_t seat = 0; seat < options.npc_count; ++seat) {
@@ -113,7 +118,8 @@ namespace {
 
 glm::vec3 mean_srgb_255(const xf::SkinColor& colour, const xf::FaceMesh& mesh, std::string_view region) {
   const xf::FaceRegion* r = mesh.find_region(region);
-  if (r == nullptr || r->vertices.empty() || colour.linear_rgb.size() != mesh.rest_positions.size()) return glm::vec3(0.0f);
+  if (r == nullptr || r->vertices.empty() || colour.linear_rgb.size() != mesh.rest_positions.size())
+    return glm::vec3(0.0f);
   glm::dvec3 sum(0.0);
   for (std::uint32_t v : r->vertices) sum += glm::dvec3(colour.linear_rgb[v]);
   const glm::dvec3 srgb = xf::skin::srgb_encode(sum / static_cast<double>(r->vertices.size()));
@@ -127,8 +133,10 @@ BodySigns body_signs(const xf::World& w, xf::Entity npc) {
   w.view<const xf::Particle>().each([&](const xf::Particle& p) {
     if (p.face != npc) return;
     const auto* emitter = w.try_get<xf::FluidEmitter>(p.emitter);
-    if (emitter != nullptr && emitter->kind == xf::FluidKind::tears) ++b.tear_drops;
-    else ++b.sweat_drops;
+    if (emitter != nullptr && emitter->kind == xf::FluidKind::tears)
+      ++b.tear_drops;
+    else
+      ++b.sweat_drops;
     if (p.state == xf::ParticleState::sliding) ++b.running;
     if (p.state == xf::ParticleState::free_fall) ++b.falling;
   });

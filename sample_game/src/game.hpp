@@ -18,20 +18,21 @@ namespace game {
 struct GameOptions {
   std::uint64_t seed = 1;
   std::uint32_t ticks_per_second = 60;
-  std::uint32_t npc_count = 6;                 // 1..8; seats 0.. get the roster (game.cpp) in order
-  std::filesystem::path head = std::filesystem::path(XF_GAME_ASSETS_DIR) / "ict-facekit" / "ICTFaceModel_57targets_sparse.glb";
+  std::uint32_t npc_count = 6;  // 1..8; seats 0.. get the roster (game.cpp) in order
+  std::filesystem::path head =
+      std::filesystem::path(XF_GAME_ASSETS_DIR) / "ict-facekit" / "ICTFaceModel_57targets_sparse.glb";
   std::string script = std::string(default_script());
 };
 
 struct GameSession {
   xf::World world;
   xf::Schedule schedule;
-  std::vector<xf::Entity> npcs;                // by seat
+  std::vector<xf::Entity> npcs;  // by seat
   xf::FaceMeshId mesh = xf::invalid_face_mesh;
-  xf::render::FaceFrame head_frame;            // where the head's face parts are, at rest (face space)
-  glm::vec3 head_min{0.0f}, head_max{0.0f};    // the head mesh's bounding box at rest (face space)
+  xf::render::FaceFrame head_frame;          // where the head's face parts are, at rest (face space)
+  glm::vec3 head_min{0.0f}, head_max{0.0f};  // the head mesh's bounding box at rest (face space)
   std::vector<std::string> warnings;
-  std::vector<ScriptedAction> script;          // the conversation being played (for captions)
+  std::vector<ScriptedAction> script;  // the conversation being played (for captions)
 };
 
 // Builds the session; on failure returns null and says why in `error` (bad script line, head that
@@ -43,9 +44,9 @@ void advance(GameSession& session, double seconds);
 
 // What a player would notice on one NPC's body, gathered from ExtremeFace's components.
 struct BodySigns {
-  std::uint32_t sweat_drops = 0, tear_drops = 0;  // particles on (or falling from) this face
-  std::uint32_t running = 0, falling = 0;         // of those: sliding on the skin, falling free
-  std::uint32_t wet_vertices = 0;                 // skin vertices wetter than 0.05
+  std::uint32_t sweat_drops = 0, tear_drops = 0;    // particles on (or falling from) this face
+  std::uint32_t running = 0, falling = 0;           // of those: sliding on the skin, falling free
+  std::uint32_t wet_vertices = 0;                   // skin vertices wetter than 0.05
   glm::vec3 cheek_srgb{0.0f}, forehead_srgb{0.0f};  // mean skin colour, sRGB 0-255
 };
 BodySigns body_signs(const xf::World& world, xf::Entity npc);

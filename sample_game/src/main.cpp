@@ -21,13 +21,14 @@
 namespace {
 
 int usage(const char* why) {
-  std::fprintf(stderr,
-               "extreme_face_game: %s\n"
-               "usage: extreme_face_game [--headless] [--seconds S] [--seed N] [--npcs N] [--script FILE] [--timeline]\n"
-               "       extreme_face_game --playthrough DIR [--size WxH] [--fps F] [--beats T1,T2,...] [--ids] [--no-video]\n"
-               "                         [--seconds S] [--seed N] [--npcs N] [--script FILE]\n"
-               "       extreme_face_game [--size WxH] [--frames N] [--screenshot PNG]   (windowed)\n",
-               why);
+  std::fprintf(
+      stderr,
+      "extreme_face_game: %s\n"
+      "usage: extreme_face_game [--headless] [--seconds S] [--seed N] [--npcs N] [--script FILE] [--timeline]\n"
+      "       extreme_face_game --playthrough DIR [--size WxH] [--fps F] [--beats T1,T2,...] [--ids] [--no-video]\n"
+      "                         [--seconds S] [--seed N] [--npcs N] [--script FILE]\n"
+      "       extreme_face_game [--size WxH] [--frames N] [--screenshot PNG]   (windowed)\n",
+      why);
   return 2;
 }
 
@@ -59,37 +60,46 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--headless") headless = true;
-      else if (a == "--timeline") timeline = true;
+      if (a == "--headless")
+        headless = true;
+      else if (a == "--timeline")
+        timeline = true;
       else if (a == "--playthrough") {
         playthrough = true;
         play.out_dir = value("--playthrough");
       } else if (a == "--fps") {
         play.video_fps = std::stod(value("--fps"));
         if (!(play.video_fps >= 0.0 && play.video_fps <= 60.0)) return usage("--fps must be 0..60");
-      } else if (a == "--no-video") play.encode_mp4 = false;
-      else if (a == "--ids") play.ids = true;
+      } else if (a == "--no-video")
+        play.encode_mp4 = false;
+      else if (a == "--ids")
+        play.ids = true;
       else if (a == "--beats") {
         play.beats.clear();
         std::stringstream list(value("--beats"));
         std::string item;
         while (std::getline(list, item, ',')) play.beats.push_back(std::stod(item));
-      }
-      else if (a == "--seconds") seconds = std::stod(value("--seconds"));
-      else if (a == "--seed") options.seed = std::stoull(value("--seed"));
-      else if (a == "--frames") window.max_frames = std::stol(value("--frames"));
-      else if (a == "--screenshot") window.screenshot = value("--screenshot");
+      } else if (a == "--seconds")
+        seconds = std::stod(value("--seconds"));
+      else if (a == "--seed")
+        options.seed = std::stoull(value("--seed"));
+      else if (a == "--frames")
+        window.max_frames = std::stol(value("--frames"));
+      else if (a == "--screenshot")
+        window.screenshot = value("--screenshot");
       else if (a == "--size") {
         const std::string size = value("--size");
         if (std::sscanf(size.c_str(), "%dx%d", &window.width, &window.height) != 2 || window.width < 64 ||
             window.height < 64 || window.width > 8192 || window.height > 8192)
           return usage("--size must be WxH, 64..8192 each");
         size_given = true;
-      } else if (a == "--npcs") options.npc_count = static_cast<std::uint32_t>(std::stoul(value("--npcs")));
+      } else if (a == "--npcs")
+        options.npc_count = static_cast<std::uint32_t>(std::stoul(value("--npcs")));
       else if (a == "--script") {
         const std::string path = value("--script");
         if (!read_file(path, options.script)) return usage(("cannot read script " + path).c_str());
-      } else return usage(("unknown option " + a).c_str());
+      } else
+        return usage(("unknown option " + a).c_str());
     } catch (const std::exception&) {
       return usage(("bad value for " + a).c_str());
     }
@@ -115,20 +125,27 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::fputs(game::report_json(*session).c_str(), stdout);
-    const auto abs = [](const std::filesystem::path& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
+    const auto abs = [](const std::filesystem::path& p) {
+      return std::filesystem::absolute(p).lexically_normal().string();
+    };
     std::printf("\nThe evening in pictures (%s, %s):\n", report.backend.c_str(), report.gl_renderer.c_str());
     std::printf("  contact sheet   %s\n", abs(report.contact_sheet).c_str());
     if (!report.beats.empty())
-      std::printf("  beat frames     %s/beat_NN_focus.png (%zu beats; the whole table in beat_NN_table.png), close-ups in tiles/\n", abs(play.out_dir).c_str(),
-                  report.beats.size());
-    if (!report.video.empty()) std::printf("  video           %s\n", abs(report.video).c_str());
-    else if (!report.video_note.empty()) std::printf("  video           none: %s\n", report.video_note.c_str());
+      std::printf(
+          "  beat frames     %s/beat_NN_focus.png (%zu beats; the whole table in beat_NN_table.png), close-ups in "
+          "tiles/\n",
+          abs(play.out_dir).c_str(), report.beats.size());
+    if (!report.video.empty())
+      std::printf("  video           %s\n", abs(report.video).c_str());
+    else if (!report.video_note.empty())
+      std::printf("  video           none: %s\n", report.video_note.c_str());
     std::printf("  summary         %s\n", abs(report.summary).c_str());
-    std::printf("  %d frames of %dx%d rendered in %.1f s (%.0f ms per frame, HUD and readback included); simulation %.1f s; "
-                "wall %.1f s\n",
-                report.frames_rendered, play.width, play.height, report.render_seconds,
-                report.frames_rendered > 0 ? 1000.0 * report.render_seconds / report.frames_rendered : 0.0, report.simulate_seconds,
-                report.wall_seconds);
+    std::printf(
+        "  %d frames of %dx%d rendered in %.1f s (%.0f ms per frame, HUD and readback included); simulation %.1f s; "
+        "wall %.1f s\n",
+        report.frames_rendered, play.width, play.height, report.render_seconds,
+        report.frames_rendered > 0 ? 1000.0 * report.render_seconds / report.frames_rendered : 0.0,
+        report.simulate_seconds, report.wall_seconds);
     return 0;
   }
   if (!headless) {

@@ -13,12 +13,18 @@ namespace game {
 
 const char* action_name(PlayerAction a) {
   switch (a) {
-    case PlayerAction::talk: return "talk";
-    case PlayerAction::scare: return "scare";
-    case PlayerAction::amuse: return "amuse";
-    case PlayerAction::insult: return "insult";
-    case PlayerAction::bad_news: return "bad_news";
-    case PlayerAction::comfort: return "comfort";
+    case PlayerAction::talk:
+      return "talk";
+    case PlayerAction::scare:
+      return "scare";
+    case PlayerAction::amuse:
+      return "amuse";
+    case PlayerAction::insult:
+      return "insult";
+    case PlayerAction::bad_news:
+      return "bad_news";
+    case PlayerAction::comfort:
+      return "comfort";
   }
   return "?";
 }

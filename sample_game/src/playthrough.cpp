@@ -61,12 +61,13 @@ std::unique_ptr<xf::render::GlContext> headless_context(int w, int h, std::strin
     egl_error = e.code() + ": " + e.what();
   }
   try {
-    auto c = std::make_unique<xf::render::GlContext>(xf::render::ContextOptions{w, h, false, false, "ExtremeFace playthrough"});
+    auto c = std::make_unique<xf::render::GlContext>(
+        xf::render::ContextOptions{w, h, false, false, "ExtremeFace playthrough"});
     backend = "GLFW hidden window";
     return c;
   } catch (const xf::render::RenderError& e) {
-    error = "no OpenGL context for the playthrough: EGL surfaceless failed (" + egl_error + ") and so did a window (" + e.code() +
-            ": " + e.what() + ")";
+    error = "no OpenGL context for the playthrough: EGL surfaceless failed (" + egl_error + ") and so did a window (" +
+            e.code() + ": " + e.what() + ")";
   }
   return nullptr;
 }
@@ -103,8 +104,10 @@ std::string action_text(const ScriptedAction& a) {
   char buffer[64];
   std::string name = action_name(a.action);
   std::replace(name.begin(), name.end(), '_', ' ');
-  if (std::abs(a.strength - 1.0f) > 1e-3f) std::snprintf(buffer, sizeof buffer, "%s x%.1f at %.1f s", name.c_str(), a.strength, a.at_s);
-  else std::snprintf(buffer, sizeof buffer, "%s at %.1f s", name.c_str(), a.at_s);
+  if (std::abs(a.strength - 1.0f) > 1e-3f)
+    std::snprintf(buffer, sizeof buffer, "%s x%.1f at %.1f s", name.c_str(), a.strength, a.at_s);
+  else
+    std::snprintf(buffer, sizeof buffer, "%s at %.1f s", name.c_str(), a.at_s);
   return buffer;
 }
 
@@ -135,10 +138,14 @@ struct Encoder {
 class Stage {
  public:
   Stage(GameSession& s, const PlaythroughOptions& o, xf::render::GlContext& context)
-      : s_(s), o_(o), context_(context),
+      : s_(s),
+        o_(o),
+        context_(context),
         renderer_(std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{o.width, o.height, o.msaa})),
-        tiles_(std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{std::max(o.width / 2, 16), std::max(o.height / 2, 16), o.msaa})),
-        video_(o.video_fps > 0.0 ? std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{o.width, o.height, o.video_msaa})
+        tiles_(std::make_shared<xf::render::Renderer>(
+            xf::render::RendererOptions{std::max(o.width / 2, 16), std::max(o.height / 2, 16), o.msaa})),
+        video_(o.video_fps > 0.0 ? std::make_shared<xf::render::Renderer>(
+                                       xf::render::RendererOptions{o.width, o.height, o.video_msaa})
                                  : nullptr),
         ui_(context, xf::render::ImGuiOptions{15.0f, 1.0f / 30.0f}) {
     settings_.sweat = xf::SweatStyle::particle;
@@ -152,10 +159,12 @@ class Stage {
   enum class Target { beat, tile, video };
   // `only_seat` >= 0: draw that NPC's face alone (a close-up: the neighbours are out of frame, and
   // each face drawn costs its skin detail and vertex work even when off screen).
-  xf::render::Image frame(const xf::render::Camera& camera, bool hud, const std::string& caption, int focus, bool ids = false,
-                          Target target = Target::beat, int only_seat = -1) {
+  xf::render::Image frame(const xf::render::Camera& camera, bool hud, const std::string& caption, int focus,
+                          bool ids = false, Target target = Target::beat, int only_seat = -1) {
     const auto t0 = Clock::now();
-    xf::render::Renderer& r = target == Target::tile ? *tiles_ : target == Target::video && video_ ? *video_ : *renderer_;
+    xf::render::Renderer& r = target == Target::tile              ? *tiles_
+                              : target == Target::video && video_ ? *video_
+                                                                  : *renderer_;
     dress_the_inn(s_, settings_);
     settings_.camera_override = camera;
     settings_.ids = ids;
@@ -167,7 +176,8 @@ class Stage {
     r.render(desc);
     if (std::getenv("XF_PROFILE")) {
       glFinish();
-      std::fprintf(stderr, "%dx%d faces %zu render %.1f ms\n", r.width(), r.height(), desc.faces.size(), 1000 * since(t0));
+      std::fprintf(stderr, "%dx%d faces %zu render %.1f ms\n", r.width(), r.height(), desc.faces.size(),
+                   1000 * since(t0));
     }
     xf::render::Image image;
     if (hud) {
@@ -189,10 +199,12 @@ class Stage {
 
   // The contact sheet: tiles (rows = seats, columns = beats) laid out and captioned with ImGui in
   // an offscreen framebuffer of the sheet's size.
-  xf::render::Image sheet(const std::vector<std::vector<xf::render::Image>>& tiles, const std::vector<BeatRecord>& beats) {
+  xf::render::Image sheet(const std::vector<std::vector<xf::render::Image>>& tiles,
+                          const std::vector<BeatRecord>& beats) {
     const auto t0 = Clock::now();
     const int rows = static_cast<int>(s_.npcs.size()), cols = static_cast<int>(beats.size());
-    const int tw = tiles.empty() || tiles[0].empty() ? 320 : tiles[0][0].width, th = tiles.empty() || tiles[0].empty() ? 180 : tiles[0][0].height;
+    const int tw = tiles.empty() || tiles[0].empty() ? 320 : tiles[0][0].width,
+              th = tiles.empty() || tiles[0].empty() ? 180 : tiles[0][0].height;
     const int label_w = 150, header_h = 46, gap = 4, caption_h = 38;
     const int W = label_w + cols * (tw + gap) + gap, H = header_h + rows * (th + caption_h + gap) + gap;
     GLuint fbo = 0, colour = 0;
@@ -213,7 +225,8 @@ class Stage {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tile.width, tile.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, tile.rgba.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tile.width, tile.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     tile.rgba.data());
         textures_.push_back(tex);
       }
     ui_.begin_frame(W, H);
@@ -226,7 +239,8 @@ class Stage {
       const float x = static_cast<float>(label_w + gap + c * (tw + gap));
       char head[96];
       const int f = beats[static_cast<std::size_t>(c)].focus_seat;
-      std::snprintf(head, sizeof head, "beat %d  t = %.1f s%s%s", c + 1, beats[static_cast<std::size_t>(c)].at_s, f >= 0 ? "  focus: " : "",
+      std::snprintf(head, sizeof head, "beat %d  t = %.1f s%s%s", c + 1, beats[static_cast<std::size_t>(c)].at_s,
+                    f >= 0 ? "  focus: " : "",
                     f >= 0 ? s_.world.get<Npc>(s_.npcs[static_cast<std::size_t>(f)]).name.c_str() : "");
       dl->AddText(font, fs * 1.1f, ImVec2(x + 4, 16), IM_COL32(235, 235, 235, 255), head);
     }
@@ -249,12 +263,16 @@ class Stage {
         const bool focus = beats[static_cast<std::size_t>(c)].focus_seat == r;
         dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(textures_[k])), ImVec2(x, y),
                      ImVec2(x + static_cast<float>(tw), y + static_cast<float>(th)));
-        if (focus) dl->AddRect(ImVec2(x - 1, y - 1), ImVec2(x + static_cast<float>(tw) + 1, y + static_cast<float>(th) + 1), IM_COL32(255, 200, 90, 255), 0.0f, 0, 2.5f);
+        if (focus)
+          dl->AddRect(ImVec2(x - 1, y - 1), ImVec2(x + static_cast<float>(tw) + 1, y + static_cast<float>(th) + 1),
+                      IM_COL32(255, 200, 90, 255), 0.0f, 0, 2.5f);
         const std::string& cap = beats[static_cast<std::size_t>(c)].captions[static_cast<std::size_t>(r)];
         const auto nl = cap.find('\n');
-        dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2), IM_COL32(230, 230, 230, 255), cap.substr(0, nl).c_str());
+        dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2), IM_COL32(230, 230, 230, 255),
+                    cap.substr(0, nl).c_str());
         if (nl != std::string::npos)
-          dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2 + fs), IM_COL32(255, 200, 140, 255), cap.substr(nl + 1).c_str());
+          dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2 + fs), IM_COL32(255, 200, 140, 255),
+                      cap.substr(nl + 1).c_str());
       }
     }
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -265,7 +283,8 @@ class Stage {
     glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, rows_up.data());
     const std::size_t stride = static_cast<std::size_t>(W) * 4u;
     for (int y = 0; y < H; ++y)
-      std::copy_n(rows_up.data() + static_cast<std::size_t>(H - 1 - y) * stride, stride, image.rgba.data() + static_cast<std::size_t>(y) * stride);
+      std::copy_n(rows_up.data() + static_cast<std::size_t>(H - 1 - y) * stride, stride,
+                  image.rgba.data() + static_cast<std::size_t>(y) * stride);
     opaque(image);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glDeleteFramebuffers(1, &fbo);
@@ -297,8 +316,10 @@ std::string caption_for(const GameSession& s, std::uint32_t seat, double t) {
   std::string words;
   for (const std::string& w : body_words(s, seat)) words += ", " + w;
   char second[160];
-  if (emotion == "calm") std::snprintf(second, sizeof second, "calm%s", words.c_str());
-  else std::snprintf(second, sizeof second, "%s %.2f%s", emotion.c_str(), value, words.c_str());
+  if (emotion == "calm")
+    std::snprintf(second, sizeof second, "calm%s", words.c_str());
+  else
+    std::snprintf(second, sizeof second, "%s %.2f%s", emotion.c_str(), value, words.c_str());
   return std::string(line) + "\n" + second;
 }
 
@@ -310,7 +331,8 @@ std::string focus_caption(const GameSession& s, int focus, double t) {
   }
   const LastAction last = last_action(s, static_cast<std::uint32_t>(focus), t);
   const std::string& name = s.world.get<Npc>(s.npcs[static_cast<std::size_t>(focus)]).name;
-  std::snprintf(line, sizeof line, "t = %.1f s   you: %s %s", t, last.any ? action_text(last.action).c_str() : "-", name.c_str());
+  std::snprintf(line, sizeof line, "t = %.1f s   you: %s %s", t, last.any ? action_text(last.action).c_str() : "-",
+                name.c_str());
   return line;
 }
 
@@ -343,11 +365,13 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
     const fs::path video = o.out_dir / "playthrough.mp4";
     fs::remove(video, ec);
     if (o.video_fps > 0.0 && o.encode_mp4) {
-      if (ffmpeg.empty()) report.video_note = "ffmpeg is not on PATH (scripts/setup-deps.sh installs it): no MP4";
+      if (ffmpeg.empty())
+        report.video_note = "ffmpeg is not on PATH (scripts/setup-deps.sh installs it): no MP4";
       else {
         char command[1024];
         std::snprintf(command, sizeof command,
-                      "'%s' -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d -framerate %g -i - -c:v libx264 -preset veryfast "
+                      "'%s' -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d -framerate %g -i - -c:v libx264 "
+                      "-preset veryfast "
                       "-pix_fmt yuv420p -crf 22 '%s'",
                       ffmpeg.c_str(), o.width, o.height, o.video_fps, video.c_str());
         encoder.pipe = popen(command, "w");
@@ -379,10 +403,13 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
         beat.at_s = t;
         beat.focus_seat = focus_at(s, t);
         const auto aspect = stage.aspect();
-        const xf::render::Camera cam = beat.focus_seat >= 0 ? focus_camera(s, static_cast<std::uint32_t>(beat.focus_seat), aspect) : table_camera(s, aspect);
+        const xf::render::Camera cam = beat.focus_seat >= 0
+                                           ? focus_camera(s, static_cast<std::uint32_t>(beat.focus_seat), aspect)
+                                           : table_camera(s, aspect);
         char name[64];
         std::snprintf(name, sizeof name, "beat_%02zu_focus.png", next_beat + 1);
-        xf::render::write_png(o.out_dir / name, stage.frame(cam, true, focus_caption(s, beat.focus_seat, t), beat.focus_seat, o.ids));
+        xf::render::write_png(o.out_dir / name,
+                              stage.frame(cam, true, focus_caption(s, beat.focus_seat, t), beat.focus_seat, o.ids));
         beat.focus_frame = name;
         if (o.ids) {
           std::snprintf(name, sizeof name, "ids_%02zu_focus.png", next_beat + 1);
@@ -390,12 +417,13 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
         }
         if (beat.focus_seat >= 0 && (next_beat == 0 || next_beat + 1 == beats.size())) {
           std::snprintf(name, sizeof name, "beat_%02zu_table.png", next_beat + 1);
-          xf::render::write_png(o.out_dir / name, stage.frame(table_camera(s, aspect), true, focus_caption(s, -1, t), beat.focus_seat));
+          xf::render::write_png(o.out_dir / name,
+                                stage.frame(table_camera(s, aspect), true, focus_caption(s, -1, t), beat.focus_seat));
           beat.table_frame = name;
         }
         for (std::uint32_t seat = 0; seat < s.npcs.size(); ++seat) {
-          xf::render::Image close = stage.frame(closeup_camera(s, seat, aspect), false, "", -1, false, Stage::Target::tile,
-                                                   static_cast<int>(seat));
+          xf::render::Image close = stage.frame(closeup_camera(s, seat, aspect), false, "", -1, false,
+                                                Stage::Target::tile, static_cast<int>(seat));
           const std::string npc = lower(s.world.get<Npc>(s.npcs[seat]).name);
           std::snprintf(name, sizeof name, "beat_%02zu_%s.png", next_beat + 1, npc.c_str());
           xf::render::write_png(o.out_dir / "tiles" / name, close);
@@ -410,7 +438,8 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
         if (encoder.pipe != nullptr) {
           const int focus = focus_at(s, t);
           const float aspect = stage.aspect();
-          const xf::render::Camera want = focus >= 0 ? focus_camera(s, static_cast<std::uint32_t>(focus), aspect) : table_camera(s, aspect);
+          const xf::render::Camera want =
+              focus >= 0 ? focus_camera(s, static_cast<std::uint32_t>(focus), aspect) : table_camera(s, aspect);
           const xf::render::Camera wide = table_camera(s, aspect);
           // Halfway between the table and the NPC in focus, eased over ~1 s.
           const glm::vec3 eye = glm::mix(wide.eye, want.eye, 0.55f), target = glm::mix(wide.target, want.target, 0.75f);
@@ -422,7 +451,8 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
           cam.eye = follow_eye;
           cam.target = follow_target;
           cam.fov_y_degrees = 0.5f * (wide.fov_y_degrees + want.fov_y_degrees);
-          const xf::render::Image image = stage.frame(cam, true, focus_caption(s, focus, t), focus, false, Stage::Target::video);
+          const xf::render::Image image =
+              stage.frame(cam, true, focus_caption(s, focus, t), focus, false, Stage::Target::video);
           if (std::fwrite(image.rgba.data(), 1, image.rgba.size(), encoder.pipe) != image.rgba.size()) {
             pclose(encoder.pipe);
             encoder.pipe = nullptr;
@@ -437,8 +467,10 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
     if (encoder.pipe != nullptr) {
       const int rc = pclose(encoder.pipe);
       encoder.pipe = nullptr;
-      if (rc == 0 && fs::exists(video)) report.video = video;
-      else report.video_note = "ffmpeg failed (exit " + std::to_string(rc) + "): no MP4";
+      if (rc == 0 && fs::exists(video))
+        report.video = video;
+      else
+        report.video_note = "ffmpeg failed (exit " + std::to_string(rc) + "): no MP4";
     }
     if (!report.beats.empty()) {
       report.contact_sheet = o.out_dir / "contact_sheet.png";
@@ -457,8 +489,9 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
   beats_json << "{\n  \"beats\": [";
   for (std::size_t i = 0; i < report.beats.size(); ++i) {
     const BeatRecord& b = report.beats[i];
-    beats_json << (i ? "," : "") << "\n    {\"at_s\": " << b.at_s << ", \"focus_seat\": " << b.focus_seat << ", \"focus_frame\": \""
-               << b.focus_frame << "\", \"table_frame\": \"" << b.table_frame << "\", \"tiles\": [";
+    beats_json << (i ? "," : "") << "\n    {\"at_s\": " << b.at_s << ", \"focus_seat\": " << b.focus_seat
+               << ", \"focus_frame\": \"" << b.focus_frame << "\", \"table_frame\": \"" << b.table_frame
+               << "\", \"tiles\": [";
     for (std::size_t k = 0; k < b.tiles.size(); ++k) beats_json << (k ? ", " : "") << "\"" << b.tiles[k] << "\"";
     beats_json << "]}";
   }

@@ -26,8 +26,8 @@ using xf::render::Prop;
 using xf::render::PropPattern;
 using xf::render::PropShape;
 
-constexpr float arc_radius_m = 0.95f;     // seat ring round the table centre
-constexpr float arc_step_deg = 27.0f;     // between neighbours (≈ 0.45 m: shoulder to shoulder)
+constexpr float arc_radius_m = 0.95f;  // seat ring round the table centre
+constexpr float arc_step_deg = 27.0f;  // between neighbours (≈ 0.45 m: shoulder to shoulder)
 constexpr float table_radius_m = 0.62f;
 constexpr float table_top_below_m = 0.47f;  // table top under the face centre
 constexpr float floor_below_m = 1.22f;      // floor under the face centre (seated)
@@ -56,7 +56,8 @@ glm::mat4 between(glm::vec3 a, glm::vec3 b, float radius) {
   return m;
 }
 
-Prop prop(PropShape shape, const glm::mat4& m, glm::vec3 albedo, PropPattern pattern = PropPattern::none, float roughness = 0.7f) {
+Prop prop(PropShape shape, const glm::mat4& m, glm::vec3 albedo, PropPattern pattern = PropPattern::none,
+          float roughness = 0.7f) {
   Prop p;
   p.shape = shape;
   p.transform = m;
@@ -67,15 +68,17 @@ Prop prop(PropShape shape, const glm::mat4& m, glm::vec3 albedo, PropPattern pat
 }
 
 // Clothes, one per roster place (linear RGB).
-constexpr glm::vec3 clothes[] = {{0.30f, 0.05f, 0.04f}, {0.05f, 0.14f, 0.06f}, {0.09f, 0.07f, 0.22f}, {0.30f, 0.20f, 0.05f},
-                                 {0.05f, 0.12f, 0.20f}, {0.22f, 0.22f, 0.20f}, {0.18f, 0.05f, 0.14f}, {0.12f, 0.09f, 0.06f}};
+constexpr glm::vec3 clothes[] = {{0.30f, 0.05f, 0.04f}, {0.05f, 0.14f, 0.06f}, {0.09f, 0.07f, 0.22f},
+                                 {0.30f, 0.20f, 0.05f}, {0.05f, 0.12f, 0.20f}, {0.22f, 0.22f, 0.20f},
+                                 {0.18f, 0.05f, 0.14f}, {0.12f, 0.09f, 0.06f}};
 
 // The face's mean skin colour (linear), for the hands and neck of its body.
 glm::vec3 skin_colour(const GameSession& s, xf::Entity e) {
   const auto* colour = s.world.try_get<xf::SkinColor>(e);
   const xf::FaceMesh& mesh = s.world.resource<xf::FaceLibrary>().get(s.mesh);
   const xf::FaceRegion* r = mesh.find_region(xf::region_names::cheek_left);
-  if (colour == nullptr || r == nullptr || r->vertices.empty() || colour->linear_rgb.size() != mesh.rest_positions.size())
+  if (colour == nullptr || r == nullptr || r->vertices.empty() ||
+      colour->linear_rgb.size() != mesh.rest_positions.size())
     return {0.45f, 0.30f, 0.22f};
   glm::vec3 sum(0.0f);
   for (std::uint32_t v : r->vertices) sum += colour->linear_rgb[v];
@@ -119,37 +122,54 @@ std::vector<Prop> inn_props(const GameSession& s) {
   const float table_y = cy - table_top_below_m;
   const glm::vec3 oak(0.20f, 0.10f, 0.045f), dark_oak(0.09f, 0.045f, 0.02f);
   // Room: floor, back wall, side walls, a beam, a skirting board, a window of evening light.
-  props.push_back(prop(PropShape::box, place({0, floor_y - 0.05f, -0.4f}, {7.0f, 0.1f, 6.0f}), {0.16f, 0.085f, 0.04f}, PropPattern::planks, 0.5f));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 1.6f, wall_z_m - 0.05f}, {7.0f, 3.2f, 0.1f}), {0.42f, 0.33f, 0.22f}, PropPattern::plaster, 0.95f));
+  props.push_back(prop(PropShape::box, place({0, floor_y - 0.05f, -0.4f}, {7.0f, 0.1f, 6.0f}), {0.16f, 0.085f, 0.04f},
+                       PropPattern::planks, 0.5f));
+  props.push_back(prop(PropShape::box, place({0, floor_y + 1.6f, wall_z_m - 0.05f}, {7.0f, 3.2f, 0.1f}),
+                       {0.42f, 0.33f, 0.22f}, PropPattern::plaster, 0.95f));
   for (const float x : {-3.2f, 3.2f})
-    props.push_back(prop(PropShape::box, place({x, floor_y + 1.6f, -0.4f}, {0.1f, 3.2f, 6.0f}), {0.38f, 0.30f, 0.20f}, PropPattern::plaster, 0.95f));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 0.07f, wall_z_m + 0.01f}, {7.0f, 0.14f, 0.03f}), dark_oak, PropPattern::wood));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 2.55f, wall_z_m + 0.1f}, {7.0f, 0.18f, 0.2f}), dark_oak, PropPattern::wood));
+    props.push_back(prop(PropShape::box, place({x, floor_y + 1.6f, -0.4f}, {0.1f, 3.2f, 6.0f}), {0.38f, 0.30f, 0.20f},
+                         PropPattern::plaster, 0.95f));
+  props.push_back(prop(PropShape::box, place({0, floor_y + 0.07f, wall_z_m + 0.01f}, {7.0f, 0.14f, 0.03f}), dark_oak,
+                       PropPattern::wood));
+  props.push_back(prop(PropShape::box, place({0, floor_y + 2.55f, wall_z_m + 0.1f}, {7.0f, 0.18f, 0.2f}), dark_oak,
+                       PropPattern::wood));
   for (const float x : {-1.9f, 1.9f})
-    props.push_back(prop(PropShape::box, place({x, floor_y + 1.25f, wall_z_m - 0.04f}, {0.1f, 2.5f, 0.12f}), dark_oak, PropPattern::wood));
-  Prop window = prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.005f}, {0.7f, 0.8f, 0.02f}), {0.02f, 0.02f, 0.03f});
+    props.push_back(prop(PropShape::box, place({x, floor_y + 1.25f, wall_z_m - 0.04f}, {0.1f, 2.5f, 0.12f}), dark_oak,
+                         PropPattern::wood));
+  Prop window =
+      prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.005f}, {0.7f, 0.8f, 0.02f}), {0.02f, 0.02f, 0.03f});
   window.emission = glm::vec3(0.10f, 0.13f, 0.22f);  // dusk outside
   props.push_back(window);
   props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.02f}, {0.04f, 0.8f, 0.03f}), dark_oak));
   props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.02f}, {0.7f, 0.04f, 0.03f}), dark_oak));
   // A shelf with bottles on the back wall.
-  props.push_back(prop(PropShape::box, place({1.1f, cy + 0.15f, wall_z_m + 0.12f}, {1.1f, 0.04f, 0.22f}), oak, PropPattern::wood));
+  props.push_back(
+      prop(PropShape::box, place({1.1f, cy + 0.15f, wall_z_m + 0.12f}, {1.1f, 0.04f, 0.22f}), oak, PropPattern::wood));
   for (int i = 0; i < 5; ++i) {
     const glm::vec3 glass[] = {{0.05f, 0.12f, 0.04f}, {0.18f, 0.08f, 0.02f}, {0.06f, 0.05f, 0.10f}};
-    props.push_back(prop(PropShape::cylinder, place({0.7f + 0.2f * static_cast<float>(i), cy + 0.28f, wall_z_m + 0.12f}, {0.07f, 0.22f, 0.07f}),
-                         glass[i % 3], PropPattern::none, 0.15f));
+    props.push_back(
+        prop(PropShape::cylinder,
+             place({0.7f + 0.2f * static_cast<float>(i), cy + 0.28f, wall_z_m + 0.12f}, {0.07f, 0.22f, 0.07f}),
+             glass[i % 3], PropPattern::none, 0.15f));
   }
   // The table: a round top on a pedestal.
-  props.push_back(prop(PropShape::cylinder, place({0, table_y - 0.025f, 0}, {2 * table_radius_m, 0.05f, 2 * table_radius_m}), oak, PropPattern::wood, 0.45f));
-  props.push_back(prop(PropShape::cylinder, place({0, 0.5f * (table_y + floor_y), 0}, {0.16f, table_y - floor_y, 0.16f}), dark_oak, PropPattern::wood));
-  props.push_back(prop(PropShape::cylinder, place({0, floor_y + 0.03f, 0}, {0.7f, 0.06f, 0.7f}), dark_oak, PropPattern::wood));
+  props.push_back(prop(PropShape::cylinder,
+                       place({0, table_y - 0.025f, 0}, {2 * table_radius_m, 0.05f, 2 * table_radius_m}), oak,
+                       PropPattern::wood, 0.45f));
+  props.push_back(prop(PropShape::cylinder,
+                       place({0, 0.5f * (table_y + floor_y), 0}, {0.16f, table_y - floor_y, 0.16f}), dark_oak,
+                       PropPattern::wood));
+  props.push_back(
+      prop(PropShape::cylinder, place({0, floor_y + 0.03f, 0}, {0.7f, 0.06f, 0.7f}), dark_oak, PropPattern::wood));
   // The lamp over the table: a cord and a glowing shade.
   const xf::render::PropLamp lamp = inn_lamp();
-  props.push_back(prop(PropShape::cylinder, place(lamp.position + glm::vec3(0, 0.6f, 0), {0.01f, 1.1f, 0.01f}), {0.02f, 0.02f, 0.02f}));
+  props.push_back(prop(PropShape::cylinder, place(lamp.position + glm::vec3(0, 0.6f, 0), {0.01f, 1.1f, 0.01f}),
+                       {0.02f, 0.02f, 0.02f}));
   Prop bulb = prop(PropShape::sphere, place(lamp.position, {0.12f, 0.09f, 0.12f}), {0.3f, 0.25f, 0.15f});
   bulb.emission = glm::vec3(2.4f, 1.6f, 0.8f);
   props.push_back(bulb);
-  props.push_back(prop(PropShape::cylinder, place(lamp.position + glm::vec3(0, 0.06f, 0), {0.26f, 0.06f, 0.26f}), {0.10f, 0.06f, 0.02f}));
+  props.push_back(prop(PropShape::cylinder, place(lamp.position + glm::vec3(0, 0.06f, 0), {0.26f, 0.06f, 0.26f}),
+                       {0.10f, 0.06f, 0.02f}));
 
   // Each NPC: a chair, a body that breathes, arms resting on the table, a mug.
   const auto n = static_cast<std::uint32_t>(s.npcs.size());
@@ -166,12 +186,15 @@ std::vector<Prop> inn_props(const GameSession& s) {
     const glm::vec3 skin = skin_colour(s, e);
     // Chair: seat, back, legs.
     const glm::vec3 behind = head - forward * 0.12f;
-    props.push_back(prop(PropShape::box, place({behind.x, floor_y + 0.45f, behind.z}, {0.46f, 0.05f, 0.44f}, yaw), oak, PropPattern::wood));
+    props.push_back(prop(PropShape::box, place({behind.x, floor_y + 0.45f, behind.z}, {0.46f, 0.05f, 0.44f}, yaw), oak,
+                         PropPattern::wood));
     const glm::vec3 back = head - forward * 0.33f;
-    props.push_back(prop(PropShape::box, place({back.x, floor_y + 0.85f, back.z}, {0.44f, 0.8f, 0.05f}, yaw), dark_oak, PropPattern::wood));
+    props.push_back(prop(PropShape::box, place({back.x, floor_y + 0.85f, back.z}, {0.44f, 0.8f, 0.05f}, yaw), dark_oak,
+                         PropPattern::wood));
     // Body under the head's own neck (the head mesh ends at the neck's base): a chest that rises
     // and swells a little with each breath, shoulders, upper arms and forearms on the table, hands.
-    const glm::vec3 rel_neck = glm::vec3(0.0f, s.head_min.y - s.head_frame.centre.y, 0.5f * (s.head_min.z + s.head_max.z) - s.head_frame.centre.z);
+    const glm::vec3 rel_neck = glm::vec3(0.0f, s.head_min.y - s.head_frame.centre.y,
+                                         0.5f * (s.head_min.z + s.head_max.z) - s.head_frame.centre.z);
     const glm::vec3 neck_base = head + glm::vec3(0, rel_neck.y, 0) + forward * rel_neck.z;
     const float swell = 1.0f + 0.05f * chest;
     const float lift = 0.012f * chest;
@@ -181,21 +204,28 @@ std::vector<Prop> inn_props(const GameSession& s) {
     torso = glm::scale(torso, glm::vec3(0.40f * (1.0f + 0.02f * chest), 0.54f, 0.25f * swell));
     props.push_back(prop(PropShape::sphere, torso, cloth, PropPattern::cloth, 0.85f));
     // A collar round the neck's cut.
-    props.push_back(prop(PropShape::cylinder, place(neck_base + glm::vec3(0, 0.01f + lift, 0), {0.15f, 0.05f, 0.13f}, yaw), cloth * 0.9f,
+    props.push_back(prop(PropShape::cylinder,
+                         place(neck_base + glm::vec3(0, 0.01f + lift, 0), {0.15f, 0.05f, 0.13f}, yaw), cloth * 0.9f,
                          PropPattern::cloth, 0.85f));
     for (const float side : {-1.0f, 1.0f}) {
-      const glm::vec3 shoulder = neck_base + right * (0.165f * side) + glm::vec3(0, -0.055f + lift, 0) - forward * 0.01f;
-      props.push_back(prop(PropShape::sphere, place(shoulder, {0.12f, 0.10f, 0.12f}, yaw), cloth, PropPattern::cloth, 0.85f));
-      const glm::vec3 elbow = glm::vec3(shoulder.x, table_y + 0.05f, shoulder.z) + forward * 0.12f + right * (0.03f * side);
+      const glm::vec3 shoulder =
+          neck_base + right * (0.165f * side) + glm::vec3(0, -0.055f + lift, 0) - forward * 0.01f;
+      props.push_back(
+          prop(PropShape::sphere, place(shoulder, {0.12f, 0.10f, 0.12f}, yaw), cloth, PropPattern::cloth, 0.85f));
+      const glm::vec3 elbow =
+          glm::vec3(shoulder.x, table_y + 0.05f, shoulder.z) + forward * 0.12f + right * (0.03f * side);
       props.push_back(prop(PropShape::cylinder, between(shoulder, elbow, 0.042f), cloth, PropPattern::cloth, 0.85f));
       const glm::vec3 wrist = elbow + forward * 0.30f - right * (0.10f * side) + glm::vec3(0, -0.015f, 0);
       props.push_back(prop(PropShape::cylinder, between(elbow, wrist, 0.036f), cloth, PropPattern::cloth, 0.85f));
-      props.push_back(prop(PropShape::sphere, place(wrist + forward * 0.045f, {0.075f, 0.035f, 0.095f}, yaw), skin, PropPattern::none, 0.5f));
+      props.push_back(prop(PropShape::sphere, place(wrist + forward * 0.045f, {0.075f, 0.035f, 0.095f}, yaw), skin,
+                           PropPattern::none, 0.5f));
     }
     // A mug of ale in front of each.
     const glm::vec3 mug = head + forward * 0.42f + right * 0.16f;
-    props.push_back(prop(PropShape::cylinder, place({mug.x, table_y + 0.06f, mug.z}, {0.08f, 0.12f, 0.08f}), {0.25f, 0.22f, 0.18f}, PropPattern::none, 0.3f));
-    props.push_back(prop(PropShape::cylinder, place({mug.x, table_y + 0.121f, mug.z}, {0.07f, 0.004f, 0.07f}), {0.5f, 0.45f, 0.35f}, PropPattern::none, 0.9f));
+    props.push_back(prop(PropShape::cylinder, place({mug.x, table_y + 0.06f, mug.z}, {0.08f, 0.12f, 0.08f}),
+                         {0.25f, 0.22f, 0.18f}, PropPattern::none, 0.3f));
+    props.push_back(prop(PropShape::cylinder, place({mug.x, table_y + 0.121f, mug.z}, {0.07f, 0.004f, 0.07f}),
+                         {0.5f, 0.45f, 0.35f}, PropPattern::none, 0.9f));
   }
   return props;
 }
@@ -237,7 +267,8 @@ xf::render::Camera focus_camera(const GameSession& s, std::uint32_t seat, float 
 
 xf::render::Camera closeup_camera(const GameSession& s, std::uint32_t seat, float aspect) {
   const xf::Face& face = s.world.get<xf::Face>(s.npcs.at(seat));
-  xf::render::Camera c = xf::render::preset_camera(xf::render::CameraPreset::front, s.head_frame, aspect, face.face_to_world);
+  xf::render::Camera c =
+      xf::render::preset_camera(xf::render::CameraPreset::front, s.head_frame, aspect, face.face_to_world);
   c.far_plane = 12.0f;
   return c;
 }
@@ -261,8 +292,10 @@ std::vector<std::string> body_words(const GameSession& s, std::uint32_t seat) {
     double sum = 0.0;
     for (const xf::BloodState& r : tone->regions) sum += r.hemoglobin;
     const double ratio = sum / static_cast<double>(tone->regions.size()) / std::max(tone->rest.hemoglobin, 1e-6f);
-    if (ratio > 1.25) words.emplace_back("flushed");
-    else if (ratio < 0.85) words.emplace_back("pale");
+    if (ratio > 1.25)
+      words.emplace_back("flushed");
+    else if (ratio < 0.85)
+      words.emplace_back("pale");
   }
   if (const auto* br = s.world.try_get<Breathing>(e)) {
     const char* mode = breathing_mode_word(br->mode);
@@ -271,7 +304,8 @@ std::vector<std::string> body_words(const GameSession& s, std::uint32_t seat) {
   return words;
 }
 
-void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, int height, const std::string& caption, int focus_seat) {
+void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, int height, const std::string& caption,
+              int focus_seat) {
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   ImFont* font = ImGui::GetFont();
   const float fs = ImGui::GetFontSize();
@@ -289,16 +323,19 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
   // Name tags over the heads in view.
   for (std::uint32_t seat = 0; seat < n; ++seat) {
     const SeatPose pose = seat_pose(seat, n, s.head_frame);
-    const glm::vec4 clip = vp * glm::vec4(pose.head_centre + glm::vec3(0.0f, s.head_max.y - s.head_frame.centre.y + 0.03f, 0.0f), 1.0f);
+    const glm::vec4 clip =
+        vp * glm::vec4(pose.head_centre + glm::vec3(0.0f, s.head_max.y - s.head_frame.centre.y + 0.03f, 0.0f), 1.0f);
     if (clip.w <= 0.0f) continue;
     const glm::vec2 ndc = glm::vec2(clip) / clip.w;
     if (std::abs(ndc.x) > 1.0f || ndc.y < -1.0f || ndc.y > 1.2f) continue;
     const std::string& name = s.world.get<Npc>(s.npcs[seat]).name;
     const ImVec2 size = font->CalcTextSizeA(small, 1e9f, 0.0f, name.c_str());
     const float x = std::clamp((0.5f + 0.5f * ndc.x) * W - 0.5f * size.x, 2.0f, W - size.x - 2.0f);
-    const float y = std::clamp((0.5f - 0.5f * ndc.y) * H - size.y - 4.0f, caption.empty() ? 2.0f : fs + 12.0f, H - size.y - 2.0f);
+    const float y =
+        std::clamp((0.5f - 0.5f * ndc.y) * H - size.y - 4.0f, caption.empty() ? 2.0f : fs + 12.0f, H - size.y - 2.0f);
     const bool focus = static_cast<int>(seat) == focus_seat;
-    dl->AddRectFilled(ImVec2(x - 4, y - 1), ImVec2(x + size.x + 4, y + size.y + 1), focus ? IM_COL32(110, 70, 20, 220) : IM_COL32(10, 8, 6, 150), 3.0f);
+    dl->AddRectFilled(ImVec2(x - 4, y - 1), ImVec2(x + size.x + 4, y + size.y + 1),
+                      focus ? IM_COL32(110, 70, 20, 220) : IM_COL32(10, 8, 6, 150), 3.0f);
     dl->AddText(font, small, ImVec2(x, y), IM_COL32(255, 240, 220, 255), name.c_str());
   }
 
@@ -315,7 +352,8 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
     const Npc& npc = s.world.get<Npc>(s.npcs[seat]);
     const xf::Emotion& emotion = s.world.get<xf::Emotion>(s.npcs[seat]);
     const bool focus = static_cast<int>(seat) == focus_seat;
-    if (focus) dl->AddRectFilled(ImVec2(x0 + 1, y0 + 1), ImVec2(x0 + cell_w - 1, H - 1), IM_COL32(90, 60, 20, 200), 3.0f);
+    if (focus)
+      dl->AddRectFilled(ImVec2(x0 + 1, y0 + 1), ImVec2(x0 + cell_w - 1, H - 1), IM_COL32(90, 60, 20, 200), 3.0f);
     char title[64];
     std::snprintf(title, sizeof title, "%s  %s", npc.name.c_str(), fitzpatrick_name(npc.skin));
     dl->AddText(ImVec2(x0 + 5, y0 + 2), IM_COL32(255, 240, 220, 255), title);
@@ -338,7 +376,8 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
     std::string words;
     for (const std::string& w : body_words(s, seat)) words += (words.empty() ? "" : ", ") + w;
     if (words.empty()) words = leading.empty() ? "calm" : leading;
-    dl->AddText(font, small, ImVec2(x0 + 5, by + 12), IM_COL32(255, 195, 140, 255), words.c_str(), nullptr, cell_w - 10.0f);
+    dl->AddText(font, small, ImVec2(x0 + 5, by + 12), IM_COL32(255, 195, 140, 255), words.c_str(), nullptr,
+                cell_w - 10.0f);
   }
 
   if (!caption.empty()) {

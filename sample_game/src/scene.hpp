@@ -49,7 +49,7 @@ std::pair<std::string, float> leading_emotion(const GameSession& session, std::u
 // The HUD over a frame of `width`×`height` seen through `camera`: each visible NPC's name and skin
 // type above the head, four emotion bars and what the body does; the caption in the top-left
 // corner. Call between ImGuiLayer::begin_frame and end_frame.
-void draw_hud(const GameSession& session, const xf::render::Camera& camera, int width, int height, const std::string& caption,
-              int focus_seat = -1);
+void draw_hud(const GameSession& session, const xf::render::Camera& camera, int width, int height,
+              const std::string& caption, int focus_seat = -1);
 
 }  // namespace game

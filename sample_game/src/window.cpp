@@ -50,9 +50,9 @@ void act(GameSession& s, const Controls& c, PlayerAction action) {
 void keyboard(GLFWwindow* window, GameSession& s, Controls& c) {
   for (std::uint32_t i = 0; i < s.npcs.size() && i < 8; ++i)
     if (pressed(window, c, GLFW_KEY_1 + static_cast<int>(i))) c.selected = i;
-  const std::pair<int, PlayerAction> keys[] = {{GLFW_KEY_T, PlayerAction::talk},   {GLFW_KEY_S, PlayerAction::scare},
-                                               {GLFW_KEY_A, PlayerAction::amuse},  {GLFW_KEY_I, PlayerAction::insult},
-                                               {GLFW_KEY_B, PlayerAction::bad_news}, {GLFW_KEY_C, PlayerAction::comfort}};
+  const std::pair<int, PlayerAction> keys[] = {
+      {GLFW_KEY_T, PlayerAction::talk},   {GLFW_KEY_S, PlayerAction::scare},    {GLFW_KEY_A, PlayerAction::amuse},
+      {GLFW_KEY_I, PlayerAction::insult}, {GLFW_KEY_B, PlayerAction::bad_news}, {GLFW_KEY_C, PlayerAction::comfort}};
   for (const auto& [key, action] : keys)
     if (pressed(window, c, key)) act(s, c, action);
   const std::pair<int, xf::render::CameraPreset> cams[] = {{GLFW_KEY_F1, xf::render::CameraPreset::front},
@@ -76,14 +76,17 @@ void panel(GameSession& s, Controls& c, double fps) {
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
   ImGui::Begin("The inn");
   ImGui::Text("%.0f fps, t = %.1f s%s", fps, xf::clock(s.world).seconds(), c.paused ? " (paused)" : "");
-  ImGui::TextWrapped("1-8 pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F5 focus, F6 table, F1-F4 close-ups, P pause");
+  ImGui::TextWrapped(
+      "1-8 pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F5 focus, F6 table, F1-F4 close-ups, P "
+      "pause");
   for (std::uint32_t i = 0; i < s.npcs.size(); ++i) {
     const xf::Entity e = s.npcs[i];
     const Npc& npc = s.world.get<Npc>(e);
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::RadioButton(npc.name.c_str(), c.selected == i)) c.selected = i;
     const xf::Emotion& emotion = s.world.get<xf::Emotion>(e);
-    for (auto k : {xf::EmotionKind::fear, xf::EmotionKind::happiness, xf::EmotionKind::anger, xf::EmotionKind::sadness}) {
+    for (auto k :
+         {xf::EmotionKind::fear, xf::EmotionKind::happiness, xf::EmotionKind::anger, xf::EmotionKind::sadness}) {
       ImGui::ProgressBar(emotion[k], ImVec2(120, 0), "");
       ImGui::SameLine();
       ImGui::TextUnformatted(xf::emotion_name(k).data());
@@ -93,9 +96,9 @@ void panel(GameSession& s, Controls& c, double fps) {
     ImGui::PopID();
     ImGui::Separator();
   }
-  const std::pair<const char*, PlayerAction> buttons[] = {{"talk", PlayerAction::talk},   {"scare", PlayerAction::scare},
-                                                          {"amuse", PlayerAction::amuse}, {"insult", PlayerAction::insult},
-                                                          {"bad news", PlayerAction::bad_news}, {"comfort", PlayerAction::comfort}};
+  const std::pair<const char*, PlayerAction> buttons[] = {
+      {"talk", PlayerAction::talk},     {"scare", PlayerAction::scare},       {"amuse", PlayerAction::amuse},
+      {"insult", PlayerAction::insult}, {"bad news", PlayerAction::bad_news}, {"comfort", PlayerAction::comfort}};
   int n = 0;
   for (const auto& [label, action] : buttons) {
     if (n++ % 3 != 0) ImGui::SameLine();
@@ -113,7 +116,8 @@ void panel(GameSession& s, Controls& c, double fps) {
 
 int run_window(GameSession& s, const WindowOptions& options) {
   try {
-    xf::render::GlContext context(xf::render::ContextOptions{options.width, options.height, true, true, "ExtremeFace — the inn"});
+    xf::render::GlContext context(
+        xf::render::ContextOptions{options.width, options.height, true, true, "ExtremeFace — the inn"});
     int fb_w = options.width, fb_h = options.height;
     context.framebuffer_size(fb_w, fb_h);
     auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{fb_w, fb_h, 4});
@@ -137,18 +141,22 @@ int run_window(GameSession& s, const WindowOptions& options) {
       auto& settings = s.world.resource<xf::RenderSettings>();
       const float aspect = static_cast<float>(fb_w) / static_cast<float>(std::max(fb_h, 1));
       dress_the_inn(s, settings);
-      if (controls.view == Controls::View::focus) settings.camera_override = focus_camera(s, controls.selected, aspect);
-      else if (controls.view == Controls::View::table) settings.camera_override = table_camera(s, aspect);
+      if (controls.view == Controls::View::focus)
+        settings.camera_override = focus_camera(s, controls.selected, aspect);
+      else if (controls.view == Controls::View::table)
+        settings.camera_override = table_camera(s, aspect);
       else
-        settings.camera_override = xf::render::preset_camera(controls.camera, renderer->face_frame(mesh), aspect, face.face_to_world);
+        settings.camera_override =
+            xf::render::preset_camera(controls.camera, renderer->face_frame(mesh), aspect, face.face_to_world);
       char caption[96];
-      std::snprintf(caption, sizeof caption, "t = %.1f s%s   %s", xf::clock(s.world).seconds(), controls.paused ? " (paused)" : "",
-                    s.world.get<Npc>(s.npcs[controls.selected]).name.c_str());
+      std::snprintf(caption, sizeof caption, "t = %.1f s%s   %s", xf::clock(s.world).seconds(),
+                    controls.paused ? " (paused)" : "", s.world.get<Npc>(s.npcs[controls.selected]).name.c_str());
       draw_hud(s, *settings.camera_override, fb_w, fb_h, caption, static_cast<int>(controls.selected));
       // Real time drives the fixed ticks (the clock clamps hitches); paused: no ticks, still drawn.
       const std::int64_t frame_ns = controls.paused ? 0 : static_cast<std::int64_t>(dt * 1e9);
       context.framebuffer_size(fb_w, fb_h);
-      if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height())) renderer->resize(fb_w, fb_h);
+      if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height()))
+        renderer->resize(fb_w, fb_h);
       xf::run_frame(s.world, s.schedule, frame_ns);
       renderer->present(fb_w, fb_h);
       ui.end_frame();
@@ -158,7 +166,8 @@ int run_window(GameSession& s, const WindowOptions& options) {
       context.swap_buffers();
       if (last) break;
     }
-    if (options.screenshot && options.max_frames <= 0) xf::render::write_png(*options.screenshot, renderer->read_pixels());
+    if (options.screenshot && options.max_frames <= 0)
+      xf::render::write_png(*options.screenshot, renderer->read_pixels());
     // The world outlives this window: drop its handle on the renderer while the GL context that
     // owns the renderer's objects is still current.
     s.world.resource<xf::RenderTarget>().renderer.reset();

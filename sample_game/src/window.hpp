@@ -9,7 +9,7 @@ namespace game {
 
 struct WindowOptions {
   int width = 1280, height = 720;
-  long max_frames = 0;                         // > 0: stop after this many frames (tests, screenshots)
+  long max_frames = 0;                              // > 0: stop after this many frames (tests, screenshots)
   std::optional<std::filesystem::path> screenshot;  // written after the last frame
 };
 

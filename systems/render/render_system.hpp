@@ -81,6 +81,7 @@ void render_system(const World& world);
 
 // Registers the RenderTarget ("render_target") and RenderSettings ("render_settings") transient
 // resources and adds render_system to the render stage as "render".
-void install_render(World& world, Schedule& schedule, std::shared_ptr<render::Renderer> renderer, const RenderSettings& settings = {});
+void install_render(World& world, Schedule& schedule, std::shared_ptr<render::Renderer> renderer,
+                    const RenderSettings& settings = {});
 
 }  // namespace xf

@@ -55,7 +55,8 @@ const game::Temperament jumpy{0.95f, 0.5f, 0.5f, 0.3f}, steady{0.1f, 0.5f, 0.5f,
 TEST(Contagion, AScaredNpcsNeighbourFearRises) {
   Table t({average, average, average, average});
   t.run(3.0, [&] { t.emotion(0)[EmotionKind::fear] = 0.95f; });
-  const float next = t.emotion(1)[EmotionKind::fear], two_away = t.emotion(2)[EmotionKind::fear], far = t.emotion(3)[EmotionKind::fear];
+  const float next = t.emotion(1)[EmotionKind::fear], two_away = t.emotion(2)[EmotionKind::fear],
+              far = t.emotion(3)[EmotionKind::fear];
   EXPECT_GT(next, 0.2f) << "the neighbour catches the fear";
   EXPECT_GT(two_away, 0.0f);
   EXPECT_LT(two_away, next) << "less two seats away";
@@ -120,7 +121,9 @@ std::vector<float> breaths(xf::Emotion held, double seconds, std::uint64_t seed 
   return periods;
 }
 
-float mean(const std::vector<float>& v) { return std::accumulate(v.begin(), v.end(), 0.0f) / static_cast<float>(v.size()); }
+float mean(const std::vector<float>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0f) / static_cast<float>(v.size());
+}
 float variation(const std::vector<float>& v) {
   const float m = mean(v);
   float sq = 0.0f;

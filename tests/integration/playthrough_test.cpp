@@ -19,14 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-float felt(const game::GameSession& s, std::uint32_t seat, xf::EmotionKind k) { return s.world.get<xf::Emotion>(s.npcs.at(seat))[k]; }
+float felt(const game::GameSession& s, std::uint32_t seat, xf::EmotionKind k) {
+  return s.world.get<xf::Emotion>(s.npcs.at(seat))[k];
+}
 bool shows(const game::GameSession& s, std::uint32_t seat, const std::string& word) {
   const auto w = game::body_words(s, seat);
   return std::find(w.begin(), w.end(), word) != w.end();
 }
 
 TEST(Playthrough, DefaultEveningReachesEachExtremeAndItsFramesShowTheNpcs) {
-  ::unsetenv("DISPLAY");  // the main job needs no display
+  ::unsetenv("DISPLAY");      // the main job needs no display
   game::GameOptions options;  // the default: six NPCs, the built-in evening
   std::string error;
   auto s = game::create_session(options, error);
@@ -85,12 +87,14 @@ TEST(Playthrough, DefaultEveningReachesEachExtremeAndItsFramesShowTheNpcs) {
     const xf::render::Camera cam = game::focus_camera(*s, seat, 320.0f / 180.0f);
     const glm::vec3 centre = game::seat_pose(seat, 6, s->head_frame).head_centre;
     const glm::vec4 clip = cam.projection(320.0f / 180.0f) * cam.view() * glm::vec4(centre, 1.0f);
-    const int x = static_cast<int>((0.5f + 0.5f * clip.x / clip.w) * 320.0f), y = static_cast<int>((0.5f - 0.5f * clip.y / clip.w) * 180.0f);
+    const int x = static_cast<int>((0.5f + 0.5f * clip.x / clip.w) * 320.0f),
+              y = static_cast<int>((0.5f - 0.5f * clip.y / clip.w) * 180.0f);
     ASSERT_TRUE(x >= 0 && x < 320 && y >= 0 && y < 180) << "beat " << i + 1;
     int skin = 0;
     for (int dy = -6; dy <= 6; ++dy)
       for (int dx = -6; dx <= 6; ++dx)
-        skin += ids.pixel(std::clamp(x + dx, 0, 319), std::clamp(y + dy, 0, 179))[0] == static_cast<int>(xf::render::PixelMaterial::skin);
+        skin += ids.pixel(std::clamp(x + dx, 0, 319), std::clamp(y + dy, 0, 179))[0] ==
+                static_cast<int>(xf::render::PixelMaterial::skin);
     EXPECT_GT(skin, 60) << "beat " << i + 1 << ": the face of the NPC in focus is in the middle of the frame";
   }
 }

@@ -26,7 +26,8 @@ std::string& last_glfw_error() {
   return message;
 }
 void on_glfw_error(int code, const char* description) {
-  last_glfw_error() = std::string(description ? description : "unknown GLFW error") + " (GLFW error " + std::to_string(code) + ")";
+  last_glfw_error() =
+      std::string(description ? description : "unknown GLFW error") + " (GLFW error " + std::to_string(code) + ")";
 }
 
 // glfwInit is process-wide and done once, on the first context. GLFW is deliberately never
@@ -51,8 +52,9 @@ void acquire_glfw() {
                       "xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
   }
   if (glfwInit() != GLFW_TRUE) {
-    throw RenderError("no_display", "no display available: cannot initialise GLFW on DISPLAY=" + std::string(display) + " (" +
-                                        last_glfw_error() + "). Run headless with xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
+    throw RenderError("no_display", "no display available: cannot initialise GLFW on DISPLAY=" + std::string(display) +
+                                        " (" + last_glfw_error() +
+                                        "). Run headless with xvfb-run -a -s \"-screen 0 1920x1080x24\" <command>");
   }
   initialised = true;
 }
@@ -88,48 +90,67 @@ bool GlContext::egl_surfaceless_available() {
 
 GlContext::GlContext(const ContextOptions& options) : visible_(options.visible) {
   if (options.width <= 0 || options.height <= 0 || options.width > 16384 || options.height > 16384)
-    throw RenderError("bad_size", "window size must be between 1x1 and 16384x16384, got " + std::to_string(options.width) +
-                                      "x" + std::to_string(options.height));
+    throw RenderError("bad_size", "window size must be between 1x1 and 16384x16384, got " +
+                                      std::to_string(options.width) + "x" + std::to_string(options.height));
   const bool egl = options.backend == ContextBackend::egl_surfaceless ||
                    (options.backend == ContextBackend::automatic && !options.visible && egl_surfaceless_available());
-  if (egl) create_egl(options);
-  else create_window(options);
+  if (egl)
+    create_egl(options);
+  else
+    create_window(options);
 }
 
 void GlContext::create_egl(const ContextOptions& options) {
-  if (options.visible) throw RenderError("no_egl", "the EGL surfaceless backend has no window to show; use ContextBackend::window");
+  if (options.visible)
+    throw RenderError("no_egl", "the EGL surfaceless backend has no window to show; use ContextBackend::window");
   if (!egl_loadable())
-    throw RenderError("no_egl", "cannot load libEGL.so.1 (install libegl1 and libegl-mesa0), or render under a display: "
-                                "xvfb-run -a <command>");
+    throw RenderError("no_egl",
+                      "cannot load libEGL.so.1 (install libegl1 and libegl-mesa0), or render under a display: "
+                      "xvfb-run -a <command>");
   if (!egl_surfaceless_available())
-    throw RenderError("no_egl", "this EGL has no Mesa surfaceless platform (EGL_MESA_platform_surfaceless); install libegl-mesa0, "
-                                "or render under a display: xvfb-run -a <command>");
+    throw RenderError(
+        "no_egl",
+        "this EGL has no Mesa surfaceless platform (EGL_MESA_platform_surfaceless); install libegl-mesa0, "
+        "or render under a display: xvfb-run -a <command>");
   EGLDisplay display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   EGLint major = 0, minor = 0;
   if (display == EGL_NO_DISPLAY || eglInitialize(display, &major, &minor) != EGL_TRUE)
-    throw RenderError("no_egl", "cannot initialise EGL on Mesa's surfaceless platform (" + egl_error_name(eglGetError()) + ")");
+    throw RenderError("no_egl",
+                      "cannot initialise EGL on Mesa's surfaceless platform (" + egl_error_name(eglGetError()) + ")");
   const auto fail = [&](const std::string& code, const std::string& what) {
     const std::string why = egl_error_name(eglGetError());
     eglTerminate(display);
     throw RenderError(code, what + " (" + why + ")");
   };
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE, 8,
-                                      EGL_GREEN_SIZE,   8,              EGL_BLUE_SIZE,       8,              EGL_ALPHA_SIZE, 8,
+  const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
+                                      EGL_PBUFFER_BIT,
+                                      EGL_RENDERABLE_TYPE,
+                                      EGL_OPENGL_BIT,
+                                      EGL_RED_SIZE,
+                                      8,
+                                      EGL_GREEN_SIZE,
+                                      8,
+                                      EGL_BLUE_SIZE,
+                                      8,
+                                      EGL_ALPHA_SIZE,
+                                      8,
                                       EGL_NONE};
   EGLConfig config = nullptr;
   EGLint configs = 0;
   if (eglChooseConfig(display, config_attributes, &config, 1, &configs) != EGL_TRUE || configs < 1)
     fail("no_egl", "EGL offers no RGBA8 pbuffer config for desktop OpenGL");
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) fail("no_egl", "EGL cannot bind the desktop OpenGL API");
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint context_attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) fail("no_gl33", "cannot create an OpenGL 3.3 core context with EGL");
   const EGLint surface_attributes[] = {EGL_WIDTH, options.width, EGL_HEIGHT, options.height, EGL_NONE};
   EGLSurface surface = eglCreatePbufferSurface(display, config, surface_attributes);
   if (surface == EGL_NO_SURFACE) {
     eglDestroyContext(display, context);
-    fail("no_egl", "cannot create a " + std::to_string(options.width) + "x" + std::to_string(options.height) + " EGL pbuffer");
+    fail("no_egl",
+         "cannot create a " + std::to_string(options.width) + "x" + std::to_string(options.height) + " EGL pbuffer");
   }
   if (eglMakeCurrent(display, surface, surface, context) != EGL_TRUE) {
     eglDestroySurface(display, surface);
@@ -165,7 +186,8 @@ void GlContext::create_window(const ContextOptions& options) {
   window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
     const std::string why = last_glfw_error();
-    throw RenderError("no_gl33", "cannot create an OpenGL 3.3 core context: " + (why.empty() ? std::string("unknown reason") : why));
+    throw RenderError(
+        "no_gl33", "cannot create an OpenGL 3.3 core context: " + (why.empty() ? std::string("unknown reason") : why));
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(options.vsync ? 1 : 0);
@@ -224,8 +246,8 @@ Image GlContext::read_framebuffer() const {
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
   const std::size_t stride = static_cast<std::size_t>(width) * 4u;
   for (int y = 0; y < height; ++y)
-    std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * stride, rows.data() + static_cast<std::size_t>(height - 1 - y) * stride,
-                stride);
+    std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * stride,
+                rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride);
   for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;  // what the window shows is opaque
   return image;
 }

@@ -1,8 +1,8 @@
 #include "xf/render/imgui_layer.hpp"
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <filesystem>
 
@@ -20,7 +20,8 @@ ImGuiLayer::ImGuiLayer(const GlContext& context, const ImGuiOptions& options)
   if (options.font_pixels > 13.0f) {
     const char* dejavu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
     std::error_code ec;
-    if (std::filesystem::exists(dejavu, ec)) io.Fonts->AddFontFromFileTTF(dejavu, options.font_pixels);
+    if (std::filesystem::exists(dejavu, ec))
+      io.Fonts->AddFontFromFileTTF(dejavu, options.font_pixels);
     else {
       ImFontConfig config;
       config.SizePixels = options.font_pixels;

@@ -182,23 +182,27 @@ PropPass::PropPass() {
   for (std::size_t shape = 0; shape < meshes_.size(); ++shape) {
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;
-    if (shape == static_cast<std::size_t>(PropShape::box)) make_box(vertices, indices);
-    else if (shape == static_cast<std::size_t>(PropShape::cylinder)) make_cylinder(vertices, indices);
-    else make_sphere(vertices, indices);
+    if (shape == static_cast<std::size_t>(PropShape::box))
+      make_box(vertices, indices);
+    else if (shape == static_cast<std::size_t>(PropShape::cylinder))
+      make_cylinder(vertices, indices);
+    else
+      make_sphere(vertices, indices);
     Mesh& m = meshes_[shape];
     glGenVertexArrays(1, &m.vao);
     glBindVertexArray(m.vao);
     glGenBuffers(1, &m.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(),
+                 GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(sizeof(glm::vec3)));
     glGenBuffers(1, &m.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                 indices.data(), GL_STATIC_DRAW);
     m.index_count = static_cast<GLsizei>(indices.size());
     glBindVertexArray(0);
   }

@@ -44,7 +44,9 @@ class GlContext {
   // The GLFW window; null on the EGL backend.
   [[nodiscard]] GLFWwindow* window() const { return window_; }
   [[nodiscard]] bool visible() const { return visible_; }
-  [[nodiscard]] ContextBackend backend() const { return egl_ ? ContextBackend::egl_surfaceless : ContextBackend::window; }
+  [[nodiscard]] ContextBackend backend() const {
+    return egl_ ? ContextBackend::egl_surfaceless : ContextBackend::window;
+  }
   void make_current() const;
   void swap_buffers() const;  // no-op on EGL (a pbuffer has nothing to show)
   [[nodiscard]] bool should_close() const;

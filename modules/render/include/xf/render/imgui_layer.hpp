@@ -10,7 +10,7 @@
 namespace xf::render {
 
 struct ImGuiOptions {
-  float font_pixels = 13.0f;     // > 13: DejaVu Sans at that size when the system has it, else ImGui's own font
+  float font_pixels = 13.0f;           // > 13: DejaVu Sans at that size when the system has it, else ImGui's own font
   float frame_seconds = 1.0f / 30.0f;  // without a window: the time one frame advances ImGui's clock
 };
 

@@ -27,11 +27,11 @@ enum class PropPattern : std::uint8_t {
 
 struct Prop {
   PropShape shape = PropShape::box;
-  glm::mat4 transform{1.0f};          // unit shape to world
-  glm::vec3 albedo{0.5f};             // linear RGB
-  glm::vec3 emission{0.0f};           // linear RGB radiance (a lamp's shade, a candle)
+  glm::mat4 transform{1.0f};  // unit shape to world
+  glm::vec3 albedo{0.5f};     // linear RGB
+  glm::vec3 emission{0.0f};   // linear RGB radiance (a lamp's shade, a candle)
   PropPattern pattern = PropPattern::none;
-  float roughness = 0.6f;             // 0 glossy .. 1 matte (the specular lobe's width)
+  float roughness = 0.6f;  // 0 glossy .. 1 matte (the specular lobe's width)
 };
 
 struct PropLamp {
