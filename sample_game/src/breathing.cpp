@@ -10,6 +10,8 @@
 #include <xf/facs/expression.hpp>
 #include <xf/math/rng.hpp>
 
+#include "npc.hpp"
+
 namespace game {
 
 const char* breathing_mode_name(BreathMode mode) {
@@ -184,11 +186,19 @@ void breathing_system(xf::World& world) {
   const float dt = clk.dt();
   const auto& tuning = world.resource<BreathingTuning>();
   auto& rng = world.resource<xf::Pcg32>();
-  const float keep = std::exp(-dt / 0.08f);
+  const std::uint64_t tick = clk.tick;
+  const bool npcs = world.is_registered<Npc>();
   static const std::size_t au25 = xf::facs::au_index("25"), au26 = xf::facs::au_index("26"),
                            au38 = xf::facs::au_index("38");
   const bool faces = world.is_registered<xf::AuPose>();
   world.view<Breathing, const xf::Emotion>().each([&](xf::Entity e, Breathing& b, const xf::Emotion& emotion) {
+    // Level of detail: a far NPC breathes in steps of lod_stride ticks.
+    float step = dt;
+    if (const Npc* npc = npcs ? world.try_get<Npc>(e) : nullptr; npc != nullptr && npc->lod != 0) {
+      if (!lod_runs(*npc, tick)) return;
+      step = dt * static_cast<float>(lod_stride);
+    }
+    const float keep = std::exp(-step / 0.08f);
     const BreathMode mode = breathing_mode(emotion);
     if (mode != b.mode) {
       // A new way of breathing takes over at once: this breath keeps its phase, takes the new
@@ -198,7 +208,7 @@ void breathing_system(xf::World& world) {
       b.gasps = gasps_for(mode, rng);
     }
     if (!(b.period_s > 0.0f) || !std::isfinite(b.phase)) begin_breath(b, tuning, emotion, rng);
-    b.phase += dt / b.period_s;
+    b.phase += step / b.period_s;
     while (b.phase >= 1.0f) {
       b.phase -= 1.0f;
       b.last_period_s = b.period_s;

@@ -41,11 +41,30 @@ constexpr RosterEntry roster[] = {
     {"Hugo", {0.50f, 0.80f, 0.30f, 0.70f}, xf::Fitzpatrick::IV},
 };
 
+// Guests beyond the regulars: a name, a temperament from a hash of the seat (the same every run),
+// skin types in turn.
+RosterEntry guest(std::uint32_t seat) {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (std::uint32_t i = 0; i < max_npcs; ++i) n.push_back("Guest " + std::to_string(i + 1));
+    return n;
+  }();
+  std::uint32_t h = seat * 2654435761u + 0x9e3779b9u;
+  const auto trait = [&h] {
+    h ^= h >> 15;
+    h *= 0x2c1b3c6du;
+    h ^= h >> 12;
+    return 0.2f + 0.6f * static_cast<float>(h & 0xffffu) / 65535.0f;
+  };
+  const Temperament t{trait(), trait(), trait(), trait()};
+  return RosterEntry{names[seat].c_str(), t, static_cast<xf::Fitzpatrick>(1 + seat % 6)};
+}
+
 }  // namespace
 
 std::unique_ptr<GameSession> create_session(const GameOptions& options, std::string& error) {
-  if (options.npc_count == 0 || options.npc_count > std::size(roster)) {
-    error = "npc count must be 1.." + std::to_string(std::size(roster));
+  if (options.npc_count == 0 || options.npc_count > max_npcs) {
+    error = "npc count must be 1.." + std::to_string(max_npcs);
     return nullptr;
   }
   if (options.ticks_per_second < 10 || options.ticks_per_second > 1000) {
@@ -95,11 +114,17 @@ std::unique_ptr<GameSession> create_session(const GameOptions& options, std::str
   session->mesh = xf::add_face_mesh(session->world, head.face);
 
   for (std::uint32_t seat = 0; seat < options.npc_count; ++seat) {
+    const RosterEntry who = seat < std::size(roster) ? roster[seat] : guest(seat);
+    const bool far = table_of(seat) != 0;
     xf::CharacterOptions character;
     character.face_to_world = seat_pose(seat, options.npc_count, session->head_frame).face_to_world;
-    character.skin = roster[seat].skin;
+    character.skin = who.skin;
+    // Level of detail: the guests further back get no particle emitters (no SPH sweat and tears).
+    character.sweat = !far;
+    character.tears = !far;
     const xf::Entity npc = xf::spawn_character(session->world, session->mesh, character);
-    session->world.add<Npc>(npc, Npc{roster[seat].name, seat, roster[seat].temperament, roster[seat].skin});
+    session->world.add<Npc>(npc,
+                            Npc{who.name, seat, who.temperament, who.skin, static_cast<std::uint8_t>(far ? 1 : 0)});
     session->world.add<Breathing>(npc);
     session->npcs.push_back(npc);
   }

@@ -18,7 +18,7 @@ namespace game {
 struct GameOptions {
   std::uint64_t seed = 1;
   std::uint32_t ticks_per_second = 60;
-  std::uint32_t npc_count = 6;  // 1..8; seats 0.. get the roster (game.cpp) in order
+  std::uint32_t npc_count = 6;  // 1..64: the roster (game.cpp) in order, guests beyond 8 at tables further back
   std::filesystem::path head =
       std::filesystem::path(XF_GAME_ASSETS_DIR) / "ict-facekit" / "ICTFaceModel_57targets_sparse.glb";
   std::string script = std::string(default_script());

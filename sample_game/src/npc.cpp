@@ -45,15 +45,28 @@ const char* fitzpatrick_name(xf::Fitzpatrick type) {
   return i >= 1 && i <= 6 ? names[i - 1] : "?";
 }
 
+std::uint32_t table_of(std::uint32_t seat) {
+  return seat < main_table_seats ? 0u : 1u + (seat - main_table_seats) / guests_per_table;
+}
+
 std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count) {
-  if (npc_count <= 4 || seat >= npc_count) return seat;
+  if (seat >= main_table_seats) return (seat - main_table_seats) % guests_per_table;
+  const std::uint32_t n = std::min(npc_count, main_table_seats);
+  if (n <= 4 || seat >= n) return seat;
   // Slots, left to right: [Greta] Edda Ada Bram Cleo Dario Finn [Hugo].
-  const std::uint32_t left = npc_count >= 7 ? 1u : 0u;
+  const std::uint32_t left = n >= 7 ? 1u : 0u;
   if (seat < 4) return left + 1 + seat;
   if (seat == 4) return left;
   if (seat == 5) return left + 5;
   if (seat == 6) return 0;
   return left + 6;  // seat 7
+}
+
+std::uint32_t places_apart(std::uint32_t a, std::uint32_t b, std::uint32_t npc_count) {
+  if (table_of(a) != table_of(b)) return far_apart;
+  const std::uint32_t sa = arc_slot(a, npc_count), sb = arc_slot(b, npc_count);
+  const std::uint32_t d = sa > sb ? sa - sb : sb - sa;
+  return table_of(a) == 0 ? d : std::min(d, guests_per_table - d);  // a guests' table is round
 }
 
 void queue_action(xf::World& world, PlayerEvent event) {

@@ -28,20 +28,40 @@ constexpr auto xf_fields(const Temperament*) {
 
 struct Npc {
   std::string name;
-  std::uint32_t seat = 0;  // where the NPC sits at the table (0..); see arc_slot
+  std::uint32_t seat = 0;  // where the NPC sits (0..); see arc_slot and table_of
   Temperament temperament;
   xf::Fitzpatrick skin = xf::Fitzpatrick::III;
+  // Level of detail: 0 full (the regulars' table), 1 far (the guests' tables further back: no
+  // particle emitters, and the game's contagion and breathing update every 4th tick, 4 ticks at a
+  // time, staggered by seat). Fixed at spawn from where the NPC sits, so it is the same for any
+  // camera path.
+  std::uint8_t lod = 0;
 };
-constexpr auto xf_fields(const Npc*) { return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament, &Npc::skin}; }
+constexpr auto xf_fields(const Npc*) {
+  return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament, &Npc::skin, &Npc::lod};
+}
 
 // "I".."VI".
 const char* fitzpatrick_name(xf::Fitzpatrick type);
 
-// The place on the arc round the table (0 = the player's far left) of each seat when `npc_count`
-// NPCs sit there: the four regulars in the middle (Ada, Bram, Cleo, Dario from the left), Edda on
-// the far left next to Ada, Finn on the far right next to Dario, Greta and Hugo outside them.
-// Neighbours on the arc catch each other's emotions most (contagion.hpp).
+// Up to 8 NPCs sit on the arc round the regulars' table; with more (up to 64) the rest are guests
+// at tables of 8 further back in the room.
+inline constexpr std::uint32_t main_table_seats = 8;
+inline constexpr std::uint32_t guests_per_table = 8;
+inline constexpr std::uint32_t max_npcs = 64;
+// 0 for the regulars' table, 1.. for the guests' tables.
+std::uint32_t table_of(std::uint32_t seat);
+// The place at its table: on the regulars' arc from the player's far left (0) — the four regulars
+// in the middle (Ada, Bram, Cleo, Dario from the left), Edda on the far left next to Ada, Finn on
+// the far right next to Dario, Greta and Hugo outside them; at a guests' table, round it (0..7).
 std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count);
+// How many places apart two seats sit (1 = neighbours; round a guests' table either way), or
+// `far_apart` at different tables. Neighbours catch each other's emotions most (contagion.hpp).
+inline constexpr std::uint32_t far_apart = 1000;
+std::uint32_t places_apart(std::uint32_t a, std::uint32_t b, std::uint32_t npc_count);
+// Whether a far NPC's game systems run this tick (and then with dt × lod_stride).
+inline constexpr std::uint32_t lod_stride = 4;
+inline bool lod_runs(const Npc& npc, std::uint64_t tick) { return npc.lod == 0 || (tick + npc.seat) % lod_stride == 0; }
 
 enum class PlayerAction : std::uint8_t { talk, scare, amuse, insult, bad_news, comfort };
 const char* action_name(PlayerAction a);

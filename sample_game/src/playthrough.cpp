@@ -202,7 +202,7 @@ class Stage {
   xf::render::Image sheet(const std::vector<std::vector<xf::render::Image>>& tiles,
                           const std::vector<BeatRecord>& beats) {
     const auto t0 = Clock::now();
-    const int rows = static_cast<int>(s_.npcs.size()), cols = static_cast<int>(beats.size());
+    const int rows = static_cast<int>(tiles.size()), cols = static_cast<int>(beats.size());
     const int tw = tiles.empty() || tiles[0].empty() ? 320 : tiles[0][0].width,
               th = tiles.empty() || tiles[0].empty() ? 180 : tiles[0][0].height;
     const int label_w = 150, header_h = 46, gap = 4, caption_h = 38;
@@ -379,7 +379,9 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
       }
     }
 
-    std::vector<std::vector<xf::render::Image>> tiles(s.npcs.size());
+    // Close-ups and the contact sheet: the regulars' table (a crowd's guests are in the wide shots).
+    const auto shown = std::min(static_cast<std::uint32_t>(s.npcs.size()), main_table_seats);
+    std::vector<std::vector<xf::render::Image>> tiles(shown);
     const double frame_dt = o.video_fps > 0.0 ? 1.0 / o.video_fps : 0.0;
     std::size_t next_beat = 0;
     long video_frame = 0;
@@ -421,7 +423,7 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
                                 stage.frame(table_camera(s, aspect), true, focus_caption(s, -1, t), beat.focus_seat));
           beat.table_frame = name;
         }
-        for (std::uint32_t seat = 0; seat < s.npcs.size(); ++seat) {
+        for (std::uint32_t seat = 0; seat < shown; ++seat) {
           xf::render::Image close = stage.frame(closeup_camera(s, seat, aspect), false, "", -1, false,
                                                 Stage::Target::tile, static_cast<int>(seat));
           const std::string npc = lower(s.world.get<Npc>(s.npcs[seat]).name);

@@ -89,15 +89,43 @@ float head_floor_y(const GameSession& s) { return s.head_frame.centre.y - floor_
 
 }  // namespace
 
+namespace {
+// The guests' tables behind the regulars' (table 1..7): three rows back into the room.
+glm::vec3 guest_table_centre(std::uint32_t table) {
+  const std::uint32_t k = table - 1;
+  const float row = static_cast<float>(k / 3), col = static_cast<float>(k % 3) - 1.0f;
+  return {col * 3.0f, 0.0f, -3.6f - 2.6f * row};
+}
+std::uint32_t guest_tables(std::uint32_t npc_count) {
+  return npc_count <= main_table_seats ? 0u : (npc_count - main_table_seats + guests_per_table - 1) / guests_per_table;
+}
+// The back wall: behind the last row of tables.
+float back_wall_z(std::uint32_t npc_count) {
+  const std::uint32_t tables = guest_tables(npc_count);
+  return tables == 0 ? wall_z_m : guest_table_centre(tables).z - 1.7f;
+}
+}  // namespace
+
 SeatPose seat_pose(std::uint32_t seat, std::uint32_t npc_count, const xf::render::FaceFrame& frame) {
   SeatPose pose;
   pose.slot = arc_slot(seat, npc_count);
-  const float middle = 0.5f * static_cast<float>(npc_count - 1);
-  const float angle = glm::radians((static_cast<float>(pose.slot) - middle) * arc_step_deg);
-  const glm::vec3 centre(arc_radius_m * std::sin(angle), frame.centre.y, -arc_radius_m * std::cos(angle));
-  // Face the player's side of the table (a point between the table's centre and the player).
-  const glm::vec3 look = glm::vec3(0.0f, frame.centre.y, 0.55f * player_z_m) - centre;
-  const float yaw = std::atan2(look.x, look.z);
+  glm::vec3 centre;
+  float yaw = 0.0f;
+  if (table_of(seat) == 0) {
+    const float middle = 0.5f * static_cast<float>(std::min(npc_count, main_table_seats) - 1);
+    const float angle = glm::radians((static_cast<float>(pose.slot) - middle) * arc_step_deg);
+    centre = glm::vec3(arc_radius_m * std::sin(angle), frame.centre.y, -arc_radius_m * std::cos(angle));
+    // Face the player's side of the table (a point between the table's centre and the player).
+    const glm::vec3 look = glm::vec3(0.0f, frame.centre.y, 0.55f * player_z_m) - centre;
+    yaw = std::atan2(look.x, look.z);
+  } else {
+    // Round a guests' table, facing its middle.
+    const glm::vec3 middle = guest_table_centre(table_of(seat)) + glm::vec3(0.0f, frame.centre.y, 0.0f);
+    const float angle = glm::radians(45.0f * static_cast<float>(pose.slot) + 22.5f);
+    centre = middle + arc_radius_m * glm::vec3(std::sin(angle), 0.0f, std::cos(angle));
+    const glm::vec3 look = middle - centre;
+    yaw = std::atan2(look.x, look.z);
+  }
   const glm::mat4 rotation = glm::rotate(glm::mat4(1.0f), yaw, glm::vec3(0, 1, 0));
   // The face frame's centre (face space) lands on `centre`.
   const glm::vec3 offset = glm::vec3(rotation * glm::vec4(frame.centre, 0.0f));
@@ -121,46 +149,54 @@ std::vector<Prop> inn_props(const GameSession& s) {
   const float floor_y = head_floor_y(s);
   const float table_y = cy - table_top_below_m;
   const glm::vec3 oak(0.20f, 0.10f, 0.045f), dark_oak(0.09f, 0.045f, 0.02f);
+  const auto n = static_cast<std::uint32_t>(s.npcs.size());
+  // The room grows backwards (and wider) with the guests' tables.
+  const float wall_z = back_wall_z(n);
+  const float depth = player_z_m + 2.0f - wall_z, mid_z = 0.5f * (player_z_m + 2.0f + wall_z);
+  const float half_w = guest_tables(n) == 0 ? 3.2f : 5.2f;
   // Room: floor, back wall, side walls, a beam, a skirting board, a window of evening light.
-  props.push_back(prop(PropShape::box, place({0, floor_y - 0.05f, -0.4f}, {7.0f, 0.1f, 6.0f}), {0.16f, 0.085f, 0.04f},
-                       PropPattern::planks, 0.5f));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 1.6f, wall_z_m - 0.05f}, {7.0f, 3.2f, 0.1f}),
+  props.push_back(prop(PropShape::box, place({0, floor_y - 0.05f, mid_z}, {2 * half_w + 0.6f, 0.1f, depth}),
+                       {0.16f, 0.085f, 0.04f}, PropPattern::planks, 0.5f));
+  props.push_back(prop(PropShape::box, place({0, floor_y + 1.6f, wall_z - 0.05f}, {2 * half_w, 3.2f, 0.1f}),
                        {0.42f, 0.33f, 0.22f}, PropPattern::plaster, 0.95f));
-  for (const float x : {-3.2f, 3.2f})
-    props.push_back(prop(PropShape::box, place({x, floor_y + 1.6f, -0.4f}, {0.1f, 3.2f, 6.0f}), {0.38f, 0.30f, 0.20f},
+  for (const float x : {-half_w, half_w})
+    props.push_back(prop(PropShape::box, place({x, floor_y + 1.6f, mid_z}, {0.1f, 3.2f, depth}), {0.38f, 0.30f, 0.20f},
                          PropPattern::plaster, 0.95f));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 0.07f, wall_z_m + 0.01f}, {7.0f, 0.14f, 0.03f}), dark_oak,
-                       PropPattern::wood));
-  props.push_back(prop(PropShape::box, place({0, floor_y + 2.55f, wall_z_m + 0.1f}, {7.0f, 0.18f, 0.2f}), dark_oak,
+  props.push_back(prop(PropShape::box, place({0, floor_y + 0.07f, wall_z + 0.01f}, {2 * half_w, 0.14f, 0.03f}),
+                       dark_oak, PropPattern::wood));
+  props.push_back(prop(PropShape::box, place({0, floor_y + 2.55f, wall_z + 0.1f}, {2 * half_w, 0.18f, 0.2f}), dark_oak,
                        PropPattern::wood));
   for (const float x : {-1.9f, 1.9f})
-    props.push_back(prop(PropShape::box, place({x, floor_y + 1.25f, wall_z_m - 0.04f}, {0.1f, 2.5f, 0.12f}), dark_oak,
+    props.push_back(prop(PropShape::box, place({x, floor_y + 1.25f, wall_z - 0.04f}, {0.1f, 2.5f, 0.12f}), dark_oak,
                          PropPattern::wood));
   Prop window =
-      prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.005f}, {0.7f, 0.8f, 0.02f}), {0.02f, 0.02f, 0.03f});
+      prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z + 0.005f}, {0.7f, 0.8f, 0.02f}), {0.02f, 0.02f, 0.03f});
   window.emission = glm::vec3(0.10f, 0.13f, 0.22f);  // dusk outside
   props.push_back(window);
-  props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.02f}, {0.04f, 0.8f, 0.03f}), dark_oak));
-  props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z_m + 0.02f}, {0.7f, 0.04f, 0.03f}), dark_oak));
+  props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z + 0.02f}, {0.04f, 0.8f, 0.03f}), dark_oak));
+  props.push_back(prop(PropShape::box, place({-1.2f, cy + 0.25f, wall_z + 0.02f}, {0.7f, 0.04f, 0.03f}), dark_oak));
   // A shelf with bottles on the back wall.
   props.push_back(
-      prop(PropShape::box, place({1.1f, cy + 0.15f, wall_z_m + 0.12f}, {1.1f, 0.04f, 0.22f}), oak, PropPattern::wood));
+      prop(PropShape::box, place({1.1f, cy + 0.15f, wall_z + 0.12f}, {1.1f, 0.04f, 0.22f}), oak, PropPattern::wood));
   for (int i = 0; i < 5; ++i) {
     const glm::vec3 glass[] = {{0.05f, 0.12f, 0.04f}, {0.18f, 0.08f, 0.02f}, {0.06f, 0.05f, 0.10f}};
     props.push_back(
         prop(PropShape::cylinder,
-             place({0.7f + 0.2f * static_cast<float>(i), cy + 0.28f, wall_z_m + 0.12f}, {0.07f, 0.22f, 0.07f}),
+             place({0.7f + 0.2f * static_cast<float>(i), cy + 0.28f, wall_z + 0.12f}, {0.07f, 0.22f, 0.07f}),
              glass[i % 3], PropPattern::none, 0.15f));
   }
-  // The table: a round top on a pedestal.
-  props.push_back(prop(PropShape::cylinder,
-                       place({0, table_y - 0.025f, 0}, {2 * table_radius_m, 0.05f, 2 * table_radius_m}), oak,
-                       PropPattern::wood, 0.45f));
-  props.push_back(prop(PropShape::cylinder,
-                       place({0, 0.5f * (table_y + floor_y), 0}, {0.16f, table_y - floor_y, 0.16f}), dark_oak,
-                       PropPattern::wood));
-  props.push_back(
-      prop(PropShape::cylinder, place({0, floor_y + 0.03f, 0}, {0.7f, 0.06f, 0.7f}), dark_oak, PropPattern::wood));
+  // The tables: round tops on pedestals (the regulars', then the guests').
+  for (std::uint32_t table = 0; table <= guest_tables(n); ++table) {
+    const glm::vec3 c = table == 0 ? glm::vec3(0.0f) : guest_table_centre(table);
+    props.push_back(prop(PropShape::cylinder,
+                         place({c.x, table_y - 0.025f, c.z}, {2 * table_radius_m, 0.05f, 2 * table_radius_m}), oak,
+                         PropPattern::wood, 0.45f));
+    props.push_back(prop(PropShape::cylinder,
+                         place({c.x, 0.5f * (table_y + floor_y), c.z}, {0.16f, table_y - floor_y, 0.16f}), dark_oak,
+                         PropPattern::wood));
+    props.push_back(prop(PropShape::cylinder, place({c.x, floor_y + 0.03f, c.z}, {0.7f, 0.06f, 0.7f}), dark_oak,
+                         PropPattern::wood));
+  }
   // The lamp over the table: a cord and a glowing shade.
   const xf::render::PropLamp lamp = inn_lamp();
   props.push_back(prop(PropShape::cylinder, place(lamp.position + glm::vec3(0, 0.6f, 0), {0.01f, 1.1f, 0.01f}),
@@ -172,7 +208,6 @@ std::vector<Prop> inn_props(const GameSession& s) {
                        {0.10f, 0.06f, 0.02f}));
 
   // Each NPC: a chair, a body that breathes, arms resting on the table, a mug.
-  const auto n = static_cast<std::uint32_t>(s.npcs.size());
   for (std::uint32_t seat = 0; seat < n; ++seat) {
     const xf::Entity e = s.npcs[seat];
     const SeatPose pose = seat_pose(seat, n, s.head_frame);
@@ -244,7 +279,7 @@ xf::render::Camera camera(glm::vec3 eye, glm::vec3 target, float fov) {
   c.target = target;
   c.fov_y_degrees = fov;
   c.near_plane = 0.03f;
-  c.far_plane = 12.0f;
+  c.far_plane = 20.0f;
   return c;
 }
 }  // namespace
@@ -318,7 +353,8 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
   const xf::EmotionKind bar_kinds[] = {xf::EmotionKind::fear, xf::EmotionKind::happiness, xf::EmotionKind::anger,
                                        xf::EmotionKind::sadness};
   const char* bar_letters[] = {"fear", "joy", "anger", "sad"};
-  const auto n = static_cast<std::uint32_t>(s.npcs.size());
+  const auto all = static_cast<std::uint32_t>(s.npcs.size());
+  const std::uint32_t n = std::min(all, main_table_seats);  // the HUD follows the regulars' table
 
   // Name tags over the heads in view.
   for (std::uint32_t seat = 0; seat < n; ++seat) {
@@ -341,7 +377,7 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
 
   // The strip along the bottom: every NPC, left to right as they sit.
   std::vector<std::uint32_t> order(n);
-  for (std::uint32_t seat = 0; seat < n; ++seat) order[arc_slot(seat, n)] = seat;
+  for (std::uint32_t seat = 0; seat < n; ++seat) order[arc_slot(seat, all)] = seat;
   const float cell_w = W / static_cast<float>(std::max<std::uint32_t>(n, 1));
   const float strip_h = fs + 4.0f + 9.0f + 4.0f + 2.0f * small + 6.0f;
   const float y0 = H - strip_h;

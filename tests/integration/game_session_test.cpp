@@ -2,6 +2,7 @@
 // into faces, sweat, tears and blush — deterministically.
 #include <gtest/gtest.h>
 
+#include <components/character.hpp>
 #include <components/emotion.hpp>
 
 #include "game.hpp"
@@ -148,4 +149,27 @@ TEST_F(Evening, EachNpcShowsTheBodySignsOfTheirEmotion) {
   EXPECT_GT(redness(cleo.forehead_srgb), redness(ada.forehead_srgb) + 0.05f) << "anger flushes, fear pales";
   EXPECT_GT(redness(bram.cheek_srgb), redness(ada.cheek_srgb)) << "happiness colours the cheeks";
   EXPECT_GT(ada.forehead_srgb.g, cleo.forehead_srgb.g) << "pallor is lighter than a flush";
+}
+
+// A crowd: 64 NPCs, the regulars at their table and 56 guests at tables of 8 further back with a
+// simple level of detail (no particle emitters; the game's contagion and breathing every 4th
+// tick), deterministic.
+TEST(GameSession, SixtyFourNpcsRunDeterministicallyWithFarGuestsAtLowDetail) {
+  const std::string script = "0.1 0 scare 1.5\n0.2 10 scare 1.5\n";  // a regular and a guest
+  auto a = make(script, 64);
+  auto b = make(script, 64);
+  ASSERT_EQ(a->npcs.size(), 64u);
+  game::advance(*a, 1.0);
+  game::advance(*b, 1.0);
+  EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
+  const auto& regular = a->world.get<game::Npc>(a->npcs[0]);
+  const auto& guest = a->world.get<game::Npc>(a->npcs[10]);
+  EXPECT_EQ(regular.lod, 0);
+  EXPECT_EQ(guest.lod, 1);
+  EXPECT_FALSE(a->world.get<xf::Character>(a->npcs[0]).sweat.is_null()) << "near: sweat and tears are simulated";
+  EXPECT_TRUE(a->world.get<xf::Character>(a->npcs[10]).sweat.is_null()) << "far: no particle emitters";
+  EXPECT_GT(felt(*a, 10, xf::EmotionKind::fear), 0.4f) << "the far guest still feels";
+  // The guest's table-mates catch the fear (at the far guests' lower rate); the regulars do not.
+  EXPECT_GT(felt(*a, 11, xf::EmotionKind::fear) + felt(*a, 9, xf::EmotionKind::fear), 0.0f);
+  EXPECT_EQ(game::places_apart(0, 10, 64), game::far_apart);
 }
