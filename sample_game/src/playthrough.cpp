@@ -242,7 +242,9 @@ class Stage {
       std::snprintf(head, sizeof head, "beat %d  t = %.1f s%s%s", c + 1, beats[static_cast<std::size_t>(c)].at_s,
                     f >= 0 ? "  focus: " : "",
                     f >= 0 ? s_.world.get<Npc>(s_.npcs[static_cast<std::size_t>(f)]).name.c_str() : "");
+      dl->PushClipRect(ImVec2(x, 0), ImVec2(x + static_cast<float>(tw), static_cast<float>(header_h)), true);
       dl->AddText(font, fs * 1.1f, ImVec2(x + 4, 16), IM_COL32(235, 235, 235, 255), head);
+      dl->PopClipRect();
     }
     std::size_t k = 0;
     for (int r = 0; r < rows; ++r) {
@@ -268,11 +270,15 @@ class Stage {
                       IM_COL32(255, 200, 90, 255), 0.0f, 0, 2.5f);
         const std::string& cap = beats[static_cast<std::size_t>(c)].captions[static_cast<std::size_t>(r)];
         const auto nl = cap.find('\n');
+        // Each caption stays under its own tile.
+        dl->PushClipRect(ImVec2(x, y), ImVec2(x + static_cast<float>(tw), y + static_cast<float>(th + caption_h)),
+                         true);
         dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2), IM_COL32(230, 230, 230, 255),
                     cap.substr(0, nl).c_str());
         if (nl != std::string::npos)
           dl->AddText(ImVec2(x + 3, y + static_cast<float>(th) + 2 + fs), IM_COL32(255, 200, 140, 255),
                       cap.substr(nl + 1).c_str());
+        dl->PopClipRect();
       }
     }
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
