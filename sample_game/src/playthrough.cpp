@@ -180,10 +180,13 @@ class Stage {
                    1000 * since(t0));
     }
     xf::render::Image image;
-    if (hud) {
+    if (hud || !caption.empty()) {
       r.present(o_.width, o_.height);
       ui_.begin_frame();
-      draw_hud(s_, camera, o_.width, o_.height, caption, focus);
+      if (hud)
+        draw_hud(s_, camera, o_.width, o_.height, caption, focus);
+      else
+        draw_caption(caption);
       ui_.end_frame();
       image = context_.read_framebuffer();
     } else {
@@ -329,6 +332,16 @@ std::string caption_for(const GameSession& s, std::uint32_t seat, double t) {
   return std::string(line) + "\n" + second;
 }
 
+std::string detail_caption(const GameSession& s, std::uint32_t seat, double t) {
+  std::string words;
+  for (const std::string& w : body_words(s, seat)) words += (words.empty() ? "" : ", ") + w;
+  const auto [emotion, value] = leading_emotion(s, seat);
+  char line[200];
+  std::snprintf(line, sizeof line, "t = %.1f s   %s: %s %.2f%s%s", t, s.world.get<Npc>(s.npcs[seat]).name.c_str(),
+                emotion.c_str(), value, words.empty() ? "" : ", ", words.c_str());
+  return line;
+}
+
 std::string focus_caption(const GameSession& s, int focus, double t) {
   char line[200];
   if (focus < 0) {
@@ -423,6 +436,15 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
           std::snprintf(name, sizeof name, "ids_%02zu_focus.png", next_beat + 1);
           xf::render::write_png(o.out_dir / name, stage.ids());
         }
+        if (beat.focus_seat >= 0) {
+          // The body up close (droplets are a few pixels across in the wider shots).
+          const auto seat = static_cast<std::uint32_t>(beat.focus_seat);
+          std::snprintf(name, sizeof name, "beat_%02zu_detail.png", next_beat + 1);
+          xf::render::write_png(o.out_dir / name,
+                                stage.frame(detail_camera(s, seat, aspect), false, detail_caption(s, seat, t),
+                                            beat.focus_seat, false, Stage::Target::beat, beat.focus_seat));
+          beat.detail_frame = name;
+        }
         if (beat.focus_seat >= 0 && (next_beat == 0 || next_beat + 1 == beats.size())) {
           std::snprintf(name, sizeof name, "beat_%02zu_table.png", next_beat + 1);
           xf::render::write_png(o.out_dir / name,
@@ -499,7 +521,7 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
     const BeatRecord& b = report.beats[i];
     beats_json << (i ? "," : "") << "\n    {\"at_s\": " << b.at_s << ", \"focus_seat\": " << b.focus_seat
                << ", \"focus_frame\": \"" << b.focus_frame << "\", \"table_frame\": \"" << b.table_frame
-               << "\", \"tiles\": [";
+               << "\", \"detail_frame\": \"" << b.detail_frame << "\", \"tiles\": [";
     for (std::size_t k = 0; k < b.tiles.size(); ++k) beats_json << (k ? ", " : "") << "\"" << b.tiles[k] << "\"";
     beats_json << "]}";
   }

@@ -30,6 +30,7 @@ struct BeatRecord {
   int focus_seat = -1;                // -1: the table shot
   std::string focus_frame;            // path, relative to out_dir
   std::string table_frame;            // the whole table (first and last beats), else empty
+  std::string detail_frame;           // the focus NPC's sweat, tears or face up close, else empty
   std::vector<std::string> tiles;     // per seat, relative to out_dir
   std::vector<std::string> captions;  // per seat
 };

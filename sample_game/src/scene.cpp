@@ -308,6 +308,20 @@ xf::render::Camera closeup_camera(const GameSession& s, std::uint32_t seat, floa
   return c;
 }
 
+xf::render::Camera detail_camera(const GameSession& s, std::uint32_t seat, float aspect) {
+  const xf::Entity e = s.npcs.at(seat);
+  const BodySigns b = body_signs(s.world, e);
+  xf::render::CameraPreset preset = xf::render::CameraPreset::three_quarter;
+  if (b.tear_drops >= 1 && b.tear_drops >= b.sweat_drops)
+    preset = xf::render::CameraPreset::eye_cheek;
+  else if (b.sweat_drops >= 3)
+    preset = xf::render::CameraPreset::forehead;
+  xf::render::Camera c =
+      xf::render::preset_camera(preset, s.head_frame, aspect, s.world.get<xf::Face>(e).face_to_world);
+  c.far_plane = 20.0f;
+  return c;
+}
+
 std::pair<std::string, float> leading_emotion(const GameSession& s, std::uint32_t seat) {
   const xf::Emotion& e = s.world.get<xf::Emotion>(s.npcs.at(seat));
   std::size_t best = 0;
@@ -416,11 +430,7 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
                 cell_w - 10.0f);
   }
 
-  if (!caption.empty()) {
-    const ImVec2 size = ImGui::CalcTextSize(caption.c_str());
-    dl->AddRectFilled(ImVec2(4, 4), ImVec2(14 + size.x, 10 + size.y), IM_COL32(0, 0, 0, 185), 4.0f);
-    dl->AddText(ImVec2(9, 7), IM_COL32(255, 255, 255, 255), caption.c_str());
-  }
+  draw_caption(caption);
   // The bars' legend, top right.
   float lx = W - 6.0f;
   for (int k = 3; k >= 0; --k) {
@@ -431,6 +441,14 @@ void draw_hud(const GameSession& s, const xf::render::Camera& cam, int width, in
     dl->AddText(font, small, ImVec2(lx + 12, 7), IM_COL32(235, 235, 235, 255), bar_letters[k]);
     lx -= 2.0f;
   }
+}
+
+void draw_caption(const std::string& caption) {
+  if (caption.empty()) return;
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const ImVec2 size = ImGui::CalcTextSize(caption.c_str());
+  dl->AddRectFilled(ImVec2(4, 4), ImVec2(14 + size.x, 10 + size.y), IM_COL32(0, 0, 0, 185), 4.0f);
+  dl->AddText(ImVec2(9, 7), IM_COL32(255, 255, 255, 255), caption.c_str());
 }
 
 }  // namespace game

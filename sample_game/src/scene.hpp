@@ -40,6 +40,9 @@ void dress_the_inn(const GameSession& session, xf::RenderSettings& settings);
 xf::render::Camera table_camera(const GameSession& session, float aspect);
 xf::render::Camera focus_camera(const GameSession& session, std::uint32_t seat, float aspect);
 xf::render::Camera closeup_camera(const GameSession& session, std::uint32_t seat, float aspect);
+// The most telling close-up of what the body does now: the forehead when sweating, the eye and
+// cheek when crying, else a three-quarter view.
+xf::render::Camera detail_camera(const GameSession& session, std::uint32_t seat, float aspect);
 
 // What a player sees on a body, in words: "sweating", "crying", "flushed", "pale", "panting", ...
 std::vector<std::string> body_words(const GameSession& session, std::uint32_t seat);
@@ -51,5 +54,8 @@ std::pair<std::string, float> leading_emotion(const GameSession& session, std::u
 // corner. Call between ImGuiLayer::begin_frame and end_frame.
 void draw_hud(const GameSession& session, const xf::render::Camera& camera, int width, int height,
               const std::string& caption, int focus_seat = -1);
+
+// Just the caption box of the HUD (top left).
+void draw_caption(const std::string& caption);
 
 }  // namespace game

@@ -80,6 +80,7 @@ TEST(Playthrough, DefaultEveningReachesEachExtremeAndItsFramesShowTheNpcs) {
     ASSERT_EQ(beat.tiles.size(), 6u);
     for (const std::string& tile : beat.tiles) EXPECT_TRUE(fs::exists(p.out_dir / tile)) << tile;
     if (beat.focus_seat < 0) continue;
+    EXPECT_TRUE(fs::exists(p.out_dir / beat.detail_frame)) << "the body up close at beat " << i + 1;
     char ids_name[32];
     std::snprintf(ids_name, sizeof ids_name, "ids_%02zu_focus.png", i + 1);
     const xf::render::Image ids = xf::render::read_png(p.out_dir / ids_name);
