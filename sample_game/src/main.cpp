@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -140,12 +141,18 @@ int main(int argc, char** argv) {
     else if (!report.video_note.empty())
       std::printf("  video           none: %s\n", report.video_note.c_str());
     std::printf("  summary         %s\n", abs(report.summary).c_str());
+    const auto per = [](const game::PlaythroughReport::Kind& k) {
+      return k.frames > 0 ? 1000.0 * k.seconds / k.frames : 0.0;
+    };
     std::printf(
-        "  %d frames of %dx%d rendered in %.1f s (%.0f ms per frame, HUD and readback included); simulation %.1f s; "
-        "wall %.1f s\n",
-        report.frames_rendered, play.width, play.height, report.render_seconds,
-        report.frames_rendered > 0 ? 1000.0 * report.render_seconds / report.frames_rendered : 0.0,
-        report.simulate_seconds, report.wall_seconds);
+        "  rendered %d frames in %.1f s: %d beat frames %dx%d %dx MSAA at %.0f ms, %d close-ups %dx%d at %.0f ms, %d "
+        "video "
+        "frames %dx%d %s at %.0f ms (HUD and readback included)\n",
+        report.frames_rendered, report.render_seconds, report.beat_frames.frames, play.width, play.height, play.msaa,
+        per(report.beat_frames), report.closeups.frames, std::max(play.width / 2, 16), std::max(play.height / 2, 16),
+        per(report.closeups), report.video_frames.frames, play.width, play.height,
+        play.video_msaa > 1 ? "with MSAA" : "no MSAA", per(report.video_frames));
+    std::printf("  simulation %.1f s; playthrough wall %.1f s\n", report.simulate_seconds, report.wall_seconds);
     return 0;
   }
   if (!headless) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -194,7 +195,10 @@ class Stage {
       opaque(image);
     }
     ++frames_;
-    render_seconds_ += since(t0);
+    const double took = since(t0);
+    render_seconds_ += took;
+    by_kind_[static_cast<std::size_t>(target)].frames += 1;
+    by_kind_[static_cast<std::size_t>(target)].seconds += took;
     return image;
   }
 
@@ -303,6 +307,7 @@ class Stage {
   }
 
   int frames() const { return frames_; }
+  const std::array<PlaythroughReport::Kind, 3>& by_kind() const { return by_kind_; }
   double render_seconds() const { return render_seconds_; }
 
  private:
@@ -314,6 +319,7 @@ class Stage {
   xf::RenderSettings settings_;
   std::vector<GLuint> textures_;
   int frames_ = 0;
+  std::array<PlaythroughReport::Kind, 3> by_kind_{};  // beat, tile, video
   double render_seconds_ = 0.0;
 };
 
@@ -507,6 +513,9 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
       xf::render::write_png(report.contact_sheet, stage.sheet(tiles, report.beats));
     }
     report.frames_rendered = stage.frames();
+    report.beat_frames = stage.by_kind()[0];
+    report.closeups = stage.by_kind()[1];
+    report.video_frames = stage.by_kind()[2];
     report.render_seconds = stage.render_seconds();
   } catch (const xf::render::RenderError& e) {
     error = "rendering the playthrough: " + e.code() + ": " + e.what();

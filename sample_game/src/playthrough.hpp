@@ -40,6 +40,11 @@ struct PlaythroughReport {
   std::filesystem::path contact_sheet, summary, video;  // video empty when none was made
   std::string video_note;                               // why there is no video
   std::string gl_renderer, backend;
+  struct Kind {
+    int frames = 0;
+    double seconds = 0.0;
+  };
+  Kind beat_frames, closeups, video_frames;  // by kind (the contact sheet is in render_seconds only)
   int frames_rendered = 0;
   double render_seconds = 0.0;  // renderer + HUD + readback, all frames
   double simulate_seconds = 0.0;
