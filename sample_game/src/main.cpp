@@ -133,8 +133,9 @@ int main(int argc, char** argv) {
     std::printf("  contact sheet   %s\n", abs(report.contact_sheet).c_str());
     if (!report.beats.empty())
       std::printf(
-          "  beat frames     %s/beat_NN_focus.png (%zu beats; the whole table in beat_NN_table.png), close-ups in "
-          "tiles/\n",
+          "  beat frames     %s/beat_NN_focus.png (%zu beats: the NPC in focus at the table, with the HUD),\n"
+          "                  beat_NN_detail.png (the body up close), beat_NN_table.png (the whole table), tiles/ "
+          "(close-ups)\n",
           abs(play.out_dir).c_str(), report.beats.size());
     if (!report.video.empty())
       std::printf("  video           %s\n", abs(report.video).c_str());
