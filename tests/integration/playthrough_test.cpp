@@ -8,8 +8,11 @@
 #include <filesystem>
 
 #include <components/emotion.hpp>
+#include <xf/render/context.hpp>
+#include <xf/render/error.hpp>
 #include <xf/render/image.hpp>
 #include <xf/render/materials.hpp>
+#include <xf/render/renderer.hpp>
 
 #include "game.hpp"
 #include "playthrough.hpp"
@@ -101,3 +104,38 @@ TEST(Playthrough, DefaultEveningReachesEachExtremeAndItsFramesShowTheNpcs) {
 }
 
 }  // namespace
+
+// The EGL backend of GlContext: no display, a pbuffer as the default framebuffer that present()
+// and read_framebuffer() use like a window's; props are drawn opaque and marked "other" in the ids.
+TEST(Playthrough, EglSurfacelessContextDrawsPropsWithoutADisplay) {
+  ::unsetenv("DISPLAY");
+  using namespace xf::render;
+  ASSERT_TRUE(GlContext::egl_surfaceless_available());
+  GlContext context(ContextOptions{96, 64, false, false, "egl test", ContextBackend::egl_surfaceless});
+  EXPECT_EQ(context.backend(), ContextBackend::egl_surfaceless);
+  EXPECT_EQ(context.window(), nullptr);
+  int w = 0, h = 0;
+  context.framebuffer_size(w, h);
+  EXPECT_EQ(w, 96);
+  EXPECT_EQ(h, 64);
+  Renderer renderer(RendererOptions{96, 64, 4});
+  FrameDesc frame;
+  frame.camera.eye = {0.0f, 0.0f, 3.0f};
+  frame.camera.far_plane = 10.0f;
+  Prop box;
+  box.albedo = glm::vec3(0.0f);
+  box.emission = glm::vec3(0.8f, 0.1f, 0.1f);
+  frame.props.push_back(box);
+  frame.ids = true;
+  renderer.render(frame);
+  renderer.present(96, 64);
+  const Image shown = context.read_framebuffer();
+  ASSERT_EQ(shown.width, 96);
+  const std::uint8_t* centre = shown.pixel(48, 32);
+  EXPECT_GT(centre[0], 200);
+  EXPECT_LT(centre[1], 120);
+  const std::uint8_t* corner = shown.pixel(2, 2);
+  EXPECT_LT(corner[0], 80) << "the background around the box";
+  EXPECT_EQ(renderer.read_ids().pixel(48, 32)[0], static_cast<int>(PixelMaterial::other));
+  EXPECT_THROW(GlContext(ContextOptions{64, 64, true, false, "visible", ContextBackend::egl_surfaceless}), RenderError);
+}
