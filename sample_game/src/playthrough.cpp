@@ -371,8 +371,10 @@ bool play_evening(GameSession& s, const PlaythroughOptions& o, PlaythroughReport
     error = "cannot create " + (o.out_dir / "tiles").string() + ": " + ec.message();
     return false;
   }
-  for (const auto& entry : fs::directory_iterator(o.out_dir, ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".png") fs::remove(entry.path(), ec);
+  // Pictures of an earlier run would mix with this one's.
+  for (const fs::path& dir : {o.out_dir, o.out_dir / "tiles"})
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.is_regular_file() && entry.path().extension() == ".png") fs::remove(entry.path(), ec);
   std::string backend;
   auto context = headless_context(o.width, o.height, backend, error);
   if (!context) return false;

@@ -117,10 +117,10 @@ void GlContext::create_egl(const ContextOptions& options) {
   if (display == EGL_NO_DISPLAY || eglInitialize(display, &major, &minor) != EGL_TRUE)
     throw RenderError("no_egl",
                       "cannot initialise EGL on Mesa's surfaceless platform (" + egl_error_name(eglGetError()) + ")");
+  // On failure the display stays initialised: Mesa shares it between every context of the
+  // process, and another GlContext may be using it.
   const auto fail = [&](const std::string& code, const std::string& what) {
-    const std::string why = egl_error_name(eglGetError());
-    eglTerminate(display);
-    throw RenderError(code, what + " (" + why + ")");
+    throw RenderError(code, what + " (" + egl_error_name(eglGetError()) + ")");
   };
   const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
                                       EGL_PBUFFER_BIT,
