@@ -6,16 +6,25 @@
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/schedule.hpp>
 
+#include "breathing.hpp"
+#include "contagion.hpp"
+
 namespace game {
 
 const char* action_name(PlayerAction a) {
   switch (a) {
-    case PlayerAction::talk: return "talk";
-    case PlayerAction::scare: return "scare";
-    case PlayerAction::amuse: return "amuse";
-    case PlayerAction::insult: return "insult";
-    case PlayerAction::bad_news: return "bad_news";
-    case PlayerAction::comfort: return "comfort";
+    case PlayerAction::talk:
+      return "talk";
+    case PlayerAction::scare:
+      return "scare";
+    case PlayerAction::amuse:
+      return "amuse";
+    case PlayerAction::insult:
+      return "insult";
+    case PlayerAction::bad_news:
+      return "bad_news";
+    case PlayerAction::comfort:
+      return "comfort";
   }
   return "?";
 }
@@ -28,6 +37,36 @@ bool parse_action(const std::string& text, PlayerAction& out) {
       return true;
     }
   return false;
+}
+
+const char* fitzpatrick_name(xf::Fitzpatrick type) {
+  constexpr const char* names[] = {"I", "II", "III", "IV", "V", "VI"};
+  const auto i = static_cast<unsigned>(type);
+  return i >= 1 && i <= 6 ? names[i - 1] : "?";
+}
+
+std::uint32_t table_of(std::uint32_t seat) {
+  return seat < main_table_seats ? 0u : 1u + (seat - main_table_seats) / guests_per_table;
+}
+
+std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count) {
+  if (seat >= main_table_seats) return (seat - main_table_seats) % guests_per_table;
+  const std::uint32_t n = std::min(npc_count, main_table_seats);
+  if (n <= 4 || seat >= n) return seat;
+  // Slots, left to right: [Greta] Edda Ada Bram Cleo Dario Finn [Hugo].
+  const std::uint32_t left = n >= 7 ? 1u : 0u;
+  if (seat < 4) return left + 1 + seat;
+  if (seat == 4) return left;
+  if (seat == 5) return left + 5;
+  if (seat == 6) return 0;
+  return left + 6;  // seat 7
+}
+
+std::uint32_t places_apart(std::uint32_t a, std::uint32_t b, std::uint32_t npc_count) {
+  if (table_of(a) != table_of(b)) return far_apart;
+  const std::uint32_t sa = arc_slot(a, npc_count), sb = arc_slot(b, npc_count);
+  const std::uint32_t d = sa > sb ? sa - sb : sb - sa;
+  return table_of(a) == 0 ? d : std::min(d, guests_per_table - d);  // a guests' table is round
 }
 
 void queue_action(xf::World& world, PlayerEvent event) {
@@ -119,6 +158,10 @@ void install_game(xf::World& world, xf::Schedule& schedule) {
   world.set_resource<PlayerEvents>("game.player_events", {}, xf::Persistence::state);
   world.set_resource<EmotionDecay>("game.emotion_decay", {}, xf::Persistence::state);
   schedule.add_system(xf::stage::gameplay, "game.npc_appraisal", &npc_appraisal_system);
+  install_contagion(world);
+  schedule.add_system(xf::stage::gameplay, "game.contagion", &contagion_system);
+  install_breathing(world);
+  schedule.add_system(xf::stage::gameplay, "game.breathing", &breathing_system);
 }
 
 }  // namespace game
