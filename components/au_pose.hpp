@@ -26,9 +26,9 @@ constexpr std::size_t au_slot(std::size_t au_index, std::size_t side) { return a
 struct AuChannel {
   float from = 0.0f;
   float target = 0.0f;
-  std::int64_t start_ns = 0;   // world time the segment began (clock tick * tick_ns)
-  float duration_s = 0.0f;     // onset duration when rising, offset duration when falling
-  float value = 0.0f;          // envelope value at the end of the last tick
+  std::int64_t start_ns = 0;  // world time the segment began (clock tick * tick_ns)
+  float duration_s = 0.0f;    // onset duration when rising, offset duration when falling
+  float value = 0.0f;         // envelope value at the end of the last tick
 };
 
 constexpr auto xf_fields(const AuChannel*) {
@@ -52,21 +52,20 @@ struct AuPose {
   std::array<float, au_slot_count> manual{};
   std::array<std::uint8_t, au_slot_count> manual_active{};
   ManualBlend manual_blend = ManualBlend::add;
-  bool use_emotion = true;             // false: only hand-set AUs drive the face
-  std::string family = "emfacs";       // preset family for Emotion -> AUs ("emfacs", "seed", or a game's)
-  float emotion_gain = 1.0f;           // scales every emotion-driven AU target
+  bool use_emotion = true;        // false: only hand-set AUs drive the face
+  std::string family = "emfacs";  // preset family for Emotion -> AUs ("emfacs", "seed", or a game's)
+  float emotion_gain = 1.0f;      // scales every emotion-driven AU target
 
   // Autonomic blinking (AU45), scheduled from the world RNG.
   bool blink_enabled = true;
-  std::int64_t next_blink_ns = -1;     // -1: not scheduled yet
-  std::int64_t blink_start_ns = -1;    // start of the current/last blink, -1: none yet
+  std::int64_t next_blink_ns = -1;   // -1: not scheduled yet
+  std::int64_t blink_start_ns = -1;  // start of the current/last blink, -1: none yet
 };
 
 constexpr auto xf_fields(const AuPose*) {
-  return std::tuple{&AuPose::channels,      &AuPose::intensity,     &AuPose::manual,
-                    &AuPose::manual_active, &AuPose::manual_blend,  &AuPose::use_emotion,
-                    &AuPose::family,        &AuPose::emotion_gain,  &AuPose::blink_enabled,
-                    &AuPose::next_blink_ns, &AuPose::blink_start_ns};
+  return std::tuple{&AuPose::channels,      &AuPose::intensity,     &AuPose::manual,        &AuPose::manual_active,
+                    &AuPose::manual_blend,  &AuPose::use_emotion,   &AuPose::family,        &AuPose::emotion_gain,
+                    &AuPose::blink_enabled, &AuPose::next_blink_ns, &AuPose::blink_start_ns};
 }
 
 }  // namespace xf

@@ -9,8 +9,8 @@
 namespace xf {
 
 struct Character {
-  Entity sweat{};        // FluidEmitter on the forehead (null if the character was made without)
-  Entity tears_left{};   // FluidEmitter at the left eye (the character's own left, +X)
+  Entity sweat{};       // FluidEmitter on the forehead (null if the character was made without)
+  Entity tears_left{};  // FluidEmitter at the left eye (the character's own left, +X)
   Entity tears_right{};
 };
 

@@ -24,7 +24,7 @@ enum class EmotionKind : std::uint8_t {
 inline constexpr std::size_t emotion_count = static_cast<std::size_t>(EmotionKind::count);
 
 constexpr std::string_view emotion_name(EmotionKind k) {
-  constexpr std::array<std::string_view, emotion_count> names{"anger",   "fear",    "happiness", "sadness",
+  constexpr std::array<std::string_view, emotion_count> names{"anger",    "fear",    "happiness", "sadness",
                                                               "surprise", "disgust", "contempt",  "embarrassment"};
   return names[static_cast<std::size_t>(k)];
 }

@@ -69,21 +69,37 @@ struct FluidEmitter {
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;
-  std::vector<float> bead_volumes;                      // bead mode: m³ of sweat on each pore
+  std::vector<float> bead_volumes;                       // bead mode: m³ of sweat on each pore
   std::vector<std::array<std::uint32_t, 2>> bead_pairs;  // bead mode: pores close enough to coalesce
   std::vector<float> bead_pair_distances;                // bead mode: each pair's distance at rest (m)
 };
 
 constexpr auto xf_fields(const FluidEmitter*) {
-  return std::tuple{&FluidEmitter::face,        &FluidEmitter::kind,          &FluidEmitter::pattern,
-                    &FluidEmitter::side,        &FluidEmitter::region,        &FluidEmitter::mode,
-                    &FluidEmitter::rate,        &FluidEmitter::rate_exponent, &FluidEmitter::initial_velocity,
-                    &FluidEmitter::lifetime,    &FluidEmitter::fade_out,      &FluidEmitter::pore_count,
-                    &FluidEmitter::bead_pores,  &FluidEmitter::bead_volumes,  &FluidEmitter::bead_pairs,
+  return std::tuple{&FluidEmitter::face,
+                    &FluidEmitter::kind,
+                    &FluidEmitter::pattern,
+                    &FluidEmitter::side,
+                    &FluidEmitter::region,
+                    &FluidEmitter::mode,
+                    &FluidEmitter::rate,
+                    &FluidEmitter::rate_exponent,
+                    &FluidEmitter::initial_velocity,
+                    &FluidEmitter::lifetime,
+                    &FluidEmitter::fade_out,
+                    &FluidEmitter::pore_count,
+                    &FluidEmitter::bead_pores,
+                    &FluidEmitter::bead_volumes,
+                    &FluidEmitter::bead_pairs,
                     &FluidEmitter::bead_pair_distances,
-                    &FluidEmitter::threshold,   &FluidEmitter::rise_time,     &FluidEmitter::fall_time,
-                    &FluidEmitter::manual_drive, &FluidEmitter::drive,        &FluidEmitter::owed,
-                    &FluidEmitter::emitted,     &FluidEmitter::pore_triangles, &FluidEmitter::pore_barycentrics};
+                    &FluidEmitter::threshold,
+                    &FluidEmitter::rise_time,
+                    &FluidEmitter::fall_time,
+                    &FluidEmitter::manual_drive,
+                    &FluidEmitter::drive,
+                    &FluidEmitter::owed,
+                    &FluidEmitter::emitted,
+                    &FluidEmitter::pore_triangles,
+                    &FluidEmitter::pore_barycentrics};
 }
 
 // The emotion thresholds at which sweat and tears start (docs/design.md's emotion table): the one

@@ -18,6 +18,8 @@ struct Wetness {
   float deposit = 0.02f;      // wetness a sliding particle adds per tick to the corners of its triangle
 };
 
-constexpr auto xf_fields(const Wetness*) { return std::tuple{&Wetness::value, &Wetness::drying_time, &Wetness::deposit}; }
+constexpr auto xf_fields(const Wetness*) {
+  return std::tuple{&Wetness::value, &Wetness::drying_time, &Wetness::deposit};
+}
 
 }  // namespace xf

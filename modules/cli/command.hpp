@@ -54,6 +54,6 @@ std::string json_escape(std::string_view s);
 
 #define XF_COMMAND_CONCAT2(a, b) a##b
 #define XF_COMMAND_CONCAT(a, b) XF_COMMAND_CONCAT2(a, b)
-#define XF_COMMAND(name, usage, summary, flags, fn)                                    \
-  static const bool XF_COMMAND_CONCAT(xf_command_registered_, name) =                  \
+#define XF_COMMAND(name, usage, summary, flags, fn)                   \
+  static const bool XF_COMMAND_CONCAT(xf_command_registered_, name) = \
       ::xf::cli::register_command(::xf::cli::Command{#name, usage, summary, flags, fn})

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   const std::string name = argc >= 2 ? argv[1] : "help";
   if (name == "help" || name == "--help" || name == "-h") {
     std::printf("xf — ExtremeFace tools\n\nusage: xf COMMAND ...\n\n");
-    for (const auto& [n, c] : registry()) std::printf("  xf %s %s\n      %s\n", n.c_str(), c.usage.c_str(), c.summary.c_str());
+    for (const auto& [n, c] : registry())
+      std::printf("  xf %s %s\n      %s\n", n.c_str(), c.usage.c_str(), c.summary.c_str());
     return 0;
   }
   const auto it = registry().find(name);

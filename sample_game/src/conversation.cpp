@@ -43,7 +43,8 @@ bool parse_script(std::string_view text, std::vector<ScriptedAction>& out, Scrip
     };
     if (!(in >> seat >> action)) return fail("expected '<seconds> <seat> <action> [strength]'");
     ScriptedAction a;
-    if (!parse_number(at, 0.0, 86400.0, a.at_s)) return fail("time '" + at + "' is not a number of seconds in 0..86400");
+    if (!parse_number(at, 0.0, 86400.0, a.at_s))
+      return fail("time '" + at + "' is not a number of seconds in 0..86400");
     const auto [p, ec] = std::from_chars(seat.data(), seat.data() + seat.size(), a.seat);
     if (ec != std::errc{} || p != seat.data() + seat.size() || a.seat > 64)
       return fail("seat '" + seat + "' is not an NPC seat number (0..64)");

@@ -215,9 +215,9 @@ std::string report_json(const GameSession& session) {
       }
     }
     const BodySigns b = body_signs(w, e);
-    out << "},\n     \"sweat_beads\": " << b.sweat_beads << ", \"sweat_drops\": " << b.sweat_drops << ", \"tear_drops\": " << b.tear_drops
-        << ", \"running\": " << b.running << ", \"falling\": " << b.falling << ", \"wet_vertices\": " << b.wet_vertices
-        << ",\n     \"cheek_srgb\": ";
+    out << "},\n     \"sweat_beads\": " << b.sweat_beads << ", \"sweat_drops\": " << b.sweat_drops
+        << ", \"tear_drops\": " << b.tear_drops << ", \"running\": " << b.running << ", \"falling\": " << b.falling
+        << ", \"wet_vertices\": " << b.wet_vertices << ",\n     \"cheek_srgb\": ";
     write_rgb(out, b.cheek_srgb);
     out << ", \"forehead_srgb\": ";
     write_rgb(out, b.forehead_srgb);

@@ -132,7 +132,8 @@ void install_expression(World& world, Schedule& schedule) {
   if (!world.is_registered<Emotion>()) world.register_component<Emotion>("Emotion");
   if (!world.is_registered<Face>()) world.register_component<Face>("Face");
   if (!world.is_registered<AuPose>()) world.register_component<AuPose>("AuPose");
-  if (!world.has_resource<facs::FacsLibrary>()) world.set_resource<facs::FacsLibrary>("facs_library", facs::FacsLibrary{});
+  if (!world.has_resource<facs::FacsLibrary>())
+    world.set_resource<facs::FacsLibrary>("facs_library", facs::FacsLibrary{});
   world.set_resource<ExpressionRuntime>("expression_runtime", ExpressionRuntime{});
   schedule.add_system(stage::expression, "expression", &expression_system);
 }

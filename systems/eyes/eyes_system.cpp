@@ -8,7 +8,8 @@ namespace xf {
 
 void eyes_system(World& world) {
   const float dt = clock(world).dt();
-  world.view<Eyes, const Emotion>().each([dt](Eyes& eyes, const Emotion& emotion) { step_eyes(eyes, eye_target(emotion), dt); });
+  world.view<Eyes, const Emotion>().each(
+      [dt](Eyes& eyes, const Emotion& emotion) { step_eyes(eyes, eye_target(emotion), dt); });
 }
 
 void install_eyes(World& world, Schedule& schedule) {

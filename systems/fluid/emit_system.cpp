@@ -25,8 +25,8 @@ namespace xf {
 
 namespace {
 
-constexpr float bead_reach = 0.003f;             // m: beads further apart at rest never touch
-constexpr float bead_evaporation_s = 300.0f;     // s, e-folding time of a bead drying on warm skin
+constexpr float bead_reach = 0.003f;          // m: beads further apart at rest never touch
+constexpr float bead_evaporation_s = 300.0f;  // s, e-folding time of a bead drying on warm skin
 // Particles a bead is handed over as once it holds their volume (1: the SPH merges them into runs).
 constexpr std::uint32_t bead_run_particles = 1;
 
@@ -53,7 +53,8 @@ std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
 }
 
 // Where each pore of the emitter sits on `positions` (the rest pose or the current one).
-std::vector<glm::vec3> pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const FluidEmitter& em) {
+std::vector<glm::vec3> pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions,
+                                      const FluidEmitter& em) {
   std::vector<glm::vec3> out(em.pore_triangles.size());
   for (std::size_t i = 0; i < out.size(); ++i)
     out[i] = surface::point_on(mesh, positions, em.pore_triangles[i], em.pore_barycentrics[i]);
@@ -69,7 +70,8 @@ bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pc
                               : bead_mode(em)             ? std::clamp(em.bead_pores, 1u, max_emitter_pores)
                                                           : std::max(em.pore_count, 1u);
   const std::vector<surface::WeightedRegion> regions = source_regions(em);
-  if (!surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics)) return false;
+  if (!surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics))
+    return false;
   em.bead_volumes.clear();
   em.bead_pairs.clear();
   em.bead_pair_distances.clear();
@@ -141,8 +143,9 @@ void emit_system(World& world) {
       if (due == 0) return;
       em.owed -= static_cast<float>(due);
     }
-    const bool resample = em.pore_triangles.empty() || (beads_here && (em.bead_volumes.size() != em.pore_triangles.size() ||
-                                                                         em.bead_pair_distances.size() != em.bead_pairs.size()));
+    const bool resample =
+        em.pore_triangles.empty() || (beads_here && (em.bead_volumes.size() != em.pore_triangles.size() ||
+                                                     em.bead_pair_distances.size() != em.bead_pairs.size()));
     if (resample && !sample_sources(mesh, *face, em, rng)) {
       ++stats.emit_errors;
       return;

@@ -21,9 +21,12 @@ namespace {
 
 render::SweatPattern texture_pattern(SweatPattern p) {
   switch (p) {
-    case SweatPattern::sides: return render::SweatPattern::sides;
-    case SweatPattern::sides_middle: return render::SweatPattern::sides_and_middle;
-    case SweatPattern::forehead: return render::SweatPattern::whole_forehead;
+    case SweatPattern::sides:
+      return render::SweatPattern::sides;
+    case SweatPattern::sides_middle:
+      return render::SweatPattern::sides_and_middle;
+    case SweatPattern::forehead:
+      return render::SweatPattern::whole_forehead;
   }
   return render::SweatPattern::whole_forehead;
 }
@@ -90,7 +93,8 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
       if (!(radius > 2.0e-5f) || em.pore_triangles[i] >= mesh.triangles.size()) continue;
       const auto& tri = mesh.triangles[em.pore_triangles[i]];
       const glm::vec2 bc = em.pore_barycentrics[i];
-      const glm::vec3 on_skin = face->positions[tri[0]] * (1.0f - bc.x - bc.y) + face->positions[tri[1]] * bc.x + face->positions[tri[2]] * bc.y;
+      const glm::vec3 on_skin = face->positions[tri[0]] * (1.0f - bc.x - bc.y) + face->positions[tri[1]] * bc.x +
+                                face->positions[tri[2]] * bc.y;
       frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(on_skin, 1.0f)), radius});
     }
   });
@@ -100,10 +104,14 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
 
 std::string_view sweat_style_name(SweatStyle style) {
   switch (style) {
-    case SweatStyle::particle: return "particle";
-    case SweatStyle::texture: return "texture";
-    case SweatStyle::dropping: return "dropping";
-    case SweatStyle::off: return "off";
+    case SweatStyle::particle:
+      return "particle";
+    case SweatStyle::texture:
+      return "texture";
+    case SweatStyle::dropping:
+      return "dropping";
+    case SweatStyle::off:
+      return "off";
   }
   return "particle";
 }
@@ -180,7 +188,8 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
       }
     }
     if (have_wetness)
-      if (const Wetness* wet = world.try_get<Wetness>(e); wet != nullptr && wet->value.size() == nv) inst.wetness = wet->value;
+      if (const Wetness* wet = world.try_get<Wetness>(e); wet != nullptr && wet->value.size() == nv)
+        inst.wetness = wet->value;
     const Emotion* emotion = have_emotion ? world.try_get<Emotion>(e) : nullptr;
     const auto drive_it = drives.find(e.index);
     const EmitterDrive* emitters = drive_it != drives.end() ? &drive_it->second : nullptr;
@@ -225,7 +234,8 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
     frame.faces.push_back(inst);
     if (!framed) {
       frame.camera = settings.camera_override ? *settings.camera_override
-                                              : render::preset_camera(settings.camera, renderer.face_frame(mesh), aspect, face.face_to_world);
+                                              : render::preset_camera(settings.camera, renderer.face_frame(mesh),
+                                                                      aspect, face.face_to_world);
       framed = true;
     }
   });
@@ -246,7 +256,8 @@ void render_system(const World& world) {
   target->renderer->render(frame);
 }
 
-void install_render(World& world, Schedule& schedule, std::shared_ptr<render::Renderer> renderer, const RenderSettings& settings) {
+void install_render(World& world, Schedule& schedule, std::shared_ptr<render::Renderer> renderer,
+                    const RenderSettings& settings) {
   world.set_resource<RenderTarget>("render_target", RenderTarget{std::move(renderer)}, Persistence::transient);
   world.set_resource<RenderSettings>("render_settings", settings, Persistence::transient);
   schedule.add_render_system("render", render_system);

@@ -24,8 +24,18 @@ TEST(Features, InterleavedStrideAndNormalizedShorts) {
   q.gltf["extensionsRequired"] = {"KHR_mesh_quantization"};
   q.gltf["meshes"][0]["primitives"][0].erase("targets");
   q.gltf["meshes"][0].erase("extras");
-  q.gltf["accessors"] = {{{"bufferView", 0}, {"byteOffset", 0}, {"componentType", 5122}, {"normalized", true}, {"count", 4}, {"type", "VEC3"}},
-                         {{"bufferView", 0}, {"byteOffset", 8}, {"componentType", 5120}, {"normalized", true}, {"count", 4}, {"type", "VEC3"}},
+  q.gltf["accessors"] = {{{"bufferView", 0},
+                          {"byteOffset", 0},
+                          {"componentType", 5122},
+                          {"normalized", true},
+                          {"count", 4},
+                          {"type", "VEC3"}},
+                         {{"bufferView", 0},
+                          {"byteOffset", 8},
+                          {"componentType", 5120},
+                          {"normalized", true},
+                          {"count", 4},
+                          {"type", "VEC3"}},
                          {{"bufferView", 1}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}};
   q.gltf["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}, {"byteStride", 12}},
                            {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 12}}};
@@ -130,7 +140,8 @@ TEST(Features, TriangleStripsAndSplitVerticesWeld) {
   const auto& t = r.face->triangles;
   // Both triangles keep the quad's counter-clockwise winding (+Z normal).
   for (const auto& tri : t) {
-    const glm::vec3 n = glm::cross(r.face->rest_positions[tri[1]] - r.face->rest_positions[tri[0]], r.face->rest_positions[tri[2]] - r.face->rest_positions[tri[0]]);
+    const glm::vec3 n = glm::cross(r.face->rest_positions[tri[1]] - r.face->rest_positions[tri[0]],
+                                   r.face->rest_positions[tri[2]] - r.face->rest_positions[tri[0]]);
     EXPECT_GT(n.z, 0.0f);
   }
   const auto& snb = r.face->topology.triangle_neighbours;
@@ -149,7 +160,8 @@ TEST(Features, TriangleStripsAndSplitVerticesWeld) {
   s.gltf["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 6}, {"type", "VEC3"}},
                          {{"bufferView", 1}, {"componentType", 5126}, {"count", 6}, {"type", "VEC3"}},
                          {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}};
-  s.gltf["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 72}}, {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 72}},
+  s.gltf["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 72}},
+                           {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 72}},
                            {{"buffer", 0}, {"byteOffset", 144}, {"byteLength", 12}}};
   s.gltf["buffers"][0]["byteLength"] = bin.size();
   const xf::LoadResult w = xf::load_face(s.write(dir.path(), "split"));
@@ -189,7 +201,8 @@ TEST(Features, SidecarRegionsComeFirst) {
   TempDir dir;
   Quad q;
   const fs::path p = q.write(dir.path(), "head");
-  std::ofstream(dir.path() / "head.regions.json") << R"({"regions": {"nose": [2, 1], "chin": {"vertices": [0, 3], "weights": [1.0, 0.5]}}})";
+  std::ofstream(dir.path() / "head.regions.json")
+      << R"({"regions": {"nose": [2, 1], "chin": {"vertices": [0, 3], "weights": [1.0, 0.5]}}})";
   const xf::LoadResult r = xf::load_face(p);
   ASSERT_TRUE(r.face) << r.error->message;
   const xf::FaceRegion* nose = r.face->find_region("nose");

@@ -30,10 +30,12 @@ TEST_P(AllFiles, LoadsWithCountsAsStated) {
   ASSERT_EQ(r.scene.meshes.size(), g["meshes"].size());
   for (std::size_t m = 0; m < g["meshes"].size(); ++m) {
     std::size_t nv = 0;
-    for (const json& p : g["meshes"][m]["primitives"]) nv += g["accessors"][p["attributes"]["POSITION"].get<std::size_t>()]["count"].get<std::size_t>();
+    for (const json& p : g["meshes"][m]["primitives"])
+      nv += g["accessors"][p["attributes"]["POSITION"].get<std::size_t>()]["count"].get<std::size_t>();
     EXPECT_EQ(r.scene.meshes[m].vertex_count, nv) << "mesh " << m;
   }
-  for (const glm::vec3& p : r.face->rest_positions) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+  for (const glm::vec3& p : r.face->rest_positions)
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
   for (const glm::vec3& n : r.face->rest_normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f);
   // Topology is symmetric: if t sees u across an edge, u sees t.
   const auto& nb = r.face->topology.triangle_neighbours;
@@ -46,18 +48,19 @@ TEST_P(AllFiles, LoadsWithCountsAsStated) {
 
 INSTANTIATE_TEST_SUITE_P(
     Assets, AllFiles,
-    ::testing::Values(Expect{"ict-facekit/ICTFaceModel_57targets_sparse.glb", 28911, 52220, 57},
-                      Expect{"leeperrysmith/LeePerrySmith.glb", 9279, 17684, 0},
-                      Expect{"leeperrysmith/LeePerrySmith_draco.glb", 9223, 17684, 0},
-                      Expect{"draco-box/google-draco/Box.glb", 24, 12, 0}, Expect{"draco-box/google-draco/Box_Draco.glb", 24, 12, 0},
-                      Expect{"draco-box/gltf-transform/Box.glb", 24, 12, 0}, Expect{"draco-box/gltf-transform/Box.gltf", 24, 12, 0},
-                      Expect{"draco-box/gltf-transform/BoxDraco.gltf", 24, 12, 0},
-                      Expect{"khronos-morph/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", 24, 12, 2},
-                      Expect{"khronos-morph/AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf", 1876, 960, 2},
-                      Expect{"khronos-morph/MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", 30, 32, 1},
-                      Expect{"khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf", 1528, 2412, 8},
-                      Expect{"khronos-morph/SimpleMorph/glTF/SimpleMorph.gltf", 3, 1, 2},
-                      Expect{"unsupported-ext/BoxMeshopt.glb", 24, 12, 0}, Expect{"unsupported-ext/BoxMeshopt.gltf", 24, 12, 0}),
+    ::testing::Values(
+        Expect{"ict-facekit/ICTFaceModel_57targets_sparse.glb", 28911, 52220, 57},
+        Expect{"leeperrysmith/LeePerrySmith.glb", 9279, 17684, 0},
+        Expect{"leeperrysmith/LeePerrySmith_draco.glb", 9223, 17684, 0},
+        Expect{"draco-box/google-draco/Box.glb", 24, 12, 0}, Expect{"draco-box/google-draco/Box_Draco.glb", 24, 12, 0},
+        Expect{"draco-box/gltf-transform/Box.glb", 24, 12, 0}, Expect{"draco-box/gltf-transform/Box.gltf", 24, 12, 0},
+        Expect{"draco-box/gltf-transform/BoxDraco.gltf", 24, 12, 0},
+        Expect{"khronos-morph/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", 24, 12, 2},
+        Expect{"khronos-morph/AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf", 1876, 960, 2},
+        Expect{"khronos-morph/MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", 30, 32, 1},
+        Expect{"khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf", 1528, 2412, 8},
+        Expect{"khronos-morph/SimpleMorph/glTF/SimpleMorph.gltf", 3, 1, 2},
+        Expect{"unsupported-ext/BoxMeshopt.glb", 24, 12, 0}, Expect{"unsupported-ext/BoxMeshopt.gltf", 24, 12, 0}),
     [](const ::testing::TestParamInfo<Expect>& param) {
       // Test names from the file: its folder and name, letters and digits only.
       std::string n;
@@ -79,14 +82,21 @@ void expect_same_point_set(const std::string& plain, const std::string& draco, i
   EXPECT_LE(max_nearest_distance(a.face->rest_positions, b.face->rest_positions, 4 * step), step) << draco;
 }
 
-TEST(DracoTwins, GoogleDracoBox) { expect_same_point_set("draco-box/google-draco/Box.glb", "draco-box/google-draco/Box_Draco.glb", 11); }
-TEST(DracoTwins, GltfTransformBoxReordered) { expect_same_point_set("draco-box/gltf-transform/Box.gltf", "draco-box/gltf-transform/BoxDraco.gltf", 11); }
+TEST(DracoTwins, GoogleDracoBox) {
+  expect_same_point_set("draco-box/google-draco/Box.glb", "draco-box/google-draco/Box_Draco.glb", 11);
+}
+TEST(DracoTwins, GltfTransformBoxReordered) {
+  expect_same_point_set("draco-box/gltf-transform/Box.gltf", "draco-box/gltf-transform/BoxDraco.gltf", 11);
+}
 // glTF-Transform wrote qPOS14 into the generator string of this file.
-TEST(DracoTwins, LeePerrySmith) { expect_same_point_set("leeperrysmith/LeePerrySmith.glb", "leeperrysmith/LeePerrySmith_draco.glb", 14); }
+TEST(DracoTwins, LeePerrySmith) {
+  expect_same_point_set("leeperrysmith/LeePerrySmith.glb", "leeperrysmith/LeePerrySmith_draco.glb", 14);
+}
 
 TEST(Meshopt, BoxDecodesToThePlainBox) {
   for (const char* f : {"unsupported-ext/BoxMeshopt.glb", "unsupported-ext/BoxMeshopt.gltf"}) {
-    const xf::LoadResult m = xf::load_face(assets + "/" + f), plain = xf::load_face(assets + "/draco-box/google-draco/Box.glb");
+    const xf::LoadResult m = xf::load_face(assets + "/" + f),
+                         plain = xf::load_face(assets + "/draco-box/google-draco/Box.glb");
     ASSERT_TRUE(m.face) << m.error->message;
     ASSERT_TRUE(plain.face);
     // Positions are 16-bit quantised (KHR_mesh_quantization) in a 1 m box.
@@ -103,11 +113,13 @@ TEST(DracoIct, MatchesTheUncompressedHeadTargetsIncluded) {
   const xf::FaceMesh &fa = *a.face, &fb = *b.face;
   ASSERT_EQ(fb.rest_positions.size(), fa.rest_positions.size());
   ASSERT_EQ(fb.triangles.size(), fa.triangles.size());
-  EXPECT_TRUE(std::any_of(b.scene.meshes[0].primitives.begin(), b.scene.meshes[0].primitives.end(), [](auto& p) { return p.draco; }));
+  EXPECT_TRUE(std::any_of(b.scene.meshes[0].primitives.begin(), b.scene.meshes[0].primitives.end(),
+                          [](auto& p) { return p.draco; }));
   // Sequential encoding keeps the vertex order: compare vertex by vertex, within one 16-bit step.
   const double step = quantization_step(fa, 16);
   double worst = 0.0;
-  for (std::size_t v = 0; v < fa.rest_positions.size(); ++v) worst = std::max(worst, static_cast<double>(glm::length(fa.rest_positions[v] - fb.rest_positions[v])));
+  for (std::size_t v = 0; v < fa.rest_positions.size(); ++v)
+    worst = std::max(worst, static_cast<double>(glm::length(fa.rest_positions[v] - fb.rest_positions[v])));
   EXPECT_LE(worst, step);
   EXPECT_EQ(fa.triangles, fb.triangles);
   ASSERT_EQ(fb.morph_targets.size(), fa.morph_targets.size());
@@ -125,7 +137,9 @@ TEST(Rig, IctIsArkit) {
   ASSERT_TRUE(r.face);
   EXPECT_EQ(r.scene.rig_convention, "arkit52");
   for (const char* au : {"AU1", "AU2", "AU4", "AU6", "AU12", "AU15", "AU26", "AU45"})
-    EXPECT_NE(std::find(r.scene.expressible_aus.begin(), r.scene.expressible_aus.end(), au), r.scene.expressible_aus.end()) << au;
+    EXPECT_NE(std::find(r.scene.expressible_aus.begin(), r.scene.expressible_aus.end(), au),
+              r.scene.expressible_aus.end())
+        << au;
   EXPECT_TRUE(r.scene.units_detected);
   EXPECT_EQ(r.scene.units, xf::Units::metres);
   EXPECT_EQ(r.scene.up, xf::UpAxis::y);
@@ -152,6 +166,7 @@ TEST(Weights, DefaultWeightsFromTheMesh) {
   const xf::LoadResult s = xf::load_face(assets + "/khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf");
   ASSERT_TRUE(s.face);
   const json g = gltf_json(assets + "/khronos-morph/MorphStressTest/glTF/MorphStressTest.gltf");
-  for (std::size_t t = 0; t < 8; ++t) EXPECT_EQ(s.face->morph_targets[t].name, g["meshes"][0]["extras"]["targetNames"][t].get<std::string>());
+  for (std::size_t t = 0; t < 8; ++t)
+    EXPECT_EQ(s.face->morph_targets[t].name, g["meshes"][0]["extras"]["targetNames"][t].get<std::string>());
 }
 }  // namespace

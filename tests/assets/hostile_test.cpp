@@ -5,7 +5,8 @@
 namespace {
 using namespace xf_test;
 
-void expect_refused(const fs::path& file, const std::string& code, const std::string& pointer = "*", const xf::LoadOptions& o = {}) {
+void expect_refused(const fs::path& file, const std::string& code, const std::string& pointer = "*",
+                    const xf::LoadOptions& o = {}) {
   const xf::LoadResult r = xf::load_face(file, o);
   ASSERT_FALSE(r.face) << file;
   ASSERT_TRUE(r.error);
@@ -51,8 +52,9 @@ TEST(Hostile, PathEscapes) {
 TEST(Hostile, AbsolutePathsAndSchemes) {
   TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases{
-      {"/etc/passwd", "absolute_path"},     {"C:/Windows/win.ini", "absolute_path"}, {"file:///etc/passwd", "uri_scheme"},
-      {"file:quad.bin", "uri_scheme"},       {"http://example.com/x.bin", "uri_scheme"}, {"https://example.com/x.bin", "uri_scheme"},
+      {"/etc/passwd", "absolute_path"},           {"C:/Windows/win.ini", "absolute_path"},
+      {"file:///etc/passwd", "uri_scheme"},       {"file:quad.bin", "uri_scheme"},
+      {"http://example.com/x.bin", "uri_scheme"}, {"https://example.com/x.bin", "uri_scheme"},
       {"%2Fetc%2Fpasswd", "absolute_path"}};
   for (const auto& [uri, code] : cases) {
     Quad e;
@@ -98,7 +100,8 @@ TEST(Hostile, OversizeLengths) {
   }
   {
     Quad e;  // a sparse accessor promising more substitutions than its views hold
-    e.gltf["accessors"][3]["sparse"] = {{"count", 4}, {"indices", {{"bufferView", 2}, {"componentType", 5123}}}, {"values", {{"bufferView", 2}}}};
+    e.gltf["accessors"][3]["sparse"] = {
+        {"count", 4}, {"indices", {{"bufferView", 2}, {"componentType", 5123}}}, {"values", {{"bufferView", 2}}}};
     expect_refused(e.write(dir.path(), "sparse"), "out_of_bounds", "/accessors/3/sparse/values");
   }
 }
@@ -109,8 +112,10 @@ TEST(Hostile, TruncatedAndZeroLengthGlb) {
   const std::vector<std::uint8_t> glb = q.glb();
   write_bytes(dir.path() / "empty.glb", {});
   expect_refused(dir.path() / "empty.glb", "empty_file");
-  for (std::size_t n : {std::size_t{4}, std::size_t{11}, std::size_t{16}, std::size_t{40}, glb.size() - 20, glb.size() - 1}) {
-    write_bytes(dir.path() / "cut.glb", std::vector<std::uint8_t>(glb.begin(), glb.begin() + static_cast<std::ptrdiff_t>(n)));
+  for (std::size_t n :
+       {std::size_t{4}, std::size_t{11}, std::size_t{16}, std::size_t{40}, glb.size() - 20, glb.size() - 1}) {
+    write_bytes(dir.path() / "cut.glb",
+                std::vector<std::uint8_t>(glb.begin(), glb.begin() + static_cast<std::ptrdiff_t>(n)));
     expect_refused(dir.path() / "cut.glb", "truncated");
   }
   // The real ICT head, cut in half.
@@ -192,8 +197,10 @@ TEST(Hostile, IndexOverflowAndBadReferences) {
     e.gltf["buffers"][0]["byteLength"] = e.bin.size();
     e.gltf["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", 4}});
     e.gltf["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at + 4}, {"byteLength", 12}});
-    e.gltf["accessors"][3]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 4}, {"componentType", 5125}}}, {"values", {{"bufferView", 5}}}};
-    expect_refused(e.write(dir.path(), "sparse_index"), "index_out_of_range", "/meshes/0/primitives/0/targets/0/POSITION/sparse/indices");
+    e.gltf["accessors"][3]["sparse"] = {
+        {"count", 1}, {"indices", {{"bufferView", 4}, {"componentType", 5125}}}, {"values", {{"bufferView", 5}}}};
+    expect_refused(e.write(dir.path(), "sparse_index"), "index_out_of_range",
+                   "/meshes/0/primitives/0/targets/0/POSITION/sparse/indices");
   }
 }
 
@@ -232,7 +239,8 @@ TEST(Hostile, RequiredExtensions) {
   skip.skip_unsupported_textures = true;
   const xf::LoadResult ok = xf::load_face(p, skip);
   ASSERT_TRUE(ok.face) << ok.error->message;
-  EXPECT_TRUE(std::any_of(ok.warnings.begin(), ok.warnings.end(), [](const std::string& w) { return w.find("KHR_texture_basisu") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(ok.warnings.begin(), ok.warnings.end(),
+                          [](const std::string& w) { return w.find("KHR_texture_basisu") != std::string::npos; }));
 }
 
 TEST(Hostile, GarbageDraco) {
@@ -240,12 +248,15 @@ TEST(Hostile, GarbageDraco) {
   Quad e;  // claims its primitive is Draco-compressed in the normals' bytes
   e.gltf["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   e.gltf["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-  e.gltf["meshes"][0]["primitives"][0]["extensions"] = {{"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", {{"POSITION", 0}}}}}};
-  expect_refused(e.write(dir.path(), "draco"), "draco_error", "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression");
+  e.gltf["meshes"][0]["primitives"][0]["extensions"] = {
+      {"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", {{"POSITION", 0}}}}}};
+  expect_refused(e.write(dir.path(), "draco"), "draco_error",
+                 "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression");
   // A real Draco stream whose attribute ids do not exist.
   const auto box = read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb");
   json g = gltf_json(assets + "/draco-box/google-draco/Box_Draco.glb");
-  for (auto& [k, v] : g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].items()) v = 77;
+  for (auto& [k, v] : g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].items())
+    v = 77;
   const std::vector<std::uint8_t> out = replace_glb_json(box, g);
   write_bytes(dir.path() / "ids.glb", out);
   expect_refused(dir.path() / "ids.glb", "draco_error");
@@ -273,7 +284,8 @@ namespace {
 TEST(Hostile, RandomByteFlipsNeverCrash) {
   TempDir dir;
   Quad q;
-  const std::vector<std::vector<std::uint8_t>> seeds{q.glb(), read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb"),
+  const std::vector<std::vector<std::uint8_t>> seeds{q.glb(),
+                                                     read_bytes(assets + "/draco-box/google-draco/Box_Draco.glb"),
                                                      read_bytes(assets + "/unsupported-ext/BoxMeshopt.glb")};
   std::uint64_t state = 0x9E3779B97F4A7C15ull;
   auto next = [&] {
@@ -290,7 +302,8 @@ TEST(Hostile, RandomByteFlipsNeverCrash) {
       const xf::LoadResult r = xf::load_face(dir.path() / "flip.glb");
       if (r.face) {
         ++loaded;
-        for (const glm::vec3& p : r.face->rest_positions) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+        for (const glm::vec3& p : r.face->rest_positions)
+          ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
         for (const auto& t : r.face->triangles)
           for (std::uint32_t v : t) ASSERT_LT(v, r.face->rest_positions.size());
       } else {

@@ -56,9 +56,11 @@ TEST(Inspect, FailuresAreJsonAndExitOne) {
   ict.resize(1000);
   write_bytes(dir.path() / "cut.glb", ict);
   write_bytes(dir.path() / "empty.glb", {});
-  for (const auto& [file, code] : std::vector<std::pair<fs::path, std::string>>{
-           {escape, "path_escape"}, {dir.path() / "cut.glb", "truncated"}, {dir.path() / "empty.glb", "empty_file"},
-           {dir.path() / "missing.glb", "file_not_found"}}) {
+  for (const auto& [file, code] :
+       std::vector<std::pair<fs::path, std::string>>{{escape, "path_escape"},
+                                                     {dir.path() / "cut.glb", "truncated"},
+                                                     {dir.path() / "empty.glb", "empty_file"},
+                                                     {dir.path() / "missing.glb", "file_not_found"}}) {
     const ToolRun r = inspect(file.string());
     ASSERT_TRUE(WIFEXITED(r.status)) << file;
     EXPECT_EQ(WEXITSTATUS(r.status), 1) << file;

@@ -56,8 +56,9 @@ TEST(Loader, AHeadInNoUnitIsScaledFromItsAnatomy) {
   EXPECT_LE(height, 0.30f);
   EXPECT_EQ(lps.scene.scale_rule, "head height") << "the scan has no eye meshes";
   EXPECT_NEAR(lps.scene.scale, 0.23 / 7.945, 1e-3);
-  const bool warned = std::any_of(lps.warnings.begin(), lps.warnings.end(),
-                                  [](const std::string& w) { return w.find("scaled by") != std::string::npos && w.find("head height") != std::string::npos; });
+  const bool warned = std::any_of(lps.warnings.begin(), lps.warnings.end(), [](const std::string& w) {
+    return w.find("scaled by") != std::string::npos && w.find("head height") != std::string::npos;
+  });
   EXPECT_TRUE(warned);
   const auto ict = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
   ASSERT_TRUE(ict.face);

@@ -12,11 +12,13 @@ const std::string ict = assets + "/ict-facekit/ICTFaceModel_57targets_sparse.glb
 void expect_agreement(const std::vector<xf::FaceRegion>& reference, const std::vector<xf::FaceRegion>& derived) {
   EXPECT_EQ(reference.size(), 19u);
   for (const auto& a : reference) {
-    const auto b = std::find_if(derived.begin(), derived.end(), [&](const xf::FaceRegion& x) { return x.name == a.name; });
+    const auto b =
+        std::find_if(derived.begin(), derived.end(), [&](const xf::FaceRegion& x) { return x.name == a.name; });
     ASSERT_NE(b, derived.end()) << a.name;
     const auto g = xf::region_agreement(a, *b);
     ::testing::Test::RecordProperty(a.name, std::to_string(g.a_core_in_b) + " / " + std::to_string(g.b_core_in_a));
-    EXPECT_GE(g.worst(), 0.8) << a.name << ": landmark core in automatic " << g.a_core_in_b << ", automatic core in landmark " << g.b_core_in_a;
+    EXPECT_GE(g.worst(), 0.8) << a.name << ": landmark core in automatic " << g.a_core_in_b
+                              << ", automatic core in landmark " << g.b_core_in_a;
   }
 }
 
@@ -40,8 +42,10 @@ TEST(Regions, AutomaticOnARenamedCentimetreHead) {
   json& extras = g["meshes"][0]["extras"];
   for (json& n : extras["targetNames"]) {
     std::string s = n.get<std::string>();
-    if (s.size() > 2 && s.compare(s.size() - 2, 2, "_L") == 0) s = s.substr(0, s.size() - 2) + "Left";
-    else if (s.size() > 2 && s.compare(s.size() - 2, 2, "_R") == 0) s = s.substr(0, s.size() - 2) + "Right";
+    if (s.size() > 2 && s.compare(s.size() - 2, 2, "_L") == 0)
+      s = s.substr(0, s.size() - 2) + "Left";
+    else if (s.size() > 2 && s.compare(s.size() - 2, 2, "_R") == 0)
+      s = s.substr(0, s.size() - 2) + "Right";
     n = s;
   }
   extras.erase("landmarks_multiPIE68_ictVertexIndices");
@@ -65,6 +69,7 @@ TEST(Regions, NoArkitTargetsMeansNoAutomaticRegionsAndAWarning) {
   const xf::LoadResult r = xf::load_face(assets + "/leeperrysmith/LeePerrySmith.glb");
   ASSERT_TRUE(r.face);
   EXPECT_TRUE(r.face->regions.empty());
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("ARKit") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("ARKit") != std::string::npos; }));
 }
 }  // namespace

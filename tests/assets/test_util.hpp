@@ -62,7 +62,8 @@ inline std::vector<std::uint8_t> replace_glb_json(const std::vector<std::uint8_t
 // Largest distance from a point of `a` to its nearest point of `b` (grid of cell `cell`).
 inline double max_nearest_distance(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b, double cell) {
   auto key = [&](const glm::vec3& p, int dx, int dy, int dz) {
-    const auto ix = static_cast<std::int64_t>(std::floor(p.x / cell)) + dx, iy = static_cast<std::int64_t>(std::floor(p.y / cell)) + dy,
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x / cell)) + dx,
+               iy = static_cast<std::int64_t>(std::floor(p.y / cell)) + dy,
                iz = static_cast<std::int64_t>(std::floor(p.z / cell)) + dz;
     return (ix * 73856093) ^ (iy * 19349663) ^ (iz * 83492791);
   };
@@ -136,26 +137,31 @@ struct Quad {
     const std::vector<float> nrm{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
     const std::vector<std::uint16_t> idx{0, 1, 2, 0, 2, 3};
     const std::vector<float> delta{0, 0, 0, 0, 0, 0, 0, 0.01f, 0, 0, 0.01f, 0};
-    append(bin, pos);   // 0..48
-    append(bin, nrm);   // 48..96
-    append(bin, idx);   // 96..108
-    append(bin, delta); // 108..156
-    gltf = {{"asset", {{"version", "2.0"}}},
-            {"scene", 0},
-            {"scenes", {{{"nodes", {0}}}}},
-            {"nodes", {{{"mesh", 0}}}},
-            {"meshes", {{{"name", "quad"},
-                         {"extras", {{"targetNames", {"jawOpen"}}}},
-                         {"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", 2}, {"targets", {{{"POSITION", 3}}}}}}}}}},
-            {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
-                           {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
-                           {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}},
-                           {{"bufferView", 3}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}}}},
-            {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
-                             {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 48}},
-                             {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 12}},
-                             {{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 48}}}},
-            {"buffers", {{{"byteLength", 156}}}}};
+    append(bin, pos);    // 0..48
+    append(bin, nrm);    // 48..96
+    append(bin, idx);    // 96..108
+    append(bin, delta);  // 108..156
+    gltf = {
+        {"asset", {{"version", "2.0"}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"nodes", {{{"mesh", 0}}}},
+        {"meshes",
+         {{{"name", "quad"},
+           {"extras", {{"targetNames", {"jawOpen"}}}},
+           {"primitives",
+            {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", 2}, {"targets", {{{"POSITION", 3}}}}}}}}}},
+        {"accessors",
+         {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+          {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+          {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}},
+          {{"bufferView", 3}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}}}},
+        {"bufferViews",
+         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+          {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 48}},
+          {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 12}},
+          {{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 48}}}},
+        {"buffers", {{{"byteLength", 156}}}}};
   }
   // Writes NAME.gltf into dir with the buffer embedded (data:) unless `external` names a .bin.
   fs::path write(const fs::path& dir, const std::string& name, const std::string& external = "") {

@@ -15,7 +15,8 @@ constexpr float particle_volume = 1e-9f;  // 1 mm³
 std::vector<glm::vec3> grid_pores(int side, float spacing) {
   std::vector<glm::vec3> pores;
   for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) pores.emplace_back(static_cast<float>(x) * spacing, static_cast<float>(y) * spacing, 0.0f);
+    for (int x = 0; x < side; ++x)
+      pores.emplace_back(static_cast<float>(x) * spacing, static_cast<float>(y) * spacing, 0.0f);
   return pores;
 }
 
@@ -36,7 +37,7 @@ TEST(BeadField, GlandsDifferButStayInTheirRange) {
   }
   EXPECT_GE(lo, 0.25f);
   EXPECT_LE(hi, 4.75f);
-  EXPECT_GT(fast, 200);   // a few in a hundred race ahead
+  EXPECT_GT(fast, 200);  // a few in a hundred race ahead
   EXPECT_LT(fast, 1500);
   EXPECT_EQ(gland_weight(7), gland_weight(7));
 }

@@ -150,7 +150,8 @@ TEST(EcsDeterminism, HashSeesEveryKindOfStateChange) {
   {
     Scene t;
     for (int i = 0; i < 10; ++i) t.tick();
-    t.world.storage<Body>().values()[3].velocity.x = std::nextafter(t.world.storage<Body>().values()[3].velocity.x, 1e9f);
+    t.world.storage<Body>().values()[3].velocity.x =
+        std::nextafter(t.world.storage<Body>().values()[3].velocity.x, 1e9f);
     EXPECT_NE(t.world.hash_state(), base) << "one ulp in one component field is seen";
   }
 }

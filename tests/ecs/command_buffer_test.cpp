@@ -29,9 +29,9 @@ TEST(CommandBuffer, AppliesInRecordedOrder) {
   const auto b = cmd.create();
   cmd.add<Tag>(a, Tag{1});
   cmd.add<Tag>(b, Tag{2});
-  cmd.add<Tag>(a, Tag{3});   // later add replaces the earlier one
+  cmd.add<Tag>(a, Tag{3});  // later add replaces the earlier one
   cmd.remove<Tag>(b);
-  cmd.add<Tag>(b, Tag{4});   // re-added after the remove
+  cmd.add<Tag>(b, Tag{4});  // re-added after the remove
   w.apply_commands();
   EXPECT_EQ(w.get<Tag>(a).order, 3);
   EXPECT_EQ(w.get<Tag>(b).order, 4);

@@ -27,7 +27,7 @@ TEST(Schedule, StagesRunInTheFixedOrderAndSystemsInRegistrationOrder) {
   w.set_resource<RunLog>("log", {});
   xf::Schedule s;
   EXPECT_EQ(s.stage_names(), (std::vector<std::string>{"gameplay", "expression", "emit", "sph_step",
-                                                        "surface_constraint", "blush", "render"}));
+                                                       "surface_constraint", "blush", "render"}));
   // Registered out of stage order, on purpose.
   s.add_system("blush", "blush_a", logger("blush_a"));
   s.add_system("gameplay", "game_b", logger("game_b"));

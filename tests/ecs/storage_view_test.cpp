@@ -178,9 +178,15 @@ TEST_F(Registered, OwningGroupKeepsMembersPackedAndAligned) {
   for (int i = 0; i < 600; ++i) {
     const auto e = es[rng.below(static_cast<std::uint32_t>(es.size()))];
     switch (rng.below(3)) {
-      case 0: w.remove<A>(e); break;
-      case 1: w.remove<B>(e); break;
-      default: w.destroy(e); break;
+      case 0:
+        w.remove<A>(e);
+        break;
+      case 1:
+        w.remove<B>(e);
+        break;
+      default:
+        w.destroy(e);
+        break;
     }
   }
   std::set<std::uint32_t> via_group;
@@ -192,8 +198,7 @@ TEST_F(Registered, OwningGroupKeepsMembersPackedAndAligned) {
   EXPECT_EQ(via_group, (visited<A, B>(w)));
   EXPECT_EQ(group.size(), via_group.size());
   // Members sit at the front of both storages, index-aligned.
-  for (std::size_t i = 0; i < group.size(); ++i)
-    EXPECT_EQ(w.storage<A>().entities()[i], w.storage<B>().entities()[i]);
+  for (std::size_t i = 0; i < group.size(); ++i) EXPECT_EQ(w.storage<A>().entities()[i], w.storage<B>().entities()[i]);
 }
 
 TEST_F(Registered, StorageCannotJoinTwoGroups) {

@@ -23,7 +23,8 @@ TEST(EyeDynamics, FearDilatesThePupilWithinAboutASecond) {
   fear[EmotionKind::fear] = 1.0f;
   const Eyes calm;
   const Eyes after_1s = run(fear, 1.0f), after_5s = run(fear, 5.0f);
-  EXPECT_GT(after_1s.pupil_dilation, calm.pupil_dilation + 0.6f * (eye_target(fear).pupil_dilation - calm.pupil_dilation));
+  EXPECT_GT(after_1s.pupil_dilation,
+            calm.pupil_dilation + 0.6f * (eye_target(fear).pupil_dilation - calm.pupil_dilation));
   EXPECT_NEAR(after_5s.pupil_dilation, eye_target(fear).pupil_dilation, 0.01f);
   // Calm again: back to rest within a few seconds.
   EXPECT_NEAR(run(Emotion{}, 6.0f, after_5s).pupil_dilation, calm.pupil_dilation, 0.02f);

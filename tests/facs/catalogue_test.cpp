@@ -10,8 +10,8 @@ namespace xf::facs {
 namespace {
 
 TEST(FacsCatalogue, HasEveryMainActionUnitAndTheRigCodes) {
-  const unsigned main_aus[] = {1, 2, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 22, 23, 24, 25, 26, 27, 28,
-                               38, 39, 41, 42, 43, 44, 45, 46};
+  const unsigned main_aus[] = {1,  2,  4,  5,  6,  7,  9,  10, 11, 12, 13, 14, 15, 16, 17, 18,
+                               20, 22, 23, 24, 25, 26, 27, 28, 38, 39, 41, 42, 43, 44, 45, 46};
   for (unsigned n : main_aus) EXPECT_TRUE(find_au(CodeKind::au, n).has_value()) << "AU" << n;
   for (unsigned n : {19u, 29u, 30u, 33u, 34u}) EXPECT_TRUE(find_au(CodeKind::ad, n).has_value()) << "AD" << n;
   for (unsigned n : {61u, 62u, 63u, 64u}) EXPECT_TRUE(find_au(CodeKind::eye, n).has_value()) << "M" << n;

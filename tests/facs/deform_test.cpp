@@ -21,7 +21,8 @@ FaceMesh seam_grid() {
     m.rest_normals.emplace_back(0.0f, 0.0f, 1.0f);
     return static_cast<std::uint32_t>(m.rest_positions.size() - 1);
   };
-  std::vector<std::vector<std::uint32_t>> left(static_cast<std::size_t>(rows + 1)), right(static_cast<std::size_t>(rows + 1));
+  std::vector<std::vector<std::uint32_t>> left(static_cast<std::size_t>(rows + 1)),
+      right(static_cast<std::size_t>(rows + 1));
   for (int y = 0; y <= rows; ++y)
     for (int x = 0; x <= cols; ++x) {
       if (x <= seam) left[static_cast<std::size_t>(y)].push_back(add(x, y));

@@ -38,7 +38,8 @@ Posed pose_at_apex(const FaceMesh& mesh, const char* family, EmotionKind emotion
   DeformState state;
   pose_face(mesh, out.rig, state, pose.intensity, out.face, true);
   out.displacement.resize(mesh.rest_positions.size());
-  for (std::size_t v = 0; v < mesh.rest_positions.size(); ++v) out.displacement[v] = out.face.positions[v] - mesh.rest_positions[v];
+  for (std::size_t v = 0; v < mesh.rest_positions.size(); ++v)
+    out.displacement[v] = out.face.positions[v] - mesh.rest_positions[v];
   return out;
 }
 
@@ -52,7 +53,8 @@ float mean_dy_mm(const FaceMesh& mesh, const Posed& p, const std::size_t (&landm
 // The cheek: skin vertices within 12 mm of the skin point nearest the midpoint between a lower lid
 // and the mouth corner below it.
 std::vector<std::uint32_t> cheek_vertices(const FaceMesh& mesh, std::size_t lid, std::size_t corner) {
-  const glm::vec3 mid = 0.5f * (mesh.rest_positions[mesh.landmarks.at(lid)] + mesh.rest_positions[mesh.landmarks.at(corner)]);
+  const glm::vec3 mid =
+      0.5f * (mesh.rest_positions[mesh.landmarks.at(lid)] + mesh.rest_positions[mesh.landmarks.at(corner)]);
   std::vector<bool> skin(mesh.rest_positions.size(), false);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (mesh.triangle_materials[t] == MaterialClass::skin)
@@ -106,7 +108,8 @@ TEST_P(IctHead, FearRaisesTheInnerBrowsAtLeast3mm) {
 
 TEST_P(IctHead, HappinessRaisesTheLipCornersAndTheCheeks) {
   const Posed p = pose_at_apex(*mesh_, GetParam(), EmotionKind::happiness, 1.0f);
-  for (std::size_t l : kMouthCorners) EXPECT_GT(1000.0f * p.displacement[mesh_->landmarks[l]].y, 2.0f) << "mouth corner " << l;
+  for (std::size_t l : kMouthCorners)
+    EXPECT_GT(1000.0f * p.displacement[mesh_->landmarks[l]].y, 2.0f) << "mouth corner " << l;
   for (const auto& [lid, corner] : {std::pair<std::size_t, std::size_t>{40, 48}, {47, 54}}) {
     const auto cheek = cheek_vertices(*mesh_, lid, corner);
     ASSERT_GT(cheek.size(), 10u);
@@ -116,7 +119,8 @@ TEST_P(IctHead, HappinessRaisesTheLipCornersAndTheCheeks) {
 
 TEST_P(IctHead, SadnessLowersTheLipCorners) {
   const Posed p = pose_at_apex(*mesh_, GetParam(), EmotionKind::sadness, 1.0f);
-  for (std::size_t l : kMouthCorners) EXPECT_LT(1000.0f * p.displacement[mesh_->landmarks[l]].y, -1.0f) << "mouth corner " << l;
+  for (std::size_t l : kMouthCorners)
+    EXPECT_LT(1000.0f * p.displacement[mesh_->landmarks[l]].y, -1.0f) << "mouth corner " << l;
 }
 
 TEST_P(IctHead, AngerLowersTheBrows) {
@@ -141,7 +145,8 @@ TEST(IctRig, MapsTheHeadAndReportsWhatItCannotExpress) {
   EXPECT_FALSE(has(rig.mapping.inexpressible_aus, au_index("AU12")));
   EXPECT_TRUE(has(rig.mapping.unmapped_targets, std::string("mouthClose")));
   EXPECT_FALSE(has(rig.mapping.unmapped_targets, std::string("browDown_L")));
-  EXPECT_TRUE(has(rig.mapping.unmapped_targets, std::string("cheekSquint_L"))) << "cheekRaiser is ICT's dedicated AU6 shape";
+  EXPECT_TRUE(has(rig.mapping.unmapped_targets, std::string("cheekSquint_L")))
+      << "cheekRaiser is ICT's dedicated AU6 shape";
   // Every face-driving target that FACS explains is driven: only the non-FACS ones remain.
   for (const std::string& t : rig.mapping.unmapped_targets)
     EXPECT_TRUE(t == "mouthClose" || t == "mouthLeft" || t == "mouthRight" || t.rfind("PupilDilate", 0) == 0 ||

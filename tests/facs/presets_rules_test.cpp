@@ -109,7 +109,8 @@ TEST(FacsPresets, BadDocumentsSayWhereTheyAreWrong) {
   };
   EXPECT_NE(message("{").find("invalid JSON"), std::string::npos);
   EXPECT_NE(message(R"({"x": 1})").find("missing \"families\""), std::string::npos);
-  EXPECT_NE(message(R"({"families": {"f": {"emotions": {"glee": {}}}}})").find("/families/f/emotions/glee"), std::string::npos);
+  EXPECT_NE(message(R"({"families": {"f": {"emotions": {"glee": {}}}}})").find("/families/f/emotions/glee"),
+            std::string::npos);
   EXPECT_NE(message(R"({"families": {"f": {"emotions": {"fear": {"AU99": 1}}}}})").find("AU99"), std::string::npos);
   EXPECT_NE(message(R"({"families": {"f": {"emotions": {"fear": {"AU1": 2}}}}})").find("/families/f/emotions/fear/AU1"),
             std::string::npos);
@@ -181,7 +182,8 @@ TEST(FacsRules, ClampsAndCustomRuleSets) {
   EXPECT_THROW((void)parse_rules(R"({"rules": [{"type": "merge", "aus": ["AU1", "AU2"]}]})", "x"), FacsError);
   EXPECT_THROW((void)parse_rules(R"({"rules": [{"type": "exclusive", "aus": ["AU1"]}]})", "x"), FacsError);
   EXPECT_THROW((void)parse_rules(R"({"rules": [{"type": "clamp", "au": "12R", "max": 0.5}]})", "x"), FacsError);
-  EXPECT_THROW((void)parse_rules(R"({"rules": [], "blink": {"rate_per_min": 100, "min_interval_s": 2}})", "x"), FacsError);
+  EXPECT_THROW((void)parse_rules(R"({"rules": [], "blink": {"rate_per_min": 100, "min_interval_s": 2}})", "x"),
+               FacsError);
 }
 
 TEST(FacsRules, BuiltinBlinkIsHuman) {

@@ -18,7 +18,8 @@ std::array<float, au_slot_count> only(const char* code, float x) {
   return s;
 }
 
-std::vector<float> weights_for(const std::vector<std::string>& names, const char* code, float x, const RigOverride* o = nullptr) {
+std::vector<float> weights_for(const std::vector<std::string>& names, const char* code, float x,
+                               const RigOverride* o = nullptr) {
   const RigMapping m = build_rig_mapping(names, builtin_arkit_map(), o);
   std::vector<float> w;
   morph_weights(m, only(code, x), w);
@@ -32,13 +33,20 @@ TEST(FacsRig, NormalisesExporterVariants) {
     TargetSide side;
   };
   const Case cases[] = {
-      {"browDown_L", "browdown", TargetSide::left},       {"browDownLeft", "browdown", TargetSide::left},
-      {"BrowDownLeft", "browdown", TargetSide::left},     {"browDownL", "browdown", TargetSide::left},
-      {"blendShape1.browDown_L", "browdown", TargetSide::left}, {"browDown.L", "browdown", TargetSide::left},
-      {"Face:browDown_R", "browdown", TargetSide::right}, {"browDown-r", "browdown", TargetSide::right},
-      {"BROWDOWN_RIGHT", "browdown", TargetSide::right},  {"browInnerUp", "browinnerup", TargetSide::none},
-      {"AU01", "au1", TargetSide::none},                  {"AU1_L", "au1", TargetSide::left},
-      {"AU12R", "au12", TargetSide::right},               {"mouthRollUpper", "mouthrollupper", TargetSide::none},
+      {"browDown_L", "browdown", TargetSide::left},
+      {"browDownLeft", "browdown", TargetSide::left},
+      {"BrowDownLeft", "browdown", TargetSide::left},
+      {"browDownL", "browdown", TargetSide::left},
+      {"blendShape1.browDown_L", "browdown", TargetSide::left},
+      {"browDown.L", "browdown", TargetSide::left},
+      {"Face:browDown_R", "browdown", TargetSide::right},
+      {"browDown-r", "browdown", TargetSide::right},
+      {"BROWDOWN_RIGHT", "browdown", TargetSide::right},
+      {"browInnerUp", "browinnerup", TargetSide::none},
+      {"AU01", "au1", TargetSide::none},
+      {"AU1_L", "au1", TargetSide::left},
+      {"AU12R", "au12", TargetSide::right},
+      {"mouthRollUpper", "mouthrollupper", TargetSide::none},
       {"jawLeft", "jaw", TargetSide::left},
   };
   for (const Case& c : cases) {
@@ -52,26 +60,34 @@ TEST(FacsRig, NormalisesExporterVariants) {
 TEST(FacsRig, EveryArkitNameVariantMaps) {
   // Each ARKit-52 shape the table uses, in the spellings exporters produce.
   struct Shape {
-    const char* arkit;   // Apple's spelling
-    const char* au;      // an AU that drives it
+    const char* arkit;  // Apple's spelling
+    const char* au;     // an AU that drives it
   };
   const Shape shapes[] = {
-      {"browDownLeft", "4L"},      {"browDownRight", "4R"},      {"browInnerUp", "1"},
-      {"browOuterUpLeft", "2L"},   {"browOuterUpRight", "2R"},   {"cheekPuff", "AD34"},
-      {"cheekSquintLeft", "6L"},   {"cheekSquintRight", "6R"},   {"eyeBlinkLeft", "45L"},
-      {"eyeBlinkRight", "45R"},    {"eyeLookDownLeft", "M64"},   {"eyeLookDownRight", "M64"},
-      {"eyeLookInLeft", "M62"},    {"eyeLookInRight", "M61"},    {"eyeLookOutLeft", "M61"},
-      {"eyeLookOutRight", "M62"},  {"eyeLookUpLeft", "M63"},     {"eyeLookUpRight", "M63"},
-      {"eyeSquintLeft", "7L"},     {"eyeSquintRight", "7R"},     {"eyeWideLeft", "5L"},
-      {"eyeWideRight", "5R"},      {"jawForward", "AD29"},       {"jawLeft", "AD30L"},
-      {"jawRight", "AD30R"},       {"jawOpen", "27"},            {"mouthDimpleLeft", "14L"},
-      {"mouthDimpleRight", "14R"}, {"mouthFrownLeft", "15L"},    {"mouthFrownRight", "15R"},
-      {"mouthFunnel", "22"},       {"mouthLowerDownLeft", "16L"}, {"mouthLowerDownRight", "16R"},
-      {"mouthPressLeft", "24L"},   {"mouthPressRight", "24R"},   {"mouthPucker", "18"},
-      {"mouthRollLower", "28"},    {"mouthRollUpper", "28"},     {"mouthShrugLower", "17"},
-      {"mouthShrugUpper", "17"},   {"mouthSmileLeft", "12L"},    {"mouthSmileRight", "12R"},
-      {"mouthStretchLeft", "20L"}, {"mouthStretchRight", "20R"}, {"mouthUpperUpLeft", "10L"},
-      {"mouthUpperUpRight", "10R"}, {"noseSneerLeft", "9L"},     {"noseSneerRight", "9R"},
+      {"browDownLeft", "4L"},         {"browDownRight", "4R"},
+      {"browInnerUp", "1"},           {"browOuterUpLeft", "2L"},
+      {"browOuterUpRight", "2R"},     {"cheekPuff", "AD34"},
+      {"cheekSquintLeft", "6L"},      {"cheekSquintRight", "6R"},
+      {"eyeBlinkLeft", "45L"},        {"eyeBlinkRight", "45R"},
+      {"eyeLookDownLeft", "M64"},     {"eyeLookDownRight", "M64"},
+      {"eyeLookInLeft", "M62"},       {"eyeLookInRight", "M61"},
+      {"eyeLookOutLeft", "M61"},      {"eyeLookOutRight", "M62"},
+      {"eyeLookUpLeft", "M63"},       {"eyeLookUpRight", "M63"},
+      {"eyeSquintLeft", "7L"},        {"eyeSquintRight", "7R"},
+      {"eyeWideLeft", "5L"},          {"eyeWideRight", "5R"},
+      {"jawForward", "AD29"},         {"jawLeft", "AD30L"},
+      {"jawRight", "AD30R"},          {"jawOpen", "27"},
+      {"mouthDimpleLeft", "14L"},     {"mouthDimpleRight", "14R"},
+      {"mouthFrownLeft", "15L"},      {"mouthFrownRight", "15R"},
+      {"mouthFunnel", "22"},          {"mouthLowerDownLeft", "16L"},
+      {"mouthLowerDownRight", "16R"}, {"mouthPressLeft", "24L"},
+      {"mouthPressRight", "24R"},     {"mouthPucker", "18"},
+      {"mouthRollLower", "28"},       {"mouthRollUpper", "28"},
+      {"mouthShrugLower", "17"},      {"mouthShrugUpper", "17"},
+      {"mouthSmileLeft", "12L"},      {"mouthSmileRight", "12R"},
+      {"mouthStretchLeft", "20L"},    {"mouthStretchRight", "20R"},
+      {"mouthUpperUpLeft", "10L"},    {"mouthUpperUpRight", "10R"},
+      {"noseSneerLeft", "9L"},        {"noseSneerRight", "9R"},
       {"tongueOut", "AD19"},
   };
   auto variants = [](std::string apple) {
@@ -157,7 +173,8 @@ TEST(FacsRig, AnyOfPrefersTheDedicatedShape) {
 TEST(FacsRig, ReportsInexpressibleAus) {
   const RigMapping m = build_rig_mapping({"jawOpen"});
   auto has = [&](const char* code) {
-    return std::find(m.inexpressible_aus.begin(), m.inexpressible_aus.end(), au_index(code)) != m.inexpressible_aus.end();
+    return std::find(m.inexpressible_aus.begin(), m.inexpressible_aus.end(), au_index(code)) !=
+           m.inexpressible_aus.end();
   };
   EXPECT_FALSE(has("AU27"));
   EXPECT_FALSE(has("AU26"));
@@ -180,7 +197,8 @@ TEST(FacsRig, PerAssetOverrideFile) {
   EXPECT_FLOAT_EQ(w[1], 0.5f);
   morph_weights(m, only("15L", 0.8f), w);
   EXPECT_FLOAT_EQ(w[2], 0.8f);
-  EXPECT_EQ(std::count(m.unmapped_targets.begin(), m.unmapped_targets.end(), "mouthClose"), 0) << "deliberately undriven";
+  EXPECT_EQ(std::count(m.unmapped_targets.begin(), m.unmapped_targets.end(), "mouthClose"), 0)
+      << "deliberately undriven";
   EXPECT_EQ(std::count(m.unmapped_targets.begin(), m.unmapped_targets.end(), "PupilDilate_L"), 0);
   EXPECT_THROW((void)parse_rig_override(R"({"map": {"AU12": [{"gain": 1}]}})", "x"), FacsError);
   EXPECT_THROW((void)parse_rig_override(R"({"targets": {"a": [{"au": "AU12", "channel": "up"}]}})", "x"), FacsError);

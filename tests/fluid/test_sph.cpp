@@ -355,8 +355,8 @@ TEST(Grid, TheSmallestTableIsTheSmallestWhoseNineRowsLieApart) {
 // far away (clamped) they must sort the particles exactly as cell_of() does one at a time.
 TEST(Grid, CellsAreTheSameInEveryCopyAtCellEdgesAndFarAway) {
   const float h = 0.02f;
-  const float edges[] = {-0.04f, -0.02f, -0.0200001f, -1e-9f, 0.0f, 1e-9f, 0.02f, 0.0399999f, 0.04f,
-                         0.5f,   -0.5f,  3.0e9f,      -3.0e9f, 1.0e38f, -1.0e38f, 0.06f};
+  const float edges[] = {-0.04f, -0.02f, -0.0200001f, -1e-9f, 0.0f,    1e-9f,   0.02f,    0.0399999f,
+                         0.04f,  0.5f,   -0.5f,       3.0e9f, -3.0e9f, 1.0e38f, -1.0e38f, 0.06f};
   ParticleArrays p;
   xf::Pcg32 rng = xf::Pcg32::seeded(9);
   for (int i = 0; i < 203; ++i) {  // not a multiple of 8 or 16: the scalar tails run too
@@ -423,8 +423,8 @@ TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
   SphSolver solver(test_params());
   solver.compute(p.particles(), p.forces());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const bool interior = p.x[i] > 0.03f && p.x[i] < 0.17f && p.y[i] > 0.03f && p.y[i] < 0.17f && p.z[i] > 0.03f &&
-                          p.z[i] < 0.17f;
+    const bool interior =
+        p.x[i] > 0.03f && p.x[i] < 0.17f && p.y[i] > 0.03f && p.y[i] < 0.17f && p.z[i] > 0.03f && p.z[i] < 0.17f;
     if (interior) {
       EXPECT_NEAR(p.density[i], 1000.0f, 0.5f);
     }
@@ -444,7 +444,7 @@ TEST(Sph, StillPuddleSettlesNearRestDensity) {
   params.gravity = {0.0f, -9.81f, 0.0f};
   const float depth = 0.06f;
   params.stiffness = 200.0f * 9.81f * depth;  // c = 10 sqrt(2 g H): hydrostatic compression ~0.5 %
-  params.viscosity = 5.0f;  // strongly damped: the test is about the settled state, not the sloshing
+  params.viscosity = 5.0f;                    // strongly damped: the test is about the settled state, not the sloshing
   ParticleArrays p;
   add_block(p, {0, 0, 0}, {0.12f, depth, 0.12f}, 0.01f);
   const Box box{{0, 0, 0}, {0.12f, 0.2f, 0.12f}, 0.0f};

@@ -2,13 +2,13 @@
 // hash and the same frames twice, and the clear no-display error.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -45,8 +45,9 @@ const std::string head = std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFace
 TEST(RenderCli, WritesFramesContactSheetAndJson) {
   const auto dir = std::filesystem::temp_directory_path() / "xf_render_cli_test";
   std::filesystem::remove_all(dir);
-  const std::string cmd = std::string("'") + XF_RENDER_CLI_PATH + "' render '" + head +
-                          "' --expression fear --sweat texture --seconds 1 --fps 3 --size 160x120 --camera forehead --out '";
+  const std::string cmd =
+      std::string("'") + XF_RENDER_CLI_PATH + "' render '" + head +
+      "' --expression fear --sweat texture --seconds 1 --fps 3 --size 160x120 --camera forehead --out '";
   const ToolRun a = run(cmd + (dir / "a").string() + "'");
   ASSERT_TRUE(WIFEXITED(a.status) && WEXITSTATUS(a.status) == 0) << a.out;
   EXPECT_EQ(field(a.out, "frames"), "3") << a.out;
@@ -66,7 +67,8 @@ TEST(RenderCli, BadArgumentsAndNoDisplayAreJsonErrors) {
   const ToolRun bad = run(std::string("'") + XF_RENDER_CLI_PATH + "' render '" + head + "' --camera top --out /tmp/x");
   EXPECT_TRUE(WIFEXITED(bad.status) && WEXITSTATUS(bad.status) == 2) << bad.out;
   EXPECT_NE(bad.out.find("\"usage\""), std::string::npos) << bad.out;
-  const ToolRun none = run(std::string("env -u DISPLAY '") + XF_RENDER_CLI_PATH + "' render '" + head + "' --seconds 0.1 --out /tmp/xf_render_cli_nodisplay");
+  const ToolRun none = run(std::string("env -u DISPLAY '") + XF_RENDER_CLI_PATH + "' render '" + head +
+                           "' --seconds 0.1 --out /tmp/xf_render_cli_nodisplay");
   ASSERT_TRUE(WIFEXITED(none.status)) << "died by a signal";
   EXPECT_EQ(WEXITSTATUS(none.status), 1);
   EXPECT_NE(none.out.find("\"no_display\""), std::string::npos) << none.out;
@@ -75,8 +77,8 @@ TEST(RenderCli, BadArgumentsAndNoDisplayAreJsonErrors) {
 TEST(RenderCli, ViewerRunsFramesAndDrawsItsPanel) {
   const auto shot = std::filesystem::temp_directory_path() / "xf_view_cli_test.png";
   std::filesystem::remove(shot);
-  const ToolRun v = run(std::string("'") + XF_RENDER_CLI_PATH + "' view '" + head + "' --size 480x270 --expression fear --frames 3 --screenshot '" +
-                        shot.string() + "'");
+  const ToolRun v = run(std::string("'") + XF_RENDER_CLI_PATH + "' view '" + head +
+                        "' --size 480x270 --expression fear --frames 3 --screenshot '" + shot.string() + "'");
   ASSERT_TRUE(WIFEXITED(v.status) && WEXITSTATUS(v.status) == 0) << v.out;
   EXPECT_EQ(field(v.out, "frames"), "3") << v.out;
   ASSERT_TRUE(std::filesystem::exists(shot));

@@ -52,8 +52,8 @@ struct Fluids {
 // A character in `emotion` (neutral when empty) at `intensity` for `seconds`, then one frame.
 // Sweat or tears off: their emitters make nothing (the same seed and time otherwise). `inspect`
 // sees the world before it is dropped.
-Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front, float intensity = 1.0f,
-           Fluids fluids = {}, const std::function<void(const World&)>& inspect = {}) {
+Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front,
+           float intensity = 1.0f, Fluids fluids = {}, const std::function<void(const World&)>& inspect = {}) {
   World world;
   Schedule schedule;
   install_extreme_face(world, schedule, {.seed = 42});
@@ -65,7 +65,8 @@ Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camer
   settings.tears = fluids.tears;
   install_render(world, schedule, std::shared_ptr<Renderer>(&look_renderer(), [](Renderer*) {}), settings);
   world.view<FluidEmitter>().each([&](FluidEmitter& em) {
-    if ((em.kind == FluidKind::sweat && !fluids.sweat) || (em.kind == FluidKind::tears && !fluids.tears)) em.rate = 0.0f;
+    if ((em.kind == FluidKind::sweat && !fluids.sweat) || (em.kind == FluidKind::tears && !fluids.tears))
+      em.rate = 0.0f;
   });
   if (emotion) world.get<Emotion>(npc)[*emotion] = intensity;
   const auto ticks = static_cast<int>(std::lround(seconds / clock(world).dt()));
@@ -160,8 +161,8 @@ TEST(FaceLook, IdsImageNamesEveryPartOfTheNeutralFace) {
   ASSERT_EQ(s.ids.width, look_width);
   std::array<std::size_t, 12> count{};
   for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) ++count[std::min<std::size_t>(material_at(s.ids, i), 11)];
-  for (PixelMaterial m : {PixelMaterial::skin, PixelMaterial::sclera, PixelMaterial::iris, PixelMaterial::pupil, PixelMaterial::lashes,
-                          PixelMaterial::brows, PixelMaterial::lips})
+  for (PixelMaterial m : {PixelMaterial::skin, PixelMaterial::sclera, PixelMaterial::iris, PixelMaterial::pupil,
+                          PixelMaterial::lashes, PixelMaterial::brows, PixelMaterial::lips})
     EXPECT_GT(count[static_cast<std::size_t>(m)], 20u) << "material " << static_cast<int>(m);
   EXPECT_EQ(count[static_cast<std::size_t>(PixelMaterial::mouth_interior)], 0u) << "the mouth is closed at rest";
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
@@ -185,7 +186,8 @@ TEST(FaceLook, ScleraIsWhiteAndTheEyesHaveNoDarkShell) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const auto i = static_cast<std::size_t>(y * w + x);
-      if (eye(i) || is(s.ids, i, PixelMaterial::lashes) || is(s.ids, i, PixelMaterial::brows) || !face_pixel(s.ids, i)) continue;
+      if (eye(i) || is(s.ids, i, PixelMaterial::lashes) || is(s.ids, i, PixelMaterial::brows) || !face_pixel(s.ids, i))
+        continue;
       for (int dy = -6; dy <= 6 && !band[i]; ++dy)
         for (int dx = -6; dx <= 6; ++dx) {
           const int xx = x + dx, yy = y + dy;
@@ -203,8 +205,8 @@ TEST(FaceLook, BrowsAreDarkerThanTheForeheadAndLipsRedderThanSkin) {
   const Shot& s = neutral_shot();
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
   const double brows = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::brows); });
-  const double skin_forehead =
-      mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, forehead); });
+  const double skin_forehead = mean_luminance(
+      s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, forehead); });
   EXPECT_LE(brows, 0.8 * skin_forehead);
   const double lips = mean_a_star(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::lips); });
   const double skin = mean_a_star(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); });
@@ -226,11 +228,14 @@ TEST(FaceLook, ExpressionWrinklesAppearWhereTheSkinIsSqueezed) {
     return [&s, &regions](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, regions); };
   };
   const Shot surprise = shoot(EmotionKind::surprise, 2.0f);
-  EXPECT_GE(high_pass_energy(surprise, skin_in(surprise, forehead)), 2.0 * high_pass_energy(neutral, skin_in(neutral, forehead)));
+  EXPECT_GE(high_pass_energy(surprise, skin_in(surprise, forehead)),
+            2.0 * high_pass_energy(neutral, skin_in(neutral, forehead)));
   const Shot anger = shoot(EmotionKind::anger, 2.0f);
   // The brow regions: the brows and the skin between and around them.
   const std::vector<int> brows = region_ids({"brow_left", "brow_right"});
-  const auto in_brows = [&brows](const Shot& s) { return [&s, &brows](std::size_t i) { return in_regions(s.ids, i, brows); }; };
+  const auto in_brows = [&brows](const Shot& s) {
+    return [&s, &brows](std::size_t i) { return in_regions(s.ids, i, brows); };
+  };
   EXPECT_GE(high_pass_energy(anger, in_brows(anger)), 1.5 * high_pass_energy(neutral, in_brows(neutral)));
   const Shot happy = shoot(EmotionKind::happiness, 2.0f);
   EXPECT_GE(high_pass_energy(happy, skin_in(happy, cheeks)), 1.5 * high_pass_energy(neutral, skin_in(neutral, cheeks)));
@@ -244,7 +249,8 @@ TEST(FaceLook, PupilsDilateInFearAndTheScleraReddensAfterCrying) {
     return n;
   };
   const Shot fear = shoot(EmotionKind::fear, 5.0f);
-  EXPECT_GE(static_cast<double>(count(fear, PixelMaterial::pupil)), 1.25 * static_cast<double>(count(neutral, PixelMaterial::pupil)));
+  EXPECT_GE(static_cast<double>(count(fear, PixelMaterial::pupil)),
+            1.25 * static_cast<double>(count(neutral, PixelMaterial::pupil)));
   const Shot sad = shoot(EmotionKind::sadness, 20.0f);
   const double red = mean_a_star(sad, [&](std::size_t i) { return is(sad.ids, i, PixelMaterial::sclera); });
   const double white = mean_a_star(neutral, [&](std::size_t i) { return is(neutral.ids, i, PixelMaterial::sclera); });
@@ -257,8 +263,8 @@ TEST(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
   std::vector<Image> sheet{neutral.frame};
   const Shot neutral_side = shoot(std::nullopt, 0.1f, CameraPreset::three_quarter);
   std::vector<Image> side{neutral_side.frame};
-  for (EmotionKind e : {EmotionKind::anger, EmotionKind::fear, EmotionKind::happiness, EmotionKind::sadness, EmotionKind::surprise,
-                        EmotionKind::disgust, EmotionKind::contempt}) {
+  for (EmotionKind e : {EmotionKind::anger, EmotionKind::fear, EmotionKind::happiness, EmotionKind::sadness,
+                        EmotionKind::surprise, EmotionKind::disgust, EmotionKind::contempt}) {
     const Shot s = shoot(e, 3.0f);
     std::size_t face = 0, changed = 0;
     for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) {
@@ -320,8 +326,8 @@ TEST(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
   }};
   for (const auto& [pattern, names] : patterns) {
     std::size_t beads = 0, inside = 0;
-    (void)shoot(EmotionKind::fear, 4.0f, CameraPreset::forehead, 1.0f, {.sweat = true, .tears = false, .pattern = pattern},
-                [&](const World& w) {
+    (void)shoot(EmotionKind::fear, 4.0f, CameraPreset::forehead, 1.0f,
+                {.sweat = true, .tears = false, .pattern = pattern}, [&](const World& w) {
                   w.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
                     if (em.kind != FluidKind::sweat) return;
                     for (std::size_t i = 0; i < em.bead_volumes.size(); ++i) {
@@ -343,8 +349,8 @@ TEST(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
 
 TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
-  const std::vector<int> lid_margins = region_ids({"lower_lid_margin_left", "lower_lid_margin_right", "lower_lid_left",
-                                                   "lower_lid_right"});
+  const std::vector<int> lid_margins =
+      region_ids({"lower_lid_margin_left", "lower_lid_margin_right", "lower_lid_left", "lower_lid_right"});
   const Shot on = shoot(EmotionKind::sadness, 10.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = true});
   const Shot off = shoot(EmotionKind::sadness, 10.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = false});
   const RegionChange r = region_change(on, off, cheeks);
@@ -368,7 +374,8 @@ TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   ASSERT_FALSE(queue.empty()) << "the tears change the lower lid";
   int lowest = 0;
   for (std::size_t q = 0; q < queue.size(); ++q) {
-    const int x = static_cast<int>(queue[q] % static_cast<std::size_t>(w)), y = static_cast<int>(queue[q] / static_cast<std::size_t>(w));
+    const int x = static_cast<int>(queue[q] % static_cast<std::size_t>(w)),
+              y = static_cast<int>(queue[q] / static_cast<std::size_t>(w));
     if (in_regions(off.ids, queue[q], cheeks)) lowest = std::max(lowest, y);
     for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
       const int xx = x + dx, yy = y + dy;
@@ -382,9 +389,10 @@ TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
 
 TEST(TearLook, By20SecondsTearsFallFromTheFace) {
   std::size_t falling = 0;
-  (void)shoot(EmotionKind::sadness, 20.0f, CameraPreset::front, 1.0f, {.sweat = false, .tears = true}, [&](const World& w) {
-    w.view<const Particle>().each([&](const Particle& p) { falling += p.state == ParticleState::free_fall; });
-  });
+  (void)shoot(
+      EmotionKind::sadness, 20.0f, CameraPreset::front, 1.0f, {.sweat = false, .tears = true}, [&](const World& w) {
+        w.view<const Particle>().each([&](const Particle& p) { falling += p.state == ParticleState::free_fall; });
+      });
   EXPECT_GE(falling, 1u) << "drops off the jaw or chin";
 }
 

@@ -42,7 +42,8 @@ TEST(Image, WriteAndReadErrorsAreRenderErrors) {
 TEST(Image, DownscaleAveragesBoxes) {
   Image img(4, 2);
   for (int x = 0; x < 4; ++x)
-    for (int y = 0; y < 2; ++y) img.pixel(x, y)[0] = static_cast<std::uint8_t>(x < 2 ? 0 : 200), img.pixel(x, y)[3] = 255;
+    for (int y = 0; y < 2; ++y)
+      img.pixel(x, y)[0] = static_cast<std::uint8_t>(x < 2 ? 0 : 200), img.pixel(x, y)[3] = 255;
   const Image half = downscale(img, 2);
   ASSERT_EQ(half.width, 2);
   ASSERT_EQ(half.height, 1);

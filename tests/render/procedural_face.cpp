@@ -9,8 +9,8 @@ namespace {
 constexpr float pi = 3.14159265358979f;
 
 // Appends a UV sphere (optionally only the cap within `max_polar` of +Z) as one primitive.
-void add_sphere(FaceMesh& mesh, const std::string& name, MaterialClass cls, glm::vec3 centre, glm::vec3 radii, int rings, int segments,
-                float max_polar = pi) {
+void add_sphere(FaceMesh& mesh, const std::string& name, MaterialClass cls, glm::vec3 centre, glm::vec3 radii,
+                int rings, int segments, float max_polar = pi) {
   FacePrimitive prim;
   prim.name = name;
   prim.material_name = name;
@@ -25,7 +25,8 @@ void add_sphere(FaceMesh& mesh, const std::string& name, MaterialClass cls, glm:
       const glm::vec3 unit{std::sin(polar) * std::cos(az), std::sin(polar) * std::sin(az), std::cos(polar)};
       mesh.rest_positions.push_back(centre + unit * radii);
       mesh.rest_normals.push_back(glm::normalize(unit / radii));
-      mesh.uvs.emplace_back(static_cast<float>(s) / static_cast<float>(segments), static_cast<float>(r) / static_cast<float>(rings));
+      mesh.uvs.emplace_back(static_cast<float>(s) / static_cast<float>(segments),
+                            static_cast<float>(r) / static_cast<float>(rings));
     }
   }
   const auto row = static_cast<std::uint32_t>(segments + 1);
@@ -53,13 +54,15 @@ FaceMesh make_procedural_face() {
   for (float side : {1.0f, -1.0f}) {
     const float x = 0.032f * side, y = 0.015f;
     // Where the ellipsoid's surface is at (x, y): the eyeball sits just behind it.
-    const float zs = head_radii.z * std::sqrt(1.0f - (x * x) / (head_radii.x * head_radii.x) - (y * y) / (head_radii.y * head_radii.y));
+    const float zs = head_radii.z * std::sqrt(1.0f - (x * x) / (head_radii.x * head_radii.x) -
+                                              (y * y) / (head_radii.y * head_radii.y));
     const glm::vec3 c{x, y, zs - 0.007f};
     add_sphere(mesh, side > 0 ? "M_ScleraLeft" : "M_ScleraRight", MaterialClass::eye, c, glm::vec3(0.012f), 16, 24);
-    add_sphere(mesh, side > 0 ? "M_IrisLeft" : "M_IrisRight", MaterialClass::eye, c + glm::vec3(0, 0, 0.0003f), glm::vec3(0.012f), 6, 24, 0.55f);
+    add_sphere(mesh, side > 0 ? "M_IrisLeft" : "M_IrisRight", MaterialClass::eye, c + glm::vec3(0, 0, 0.0003f),
+               glm::vec3(0.012f), 6, 24, 0.55f);
     // Tear film: a thin sliver of an ellipsoid along the lower lid.
-    add_sphere(mesh, "M_LacrimalFluid", MaterialClass::lacrimal_fluid, c + glm::vec3(0.0f, -0.008f, 0.0055f), glm::vec3(0.011f, 0.0018f, 0.004f),
-               6, 16, 0.9f);
+    add_sphere(mesh, "M_LacrimalFluid", MaterialClass::lacrimal_fluid, c + glm::vec3(0.0f, -0.008f, 0.0055f),
+               glm::vec3(0.011f, 0.0018f, 0.004f), 6, 16, 0.9f);
   }
   // 68 landmarks: the nearest front-facing skin vertex to where each multi-PIE point sits.
   std::vector<glm::vec2> targets;
@@ -92,7 +95,8 @@ FaceMesh make_procedural_face() {
   }
   mesh.bounds_min = glm::vec3(std::numeric_limits<float>::infinity());
   mesh.bounds_max = glm::vec3(-std::numeric_limits<float>::infinity());
-  for (const glm::vec3& p : mesh.rest_positions) mesh.bounds_min = glm::min(mesh.bounds_min, p), mesh.bounds_max = glm::max(mesh.bounds_max, p);
+  for (const glm::vec3& p : mesh.rest_positions)
+    mesh.bounds_min = glm::min(mesh.bounds_min, p), mesh.bounds_max = glm::max(mesh.bounds_max, p);
   return mesh;
 }
 

@@ -46,7 +46,8 @@ std::string test_face_name() {
 FrameDesc frame_for(const FaceMesh& mesh, CameraPreset preset, const FaceInstance* instance) {
   Renderer& r = test_renderer();
   FrameDesc frame;
-  frame.camera = preset_camera(preset, r.face_frame(mesh), static_cast<float>(r.width()) / static_cast<float>(r.height()));
+  frame.camera =
+      preset_camera(preset, r.face_frame(mesh), static_cast<float>(r.width()) / static_cast<float>(r.height()));
   FaceInstance face;
   if (instance) face = *instance;
   face.mesh = &mesh;
@@ -62,9 +63,11 @@ double coverage(const Image& image) {
 }
 
 glm::vec2 project_point(const Camera& camera, glm::vec3 p, int width, int height) {
-  const glm::vec4 clip = camera.projection(static_cast<float>(width) / static_cast<float>(height)) * camera.view() * glm::vec4(p, 1.0f);
+  const glm::vec4 clip =
+      camera.projection(static_cast<float>(width) / static_cast<float>(height)) * camera.view() * glm::vec4(p, 1.0f);
   const glm::vec2 ndc = glm::vec2(clip) / clip.w;
-  return {(ndc.x * 0.5f + 0.5f) * static_cast<float>(width), (1.0f - (ndc.y * 0.5f + 0.5f)) * static_cast<float>(height)};
+  return {(ndc.x * 0.5f + 0.5f) * static_cast<float>(width),
+          (1.0f - (ndc.y * 0.5f + 0.5f)) * static_cast<float>(height)};
 }
 
 PixelBox project_box(const Camera& camera, glm::vec3 lo, glm::vec3 hi, int width, int height) {

@@ -2,13 +2,13 @@
 // (particles and texture), tears, bad input and the no-display error.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <xf/render/error.hpp>
 #include <xf/render/materials.hpp>
@@ -86,7 +86,7 @@ TEST(RenderCameras, FaceCoversTheExpectedPartOfTheFrame) {
     Renderer& r = test_renderer();
     const FaceFrame& f = r.face_frame(mesh);
     const Camera cam = preset_camera(preset, f, static_cast<float>(test_width) / static_cast<float>(test_height));
-    const glm::vec3 subject = preset == CameraPreset::forehead  ? f.forehead
+    const glm::vec3 subject = preset == CameraPreset::forehead    ? f.forehead
                               : preset == CameraPreset::eye_cheek ? 0.5f * (f.left_eye + f.left_cheek)
                                                                   : f.centre;
     const glm::vec2 s = project_point(cam, subject, test_width, test_height);
@@ -127,7 +127,8 @@ TEST(RenderGolden, EachCameraMatchesItsGoldenImage) {
       write_png(path, img);
       continue;
     }
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " missing; run with XF_RENDER_UPDATE_GOLDEN=1 once to create it";
+    ASSERT_TRUE(std::filesystem::exists(path))
+        << path << " missing; run with XF_RENDER_UPDATE_GOLDEN=1 once to create it";
     const Image golden = read_png(path);
     const ImageDiff d = compare_images(img, golden, 24);
     SCOPED_TRACE(path.string());
@@ -157,13 +158,15 @@ TEST(RenderBlush, RaisesRedToGreenRatioOfCheekPixels) {
   const Image after = render(frame_for(mesh, CameraPreset::front, &inst));
   dump(after, "blush_front");
   const Camera cam = frame_for(mesh, CameraPreset::front).camera;
-  const PixelBox cheek = project_box(cam, f.left_cheek - glm::vec3(0.01f), f.left_cheek + glm::vec3(0.01f), test_width, test_height);
+  const PixelBox cheek =
+      project_box(cam, f.left_cheek - glm::vec3(0.01f), f.left_cheek + glm::vec3(0.01f), test_width, test_height);
   ASSERT_FALSE(cheek.empty());
   const double rg0 = red_green_ratio(before, cheek), rg1 = red_green_ratio(after, cheek);
   EXPECT_GT(rg0, 1.0);
   EXPECT_GT(rg1, rg0 * 1.05) << "neutral " << rg0 << " blushed " << rg1;
   // The forehead is untouched.
-  const PixelBox brow = project_box(cam, f.forehead - glm::vec3(0.01f), f.forehead + glm::vec3(0.01f), test_width, test_height);
+  const PixelBox brow =
+      project_box(cam, f.forehead - glm::vec3(0.01f), f.forehead + glm::vec3(0.01f), test_width, test_height);
   EXPECT_EQ(changes(before, after, PixelBox{}, 0).changed_inside, 0u);
   EXPECT_EQ(changes(before, after, brow, 0).changed_inside, 0u);
 }
@@ -183,7 +186,8 @@ TEST(RenderSweat, ParticlesChangeForeheadPixelsOnly) {
   const Image before = render(frame);
   // Beads standing on the forehead skin.
   for (int i = -3; i <= 3; ++i)
-    frame.droplets.push_back({f.forehead + glm::vec3(0.01f * static_cast<float>(i), 0.004f * static_cast<float>(i % 2), 0.0008f), 0.0018f});
+    frame.droplets.push_back(
+        {f.forehead + glm::vec3(0.01f * static_cast<float>(i), 0.004f * static_cast<float>(i % 2), 0.0008f), 0.0018f});
   const Image after = render(frame);
   dump(after, "sweat_particles_front");
   EXPECT_EQ(test_renderer().stats().droplets, frame.droplets.size());
@@ -226,8 +230,9 @@ TEST(RenderSweat, WetnessAndOilinessRaiseTheHighlights) {
   // away from the glossy eyes) get brighter with oil, and more so with water.
   const FaceFrame& f = test_renderer().face_frame(mesh);
   const Camera cam = frame_for(mesh, CameraPreset::front).camera;
-  const PixelBox skin = project_box(cam, glm::vec3(f.right_cheek.x, f.left_cheek.y - 0.01f, f.forehead.z - 0.02f),
-                                    glm::vec3(f.left_cheek.x, f.hairline_y, f.forehead.z + 0.02f), test_width, test_height);
+  const PixelBox skin =
+      project_box(cam, glm::vec3(f.right_cheek.x, f.left_cheek.y - 0.01f, f.forehead.z - 0.02f),
+                  glm::vec3(f.left_cheek.x, f.hairline_y, f.forehead.z + 0.02f), test_width, test_height);
   const auto highlight = [&](const Image& img) {
     std::vector<int> values;
     for (int y = skin.y0; y < skin.y1; ++y)
@@ -269,8 +274,9 @@ TEST(RenderTears, ChangePixelsBelowTheEyes) {
        "tears_eye_cheek");
   // Below the eyes: from the lower lid to the mouth corners, the eye's own width either side.
   const float hw = 0.5f * (f.left_eye.x - f.right_eye.x) + 0.02f;
-  const PixelBox below = project_box(frame.camera, glm::vec3(f.centre.x - hw, f.mouth.y, f.left_eye.z - 0.05f),
-                                     glm::vec3(f.centre.x + hw, f.left_eye.y + 0.012f, f.left_eye.z + 0.03f), test_width, test_height);
+  const PixelBox below =
+      project_box(frame.camera, glm::vec3(f.centre.x - hw, f.mouth.y, f.left_eye.z - 0.05f),
+                  glm::vec3(f.centre.x + hw, f.left_eye.y + 0.012f, f.left_eye.z + 0.03f), test_width, test_height);
   const ChangeStats s = changes(before, after, below);
   dump_changes(before, after, below, "tears_changes");
   EXPECT_GT(s.changed_inside, 50u);
@@ -331,7 +337,8 @@ TEST(NoDisplay, FailsWithAClearMessageNotACrash) {
                           "' --gtest_also_run_disabled_tests --gtest_filter=NoDisplayChild.* > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << "child died by a signal";
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "the child test failed: creating a context without a display did not give the no_display error";
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "the child test failed: creating a context without a display did not give the no_display error";
 }
 
 }  // namespace

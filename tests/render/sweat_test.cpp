@@ -29,7 +29,7 @@ TEST(SweatNormalMap, IsDeterministicTileableAndHasBeads) {
     EXPECT_GE(a.rgba[i + 2], 128);  // normals point out of the skin
   }
   EXPECT_GT(covered, a.rgba.size() / 4 / 20);  // at least 5% of the tile
-  EXPECT_LT(covered, a.rgba.size() / 4);  // dry skin between beads
+  EXPECT_LT(covered, a.rgba.size() / 4);       // dry skin between beads
   EXPECT_GT(tilted, 0u);
 }
 
@@ -76,7 +76,8 @@ TEST(SweatDecals, BoundedAndSidePatternKeepsTheMiddleDry) {
   EXPECT_EQ(static_cast<int>(decals.size()), max_sweat_decals);
   for (const SweatDecal& d : decals) EXPECT_GE(std::abs(d.head.x) / frame().forehead_half_width, 0.349f);
   EXPECT_EQ(sweat_pattern_middle_weight(SweatPattern::sides), 0.0f);
-  EXPECT_GT(sweat_pattern_middle_weight(SweatPattern::whole_forehead), sweat_pattern_middle_weight(SweatPattern::sides_and_middle));
+  EXPECT_GT(sweat_pattern_middle_weight(SweatPattern::whole_forehead),
+            sweat_pattern_middle_weight(SweatPattern::sides_and_middle));
 }
 
 TEST(Materials, KindsFromNamesAndClasses) {

@@ -5,8 +5,8 @@
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
 #include <components/particle.hpp>
-#include <components/wetness.hpp>
 #include <components/skin_color.hpp>
+#include <components/wetness.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/ecs/clock.hpp>
 
@@ -21,7 +21,9 @@ namespace xf::render::testing {
 namespace {
 
 // The renderer is owned by the process-wide test context; the world holds a non-owning pointer.
-std::shared_ptr<Renderer> shared_test_renderer() { return std::shared_ptr<Renderer>(&test_renderer(), [](Renderer*) {}); }
+std::shared_ptr<Renderer> shared_test_renderer() {
+  return std::shared_ptr<Renderer>(&test_renderer(), [](Renderer*) {});
+}
 
 struct SceneWorld {
   World world;
@@ -124,7 +126,8 @@ TEST(RenderSystem, BlushFromTheSkinModelRaisesCheekRedToGreen) {
   const FaceFrame& f = test_renderer().face_frame(test_face());
   const Camera cam = frame_for(test_face(), CameraPreset::front).camera;
   for (const glm::vec3& cheek : {f.left_cheek, f.right_cheek}) {
-    const PixelBox box = project_box(cam, cheek - glm::vec3(0.012f), cheek + glm::vec3(0.012f), test_width, test_height);
+    const PixelBox box =
+        project_box(cam, cheek - glm::vec3(0.012f), cheek + glm::vec3(0.012f), test_width, test_height);
     const double before = red_green_ratio(neutral, box), after = red_green_ratio(blushed, box);
     EXPECT_GT(after, before * 1.02) << "neutral " << before << " blushed " << after;
   }

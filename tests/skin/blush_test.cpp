@@ -329,11 +329,12 @@ TEST(BlushSystem, HostileSkinToneAndEmotionValuesAreClampedBeforeTheyReachTheSta
     Scene s(mesh);
     s.run_seconds(0.1);  // the regions exist
     SkinTone& tone = s.world.get<SkinTone>(s.npc);
-    for (float* f : {&tone.melanin, &tone.eumelanin_ratio, &tone.rest.hemoglobin, &tone.rest.oxygenation,
-                     &tone.oiliness, &tone.blush.flush_onset_s, &tone.blush.flush_decay_s, &tone.blush.pallor_onset_s,
-                     &tone.blush.pallor_decay_s, &tone.blush.anger_flush, &tone.blush.happiness_flush,
-                     &tone.blush.embarrassment_flush, &tone.blush.sadness_flush, &tone.blush.fear_pallor,
-                     &tone.blush.flush_oxygenation, &tone.blush.fear_deoxygenation, &tone.blush.blend_radius_m, &tone.blush.exaggeration})
+    for (float* f :
+         {&tone.melanin, &tone.eumelanin_ratio, &tone.rest.hemoglobin, &tone.rest.oxygenation, &tone.oiliness,
+          &tone.blush.flush_onset_s, &tone.blush.flush_decay_s, &tone.blush.pallor_onset_s, &tone.blush.pallor_decay_s,
+          &tone.blush.anger_flush, &tone.blush.happiness_flush, &tone.blush.embarrassment_flush,
+          &tone.blush.sadness_flush, &tone.blush.fear_pallor, &tone.blush.flush_oxygenation,
+          &tone.blush.fear_deoxygenation, &tone.blush.blend_radius_m, &tone.blush.exaggeration})
       *f = bad;
     ASSERT_FALSE(tone.regions.empty());
     for (BloodState& r : tone.regions) r = {bad, bad};

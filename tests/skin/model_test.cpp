@@ -95,7 +95,8 @@ TEST(SkinPhysics, LowerOxygenationMovesTowardsBluePurple) {
 TEST(SkinPhysics, FineGridAgreesWithTheDefaultGrid) {
   // 5 nm sampling is enough: a 1 nm grid changes the colour by well under one ΔE76.
   const SkinModel fine(embedded_spectra(), 1.0);
-  for (const SkinParams p : {SkinParams{0.01, 0.5, 0.03, 0.93}, SkinParams{0.1, 0.9, 0.08, 0.7}, SkinParams{0.3, 1.0, 0.0, 1.0}})
+  for (const SkinParams p :
+       {SkinParams{0.01, 0.5, 0.03, 0.93}, SkinParams{0.1, 0.9, 0.08, 0.7}, SkinParams{0.3, 1.0, 0.0, 1.0}})
     EXPECT_LT(delta_e76(fine.color(p).lab, model().color(p).lab), 0.5);
 }
 
@@ -142,8 +143,8 @@ const SkinTable& table() {
 TEST(SkinTable, ErrorBoundHoldsOverItsRange) {
   const TableErrorReport r = table().measure_error(model(), 1000);
   EXPECT_GT(r.samples, 20000u);
-  EXPECT_LE(r.max_delta_e76, 1.0) << "worst at C_m " << r.worst.melanin << " beta " << r.worst.eumelanin_ratio << " C_h "
-                                  << r.worst.hemoglobin << " gamma " << r.worst.oxygenation;
+  EXPECT_LE(r.max_delta_e76, 1.0) << "worst at C_m " << r.worst.melanin << " beta " << r.worst.eumelanin_ratio
+                                  << " C_h " << r.worst.hemoglobin << " gamma " << r.worst.oxygenation;
   EXPECT_GT(r.max_delta_e76, 0.0);  // interpolation is not exact between nodes: the measure measures
   RecordProperty("max_delta_e76", std::to_string(r.max_delta_e76));
 }

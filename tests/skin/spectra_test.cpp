@@ -14,7 +14,8 @@ using namespace xf::skin;
 
 TEST(SkinData, AllFilesEmbeddedWithSources) {
   const auto names = embedded_file_names();
-  for (const char* n : {"prahl_hemoglobin_molar_extinction.tsv", "CIE_xyz_1931_2deg.csv", "CIE_std_illum_D65.csv", "SOURCES.md"})
+  for (const char* n :
+       {"prahl_hemoglobin_molar_extinction.tsv", "CIE_xyz_1931_2deg.csv", "CIE_std_illum_D65.csv", "SOURCES.md"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   EXPECT_NE(embedded_file("SOURCES.md").find("Prahl"), std::string_view::npos);
   EXPECT_THROW((void)embedded_file("nope.csv"), SpectraError);
@@ -39,7 +40,8 @@ TEST(SkinData, WholeBloodAbsorptionMatchesSourcesCheckValues) {
   struct Check {
     double nm, oxy, deoxy;
   };
-  for (const Check c : {Check{542, 28.5, 25.8}, Check{576, 29.7, 21.5}, Check{600, 1.71, 7.86}, Check{660, 0.17, 1.73}}) {
+  for (const Check c :
+       {Check{542, 28.5, 25.8}, Check{576, 29.7, 21.5}, Check{600, 1.71, 7.86}, Check{660, 0.17, 1.73}}) {
     const double oxy = blood_absorption_per_mm(hb.at(0, c.nm));
     const double deoxy = blood_absorption_per_mm(hb.at(1, c.nm));
     EXPECT_NEAR(oxy, c.oxy, 0.006 * c.oxy + 0.005) << c.nm;

@@ -1,9 +1,9 @@
 #include "accessor.hpp"
 #include "detail.hpp"  // before tiny_gltf.h (see tinygltf_impl.cpp)
 
+#include <tiny_gltf.h>
 #include <algorithm>
 #include <cstring>
-#include <tiny_gltf.h>
 
 #include "detail.hpp"
 
@@ -13,21 +13,54 @@ namespace {
 float component_as_float(const std::uint8_t* p, int type, bool normalized) {
   // glTF 2.0 section 3.11: normalized signed values use max(c / (2^(b-1) - 1), -1).
   switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return v; }
-    case TINYGLTF_COMPONENT_TYPE_BYTE: { std::int8_t v; std::memcpy(&v, p, 1); return normalized ? std::max(static_cast<float>(v) / 127.0f, -1.0f) : static_cast<float>(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: { std::uint8_t v = *p; return normalized ? static_cast<float>(v) / 255.0f : static_cast<float>(v); }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(static_cast<float>(v) / 32767.0f, -1.0f) : static_cast<float>(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, p, 2); return normalized ? static_cast<float>(v) / 65535.0f : static_cast<float>(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t v; std::memcpy(&v, p, 4); return normalized ? static_cast<float>(static_cast<double>(v) / 4294967295.0) : static_cast<float>(v); }
-    default: return 0.0f;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? std::max(static_cast<float>(v) / 127.0f, -1.0f) : static_cast<float>(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+      std::uint8_t v = *p;
+      return normalized ? static_cast<float>(v) / 255.0f : static_cast<float>(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(static_cast<float>(v) / 32767.0f, -1.0f) : static_cast<float>(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? static_cast<float>(v) / 65535.0f : static_cast<float>(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return normalized ? static_cast<float>(static_cast<double>(v) / 4294967295.0) : static_cast<float>(v);
+    }
+    default:
+      return 0.0f;
   }
 }
 
 std::uint32_t index_value(const std::uint8_t* p, int type) {
   switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    default: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    default: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
   }
 }
 
@@ -46,7 +79,8 @@ const std::uint8_t* checked_range(const tinygltf::Model& model, int view, std::s
   if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model.buffers.size())
     fail(error_codes::index_out_of_range, "buffer " + std::to_string(bv.buffer) + " does not exist", ptr);
   const std::vector<unsigned char>& data = model.buffers[static_cast<std::size_t>(bv.buffer)].data;
-  const std::uint64_t need = static_cast<std::uint64_t>(offset) + (count ? static_cast<std::uint64_t>(stride) * (count - 1) + element_bytes : 0);
+  const std::uint64_t need = static_cast<std::uint64_t>(offset) +
+                             (count ? static_cast<std::uint64_t>(stride) * (count - 1) + element_bytes : 0);
   if (need > bv.byteLength || bv.byteOffset + bv.byteLength > data.size())
     fail(error_codes::out_of_bounds, "accessor data runs past its bufferView or buffer", ptr);
   return data.data() + bv.byteOffset + offset;
@@ -64,8 +98,9 @@ std::size_t components_of(const tinygltf::Accessor& a, const std::string& ptr) {
   return static_cast<std::size_t>(n);
 }
 
-void read_elements(const tinygltf::Model& model, int view, std::size_t offset, std::size_t stride_or_zero, std::size_t count,
-                   std::size_t comps, int ctype, bool normalized, float* out, const std::string& ptr) {
+void read_elements(const tinygltf::Model& model, int view, std::size_t offset, std::size_t stride_or_zero,
+                   std::size_t count, std::size_t comps, int ctype, bool normalized, float* out,
+                   const std::string& ptr) {
   const std::size_t csize = size_of(ctype);
   if (csize == 0) fail(error_codes::invalid_gltf, "unknown component type", ptr);
   const std::size_t esize = csize * comps;
@@ -76,7 +111,8 @@ void read_elements(const tinygltf::Model& model, int view, std::size_t offset, s
     return;
   }
   for (std::size_t i = 0; i < count; ++i)
-    for (std::size_t c = 0; c < comps; ++c) out[i * comps + c] = component_as_float(base + i * stride + c * csize, ctype, normalized);
+    for (std::size_t c = 0; c < comps; ++c)
+      out[i * comps + c] = component_as_float(base + i * stride + c * csize, ctype, normalized);
 }
 
 std::size_t view_stride(const tinygltf::Model& model, int view) {
@@ -84,27 +120,30 @@ std::size_t view_stride(const tinygltf::Model& model, int view) {
   return model.bufferViews[static_cast<std::size_t>(view)].byteStride;
 }
 
-void read_sparse_part(const tinygltf::Model& model, const tinygltf::Accessor& a, std::size_t comps, const std::string& ptr,
-                      std::vector<std::uint32_t>& indices, std::vector<float>& values) {
+void read_sparse_part(const tinygltf::Model& model, const tinygltf::Accessor& a, std::size_t comps,
+                      const std::string& ptr, std::vector<std::uint32_t>& indices, std::vector<float>& values) {
   const auto& sp = a.sparse;
   const std::size_t n = static_cast<std::size_t>(sp.count);
   const std::string ip = pointer_join(pointer_join(ptr, "sparse"), "indices");
   const std::size_t isize = size_of(sp.indices.componentType);
-  if (isize == 0 || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
+  if (isize == 0 || sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+      sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
     fail(error_codes::invalid_gltf, "sparse indices must be unsigned", ip);
-  const std::uint8_t* ib = checked_range(model, sp.indices.bufferView, static_cast<std::size_t>(sp.indices.byteOffset), isize, n, isize, ip);
+  const std::uint8_t* ib =
+      checked_range(model, sp.indices.bufferView, static_cast<std::size_t>(sp.indices.byteOffset), isize, n, isize, ip);
   charge(static_cast<std::uint64_t>(n) * (sizeof(std::uint32_t) + comps * sizeof(float)), "sparse substitutions", ptr);
   indices.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     indices[i] = index_value(ib + i * isize, sp.indices.componentType);
     if (indices[i] >= a.count)
-      fail(error_codes::index_out_of_range, "sparse index " + std::to_string(indices[i]) + " past accessor count " + std::to_string(a.count), ip);
+      fail(error_codes::index_out_of_range,
+           "sparse index " + std::to_string(indices[i]) + " past accessor count " + std::to_string(a.count), ip);
     if (i > 0 && indices[i] <= indices[i - 1])
       fail(error_codes::invalid_gltf, "sparse indices must strictly increase", ip);
   }
   values.resize(n * comps);
-  read_elements(model, sp.values.bufferView, static_cast<std::size_t>(sp.values.byteOffset), 0, n, comps, a.componentType,
-                a.normalized, values.data(), pointer_join(pointer_join(ptr, "sparse"), "values"));
+  read_elements(model, sp.values.bufferView, static_cast<std::size_t>(sp.values.byteOffset), 0, n, comps,
+                a.componentType, a.normalized, values.data(), pointer_join(pointer_join(ptr, "sparse"), "values"));
 }
 
 }  // namespace
@@ -117,8 +156,8 @@ FloatArray read_floats(const tinygltf::Model& model, int index, const std::strin
   charge(static_cast<std::uint64_t>(out.count) * out.components * sizeof(float), "accessor values", ptr);
   out.values.assign(out.count * out.components, 0.0f);
   if (a.bufferView >= 0)
-    read_elements(model, a.bufferView, a.byteOffset, view_stride(model, a.bufferView), out.count, out.components, a.componentType,
-                  a.normalized, out.values.data(), ptr);
+    read_elements(model, a.bufferView, a.byteOffset, view_stride(model, a.bufferView), out.count, out.components,
+                  a.componentType, a.normalized, out.values.data(), ptr);
   if (a.sparse.isSparse) {
     std::vector<std::uint32_t> idx;
     std::vector<float> vals;
@@ -130,8 +169,8 @@ FloatArray read_floats(const tinygltf::Model& model, int index, const std::strin
   return out;
 }
 
-void read_sparse_or_dense(const tinygltf::Model& model, int index, const std::string& ptr, std::vector<std::uint32_t>& indices,
-                          FloatArray& values) {
+void read_sparse_or_dense(const tinygltf::Model& model, int index, const std::string& ptr,
+                          std::vector<std::uint32_t>& indices, FloatArray& values) {
   const tinygltf::Accessor& a = accessor_at(model, index, ptr);
   if (a.sparse.isSparse && a.bufferView < 0) {
     values.components = components_of(a, ptr);
@@ -146,9 +185,9 @@ void read_sparse_or_dense(const tinygltf::Model& model, int index, const std::st
 
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& ptr) {
   const tinygltf::Accessor& a = accessor_at(model, index, ptr);
-  if (a.type != TINYGLTF_TYPE_SCALAR ||
-      (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-       a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+  if (a.type != TINYGLTF_TYPE_SCALAR || (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
     fail(error_codes::invalid_gltf, "indices must be unsigned SCALAR", ptr);
   if (a.sparse.isSparse) {
     // Rare but legal: read through the float path would lose precision past 2^24, so do it here.

@@ -18,8 +18,8 @@ void build_topology(FaceMesh& mesh, const std::vector<std::int64_t>& original_in
 
 struct RegionInputs {
   std::filesystem::path asset_path;
-  const nlohmann::json* mesh_extras = nullptr;     // the face mesh's "extras", if any
-  std::vector<std::int64_t> original_index;        // as for build_topology
+  const nlohmann::json* mesh_extras = nullptr;  // the face mesh's "extras", if any
+  std::vector<std::int64_t> original_index;     // as for build_topology
   bool use_sidecar = true, use_landmarks = true;
 };
 // Fills mesh.landmarks and mesh.regions: sidecar JSON, else landmarks, else automatic derivation

@@ -57,8 +57,8 @@ struct DracoPrimitive {
 // nothing from disk itself: its file callbacks serve only `files`).
 struct Document {
   std::filesystem::path path, folder;
-  bool from_memory = false;                    // no folder: relative URIs name files that do not exist
-  std::string base_dir;                        // folder as the string handed to tinygltf
+  bool from_memory = false;  // no folder: relative URIs name files that do not exist
+  std::string base_dir;      // folder as the string handed to tinygltf
   bool glb = false;
   std::vector<std::uint8_t> bytes;             // the whole file
   std::size_t json_offset = 0, json_size = 0;  // JSON text inside bytes
@@ -66,8 +66,8 @@ struct Document {
   nlohmann::json json;
   std::map<std::string, std::vector<std::uint8_t>> files;  // tinygltf path -> contents
   std::vector<DracoPrimitive> draco;
-  bool meshopt = false;                        // EXT_meshopt_compression decoded into fallback buffers
-  bool rewritten = false;                      // tinygltf gets `json` re-serialised (draco / meshopt)
+  bool meshopt = false;    // EXT_meshopt_compression decoded into fallback buffers
+  bool rewritten = false;  // tinygltf gets `json` re-serialised (draco / meshopt)
   std::vector<std::string> warnings;
 };
 

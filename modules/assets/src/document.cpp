@@ -2,11 +2,11 @@
 // what it reads (indices into arrays, Draco attribute ids, file paths relative to the working
 // directory), so everything it would touch is checked here first, with the JSON pointer of the
 // offending part; afterwards tinygltf reads no file itself (its callbacks serve what we read).
+#include <meshoptimizer.h>
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <fstream>
-#include <meshoptimizer.h>
 #include <set>
 
 #include "detail.hpp"
@@ -46,25 +46,26 @@ std::string pointer_join(const std::string& base, std::string_view part) {
   // RFC 6901 escaping: "~" -> "~0", "/" -> "~1".
   std::string out = base + "/";
   for (char c : part) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
 
-std::string pointer_join(const std::string& base, std::size_t index) {
-  return base + "/" + std::to_string(index);
-}
+std::string pointer_join(const std::string& base, std::size_t index) { return base + "/" + std::to_string(index); }
 
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr std::uint32_t glb_magic = 0x46546C67u;       // "glTF"
-constexpr std::uint32_t chunk_json = 0x4E4F534Au;      // "JSON"
-constexpr std::uint32_t chunk_bin = 0x004E4942u;       // "BIN\0"
+constexpr std::uint32_t glb_magic = 0x46546C67u;   // "glTF"
+constexpr std::uint32_t chunk_json = 0x4E4F534Au;  // "JSON"
+constexpr std::uint32_t chunk_bin = 0x004E4942u;   // "BIN\0"
 constexpr std::size_t max_json_depth = 256;
 
 std::uint32_t read_u32(const std::uint8_t* p) {
@@ -80,8 +81,9 @@ std::vector<std::uint8_t> read_whole_file(const fs::path& path, std::uint64_t ca
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) fail(error_codes::io_error, "cannot stat " + path.string() + ": " + ec.message(), ptr);
   if (size > cap)
-    fail(error_codes::too_large, path.filename().string() + " is " + std::to_string(size) + " bytes, over the cap of " +
-                                     std::to_string(cap), ptr);
+    fail(error_codes::too_large,
+         path.filename().string() + " is " + std::to_string(size) + " bytes, over the cap of " + std::to_string(cap),
+         ptr);
   charge(size, path.filename().string(), ptr);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   std::ifstream in(path, std::ios::binary);
@@ -99,12 +101,16 @@ void check_json_depth(const char* text, std::size_t size) {
   for (std::size_t i = 0; i < size; ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
+    if (c == '"')
+      in_string = true;
     else if (c == '[' || c == '{') {
       if (++depth > max_json_depth)
         fail(error_codes::bad_json, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
@@ -124,9 +130,12 @@ const json* member(const json& o, const char* key) {
 
 std::uint64_t as_uint(const json& v, const std::string& ptr, std::uint64_t max_value) {
   std::uint64_t out = 0;
-  if (v.is_number_unsigned()) out = v.get<std::uint64_t>();
-  else if (v.is_number_integer() && v.get<std::int64_t>() >= 0) out = static_cast<std::uint64_t>(v.get<std::int64_t>());
-  else fail(error_codes::invalid_gltf, "expected a non-negative integer", ptr);
+  if (v.is_number_unsigned())
+    out = v.get<std::uint64_t>();
+  else if (v.is_number_integer() && v.get<std::int64_t>() >= 0)
+    out = static_cast<std::uint64_t>(v.get<std::int64_t>());
+  else
+    fail(error_codes::invalid_gltf, "expected a non-negative integer", ptr);
   if (out > max_value)
     fail(error_codes::too_large, std::to_string(out) + " is over the limit of " + std::to_string(max_value), ptr);
   return out;
@@ -148,7 +157,8 @@ const json& array_member(const json& root, const char* key) {
   if (!v) return empty;
   if (!v->is_array()) fail(error_codes::invalid_gltf, std::string("\"") + key + "\" must be an array", pointer({key}));
   if (v->size() > limits::max_array_entries)
-    fail(error_codes::too_large, std::string("\"") + key + "\" has " + std::to_string(v->size()) + " entries", pointer({key}));
+    fail(error_codes::too_large, std::string("\"") + key + "\" has " + std::to_string(v->size()) + " entries",
+         pointer({key}));
   return *v;
 }
 
@@ -162,17 +172,25 @@ std::uint64_t index_into(const json& o, const char* key, const std::string& ptr,
   const std::string p = pointer_join(ptr, key);
   const std::uint64_t i = as_uint(*v, p, UINT64_MAX);
   if (i >= array_size)
-    fail(error_codes::index_out_of_range, std::string(what) + " " + std::to_string(i) + " does not exist (there are " +
-                                              std::to_string(array_size) + ")", p);
+    fail(error_codes::index_out_of_range,
+         std::string(what) + " " + std::to_string(i) + " does not exist (there are " + std::to_string(array_size) + ")",
+         p);
   return i;
 }
 
 std::size_t component_size(std::uint64_t component_type) {
   switch (component_type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
-    default: return 0;
+    case 5120:
+    case 5121:
+      return 1;
+    case 5122:
+    case 5123:
+      return 2;
+    case 5125:
+    case 5126:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -261,7 +279,8 @@ fs::path resolve_relative_uri(const Document& doc, const std::string& uri, const
   if (decoded[0] == '/' || decoded[0] == '\\' ||
       (decoded.size() >= 2 && std::isalpha(static_cast<unsigned char>(decoded[0])) && decoded[1] == ':' &&
        (decoded.size() == 2 || decoded[2] == '/' || decoded[2] == '\\')))
-    fail(error_codes::absolute_path, "absolute path \"" + uri + "\": files are read only inside the asset's folder", ptr);
+    fail(error_codes::absolute_path, "absolute path \"" + uri + "\": files are read only inside the asset's folder",
+         ptr);
   // A scheme: letters, digits, + - . before the first ':' (RFC 3986). Only data: is allowed.
   const std::size_t colon = decoded.find(':');
   if (colon != std::string::npos) {
@@ -272,7 +291,8 @@ fs::path resolve_relative_uri(const Document& doc, const std::string& uri, const
           return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
         });
     if (looks_like_scheme)
-      fail(error_codes::uri_scheme, "URI scheme \"" + scheme + ":\" refused: only data: URIs and relative paths are read", ptr);
+      fail(error_codes::uri_scheme,
+           "URI scheme \"" + scheme + ":\" refused: only data: URIs and relative paths are read", ptr);
   }
   std::size_t start = 0;
   while (start <= decoded.size()) {
@@ -321,10 +341,12 @@ void split_glb(Document& doc) {
   if (size < 12) fail(error_codes::truncated, "GLB shorter than its 12-byte header", "");
   if (read_u32(doc.bytes.data()) != glb_magic) fail(error_codes::bad_glb, "not a GLB file (magic is not \"glTF\")", "");
   const std::uint32_t version = read_u32(doc.bytes.data() + 4);
-  if (version != 2) fail(error_codes::unsupported_version, "GLB container version " + std::to_string(version) + ", expected 2", "");
+  if (version != 2)
+    fail(error_codes::unsupported_version, "GLB container version " + std::to_string(version) + ", expected 2", "");
   const std::uint64_t length = read_u32(doc.bytes.data() + 8);
   if (length > size)
-    fail(error_codes::truncated, "GLB header says " + std::to_string(length) + " bytes, file has " + std::to_string(size), "");
+    fail(error_codes::truncated,
+         "GLB header says " + std::to_string(length) + " bytes, file has " + std::to_string(size), "");
   if (length < size)
     doc.warnings.push_back("GLB has " + std::to_string(size - length) + " bytes after its stated length; ignored");
   if (length < 20) fail(error_codes::truncated, "GLB has no room for its JSON chunk", "");
@@ -333,7 +355,8 @@ void split_glb(Document& doc) {
   if (json_type != chunk_json) fail(error_codes::bad_glb, "first GLB chunk is not JSON", "");
   if (json_len == 0) fail(error_codes::bad_glb, "GLB JSON chunk is empty", "");
   if (20 + json_len > length)
-    fail(error_codes::truncated, "GLB JSON chunk of " + std::to_string(json_len) + " bytes runs past the end of the file", "");
+    fail(error_codes::truncated,
+         "GLB JSON chunk of " + std::to_string(json_len) + " bytes runs past the end of the file", "");
   if (json_len > limits::max_json_bytes) fail(error_codes::too_large, "GLB JSON chunk over the cap", "");
   doc.json_offset = 20;
   doc.json_size = static_cast<std::size_t>(json_len);
@@ -343,8 +366,10 @@ void split_glb(Document& doc) {
     const std::uint64_t len = read_u32(doc.bytes.data() + at);
     const std::uint32_t type = read_u32(doc.bytes.data() + at + 4);
     if (at + 8 + len > length)
-      fail(error_codes::truncated, "GLB chunk at byte " + std::to_string(at) + " claims " + std::to_string(len) +
-                                       " bytes, past the end of the file", "");
+      fail(error_codes::truncated,
+           "GLB chunk at byte " + std::to_string(at) + " claims " + std::to_string(len) +
+               " bytes, past the end of the file",
+           "");
     if (type == chunk_json) fail(error_codes::bad_glb, "GLB has a second JSON chunk", "");
     if (type == chunk_bin) {
       if (!first_after_json) fail(error_codes::bad_glb, "GLB BIN chunk is not the second chunk", "");
@@ -355,8 +380,7 @@ void split_glb(Document& doc) {
     first_after_json = false;
     at += 8 + len;
   }
-  if (at != length && at < length)
-    fail(error_codes::truncated, "GLB ends inside a chunk header", "");
+  if (at != length && at < length) fail(error_codes::truncated, "GLB ends inside a chunk header", "");
 }
 
 void check_asset(const json& root) {
@@ -368,7 +392,8 @@ void check_asset(const json& root) {
   if (v.rfind("2.", 0) != 0)
     fail(error_codes::unsupported_version, "glTF version " + v + ": only 2.x is read", "/asset/version");
   if (const json* mv = member(*asset, "minVersion"); mv && mv->is_string() && mv->get<std::string>() != "2.0")
-    fail(error_codes::unsupported_version, "asset.minVersion " + mv->get<std::string>() + " is newer than 2.0", "/asset/minVersion");
+    fail(error_codes::unsupported_version, "asset.minVersion " + mv->get<std::string>() + " is newer than 2.0",
+         "/asset/minVersion");
 }
 
 void check_extensions(const json& root, const LoadOptions& options, Document& doc) {
@@ -380,7 +405,8 @@ void check_extensions(const json& root, const LoadOptions& options, Document& do
   for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
     const json& list = array_member(root, key);
     for (std::size_t i = 0; i < list.size(); ++i)
-      if (!list[i].is_string()) fail(error_codes::invalid_gltf, "extension names are strings", pointer_join(pointer({key}), i));
+      if (!list[i].is_string())
+        fail(error_codes::invalid_gltf, "extension names are strings", pointer_join(pointer({key}), i));
   }
   const json& required = array_member(root, "extensionsRequired");
   for (std::size_t i = 0; i < required.size(); ++i) {
@@ -390,9 +416,12 @@ void check_extensions(const json& root, const LoadOptions& options, Document& do
     if (texture_only.count(name)) {
       if (!options.skip_unsupported_textures)
         fail(error_codes::unsupported_extension,
-             "required extension " + name + " is not supported (it only affects textures: load with "
-             "skip_unsupported_textures / --skip-unsupported-textures to read the geometry alone)", ptr);
-      doc.warnings.push_back("required texture extension " + name + " is not supported: textures skipped, geometry loaded");
+             "required extension " + name +
+                 " is not supported (it only affects textures: load with "
+                 "skip_unsupported_textures / --skip-unsupported-textures to read the geometry alone)",
+             ptr);
+      doc.warnings.push_back("required texture extension " + name +
+                             " is not supported: textures skipped, geometry loaded");
       continue;
     }
     fail(error_codes::unsupported_extension, "required extension " + name + " is not supported", ptr);
@@ -407,15 +436,18 @@ void check_uri_and_read(Document& doc, const std::string& uri, const std::string
     const std::uint64_t n = data_uri_size(uri, ptr);
     if (n > cap) fail(error_codes::too_large, "data: URI of " + std::to_string(n) + " bytes over the cap", ptr);
     if (n < expected_min)
-      fail(error_codes::truncated, "data: URI holds " + std::to_string(n) + " bytes, " + std::to_string(expected_min) + " declared", ptr);
+      fail(error_codes::truncated,
+           "data: URI holds " + std::to_string(n) + " bytes, " + std::to_string(expected_min) + " declared", ptr);
     if (keep) *keep = decode_base64(std::string_view(uri).substr(uri.find(',') + 1), ptr);
     return;
   }
   const fs::path file = resolve_relative_uri(doc, uri, ptr);
   std::vector<std::uint8_t> bytes = read_whole_file(file, cap, ptr);
   if (bytes.size() < expected_min)
-    fail(error_codes::truncated, file.filename().string() + " has " + std::to_string(bytes.size()) + " bytes, " +
-                                     std::to_string(expected_min) + " declared", ptr);
+    fail(error_codes::truncated,
+         file.filename().string() + " has " + std::to_string(bytes.size()) + " bytes, " + std::to_string(expected_min) +
+             " declared",
+         ptr);
   if (exact && bytes.size() > expected_min) bytes.resize(static_cast<std::size_t>(expected_min));
   if (keep) *keep = bytes;
   doc.files[tinygltf_path(doc, uri)] = std::move(bytes);
@@ -432,10 +464,12 @@ void check_buffers(Document& doc, const json& root, Checked& c) {
     const json& b = buffers[i];
     if (!b.is_object()) fail(error_codes::invalid_gltf, "buffer is not an object", ptr);
     const std::uint64_t len = uint_member(b, "byteLength", ptr, 0, limits::max_file_bytes, true);
-    if (len == 0) fail(error_codes::invalid_gltf, "buffer byteLength must be at least 1", pointer_join(ptr, "byteLength"));
+    if (len == 0)
+      fail(error_codes::invalid_gltf, "buffer byteLength must be at least 1", pointer_join(ptr, "byteLength"));
     total += len;
     if (total > limits::max_total_buffer_bytes)
-      fail(error_codes::too_large, "buffers add up to more than " + std::to_string(limits::max_total_buffer_bytes) + " bytes", ptr);
+      fail(error_codes::too_large,
+           "buffers add up to more than " + std::to_string(limits::max_total_buffer_bytes) + " bytes", ptr);
     c.buffer_lengths[i] = len;
     if (const json* ext = member(b, "extensions"); ext && member(*ext, "EXT_meshopt_compression")) {
       const json* fb = member(*member(*ext, "EXT_meshopt_compression"), "fallback");
@@ -449,11 +483,13 @@ void check_buffers(Document& doc, const json& root, Checked& c) {
         fail(error_codes::invalid_gltf, "buffer has no uri (only a GLB's first buffer may use the BIN chunk)", ptr);
       if (doc.bin_size == 0) fail(error_codes::bad_glb, "buffer 0 refers to a BIN chunk the GLB does not have", ptr);
       if (doc.bin_size < len)
-        fail(error_codes::truncated, "BIN chunk has " + std::to_string(doc.bin_size) + " bytes, buffer 0 declares " +
-                                         std::to_string(len), pointer_join(ptr, "byteLength"));
+        fail(error_codes::truncated,
+             "BIN chunk has " + std::to_string(doc.bin_size) + " bytes, buffer 0 declares " + std::to_string(len),
+             pointer_join(ptr, "byteLength"));
       continue;
     }
-    check_uri_and_read(doc, uri->get<std::string>(), pointer_join(ptr, "uri"), limits::max_file_bytes, len, true, nullptr);
+    check_uri_and_read(doc, uri->get<std::string>(), pointer_join(ptr, "uri"), limits::max_file_bytes, len, true,
+                       nullptr);
   }
 }
 
@@ -467,14 +503,18 @@ void check_buffer_views(const json& root, Checked& c, bool& any_meshopt) {
     const std::uint64_t b = index_into(v, "buffer", ptr, c.buffer_lengths.size(), "buffer", true);
     const std::uint64_t off = uint_member(v, "byteOffset", ptr, 0, limits::max_file_bytes);
     const std::uint64_t len = uint_member(v, "byteLength", ptr, 0, limits::max_file_bytes, true);
-    if (len == 0) fail(error_codes::invalid_gltf, "bufferView byteLength must be at least 1", pointer_join(ptr, "byteLength"));
+    if (len == 0)
+      fail(error_codes::invalid_gltf, "bufferView byteLength must be at least 1", pointer_join(ptr, "byteLength"));
     if (off + len > c.buffer_lengths[b])
-      fail(error_codes::out_of_bounds, "bufferView bytes " + std::to_string(off) + "+" + std::to_string(len) +
-                                           " past the end of buffer " + std::to_string(b) + " (" +
-                                           std::to_string(c.buffer_lengths[b]) + " bytes)", ptr);
+      fail(error_codes::out_of_bounds,
+           "bufferView bytes " + std::to_string(off) + "+" + std::to_string(len) + " past the end of buffer " +
+               std::to_string(b) + " (" + std::to_string(c.buffer_lengths[b]) + " bytes)",
+           ptr);
     if (const json* stride = member(v, "byteStride")) {
       const std::uint64_t s = as_uint(*stride, pointer_join(ptr, "byteStride"), 252);
-      if (s < 4 || s % 4 != 0) fail(error_codes::invalid_gltf, "byteStride must be a multiple of 4 in [4, 252]", pointer_join(ptr, "byteStride"));
+      if (s < 4 || s % 4 != 0)
+        fail(error_codes::invalid_gltf, "byteStride must be a multiple of 4 in [4, 252]",
+             pointer_join(ptr, "byteStride"));
     }
     c.view_lengths[i] = len;
     if (const json* ext = member(v, "extensions"); ext && member(*ext, "EXT_meshopt_compression")) any_meshopt = true;
@@ -490,7 +530,9 @@ void check_accessors(const json& root, const Checked& c) {
     if (!a.is_object()) fail(error_codes::invalid_gltf, "accessor is not an object", ptr);
     const std::uint64_t ct = uint_member(a, "componentType", ptr, 0, 0xffff, true);
     const std::size_t csize = component_size(ct);
-    if (csize == 0) fail(error_codes::invalid_gltf, "unknown componentType " + std::to_string(ct), pointer_join(ptr, "componentType"));
+    if (csize == 0)
+      fail(error_codes::invalid_gltf, "unknown componentType " + std::to_string(ct),
+           pointer_join(ptr, "componentType"));
     const json* type = member(a, "type");
     if (!type || !type->is_string() || component_count(type->get<std::string>()) == 0)
       fail(error_codes::invalid_gltf, "accessor type must be SCALAR, VEC2-4 or MAT2-4", pointer_join(ptr, "type"));
@@ -502,14 +544,19 @@ void check_accessors(const json& root, const Checked& c) {
     if (member(a, "bufferView")) {
       const std::uint64_t view = index_into(a, "bufferView", ptr, views.size(), "bufferView", true);
       const std::uint64_t off = uint_member(a, "byteOffset", ptr, 0, limits::max_file_bytes);
-      const std::uint64_t stride = uint_member(views[view], "byteStride", pointer_join("/bufferViews", view), esize, 252);
+      const std::uint64_t stride =
+          uint_member(views[view], "byteStride", pointer_join("/bufferViews", view), esize, 252);
       if (stride < esize)
-        fail(error_codes::invalid_gltf, "bufferView byteStride " + std::to_string(stride) + " is smaller than the element (" +
-                                            std::to_string(esize) + " bytes)", ptr);
+        fail(error_codes::invalid_gltf,
+             "bufferView byteStride " + std::to_string(stride) + " is smaller than the element (" +
+                 std::to_string(esize) + " bytes)",
+             ptr);
       const std::uint64_t need = off + stride * (count - 1) + esize;
       if (need > c.view_lengths[view])
-        fail(error_codes::out_of_bounds, "accessor needs " + std::to_string(need) + " bytes of bufferView " + std::to_string(view) +
-                                             ", which has " + std::to_string(c.view_lengths[view]), ptr);
+        fail(error_codes::out_of_bounds,
+             "accessor needs " + std::to_string(need) + " bytes of bufferView " + std::to_string(view) +
+                 ", which has " + std::to_string(c.view_lengths[view]),
+             ptr);
     }
     if (const json* sparse = member(a, "sparse")) {
       const std::string sp = pointer_join(ptr, "sparse");
@@ -523,13 +570,16 @@ void check_accessors(const json& root, const Checked& c) {
       const std::string ip = pointer_join(sp, "indices"), vp = pointer_join(sp, "values");
       const std::uint64_t ict = uint_member(*idx, "componentType", ip, 0, 0xffff, true);
       if (ict != 5121 && ict != 5123 && ict != 5125)
-        fail(error_codes::invalid_gltf, "sparse indices must be unsigned byte, short or int", pointer_join(ip, "componentType"));
+        fail(error_codes::invalid_gltf, "sparse indices must be unsigned byte, short or int",
+             pointer_join(ip, "componentType"));
       for (auto [o, p, each] : {std::tuple{idx, ip, component_size(ict)}, std::tuple{val, vp, esize}}) {
         const std::uint64_t view = index_into(*o, "bufferView", p, views.size(), "bufferView", true);
         const std::uint64_t off = uint_member(*o, "byteOffset", p, 0, limits::max_file_bytes);
         if (off + each * scount > c.view_lengths[view])
-          fail(error_codes::out_of_bounds, "sparse data needs " + std::to_string(off + each * scount) + " bytes of bufferView " +
-                                               std::to_string(view) + ", which has " + std::to_string(c.view_lengths[view]), p);
+          fail(error_codes::out_of_bounds,
+               "sparse data needs " + std::to_string(off + each * scount) + " bytes of bufferView " +
+                   std::to_string(view) + ", which has " + std::to_string(c.view_lengths[view]),
+               p);
       }
     }
   }
@@ -544,7 +594,8 @@ void check_images(Document& doc, const json& root) {
     if (!im.is_object()) fail(error_codes::invalid_gltf, "image is not an object", ptr);
     if (const json* uri = member(im, "uri")) {
       if (!uri->is_string()) fail(error_codes::invalid_gltf, "uri must be a string", pointer_join(ptr, "uri"));
-      check_uri_and_read(doc, uri->get<std::string>(), pointer_join(ptr, "uri"), limits::max_image_bytes, 1, false, nullptr);
+      check_uri_and_read(doc, uri->get<std::string>(), pointer_join(ptr, "uri"), limits::max_image_bytes, 1, false,
+                         nullptr);
     } else if (member(im, "bufferView")) {
       index_into(im, "bufferView", ptr, nviews, "bufferView", true);
     }
@@ -590,19 +641,26 @@ void check_meshes(Document& doc, json& root) {
       check_attribute_map(*attrs, pointer_join(pp, "attributes"), accessors.size());
       index_into(prim, "indices", pp, accessors.size(), "accessor", false);
       index_into(prim, "material", pp, nmaterials, "material", false);
-      if (uint_member(prim, "mode", pp, 4, 0xffff) > 6) fail(error_codes::invalid_gltf, "primitive mode must be 0-6", pointer_join(pp, "mode"));
+      if (uint_member(prim, "mode", pp, 4, 0xffff) > 6)
+        fail(error_codes::invalid_gltf, "primitive mode must be 0-6", pointer_join(pp, "mode"));
       const json* targets = member(prim, "targets");
       const std::size_t nt = targets ? targets->size() : 0;
       if (targets) {
-        if (!targets->is_array()) fail(error_codes::invalid_gltf, "targets must be an array", pointer_join(pp, "targets"));
-        if (nt > limits::max_morph_targets) fail(error_codes::too_large, "more than " + std::to_string(limits::max_morph_targets) + " morph targets", pointer_join(pp, "targets"));
-        for (std::size_t t = 0; t < nt; ++t) check_attribute_map((*targets)[t], pointer_join(pointer_join(pp, "targets"), t), accessors.size());
+        if (!targets->is_array())
+          fail(error_codes::invalid_gltf, "targets must be an array", pointer_join(pp, "targets"));
+        if (nt > limits::max_morph_targets)
+          fail(error_codes::too_large, "more than " + std::to_string(limits::max_morph_targets) + " morph targets",
+               pointer_join(pp, "targets"));
+        for (std::size_t t = 0; t < nt; ++t)
+          check_attribute_map((*targets)[t], pointer_join(pointer_join(pp, "targets"), t), accessors.size());
       }
       if (target_count && *target_count != nt)
-        fail(error_codes::invalid_gltf, "primitives of one mesh must have the same number of morph targets", pointer_join(pp, "targets"));
+        fail(error_codes::invalid_gltf, "primitives of one mesh must have the same number of morph targets",
+             pointer_join(pp, "targets"));
       target_count = nt;
       // Draco: validated here, then removed from what tinygltf sees (document.cpp's header says why).
-      if (json* ext = prim.contains("extensions") ? &prim["extensions"] : nullptr; ext && ext->is_object() && ext->contains("KHR_draco_mesh_compression")) {
+      if (json* ext = prim.contains("extensions") ? &prim["extensions"] : nullptr;
+          ext && ext->is_object() && ext->contains("KHR_draco_mesh_compression")) {
         const std::string dp = pointer_join(pointer_join(pp, "extensions"), "KHR_draco_mesh_compression");
         const json& d = (*ext)["KHR_draco_mesh_compression"];
         if (!d.is_object()) fail(error_codes::invalid_gltf, "KHR_draco_mesh_compression must be an object", dp);
@@ -611,11 +669,13 @@ void check_meshes(Document& doc, json& root) {
         dprim.primitive = static_cast<std::uint32_t>(p);
         dprim.buffer_view = static_cast<std::uint32_t>(index_into(d, "bufferView", dp, nviews, "bufferView", true));
         const json* dattrs = member(d, "attributes");
-        if (!dattrs || !dattrs->is_object()) fail(error_codes::invalid_gltf, "Draco attributes must be an object", pointer_join(dp, "attributes"));
+        if (!dattrs || !dattrs->is_object())
+          fail(error_codes::invalid_gltf, "Draco attributes must be an object", pointer_join(dp, "attributes"));
         for (auto it = dattrs->begin(); it != dattrs->end(); ++it) {
           const std::string ap = pointer_join(pointer_join(dp, "attributes"), it.key());
           if (!attrs->contains(it.key()))
-            fail(error_codes::invalid_gltf, "Draco attribute " + it.key() + " is not an attribute of the primitive", ap);
+            fail(error_codes::invalid_gltf, "Draco attribute " + it.key() + " is not an attribute of the primitive",
+                 ap);
           dprim.attributes[it.key()] = static_cast<int>(as_uint(it.value(), ap, 0x7fffffff));
         }
         if (prim.contains("indices")) {
@@ -642,17 +702,22 @@ void check_nodes(const json& root) {
                             std::pair{"rotation", std::size_t{4}}, std::pair{"scale", std::size_t{3}}}) {
       const json* v = member(n, key);
       if (!v) continue;
-      if (!v->is_array() || v->size() != len || !std::all_of(v->begin(), v->end(), [](const json& x) { return x.is_number(); }))
-        fail(error_codes::invalid_gltf, std::string(key) + " must be " + std::to_string(len) + " numbers", pointer_join(ptr, key));
+      if (!v->is_array() || v->size() != len ||
+          !std::all_of(v->begin(), v->end(), [](const json& x) { return x.is_number(); }))
+        fail(error_codes::invalid_gltf, std::string(key) + " must be " + std::to_string(len) + " numbers",
+             pointer_join(ptr, key));
       for (const json& x : *v)
-        if (!std::isfinite(x.get<double>())) fail(error_codes::non_finite, std::string(key) + " is not finite", pointer_join(ptr, key));
+        if (!std::isfinite(x.get<double>()))
+          fail(error_codes::non_finite, std::string(key) + " is not finite", pointer_join(ptr, key));
     }
     if (const json* children = member(n, "children")) {
-      if (!children->is_array()) fail(error_codes::invalid_gltf, "children must be an array", pointer_join(ptr, "children"));
+      if (!children->is_array())
+        fail(error_codes::invalid_gltf, "children must be an array", pointer_join(ptr, "children"));
       for (std::size_t k = 0; k < children->size(); ++k) {
         const std::string cp = pointer_join(pointer_join(ptr, "children"), k);
         const std::uint64_t child = as_uint((*children)[k], cp, UINT64_MAX);
-        if (child >= nodes.size()) fail(error_codes::index_out_of_range, "node " + std::to_string(child) + " does not exist", cp);
+        if (child >= nodes.size())
+          fail(error_codes::index_out_of_range, "node " + std::to_string(child) + " does not exist", cp);
         if (parent[child] != -1 || child == i)
           fail(error_codes::invalid_gltf, "node " + std::to_string(child) + " has more than one parent", cp);
         parent[child] = static_cast<int>(i);
@@ -666,7 +731,8 @@ void check_nodes(const json& root) {
     while (parent[at] != -1) {
       at = static_cast<std::size_t>(parent[at]);
       if (++depth > limits::max_node_depth)
-        fail(error_codes::invalid_gltf, "node hierarchy has a cycle or is deeper than " + std::to_string(limits::max_node_depth),
+        fail(error_codes::invalid_gltf,
+             "node hierarchy has a cycle or is deeper than " + std::to_string(limits::max_node_depth),
              pointer_join("/nodes", i));
     }
   }
@@ -678,7 +744,8 @@ void check_nodes(const json& root) {
       if (!sn->is_array()) fail(error_codes::invalid_gltf, "scene nodes must be an array", pointer_join(sp, "nodes"));
       for (std::size_t k = 0; k < sn->size(); ++k) {
         const std::string np = pointer_join(pointer_join(sp, "nodes"), k);
-        if (as_uint((*sn)[k], np, UINT64_MAX) >= nodes.size()) fail(error_codes::index_out_of_range, "node does not exist", np);
+        if (as_uint((*sn)[k], np, UINT64_MAX) >= nodes.size())
+          fail(error_codes::index_out_of_range, "node does not exist", np);
       }
     }
   }
@@ -804,23 +871,31 @@ void decode_meshopt(Document& doc, json& root, Checked& c) {
     const std::string& ptr = j.ptr;
     int rc = -1;
     if (mode_s == "ATTRIBUTES") {
-      if (stride == 0 || stride % 4 != 0) fail(error_codes::meshopt_error, "ATTRIBUTES byteStride must be a multiple of 4", ptr);
+      if (stride == 0 || stride % 4 != 0)
+        fail(error_codes::meshopt_error, "ATTRIBUTES byteStride must be a multiple of 4", ptr);
       rc = meshopt_decodeVertexBuffer(dst, count, stride, data, len);
       if (rc == 0) {
-        if (filter_s == "OCTAHEDRAL" && (stride == 4 || stride == 8)) meshopt_decodeFilterOct(dst, count, stride);
-        else if (filter_s == "QUATERNION" && stride == 8) meshopt_decodeFilterQuat(dst, count, stride);
-        else if (filter_s == "EXPONENTIAL" && stride % 4 == 0) meshopt_decodeFilterExp(dst, count, stride);
-        else if (filter_s != "NONE") fail(error_codes::meshopt_error, "filter " + filter_s + " with byteStride " + std::to_string(stride), ptr);
+        if (filter_s == "OCTAHEDRAL" && (stride == 4 || stride == 8))
+          meshopt_decodeFilterOct(dst, count, stride);
+        else if (filter_s == "QUATERNION" && stride == 8)
+          meshopt_decodeFilterQuat(dst, count, stride);
+        else if (filter_s == "EXPONENTIAL" && stride % 4 == 0)
+          meshopt_decodeFilterExp(dst, count, stride);
+        else if (filter_s != "NONE")
+          fail(error_codes::meshopt_error, "filter " + filter_s + " with byteStride " + std::to_string(stride), ptr);
       }
     } else if (mode_s == "TRIANGLES" || mode_s == "INDICES") {
       if (stride != 2 && stride != 4) fail(error_codes::meshopt_error, mode_s + " byteStride must be 2 or 4", ptr);
-      if (mode_s == "TRIANGLES" && count % 3 != 0) fail(error_codes::meshopt_error, "TRIANGLES count must be a multiple of 3", ptr);
+      if (mode_s == "TRIANGLES" && count % 3 != 0)
+        fail(error_codes::meshopt_error, "TRIANGLES count must be a multiple of 3", ptr);
       rc = mode_s == "TRIANGLES" ? meshopt_decodeIndexBuffer(dst, count, stride, data, len)
                                  : meshopt_decodeIndexSequence(dst, count, stride, data, len);
     } else {
       fail(error_codes::meshopt_error, "unknown mode \"" + mode_s + "\"", ptr);
     }
-    if (rc != 0) fail(error_codes::meshopt_error, "meshoptimizer could not decode this bufferView (error " + std::to_string(rc) + ")", ptr);
+    if (rc != 0)
+      fail(error_codes::meshopt_error,
+           "meshoptimizer could not decode this bufferView (error " + std::to_string(rc) + ")", ptr);
     views[j.view]["extensions"].erase("EXT_meshopt_compression");
   }
   // Decoded buffers reach tinygltf as files with names no asset can use.
@@ -873,9 +948,9 @@ void check_document(Document& doc, const LoadOptions& options) {
     // tinygltf gets re-serialised JSON as a .gltf; the BIN chunk becomes a file it asks us for.
     const std::string name = "xf-glb-bin-chunk.bin";
     doc.json["buffers"][0]["uri"] = name;
-    doc.files[tinygltf_path(doc, name)] =
-        std::vector<std::uint8_t>(doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset),
-                                  doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset + c.buffer_lengths[0]));
+    doc.files[tinygltf_path(doc, name)] = std::vector<std::uint8_t>(
+        doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset),
+        doc.bytes.begin() + static_cast<std::ptrdiff_t>(doc.bin_offset + c.buffer_lengths[0]));
   }
 }
 

@@ -7,30 +7,42 @@ namespace xf {
 
 std::string_view material_class_name(MaterialClass m) {
   switch (m) {
-    case MaterialClass::skin: return "skin";
-    case MaterialClass::eye: return "eye";
-    case MaterialClass::teeth: return "teeth";
-    case MaterialClass::lacrimal_fluid: return "lacrimal_fluid";
-    case MaterialClass::lashes: return "lashes";
-    case MaterialClass::other: return "other";
+    case MaterialClass::skin:
+      return "skin";
+    case MaterialClass::eye:
+      return "eye";
+    case MaterialClass::teeth:
+      return "teeth";
+    case MaterialClass::lacrimal_fluid:
+      return "lacrimal_fluid";
+    case MaterialClass::lashes:
+      return "lashes";
+    case MaterialClass::other:
+      return "other";
   }
   return "other";
 }
 
 std::string_view region_source_name(RegionSource s) {
   switch (s) {
-    case RegionSource::sidecar: return "sidecar";
-    case RegionSource::landmarks: return "landmarks";
-    case RegionSource::automatic: return "automatic";
+    case RegionSource::sidecar:
+      return "sidecar";
+    case RegionSource::landmarks:
+      return "landmarks";
+    case RegionSource::automatic:
+      return "automatic";
   }
   return "automatic";
 }
 
 std::string_view units_name(Units u) {
   switch (u) {
-    case Units::metres: return "m";
-    case Units::centimetres: return "cm";
-    case Units::millimetres: return "mm";
+    case Units::metres:
+      return "m";
+    case Units::centimetres:
+      return "cm";
+    case Units::millimetres:
+      return "mm";
   }
   return "m";
 }
@@ -66,7 +78,8 @@ void apply_morph_targets(const FaceMesh& mesh, const std::vector<float>& weights
     const float w = weights[t];
     if (w == 0.0f || !std::isfinite(w)) continue;
     const MorphTarget& target = mesh.morph_targets[t];
-    for (std::size_t k = 0; k < target.vertices.size(); ++k) positions[target.vertices[k]] += w * target.position_deltas[k];
+    for (std::size_t k = 0; k < target.vertices.size(); ++k)
+      positions[target.vertices[k]] += w * target.position_deltas[k];
   }
 }
 
@@ -84,8 +97,10 @@ void compute_normals(const FaceMesh& mesh, const std::vector<glm::vec3>& positio
   for (std::size_t v = 0; v < n; ++v) {
     const glm::vec3 s = sum[welded ? mesh.topology.weld[v] : v];
     const float len = glm::length(s);
-    if (len > 1e-20f && std::isfinite(len)) normals[v] = s / len;
-    else normals[v] = v < mesh.rest_normals.size() ? mesh.rest_normals[v] : glm::vec3(0.0f, 0.0f, 1.0f);
+    if (len > 1e-20f && std::isfinite(len))
+      normals[v] = s / len;
+    else
+      normals[v] = v < mesh.rest_normals.size() ? mesh.rest_normals[v] : glm::vec3(0.0f, 0.0f, 1.0f);
   }
 }
 

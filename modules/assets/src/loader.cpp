@@ -1,15 +1,15 @@
 // load_face: validated document -> tinygltf model -> FaceMesh in face space (metres, +Y up).
-#include "detail.hpp"  // before tiny_gltf.h (see tinygltf_impl.cpp)
+#include <draco/compression/decode.h>
+#include <tiny_gltf.h>
 #include <algorithm>
 #include <cmath>
-#include <draco/compression/decode.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
 #include <numeric>
-#include <tiny_gltf.h>
 #include <xf/assets/rig.hpp>
+#include "detail.hpp"  // before tiny_gltf.h (see tinygltf_impl.cpp)
 
 #include "accessor.hpp"
 #include "build.hpp"
@@ -27,10 +27,13 @@ std::string prim_ptr(std::size_t m, std::size_t p) {
 
 std::uint64_t triangles_for(int mode, std::uint64_t n) {
   switch (mode) {
-    case TINYGLTF_MODE_TRIANGLES: return n / 3;
+    case TINYGLTF_MODE_TRIANGLES:
+      return n / 3;
     case TINYGLTF_MODE_TRIANGLE_STRIP:
-    case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
-    default: return 0;
+    case TINYGLTF_MODE_TRIANGLE_FAN:
+      return n >= 3 ? n - 2 : 0;
+    default:
+      return 0;
   }
 }
 
@@ -45,22 +48,28 @@ struct DracoDecoded {
 };
 
 DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d) {
-  const std::string ptr = pointer_join(pointer_join(prim_ptr(d.mesh, d.primitive), "extensions"), "KHR_draco_mesh_compression");
+  const std::string ptr =
+      pointer_join(pointer_join(prim_ptr(d.mesh, d.primitive), "extensions"), "KHR_draco_mesh_compression");
   const tinygltf::BufferView& view = model.bufferViews.at(d.buffer_view);
   const auto& data = model.buffers.at(static_cast<std::size_t>(view.buffer)).data;
-  if (view.byteOffset + view.byteLength > data.size()) fail(error_codes::out_of_bounds, "Draco bufferView past its buffer", ptr);
+  if (view.byteOffset + view.byteLength > data.size())
+    fail(error_codes::out_of_bounds, "Draco bufferView past its buffer", ptr);
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data.data() + view.byteOffset), view.byteLength);
   auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
   if (!type.ok() || type.value() != draco::TRIANGULAR_MESH)
-    fail(error_codes::draco_error, "Draco data is not a triangle mesh" + (type.ok() ? std::string() : ": " + type.status().error_msg_string()), ptr);
+    fail(error_codes::draco_error,
+         "Draco data is not a triangle mesh" + (type.ok() ? std::string() : ": " + type.status().error_msg_string()),
+         ptr);
   draco::Decoder decoder;
   auto result = decoder.DecodeMeshFromBuffer(&buffer);
   if (!result.ok()) fail(error_codes::draco_error, "Draco decoding failed: " + result.status().error_msg_string(), ptr);
   const draco::Mesh& mesh = *result.value();
   if (mesh.num_points() > limits::max_face_vertices || mesh.num_faces() > limits::max_face_triangles)
-    fail(error_codes::too_large, "Draco mesh has " + std::to_string(mesh.num_points()) + " points and " +
-                                     std::to_string(mesh.num_faces()) + " faces, over the caps", ptr);
+    fail(error_codes::too_large,
+         "Draco mesh has " + std::to_string(mesh.num_points()) + " points and " + std::to_string(mesh.num_faces()) +
+             " faces, over the caps",
+         ptr);
   charge((static_cast<std::uint64_t>(mesh.num_faces()) * 3 +
           static_cast<std::uint64_t>(mesh.num_points()) * 4 * d.attributes.size()) *
              sizeof(float),
@@ -75,7 +84,8 @@ DracoDecoded decode_draco(const tinygltf::Model& model, const DracoPrimitive& d)
     const draco::PointAttribute* att = mesh.GetAttributeByUniqueId(static_cast<std::uint32_t>(id));
     if (!att) fail(error_codes::draco_error, "Draco data has no attribute with id " + std::to_string(id), ap);
     const int comps = att->num_components();
-    if (comps < 1 || comps > 4) fail(error_codes::draco_error, "Draco attribute has " + std::to_string(comps) + " components", ap);
+    if (comps < 1 || comps > 4)
+      fail(error_codes::draco_error, "Draco attribute has " + std::to_string(comps) + " components", ap);
     FloatArray arr;
     arr.components = static_cast<std::size_t>(comps);
     arr.count = mesh.num_points();
@@ -122,8 +132,8 @@ std::vector<std::string> target_names_of(const json& doc_json, const tinygltf::M
     for (std::size_t t = 0; t < n; ++t) {
       std::string name;
       const auto& tm = mesh.primitives[0].targets[t];
-      if (auto it = tm.find("POSITION"); it != tm.end() && it->second >= 0 &&
-                                          static_cast<std::size_t>(it->second) < model.accessors.size())
+      if (auto it = tm.find("POSITION");
+          it != tm.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < model.accessors.size())
         name = model.accessors[static_cast<std::size_t>(it->second)].name;
       names.push_back(name.empty() ? "target_" + std::to_string(t) : name);
     }
@@ -132,14 +142,17 @@ std::vector<std::string> target_names_of(const json& doc_json, const tinygltf::M
 }
 
 MaterialClass classify_material(std::string name) {
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   auto has = [&](const char* w) { return name.find(w) != std::string::npos; };
   if (has("lacrimal") || has("tear") || has("caruncle")) return MaterialClass::lacrimal_fluid;
   if (has("lash")) return MaterialClass::lashes;
   if (has("teeth") || has("tooth")) return MaterialClass::teeth;
   // Transparent overlays around the eye (ICT's eye blend / occlusion shells) are not the eyeball.
-  if (has("occlusion") || has("blend") || has("shadow") || has("gum") || has("tongue") || has("mouth")) return MaterialClass::other;
-  if (has("sclera") || has("iris") || has("cornea") || has("pupil") || has("eyeball") || has("eye")) return MaterialClass::eye;
+  if (has("occlusion") || has("blend") || has("shadow") || has("gum") || has("tongue") || has("mouth"))
+    return MaterialClass::other;
+  if (has("sclera") || has("iris") || has("cornea") || has("pupil") || has("eyeball") || has("eye"))
+    return MaterialClass::eye;
   if (has("skin") || has("face") || has("head") || has("body") || has("neck") || has("ear")) return MaterialClass::skin;
   return MaterialClass::other;
 }
@@ -147,7 +160,8 @@ MaterialClass classify_material(std::string name) {
 glm::dmat4 node_local(const tinygltf::Node& n) {
   if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());
   glm::dmat4 m(1.0);
-  if (n.translation.size() == 3) m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3)
+    m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4) {
     glm::dquat q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
     const double len = glm::length(q);
@@ -166,7 +180,8 @@ struct Placement {
 std::optional<Placement> mesh_transform(const tinygltf::Model& model, int m) {
   std::vector<int> roots;
   const int scene = model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
-  if (scene >= 0 && static_cast<std::size_t>(scene) < model.scenes.size()) roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
+  if (scene >= 0 && static_cast<std::size_t>(scene) < model.scenes.size())
+    roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
   // Then every other root, so a mesh outside the default scene still gets its transform.
   std::vector<bool> is_child(model.nodes.size(), false);
   for (const auto& n : model.nodes)
@@ -180,7 +195,8 @@ std::optional<Placement> mesh_transform(const tinygltf::Model& model, int m) {
   while (!stack.empty()) {
     auto [ni, parent] = stack.back();
     stack.pop_back();
-    if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || ++visits > 4 * model.nodes.size() + 16) continue;
+    if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || ++visits > 4 * model.nodes.size() + 16)
+      continue;
     const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
     const glm::dmat4 world = parent * node_local(node);
     if (node.mesh == m) return Placement{ni, world};
@@ -202,8 +218,10 @@ std::vector<std::uint32_t> triangulate(int mode, const std::vector<std::uint32_t
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (std::size_t i = 2; i < idx.size(); ++i) {
       // Every other triangle of a strip is flipped to keep one winding.
-      if (i % 2 == 0) out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
-      else out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});
+      if (i % 2 == 0)
+        out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
+      else
+        out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});
     }
   } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (std::size_t i = 2; i < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i - 1], idx[i]});
@@ -245,12 +263,14 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
   f.morph_targets.resize(ntargets);
   for (std::size_t t = 0; t < ntargets; ++t) {
     f.morph_targets[t].name = b.names[t];
-    if (t < mesh.weights.size() && std::isfinite(mesh.weights[t])) f.morph_targets[t].default_weight = static_cast<float>(mesh.weights[t]);
+    if (t < mesh.weights.size() && std::isfinite(mesh.weights[t]))
+      f.morph_targets[t].default_weight = static_cast<float>(mesh.weights[t]);
   }
   const glm::dmat3 lin(transform);
   const glm::dmat3 nrm = glm::transpose(glm::inverse(lin));
-  const bool has_ict = std::all_of(mesh.primitives.begin(), mesh.primitives.end(),
-                                   [](const tinygltf::Primitive& p) { return p.attributes.count("_ICT_VERTEX_INDEX") != 0; });
+  const bool has_ict = std::all_of(mesh.primitives.begin(), mesh.primitives.end(), [](const tinygltf::Primitive& p) {
+    return p.attributes.count("_ICT_VERTEX_INDEX") != 0;
+  });
   bool all_normals = true, any_uv = false;
   std::vector<glm::vec3> file_normals;
   std::vector<glm::vec2> uvs;
@@ -279,29 +299,36 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     check_finite(pos->values, pos_ptr, "POSITION");
     const std::size_t nv = pos->count;
     const std::size_t first = f.rest_positions.size();
-    if (first + nv > limits::max_face_vertices) fail(error_codes::too_large, "face mesh has more than " + std::to_string(limits::max_face_vertices) + " vertices", pos_ptr);
+    if (first + nv > limits::max_face_vertices)
+      fail(error_codes::too_large, "face mesh has more than " + std::to_string(limits::max_face_vertices) + " vertices",
+           pos_ptr);
     // The face's per-vertex arrays (positions, normals, UVs, weld, topology scratch, the morph
     // slot map, the rig and render copies made from it): some 128 bytes a vertex.
     charge(static_cast<std::uint64_t>(nv) * 128, "the face mesh's vertices", pos_ptr);
     std::vector<std::uint32_t> idx;
     std::string idx_ptr = pointer_join(pp, "indices");
-    if (dr && dr->has_indices) idx = dr->indices;
-    else if (prim.indices >= 0) idx = read_indices(model, prim.indices, idx_ptr);
+    if (dr && dr->has_indices)
+      idx = dr->indices;
+    else if (prim.indices >= 0)
+      idx = read_indices(model, prim.indices, idx_ptr);
     else {
       idx.resize(nv);
       for (std::size_t i = 0; i < nv; ++i) idx[i] = static_cast<std::uint32_t>(i);
     }
     for (std::size_t i = 0; i < idx.size(); ++i)
       if (idx[i] >= nv)
-        fail(error_codes::index_out_of_range, "index " + std::to_string(idx[i]) + " at position " + std::to_string(i) +
-                                                  " is past the vertex count " + std::to_string(nv), idx_ptr);
+        fail(error_codes::index_out_of_range,
+             "index " + std::to_string(idx[i]) + " at position " + std::to_string(i) + " is past the vertex count " +
+                 std::to_string(nv),
+             idx_ptr);
     if (prim.mode == TINYGLTF_MODE_TRIANGLES && idx.size() % 3 != 0)
       warnings.push_back(idx_ptr + ": " + std::to_string(idx.size() % 3) + " trailing indices ignored");
     if (f.triangles.size() + triangles_for(prim.mode, idx.size()) > limits::max_face_triangles)
       fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
     charge(triangles_for(prim.mode, idx.size()) * 3 * sizeof(std::uint32_t), "the triangulated indices", idx_ptr);
     const std::vector<std::uint32_t> tris = triangulate(prim.mode, idx);
-    if (f.triangles.size() + tris.size() / 3 > limits::max_face_triangles) fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
+    if (f.triangles.size() + tris.size() / 3 > limits::max_face_triangles)
+      fail(error_codes::too_large, "face mesh has too many triangles", idx_ptr);
     // Triangles, materials, neighbours, edges and the vertex->triangle table: some 96 bytes each.
     charge(static_cast<std::uint64_t>(tris.size() / 3) * 96, "the face mesh's triangles", idx_ptr);
 
@@ -318,18 +345,22 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     b.gltf_primitive.push_back(p);
 
     for (std::size_t i = 0; i < nv; ++i) {
-      const glm::dvec4 q = transform * glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0);
+      const glm::dvec4 q =
+          transform * glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0);
       f.rest_positions.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
       check_transformed(f.rest_positions.back(), i, pos_ptr, "POSITION");
     }
     for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
-      f.triangles.push_back({static_cast<std::uint32_t>(first + tris[i]), static_cast<std::uint32_t>(first + tris[i + 1]),
+      f.triangles.push_back({static_cast<std::uint32_t>(first + tris[i]),
+                             static_cast<std::uint32_t>(first + tris[i + 1]),
                              static_cast<std::uint32_t>(first + tris[i + 2])});
     f.triangle_materials.insert(f.triangle_materials.end(), tris.size() / 3, fp.material);
 
     auto same_count = [&](const FloatArray& a, const std::string& name, std::size_t comps) {
       const std::string ap = pointer_join(pointer_join(pp, "attributes"), name);
-      if (a.count != nv) fail(error_codes::invalid_gltf, name + " has " + std::to_string(a.count) + " elements, POSITION " + std::to_string(nv), ap);
+      if (a.count != nv)
+        fail(error_codes::invalid_gltf,
+             name + " has " + std::to_string(a.count) + " elements, POSITION " + std::to_string(nv), ap);
       if (a.components != comps) fail(error_codes::invalid_gltf, name + " has the wrong type", ap);
       check_finite(a.values, ap, name.c_str());
     };
@@ -362,11 +393,12 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     for (std::size_t t = 0; t < prim.targets.size() && t < ntargets; ++t) {
       const std::string tp = pointer_join(pointer_join(pp, "targets"), t);
       MorphTarget& target = f.morph_targets[t];
-      const std::array<std::pair<const char*, std::vector<glm::vec3>*>, 3> kinds{
-          {{"POSITION", &target.position_deltas}, {"NORMAL", &target.normal_deltas}, {"TANGENT", &target.tangent_deltas}}};
+      const std::array<std::pair<const char*, std::vector<glm::vec3>*>, 3> kinds{{{"POSITION", &target.position_deltas},
+                                                                                  {"NORMAL", &target.normal_deltas},
+                                                                                  {"TANGENT", &target.tangent_deltas}}};
       // Union of the vertices touched by POSITION/NORMAL/TANGENT: slot_of maps a primitive vertex to
       // its entry (reset after each target, so the scratch is allocated once per primitive).
-      std::vector<std::uint32_t> local;            // primitive-local vertex per entry
+      std::vector<std::uint32_t> local;              // primitive-local vertex per entry
       std::array<std::vector<glm::vec3>, 3> deltas;  // per kind, per entry
       std::array<bool, 3> present{false, false, false};
       for (std::size_t k = 0; k < kinds.size(); ++k) {
@@ -418,7 +450,8 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
         if (!kinds[k].second->empty()) kinds[k].second->resize(target.vertices.size(), glm::vec3(0.0f));
     }
   }
-  if (f.triangles.empty()) fail(error_codes::no_mesh, "mesh " + f.name + " has no triangles", pointer_join("/meshes", m));
+  if (f.triangles.empty())
+    fail(error_codes::no_mesh, "mesh " + f.name + " has no triangles", pointer_join("/meshes", m));
   if (any_uv) f.uvs = std::move(uvs);
   f.rest_normals = std::move(file_normals);
   if (!all_normals) {
@@ -509,12 +542,14 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
         pi.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
       pi.material = classify_material(pi.material_name.empty() ? info.name : pi.material_name);
       pi.morph_target_count = static_cast<std::uint32_t>(prim.targets.size());
-      auto dr = std::find_if(doc.draco.begin(), doc.draco.end(), [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
+      auto dr = std::find_if(doc.draco.begin(), doc.draco.end(),
+                             [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
       pi.draco = dr != doc.draco.end();
       const int indices = pi.draco ? dr->indices : prim.indices;
       if (auto it = prim.attributes.find("POSITION"); it != prim.attributes.end())
         pi.vertex_count = model.accessors[static_cast<std::size_t>(it->second)].count;
-      const std::uint64_t nidx = indices >= 0 ? model.accessors[static_cast<std::size_t>(indices)].count : pi.vertex_count;
+      const std::uint64_t nidx =
+          indices >= 0 ? model.accessors[static_cast<std::size_t>(indices)].count : pi.vertex_count;
       pi.triangle_count = triangles_for(prim.mode, nidx);
       info.vertex_count += pi.vertex_count;
       info.triangle_count += pi.triangle_count;
@@ -527,8 +562,10 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   // The face: by name, else the mesh with the most morph targets (then the most vertices).
   std::size_t chosen = 0;
   if (!options.mesh_name.empty()) {
-    auto it = std::find_if(model.meshes.begin(), model.meshes.end(), [&](const tinygltf::Mesh& m) { return m.name == options.mesh_name; });
-    if (it == model.meshes.end()) fail(error_codes::mesh_not_found, "no mesh named \"" + options.mesh_name + "\"", "/meshes");
+    auto it = std::find_if(model.meshes.begin(), model.meshes.end(),
+                           [&](const tinygltf::Mesh& m) { return m.name == options.mesh_name; });
+    if (it == model.meshes.end())
+      fail(error_codes::mesh_not_found, "no mesh named \"" + options.mesh_name + "\"", "/meshes");
     chosen = static_cast<std::size_t>(it - model.meshes.begin());
   } else {
     for (std::size_t m = 1; m < scene.meshes.size(); ++m) {
@@ -550,7 +587,8 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
     draco_of[d.primitive] = &decoded.back();
   }
   const std::optional<Placement> placed = mesh_transform(model, static_cast<int>(chosen));
-  if (!placed) result.warnings.push_back("mesh " + model.meshes[chosen].name + " is not in any node; used without a transform");
+  if (!placed)
+    result.warnings.push_back("mesh " + model.meshes[chosen].name + " is not in any node; used without a transform");
   Built built = build_face(doc, model, chosen, draco_of, placed.value_or(Placement{}), result.warnings);
   FaceMesh& face = *built.face;
 
@@ -596,19 +634,23 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
     scene.scale_rule = eyes_agree ? "eye distance" : "head height";
     std::string found = "the face is " + std::to_string(height) + " units tall";
     if (eye_gap) found += ", its eyes " + std::to_string(*eye_gap) + " units apart";
-    result.warnings.push_back(found + ": not a head in m, cm or mm, so scaled by " + std::to_string(scale) + " to metres by its " +
-                              scene.scale_rule + (eyes_agree || !eye_gap ? "" : " (the eye distance disagreed)") +
+    result.warnings.push_back(found + ": not a head in m, cm or mm, so scaled by " + std::to_string(scale) +
+                              " to metres by its " + scene.scale_rule +
+                              (eyes_agree || !eye_gap ? "" : " (the eye distance disagreed)") +
                               "; pass units to override");
   }
   scene.scale = scale;
   if (scale != 1.0 || scene.up != UpAxis::y) to_face_space(face, scale, scene.up);
 
   // Which primitive is skin: named so, else the one with the most triangles (a single-material scan).
-  if (std::none_of(face.primitives.begin(), face.primitives.end(), [](const FacePrimitive& p) { return p.material == MaterialClass::skin; })) {
-    auto biggest = std::max_element(face.primitives.begin(), face.primitives.end(),
-                                    [](const FacePrimitive& a, const FacePrimitive& b) { return a.triangle_count < b.triangle_count; });
+  if (std::none_of(face.primitives.begin(), face.primitives.end(),
+                   [](const FacePrimitive& p) { return p.material == MaterialClass::skin; })) {
+    auto biggest = std::max_element(
+        face.primitives.begin(), face.primitives.end(),
+        [](const FacePrimitive& a, const FacePrimitive& b) { return a.triangle_count < b.triangle_count; });
     biggest->material = MaterialClass::skin;
-    std::fill_n(face.triangle_materials.begin() + biggest->first_triangle, biggest->triangle_count, MaterialClass::skin);
+    std::fill_n(face.triangle_materials.begin() + biggest->first_triangle, biggest->triangle_count,
+                MaterialClass::skin);
   }
   for (std::size_t i = 0; i < face.primitives.size(); ++i)
     scene.meshes[chosen].primitives[built.gltf_primitive[i]].material = face.primitives[i].material;

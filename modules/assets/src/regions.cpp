@@ -107,7 +107,8 @@ Surface outward_skin(const FaceMesh& mesh) {
   return s;
 }
 
-FaceRegion make_region(std::string_view name, RegionSource src, const Surface& s, const std::function<float(std::uint32_t)>& weight) {
+FaceRegion make_region(std::string_view name, RegionSource src, const Surface& s,
+                       const std::function<float(std::uint32_t)>& weight) {
   FaceRegion r;
   r.name = std::string(name);
   r.source = src;
@@ -132,26 +133,28 @@ float lateral(const Anchors& a, const glm::vec3& p) { return std::abs(p.x - a.mi
 
 // ---- regions both routes draw from anchors ---------------------------------------------------
 
-void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::vector<FaceRegion>& out, bool lids_and_brows) {
+void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::vector<FaceRegion>& out,
+                    bool lids_and_brows) {
   const auto& P = s.mesh.rest_positions;
   const auto& N = s.mesh.rest_normals;
   const float W = a.scale;
-  const std::array<std::string_view, 2> corner{region_names::inner_eye_corner_left, region_names::inner_eye_corner_right};
-  const std::array<std::string_view, 2> margin{region_names::lower_lid_margin_left, region_names::lower_lid_margin_right};
+  const std::array<std::string_view, 2> corner{region_names::inner_eye_corner_left,
+                                               region_names::inner_eye_corner_right};
+  const std::array<std::string_view, 2> margin{region_names::lower_lid_margin_left,
+                                               region_names::lower_lid_margin_right};
   const std::array<std::string_view, 2> upper{region_names::upper_lid_left, region_names::upper_lid_right};
   const std::array<std::string_view, 2> lower{region_names::lower_lid_left, region_names::lower_lid_right};
   const std::array<std::string_view, 2> brow{region_names::brow_left, region_names::brow_right};
   const std::array<std::string_view, 2> cheek{region_names::cheek_left, region_names::cheek_right};
   for (int sd : {L, R}) {
     const Eye& e = a.eye[static_cast<std::size_t>(sd)];
-    out.push_back(make_region(corner[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
-      return near(glm::length(P[v] - e.inner), 0.22f * W);
-    }));
-    out.push_back(make_region(margin[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
-      return near(polyline_distance(P[v], e.lower), 0.14f * W);
-    }));
+    out.push_back(make_region(corner[static_cast<std::size_t>(sd)], src, s,
+                              [&](std::uint32_t v) { return near(glm::length(P[v] - e.inner), 0.22f * W); }));
+    out.push_back(make_region(margin[static_cast<std::size_t>(sd)], src, s,
+                              [&](std::uint32_t v) { return near(polyline_distance(P[v], e.lower), 0.14f * W); }));
     if (!lids_and_brows) continue;
-    const float xin = std::min(lateral(a, e.inner), lateral(a, e.outer)), xout = std::max(lateral(a, e.inner), lateral(a, e.outer));
+    const float xin = std::min(lateral(a, e.inner), lateral(a, e.outer)),
+                xout = std::max(lateral(a, e.inner), lateral(a, e.outer));
     const auto& bl = a.brow[static_cast<std::size_t>(sd)];
     out.push_back(make_region(upper[static_cast<std::size_t>(sd)], src, s, [&](std::uint32_t v) {
       if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.0f * W) return 0.0f;
@@ -173,12 +176,18 @@ void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::v
       const float x = lateral(a, P[v]);
       const float ytop = polyline_y_at(e.lower, P[v].x) - 0.35f * W;
       const float ybot = a.mouth_corner[static_cast<std::size_t>(sd)].y - 0.6f * W;
-      return inside(x, a.nostril_half_width + 0.2f * W, xout + 0.5f * W, 0.1f * W) * inside(P[v].y, ybot, ytop, 0.1f * W);
+      return inside(x, a.nostril_half_width + 0.2f * W, xout + 0.5f * W, 0.1f * W) *
+             inside(P[v].y, ybot, ytop, 0.1f * W);
     }));
   }
   // Forehead: the skin above the brow band, up to the top of the front of the head.
-  const float brow_top = std::max(a.brow[L].empty() ? 0.0f : std::max_element(a.brow[L].begin(), a.brow[L].end(), [](auto& p, auto& q) { return p.y < q.y; })->y,
-                                  a.brow[R].empty() ? 0.0f : std::max_element(a.brow[R].begin(), a.brow[R].end(), [](auto& p, auto& q) { return p.y < q.y; })->y);
+  const float brow_top = std::max(
+      a.brow[L].empty()
+          ? 0.0f
+          : std::max_element(a.brow[L].begin(), a.brow[L].end(), [](auto& p, auto& q) { return p.y < q.y; })->y,
+      a.brow[R].empty() ? 0.0f : std::max_element(a.brow[R].begin(), a.brow[R].end(), [](auto& p, auto& q) {
+                                   return p.y < q.y;
+                                 })->y);
   const float inner_x = 0.5f * (lateral(a, a.brow[L].front()) + lateral(a, a.brow[R].front()));
   const float outer_x = 0.5f * (lateral(a, a.brow[L].back()) + lateral(a, a.brow[R].back()));
   auto forehead = [&](std::uint32_t v) {
@@ -186,27 +195,31 @@ void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::v
     const int sd = side_of(a, P[v]);
     const float yb = polyline_y_at(a.brow[static_cast<std::size_t>(sd)], P[v].x) + 0.35f * W;
     const float x = lateral(a, P[v]);
-    return inside(P[v].y, yb, brow_top + 2.2f * W, 0.1f * W) * (1.0f - smoothstep(outer_x - 0.1f * W, outer_x + 0.1f * W, x));
+    return inside(P[v].y, yb, brow_top + 2.2f * W, 0.1f * W) *
+           (1.0f - smoothstep(outer_x - 0.1f * W, outer_x + 0.1f * W, x));
   };
   out.push_back(make_region(region_names::forehead_middle, src, s, [&](std::uint32_t v) {
     return forehead(v) * (1.0f - smoothstep(inner_x - 0.1f * W, inner_x + 0.1f * W, lateral(a, P[v])));
   }));
   for (int sd : {L, R})
-    out.push_back(make_region(sd == L ? region_names::forehead_left : region_names::forehead_right, src, s, [&](std::uint32_t v) {
-      if (side_of(a, P[v]) != sd) return 0.0f;
-      return forehead(v) * smoothstep(inner_x - 0.1f * W, inner_x + 0.1f * W, lateral(a, P[v]));
-    }));
+    out.push_back(
+        make_region(sd == L ? region_names::forehead_left : region_names::forehead_right, src, s, [&](std::uint32_t v) {
+          if (side_of(a, P[v]) != sd) return 0.0f;
+          return forehead(v) * smoothstep(inner_x - 0.1f * W, inner_x + 0.1f * W, lateral(a, P[v]));
+        }));
   out.push_back(make_region(region_names::nose, src, s, [&](std::uint32_t v) {
     if (P[v].z < a.eye[L].inner.z - 0.05f * W) return 0.0f;
     const float t = std::clamp((a.bridge.y - P[v].y) / std::max(a.bridge.y - a.subnasale.y, 1e-6f), 0.0f, 1.0f);
     const float hw = (1.0f - t) * 0.3f * W + t * (a.nostril_half_width + 0.1f * W);
-    return inside(P[v].y, a.subnasale.y, a.bridge.y, 0.05f * W) * (1.0f - smoothstep(hw - 0.08f * W, hw + 0.08f * W, lateral(a, P[v])));
+    return inside(P[v].y, a.subnasale.y, a.bridge.y, 0.05f * W) *
+           (1.0f - smoothstep(hw - 0.08f * W, hw + 0.08f * W, lateral(a, P[v])));
   }));
   const float mouth_hw = 0.5f * (lateral(a, a.mouth_corner[L]) + lateral(a, a.mouth_corner[R]));
   const float mouth_z = 0.5f * (a.mouth_corner[L].z + a.mouth_corner[R].z);
   out.push_back(make_region(region_names::upper_lip, src, s, [&](std::uint32_t v) {
     if (P[v].z < mouth_z - 0.15f * W) return 0.0f;
-    return inside(P[v].y, a.stomion_y, a.subnasale.y, 0.05f * W) * (1.0f - smoothstep(mouth_hw - 0.1f * W, mouth_hw + 0.1f * W, lateral(a, P[v])));
+    return inside(P[v].y, a.stomion_y, a.subnasale.y, 0.05f * W) *
+           (1.0f - smoothstep(mouth_hw - 0.1f * W, mouth_hw + 0.1f * W, lateral(a, P[v])));
   }));
   out.push_back(make_region(region_names::chin, src, s, [&](std::uint32_t v) {
     if (P[v].z < a.chin.z - 0.6f * W) return 0.0f;
@@ -214,7 +227,8 @@ void anchor_regions(const Anchors& a, const Surface& s, RegionSource src, std::v
            (1.0f - smoothstep(0.8f * mouth_hw - 0.1f * W, 0.8f * mouth_hw + 0.1f * W, lateral(a, P[v])));
   }));
   if (lids_and_brows)
-    out.push_back(make_region(region_names::jaw_line, src, s, [&](std::uint32_t v) { return near(polyline_distance(P[v], a.jaw), 0.4f * W); }));
+    out.push_back(make_region(region_names::jaw_line, src, s,
+                              [&](std::uint32_t v) { return near(polyline_distance(P[v], a.jaw), 0.4f * W); }));
 }
 
 // ---- landmarks -------------------------------------------------------------------------------
@@ -232,8 +246,10 @@ std::optional<Anchors> anchors_from_landmarks(const FaceMesh& mesh) {
   // multi-PIE numbering is from the subject's right: 36-41 right eye (36 outer), 42-47 left eye.
   const bool left_is_high = p(45).x > p(36).x;
   const int l = left_is_high ? L : R, r = left_is_high ? R : L;
-  a.eye[static_cast<std::size_t>(l)] = Eye{p(42), p(45), glm::vec3(0.0f), pts({42, 43, 44, 45}), pts({42, 47, 46, 45}), 0.0f};
-  a.eye[static_cast<std::size_t>(r)] = Eye{p(39), p(36), glm::vec3(0.0f), pts({39, 38, 37, 36}), pts({39, 40, 41, 36}), 0.0f};
+  a.eye[static_cast<std::size_t>(l)] =
+      Eye{p(42), p(45), glm::vec3(0.0f), pts({42, 43, 44, 45}), pts({42, 47, 46, 45}), 0.0f};
+  a.eye[static_cast<std::size_t>(r)] =
+      Eye{p(39), p(36), glm::vec3(0.0f), pts({39, 38, 37, 36}), pts({39, 40, 41, 36}), 0.0f};
   a.brow[static_cast<std::size_t>(l)] = pts({22, 23, 24, 25, 26});
   a.brow[static_cast<std::size_t>(r)] = pts({21, 20, 19, 18, 17});
   for (Eye& e : a.eye) {
@@ -273,7 +289,8 @@ Moved moved_by(const FaceMesh& mesh, const Surface& s, const std::vector<std::st
     const auto t = find_target(names, base, side);
     if (!t) continue;
     const MorphTarget& mt = mesh.morph_targets[*t];
-    for (std::size_t k = 0; k < mt.vertices.size(); ++k) m.magnitude[mt.vertices[k]] += glm::length(mt.position_deltas[k]);
+    for (std::size_t k = 0; k < mt.vertices.size(); ++k)
+      m.magnitude[mt.vertices[k]] += glm::length(mt.position_deltas[k]);
   }
   for (std::uint32_t v : s.verts) m.max = std::max(m.max, m.magnitude[v]);
   return m;
@@ -286,9 +303,17 @@ bool has_targets(const std::vector<std::string>& names, std::initializer_list<st
 
 std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s, const std::vector<std::string>& names,
                                          std::vector<std::string>& warnings) {
-  if (!has_targets(names, {{"eyeBlink", Side::left}, {"eyeBlink", Side::right}, {"browInnerUp", Side::none}, {"browOuterUp", Side::left},
-                           {"browOuterUp", Side::right}, {"mouthSmile", Side::left}, {"mouthSmile", Side::right}, {"jawOpen", Side::none}})) {
-    warnings.push_back("automatic regions need ARKit-style eyeBlink, browInnerUp, browOuterUp, mouthSmile and jawOpen targets; none derived");
+  if (!has_targets(names, {{"eyeBlink", Side::left},
+                           {"eyeBlink", Side::right},
+                           {"browInnerUp", Side::none},
+                           {"browOuterUp", Side::left},
+                           {"browOuterUp", Side::right},
+                           {"mouthSmile", Side::left},
+                           {"mouthSmile", Side::right},
+                           {"jawOpen", Side::none}})) {
+    warnings.push_back(
+        "automatic regions need ARKit-style eyeBlink, browInnerUp, browOuterUp, mouthSmile and jawOpen targets; none "
+        "derived");
     return std::nullopt;
   }
   const auto& P = mesh.rest_positions;
@@ -315,7 +340,8 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
     for (std::size_t k = 0; k < mt.vertices.size(); ++k) {
       const std::uint32_t v = mt.vertices[k];
       const float m = blink.magnitude[v];
-      if (m < 0.8f * blink.max || side_of(a, P[v]) != sd || !std::binary_search(s.verts.begin(), s.verts.end(), v)) continue;
+      if (m < 0.8f * blink.max || side_of(a, P[v]) != sd || !std::binary_search(s.verts.begin(), s.verts.end(), v))
+        continue;
       margin += m * P[v];
       closed += m * (P[v] + mt.position_deltas[k]);
       wsum += m;
@@ -348,7 +374,8 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
       }
     for (std::uint32_t v : s.verts) {
       if (side_of(a, P[v]) != sd || br.magnitude[v] < 0.5f * br.max) continue;
-      const auto bin = static_cast<std::size_t>(std::clamp((lateral(a, P[v]) - x0) / std::max(x1 - x0, 1e-6f) * 5.0f, 0.0f, 4.0f));
+      const auto bin =
+          static_cast<std::size_t>(std::clamp((lateral(a, P[v]) - x0) / std::max(x1 - x0, 1e-6f) * 5.0f, 0.0f, 4.0f));
       sum[bin] += br.magnitude[v] * P[v];
       ws[bin] += br.magnitude[v];
     }
@@ -392,7 +419,8 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
   float stomion = mouth_y;
   for (std::size_t i = 0; i + 1 < mid.size(); ++i) {
     const std::uint32_t u = mid[i], d = mid[i + 1];
-    if (P[u].y < mouth_y + 0.5f * W && P[u].y > mouth_y - 0.5f * W && jaw.magnitude[u] < 0.5f * jaw.max && jaw.magnitude[d] >= 0.5f * jaw.max) {
+    if (P[u].y < mouth_y + 0.5f * W && P[u].y > mouth_y - 0.5f * W && jaw.magnitude[u] < 0.5f * jaw.max &&
+        jaw.magnitude[d] >= 0.5f * jaw.max) {
       stomion = 0.5f * (P[u].y + P[d].y);
       break;
     }
@@ -404,7 +432,8 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
   bool under = false;
   for (std::uint32_t v : mid) {
     if (P[v].y >= a.tip.y || P[v].y <= stomion || P[v].z < a.tip.z - 0.7f * W) continue;
-    if (N[v].y < -0.5f) under = true;
+    if (N[v].y < -0.5f)
+      under = true;
     else if (under && N[v].y > -0.25f) {
       sub = v;
       break;
@@ -439,12 +468,14 @@ std::optional<Anchors> anchors_automatic(const FaceMesh& mesh, const Surface& s,
   const float span = std::max(lateral(a, a.eye[0].outer), lateral(a, a.eye[1].outer)) + 0.8f * W;
   std::vector<std::pair<std::size_t, std::uint32_t>> candidates;
   for (std::uint32_t v : s.verts) {
-    if (jaw.magnitude[v] < 0.04f * jaw.max || P[v].y > mouth_y || (lateral(a, P[v]) < 1.5f * mouth_hw && P[v].y > a.lower_lip_y - 0.5f * W) ||
-        N[v].y > -0.15f || N[v].z < 0.2f || N[v].z > 0.7f)
+    if (jaw.magnitude[v] < 0.04f * jaw.max || P[v].y > mouth_y ||
+        (lateral(a, P[v]) < 1.5f * mouth_hw && P[v].y > a.lower_lip_y - 0.5f * W) || N[v].y > -0.15f || N[v].z < 0.2f ||
+        N[v].z > 0.7f)
       continue;
     const float u = (P[v].x - a.mid_x) / span;
     if (std::abs(u) > 1.0f) continue;
-    const auto bin = static_cast<std::size_t>(std::clamp((u + 1.0f) * 0.5f * static_cast<float>(columns), 0.0f, static_cast<float>(columns - 1)));
+    const auto bin = static_cast<std::size_t>(
+        std::clamp((u + 1.0f) * 0.5f * static_cast<float>(columns), 0.0f, static_cast<float>(columns - 1)));
     candidates.emplace_back(bin, v);
     front[bin] = std::max(front[bin], P[v].z);
   }
@@ -470,27 +501,36 @@ void moved_regions(const FaceMesh& mesh, const Surface& s, const std::vector<std
     const Moved squint = moved_by(mesh, s, names, {{"eyeSquint", side}});
     const Moved brow = moved_by(mesh, s, names, {{"browInnerUp", side}, {"browOuterUp", side}});
     const Moved cheek = moved_by(mesh, s, names, {{"cheekSquint", side}});
-    auto rel = [](const Moved& m, std::uint32_t v, float lo, float hi) { return m.max > 0.0f ? smoothstep(lo, hi, m.magnitude[v] / m.max) : 0.0f; };
+    auto rel = [](const Moved& m, std::uint32_t v, float lo, float hi) {
+      return m.max > 0.0f ? smoothstep(lo, hi, m.magnitude[v] / m.max) : 0.0f;
+    };
     const float brow_band = 0.55f;
-    out.push_back(make_region(sd == L ? region_names::brow_left : region_names::brow_right, RegionSource::automatic, s, [&](std::uint32_t v) {
-      return side_of(a, P[v]) == sd ? rel(brow, v, brow_band - 0.15f, brow_band + 0.1f) : 0.0f;
-    }));
-    out.push_back(make_region(sd == L ? region_names::upper_lid_left : region_names::upper_lid_right, RegionSource::automatic, s, [&](std::uint32_t v) {
-      if (side_of(a, P[v]) != sd || P[v].y < e.inner.y) return 0.0f;
-      return rel(blink, v, 0.03f, 0.12f) * (1.0f - rel(brow, v, brow_band - 0.15f, brow_band + 0.1f));
-    }));
-    out.push_back(make_region(sd == L ? region_names::lower_lid_left : region_names::lower_lid_right, RegionSource::automatic, s, [&](std::uint32_t v) {
-      if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.1f * W) return 0.0f;
-      const float y0 = polyline_y_at(e.lower, P[v].x);
-      return std::max(rel(squint, v, 0.05f, 0.2f), rel(blink, v, 0.05f, 0.15f)) * inside(P[v].y, y0 - 0.45f * W, y0, 0.05f * W);
-    }));
+    out.push_back(make_region(
+        sd == L ? region_names::brow_left : region_names::brow_right, RegionSource::automatic, s, [&](std::uint32_t v) {
+          return side_of(a, P[v]) == sd ? rel(brow, v, brow_band - 0.15f, brow_band + 0.1f) : 0.0f;
+        }));
+    out.push_back(make_region(sd == L ? region_names::upper_lid_left : region_names::upper_lid_right,
+                              RegionSource::automatic, s, [&](std::uint32_t v) {
+                                if (side_of(a, P[v]) != sd || P[v].y < e.inner.y) return 0.0f;
+                                return rel(blink, v, 0.03f, 0.12f) *
+                                       (1.0f - rel(brow, v, brow_band - 0.15f, brow_band + 0.1f));
+                              }));
+    out.push_back(make_region(sd == L ? region_names::lower_lid_left : region_names::lower_lid_right,
+                              RegionSource::automatic, s, [&](std::uint32_t v) {
+                                if (side_of(a, P[v]) != sd || glm::length(P[v] - e.centre) > 1.1f * W) return 0.0f;
+                                const float y0 = polyline_y_at(e.lower, P[v].x);
+                                return std::max(rel(squint, v, 0.05f, 0.2f), rel(blink, v, 0.05f, 0.15f)) *
+                                       inside(P[v].y, y0 - 0.45f * W, y0, 0.05f * W);
+                              }));
     if (cheek.max > 0.0f)
-      out.push_back(make_region(sd == L ? region_names::cheek_left : region_names::cheek_right, RegionSource::automatic, s, [&](std::uint32_t v) {
-        if (side_of(a, P[v]) != sd || N[v].z < 0.2f) return 0.0f;
-        const float ytop = polyline_y_at(e.lower, P[v].x) - 0.35f * W;
-        return rel(cheek, v, 0.15f, 0.3f) * (1.0f - smoothstep(ytop - 0.1f * W, ytop + 0.1f * W, P[v].y)) *
-               smoothstep(a.nostril_half_width + 0.1f * W, a.nostril_half_width + 0.3f * W, lateral(a, P[v]));
-      }));
+      out.push_back(make_region(
+          sd == L ? region_names::cheek_left : region_names::cheek_right, RegionSource::automatic, s,
+          [&](std::uint32_t v) {
+            if (side_of(a, P[v]) != sd || N[v].z < 0.2f) return 0.0f;
+            const float ytop = polyline_y_at(e.lower, P[v].x) - 0.35f * W;
+            return rel(cheek, v, 0.15f, 0.3f) * (1.0f - smoothstep(ytop - 0.1f * W, ytop + 0.1f * W, P[v].y)) *
+                   smoothstep(a.nostril_half_width + 0.1f * W, a.nostril_half_width + 0.3f * W, lateral(a, P[v]));
+          }));
   }
   const Moved jaw = moved_by(mesh, s, names, {{"jawOpen", Side::none}});
   const float mouth_y = 0.5f * (a.mouth_corner[0].y + a.mouth_corner[1].y);
@@ -532,7 +572,8 @@ std::vector<FaceRegion> read_sidecar(const FaceMesh& mesh, const std::filesystem
   std::ifstream f(file, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) fail(error_codes::bad_sidecar, file.filename().string() + " is not a JSON object", "");
+  if (j.is_discarded() || !j.is_object())
+    fail(error_codes::bad_sidecar, file.filename().string() + " is not a JSON object", "");
   const bool original = j.contains("index_space") && j["index_space"] == "original";
   std::vector<std::int64_t> first_of;
   if (original) {
@@ -542,22 +583,26 @@ std::vector<FaceRegion> read_sidecar(const FaceMesh& mesh, const std::filesystem
       fail(error_codes::bad_sidecar, "index_space original, but the mesh has no original vertex ids", "/index_space");
     first_of.assign(static_cast<std::size_t>(maxi + 1), -1);
     for (std::size_t v = in.original_index.size(); v-- > 0;)
-      if (in.original_index[v] >= 0) first_of[static_cast<std::size_t>(in.original_index[v])] = static_cast<std::int64_t>(v);
+      if (in.original_index[v] >= 0)
+        first_of[static_cast<std::size_t>(in.original_index[v])] = static_cast<std::int64_t>(v);
   }
   auto vertex = [&](const json& x, const std::string& ptr) -> std::uint32_t {
     if (!x.is_number_unsigned() && !(x.is_number_integer() && x.get<std::int64_t>() >= 0))
       fail(error_codes::bad_sidecar, "vertex indices are non-negative integers", ptr);
     const auto i = x.get<std::uint64_t>();
     if (original) {
-      if (i >= first_of.size() || first_of[i] < 0) fail(error_codes::bad_sidecar, "no vertex has original id " + std::to_string(i), ptr);
+      if (i >= first_of.size() || first_of[i] < 0)
+        fail(error_codes::bad_sidecar, "no vertex has original id " + std::to_string(i), ptr);
       return static_cast<std::uint32_t>(first_of[i]);
     }
-    if (i >= mesh.rest_positions.size()) fail(error_codes::bad_sidecar, "vertex " + std::to_string(i) + " past the vertex count", ptr);
+    if (i >= mesh.rest_positions.size())
+      fail(error_codes::bad_sidecar, "vertex " + std::to_string(i) + " past the vertex count", ptr);
     return static_cast<std::uint32_t>(i);
   };
   if (j.contains("landmarks")) {
     if (!j["landmarks"].is_array()) fail(error_codes::bad_sidecar, "landmarks must be an array", "/landmarks");
-    for (std::size_t i = 0; i < j["landmarks"].size(); ++i) landmarks.push_back(vertex(j["landmarks"][i], pointer_join("/landmarks", i)));
+    for (std::size_t i = 0; i < j["landmarks"].size(); ++i)
+      landmarks.push_back(vertex(j["landmarks"][i], pointer_join("/landmarks", i)));
   }
   if (!j.contains("regions")) return out;
   if (!j["regions"].is_object()) fail(error_codes::bad_sidecar, "regions must be an object", "/regions");
@@ -565,7 +610,8 @@ std::vector<FaceRegion> read_sidecar(const FaceMesh& mesh, const std::filesystem
     const std::string ptr = pointer_join("/regions", it.key());
     const json& r = it.value();
     const json* verts = r.is_array() ? &r : (r.is_object() && r.contains("vertices") ? &r["vertices"] : nullptr);
-    if (!verts || !verts->is_array()) fail(error_codes::bad_sidecar, "a region is an array of vertices or {vertices, weights}", ptr);
+    if (!verts || !verts->is_array())
+      fail(error_codes::bad_sidecar, "a region is an array of vertices or {vertices, weights}", ptr);
     const json* weights = r.is_object() && r.contains("weights") ? &r["weights"] : nullptr;
     if (weights && (!weights->is_array() || weights->size() != verts->size()))
       fail(error_codes::bad_sidecar, "weights must match vertices one to one", pointer_join(ptr, "weights"));
@@ -575,7 +621,8 @@ std::vector<FaceRegion> read_sidecar(const FaceMesh& mesh, const std::filesystem
       if (weights) {
         const json& x = (*weights)[k];
         if (!x.is_number() || !std::isfinite(x.get<double>()) || x.get<double>() <= 0.0 || x.get<double>() > 1.0)
-          fail(error_codes::bad_sidecar, "weights are numbers in (0, 1]", pointer_join(pointer_join(ptr, "weights"), k));
+          fail(error_codes::bad_sidecar, "weights are numbers in (0, 1]",
+               pointer_join(pointer_join(ptr, "weights"), k));
         w = x.get<float>();
       }
       vw.emplace_back(vertex((*verts)[k], pointer_join(pointer_join(ptr, r.is_array() ? "" : "vertices"), k)), w);
@@ -594,7 +641,8 @@ std::vector<FaceRegion> read_sidecar(const FaceMesh& mesh, const std::filesystem
   return out;
 }
 
-std::vector<std::uint32_t> landmarks_from_extras(const json* extras, const std::vector<std::int64_t>& original_index, std::size_t nv) {
+std::vector<std::uint32_t> landmarks_from_extras(const json* extras, const std::vector<std::int64_t>& original_index,
+                                                 std::size_t nv) {
   std::vector<std::uint32_t> out;
   if (!extras || !extras->is_object()) return out;
   // ICT stores landmark indices into its original vertex ids; other assets into our vertices.
@@ -670,21 +718,37 @@ void build_regions(FaceMesh& mesh, const RegionInputs& in, std::vector<std::stri
       for (FaceRegion& r : result) finish(mesh, r);
     }
   }
-  if (!sidecar_landmarks.empty()) mesh.landmarks = sidecar_landmarks;
-  else mesh.landmarks = landmarks_from_extras(in.mesh_extras, in.original_index, mesh.rest_positions.size());
+  if (!sidecar_landmarks.empty())
+    mesh.landmarks = sidecar_landmarks;
+  else
+    mesh.landmarks = landmarks_from_extras(in.mesh_extras, in.original_index, mesh.rest_positions.size());
   auto add_missing = [&](std::vector<FaceRegion> more) {
     for (FaceRegion& r : more)
-      if (std::none_of(result.begin(), result.end(), [&](const FaceRegion& x) { return x.name == r.name; }) && !r.vertices.empty())
+      if (std::none_of(result.begin(), result.end(), [&](const FaceRegion& x) { return x.name == r.name; }) &&
+          !r.vertices.empty())
         result.push_back(std::move(r));
   };
   if (in.use_landmarks && mesh.landmarks.size() == 68) add_missing(regions_from_landmarks(mesh));
   // Every region name, in region_names order.
-  static const std::array<std::string_view, 19> all{
-      region_names::forehead_left, region_names::forehead_middle, region_names::forehead_right, region_names::brow_left,
-      region_names::brow_right, region_names::upper_lid_left, region_names::upper_lid_right, region_names::lower_lid_left,
-      region_names::lower_lid_right, region_names::inner_eye_corner_left, region_names::inner_eye_corner_right,
-      region_names::lower_lid_margin_left, region_names::lower_lid_margin_right, region_names::cheek_left, region_names::cheek_right,
-      region_names::nose, region_names::upper_lip, region_names::chin, region_names::jaw_line};
+  static const std::array<std::string_view, 19> all{region_names::forehead_left,
+                                                    region_names::forehead_middle,
+                                                    region_names::forehead_right,
+                                                    region_names::brow_left,
+                                                    region_names::brow_right,
+                                                    region_names::upper_lid_left,
+                                                    region_names::upper_lid_right,
+                                                    region_names::lower_lid_left,
+                                                    region_names::lower_lid_right,
+                                                    region_names::inner_eye_corner_left,
+                                                    region_names::inner_eye_corner_right,
+                                                    region_names::lower_lid_margin_left,
+                                                    region_names::lower_lid_margin_right,
+                                                    region_names::cheek_left,
+                                                    region_names::cheek_right,
+                                                    region_names::nose,
+                                                    region_names::upper_lip,
+                                                    region_names::chin,
+                                                    region_names::jaw_line};
   const bool complete = std::all_of(all.begin(), all.end(), [&](std::string_view n) {
     return std::any_of(result.begin(), result.end(), [&](const FaceRegion& r) { return r.name == n; });
   });
@@ -695,7 +759,8 @@ void build_regions(FaceMesh& mesh, const RegionInputs& in, std::vector<std::stri
     auto it = std::find(order.begin(), order.end(), r.name);
     return static_cast<std::size_t>(it - order.begin());
   };
-  std::stable_sort(result.begin(), result.end(), [&](const FaceRegion& x, const FaceRegion& y) { return rank(x) < rank(y); });
+  std::stable_sort(result.begin(), result.end(),
+                   [&](const FaceRegion& x, const FaceRegion& y) { return rank(x) < rank(y); });
   for (std::string_view n : order)
     if (std::none_of(result.begin(), result.end(), [&](const FaceRegion& r) { return r.name == n; }))
       warnings.push_back("region " + std::string(n) + " not found");

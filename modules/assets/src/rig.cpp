@@ -9,14 +9,16 @@ namespace {
 std::string lower_alnum(std::string_view s) {
   std::string out;
   for (char c : s)
-    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
 
 bool ends_with_ci(std::string_view s, std::string_view suffix) {
   if (s.size() < suffix.size()) return false;
   for (std::size_t i = 0; i < suffix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != std::tolower(static_cast<unsigned char>(suffix[i])))
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) !=
+        std::tolower(static_cast<unsigned char>(suffix[i])))
       return false;
   return true;
 }
@@ -27,15 +29,33 @@ struct AuEntry {
   std::array<const char*, 2> bases;
 };
 constexpr std::array<AuEntry, 27> au_table{{
-    {"AU1", {"browinnerup", nullptr}},      {"AU2", {"browouterup", nullptr}},   {"AU4", {"browdown", nullptr}},
-    {"AU5", {"eyewide", nullptr}},          {"AU6", {"cheeksquint", "cheekraiser"}}, {"AU7", {"eyesquint", nullptr}},
-    {"AU9", {"nosesneer", nullptr}},        {"AU10", {"mouthupperup", nullptr}}, {"AU12", {"mouthsmile", nullptr}},
-    {"AU14", {"mouthdimple", nullptr}},     {"AU15", {"mouthfrown", nullptr}},   {"AU16", {"mouthlowerdown", nullptr}},
-    {"AU17", {"mouthshruglower", nullptr}}, {"AU18", {"mouthpucker", nullptr}},  {"AU20", {"mouthstretch", nullptr}},
-    {"AU22", {"mouthfunnel", nullptr}},     {"AU23", {"mouthpress", nullptr}},   {"AU24", {"mouthpress", nullptr}},
-    {"AU26", {"jawopen", nullptr}},         {"AU27", {"jawopen", nullptr}},      {"AU28", {"mouthrolllower", "mouthrollupper"}},
-    {"AU29", {"jawforward", nullptr}},      {"AU30", {"jawleft", "jawright"}},   {"AU33", {"cheekpuff", nullptr}},
-    {"AU43", {"eyeblink", nullptr}},        {"AU45", {"eyeblink", nullptr}},     {"AU61", {"eyelookout", "eyelookin"}},
+    {"AU1", {"browinnerup", nullptr}},
+    {"AU2", {"browouterup", nullptr}},
+    {"AU4", {"browdown", nullptr}},
+    {"AU5", {"eyewide", nullptr}},
+    {"AU6", {"cheeksquint", "cheekraiser"}},
+    {"AU7", {"eyesquint", nullptr}},
+    {"AU9", {"nosesneer", nullptr}},
+    {"AU10", {"mouthupperup", nullptr}},
+    {"AU12", {"mouthsmile", nullptr}},
+    {"AU14", {"mouthdimple", nullptr}},
+    {"AU15", {"mouthfrown", nullptr}},
+    {"AU16", {"mouthlowerdown", nullptr}},
+    {"AU17", {"mouthshruglower", nullptr}},
+    {"AU18", {"mouthpucker", nullptr}},
+    {"AU20", {"mouthstretch", nullptr}},
+    {"AU22", {"mouthfunnel", nullptr}},
+    {"AU23", {"mouthpress", nullptr}},
+    {"AU24", {"mouthpress", nullptr}},
+    {"AU26", {"jawopen", nullptr}},
+    {"AU27", {"jawopen", nullptr}},
+    {"AU28", {"mouthrolllower", "mouthrollupper"}},
+    {"AU29", {"jawforward", nullptr}},
+    {"AU30", {"jawleft", "jawright"}},
+    {"AU33", {"cheekpuff", nullptr}},
+    {"AU43", {"eyeblink", nullptr}},
+    {"AU45", {"eyeblink", nullptr}},
+    {"AU61", {"eyelookout", "eyelookin"}},
 }};
 
 }  // namespace
@@ -46,10 +66,11 @@ TargetName parse_target_name(std::string_view name) {
   std::string_view s = name;
   if (const std::size_t dot = s.rfind('.'); dot != std::string_view::npos && dot + 2 < s.size()) s = s.substr(dot + 1);
   TargetName out;
-  for (auto [suffix, side] : {std::pair{"_left", Side::left}, std::pair{"_right", Side::right}, std::pair{"left", Side::left},
-                              std::pair{"right", Side::right}, std::pair{"_l", Side::left}, std::pair{"_r", Side::right},
-                              std::pair{".l", Side::left}, std::pair{".r", Side::right}, std::pair{"-l", Side::left},
-                              std::pair{"-r", Side::right}, std::pair{" l", Side::left}, std::pair{" r", Side::right}}) {
+  for (auto [suffix, side] :
+       {std::pair{"_left", Side::left}, std::pair{"_right", Side::right}, std::pair{"left", Side::left},
+        std::pair{"right", Side::right}, std::pair{"_l", Side::left}, std::pair{"_r", Side::right},
+        std::pair{".l", Side::left}, std::pair{".r", Side::right}, std::pair{"-l", Side::left},
+        std::pair{"-r", Side::right}, std::pair{" l", Side::left}, std::pair{" r", Side::right}}) {
     if (ends_with_ci(s, suffix) && s.size() > std::string_view(suffix).size()) {
       out.side = side;
       s = s.substr(0, s.size() - std::string_view(suffix).size());
@@ -58,7 +79,8 @@ TargetName parse_target_name(std::string_view name) {
   }
   out.base = lower_alnum(s);
   // ARKit's jawLeft / mouthRight are centre shapes that move sideways, not sided shapes.
-  if ((out.base == "jaw" || out.base == "mouth") && out.side != Side::none && lower_alnum(name).size() <= out.base.size() + 5) {
+  if ((out.base == "jaw" || out.base == "mouth") && out.side != Side::none &&
+      lower_alnum(name).size() <= out.base.size() + 5) {
     out.base = lower_alnum(std::string(s) + (out.side == Side::left ? "left" : "right"));
     out.side = Side::none;
   }
@@ -79,15 +101,19 @@ std::optional<std::size_t> find_target(const std::vector<std::string>& names, st
 
 const std::vector<std::string>& arkit52_names() {
   static const std::vector<std::string> names{
-      "browDownLeft", "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight", "cheekPuff",
-      "cheekSquintLeft", "cheekSquintRight", "eyeBlinkLeft", "eyeBlinkRight", "eyeLookDownLeft", "eyeLookDownRight",
-      "eyeLookInLeft", "eyeLookInRight", "eyeLookOutLeft", "eyeLookOutRight", "eyeLookUpLeft", "eyeLookUpRight",
-      "eyeSquintLeft", "eyeSquintRight", "eyeWideLeft", "eyeWideRight", "jawForward", "jawLeft", "jawOpen", "jawRight",
-      "mouthClose", "mouthDimpleLeft", "mouthDimpleRight", "mouthFrownLeft", "mouthFrownRight", "mouthFunnel",
-      "mouthLeft", "mouthLowerDownLeft", "mouthLowerDownRight", "mouthPressLeft", "mouthPressRight", "mouthPucker",
-      "mouthRight", "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper", "mouthSmileLeft",
-      "mouthSmileRight", "mouthStretchLeft", "mouthStretchRight", "mouthUpperUpLeft", "mouthUpperUpRight",
-      "noseSneerLeft", "noseSneerRight", "tongueOut"};
+      "browDownLeft",      "browDownRight",      "browInnerUp",         "browOuterUpLeft",
+      "browOuterUpRight",  "cheekPuff",          "cheekSquintLeft",     "cheekSquintRight",
+      "eyeBlinkLeft",      "eyeBlinkRight",      "eyeLookDownLeft",     "eyeLookDownRight",
+      "eyeLookInLeft",     "eyeLookInRight",     "eyeLookOutLeft",      "eyeLookOutRight",
+      "eyeLookUpLeft",     "eyeLookUpRight",     "eyeSquintLeft",       "eyeSquintRight",
+      "eyeWideLeft",       "eyeWideRight",       "jawForward",          "jawLeft",
+      "jawOpen",           "jawRight",           "mouthClose",          "mouthDimpleLeft",
+      "mouthDimpleRight",  "mouthFrownLeft",     "mouthFrownRight",     "mouthFunnel",
+      "mouthLeft",         "mouthLowerDownLeft", "mouthLowerDownRight", "mouthPressLeft",
+      "mouthPressRight",   "mouthPucker",        "mouthRight",          "mouthRollLower",
+      "mouthRollUpper",    "mouthShrugLower",    "mouthShrugUpper",     "mouthSmileLeft",
+      "mouthSmileRight",   "mouthStretchLeft",   "mouthStretchRight",   "mouthUpperUpLeft",
+      "mouthUpperUpRight", "noseSneerLeft",      "noseSneerRight",      "tongueOut"};
   return names;
 }
 
@@ -105,8 +131,10 @@ RigInfo recognise_rig(const std::vector<std::string>& target_names) {
   std::size_t found = 0;
   for (const std::string& n : arkit52_names()) {
     const TargetName t = parse_target_name(n);
-    if (has(t.base, t.side)) ++found;
-    else info.arkit_missing.push_back(n);
+    if (has(t.base, t.side))
+      ++found;
+    else
+      info.arkit_missing.push_back(n);
   }
   std::size_t facs = 0;
   for (const std::string& n : target_names) {
@@ -117,7 +145,8 @@ RigInfo recognise_rig(const std::vector<std::string>& target_names) {
   if (found * 4 >= arkit52_names().size() * 3) {
     info.convention = "arkit52";
     for (const AuEntry& e : au_table) {
-      const bool ok = std::any_of(e.bases.begin(), e.bases.end(), [&](const char* b) { return b && has(b, Side::none); });
+      const bool ok =
+          std::any_of(e.bases.begin(), e.bases.end(), [&](const char* b) { return b && has(b, Side::none); });
       if (ok) info.aus.emplace_back(e.au);
     }
     if (has("eyelookup", Side::none)) info.aus.emplace_back("AU63");

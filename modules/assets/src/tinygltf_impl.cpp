@@ -35,8 +35,8 @@ bool write_file(std::string* err, const std::string&, const std::vector<unsigned
 
 // Textures are not part of the face geometry: images are checked (size, dimensions) and kept
 // undecoded, so a hostile PNG cannot cost a decode and unsupported formats need not be understood.
-bool check_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int, const unsigned char* bytes,
-                 int size, void*) {
+bool check_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int,
+                 const unsigned char* bytes, int size, void*) {
   if (size <= 0) {
     if (err) *err += "empty image\n";
     return false;
@@ -60,8 +60,8 @@ void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
   bool ok = false;
   if (doc.rewritten) {
     const std::string text = doc.json.dump();
-    ok = gltf.LoadASCIIFromString(&model, &err, &warn, text.c_str(), static_cast<unsigned int>(text.size()), doc.base_dir,
-                                  tinygltf::REQUIRE_VERSION);
+    ok = gltf.LoadASCIIFromString(&model, &err, &warn, text.c_str(), static_cast<unsigned int>(text.size()),
+                                  doc.base_dir, tinygltf::REQUIRE_VERSION);
   } else if (doc.glb) {
     ok = gltf.LoadBinaryFromMemory(&model, &err, &warn, doc.bytes.data(), static_cast<unsigned int>(doc.bytes.size()),
                                    doc.base_dir, tinygltf::REQUIRE_VERSION);

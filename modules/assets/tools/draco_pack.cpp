@@ -41,7 +41,8 @@ Glb read_glb(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path);
   std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (b.size() < 20 || u32(b.data()) != 0x46546C67u || u32(b.data() + 4) != 2) throw std::runtime_error("not a GLB 2.0 file");
+  if (b.size() < 20 || u32(b.data()) != 0x46546C67u || u32(b.data() + 4) != 2)
+    throw std::runtime_error("not a GLB 2.0 file");
   const std::size_t jlen = u32(b.data() + 12);
   if (u32(b.data() + 16) != 0x4E4F534Au || 20 + jlen > b.size()) throw std::runtime_error("bad JSON chunk");
   Glb g;
@@ -50,7 +51,8 @@ Glb read_glb(const std::string& path) {
   if (at + 8 <= b.size() && u32(b.data() + at + 4) == 0x004E4942u) {
     const std::size_t blen = u32(b.data() + at);
     if (at + 8 + blen > b.size()) throw std::runtime_error("bad BIN chunk");
-    g.bin.assign(b.begin() + static_cast<std::ptrdiff_t>(at + 8), b.begin() + static_cast<std::ptrdiff_t>(at + 8 + blen));
+    g.bin.assign(b.begin() + static_cast<std::ptrdiff_t>(at + 8),
+                 b.begin() + static_cast<std::ptrdiff_t>(at + 8 + blen));
   }
   return g;
 }
@@ -86,12 +88,15 @@ const std::uint8_t* view_data(const Glb& g, const json& acc, std::size_t elem, s
 }
 
 std::vector<float> floats(const Glb& g, const json& acc, int comps) {
-  if (acc.at("componentType") != 5126 || acc.contains("sparse")) throw std::runtime_error("only dense float attributes are compressed");
+  if (acc.at("componentType") != 5126 || acc.contains("sparse"))
+    throw std::runtime_error("only dense float attributes are compressed");
   std::size_t stride = 0;
   const std::uint8_t* p = view_data(g, acc, sizeof(float) * static_cast<std::size_t>(comps), stride);
   const std::size_t n = acc.at("count").get<std::size_t>();
   std::vector<float> out(n * static_cast<std::size_t>(comps));
-  for (std::size_t i = 0; i < n; ++i) std::memcpy(&out[i * static_cast<std::size_t>(comps)], p + i * stride, sizeof(float) * static_cast<std::size_t>(comps));
+  for (std::size_t i = 0; i < n; ++i)
+    std::memcpy(&out[i * static_cast<std::size_t>(comps)], p + i * stride,
+                sizeof(float) * static_cast<std::size_t>(comps));
   return out;
 }
 
@@ -121,14 +126,18 @@ int main(int argc, char** argv) {
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
-    if (k == "--qp") qp = v;
-    else if (k == "--qn") qn = v;
-    else if (k == "--qt") qt = v;
+    if (k == "--qp")
+      qp = v;
+    else if (k == "--qn")
+      qn = v;
+    else if (k == "--qt")
+      qt = v;
   }
   try {
     Glb g = read_glb(argv[1]);
     json& gltf = g.gltf;
-    if (gltf.value("buffers", json::array()).size() != 1) throw std::runtime_error("expects exactly one buffer (the BIN chunk)");
+    if (gltf.value("buffers", json::array()).size() != 1)
+      throw std::runtime_error("expects exactly one buffer (the BIN chunk)");
     std::vector<std::vector<std::uint8_t>> drc;  // one per compressed primitive
     std::set<std::size_t> compressed_accessors;
     for (json& mesh : gltf["meshes"]) {
@@ -142,8 +151,9 @@ int main(int argc, char** argv) {
         const std::vector<std::uint32_t> idx = indices(g, gltf["accessors"][prim["indices"].get<std::size_t>()]);
         dm.SetNumFaces(idx.size() / 3);
         for (std::size_t f = 0; f < idx.size() / 3; ++f)
-          dm.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
-                     {draco::PointIndex(idx[3 * f]), draco::PointIndex(idx[3 * f + 1]), draco::PointIndex(idx[3 * f + 2])});
+          dm.SetFace(
+              draco::FaceIndex(static_cast<std::uint32_t>(f)),
+              {draco::PointIndex(idx[3 * f]), draco::PointIndex(idx[3 * f + 1]), draco::PointIndex(idx[3 * f + 2])});
         json ext_attrs = json::object();
         const std::map<std::string, std::pair<draco::GeometryAttribute::Type, int>> kinds{
             {"POSITION", {draco::GeometryAttribute::POSITION, 3}},
@@ -159,7 +169,8 @@ int main(int argc, char** argv) {
           const int id = dm.AddAttribute(ga, /*identity_mapping=*/true, static_cast<std::uint32_t>(nv));
           draco::PointAttribute* pa = dm.attribute(id);
           for (std::size_t i = 0; i < nv; ++i)
-            pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)), &v[i * static_cast<std::size_t>(kind.second)]);
+            pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)),
+                                  &v[i * static_cast<std::size_t>(kind.second)]);
           ext_attrs[name] = pa->unique_id();
           compressed_accessors.insert(ai);
         }
@@ -172,7 +183,8 @@ int main(int argc, char** argv) {
         const draco::Status st = enc.EncodeMeshToBuffer(dm, &out);
         if (!st.ok()) throw std::runtime_error("Draco encoding failed: " + st.error_msg_string());
         compressed_accessors.insert(prim["indices"].get<std::size_t>());
-        prim["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", -1 - static_cast<int>(drc.size())}, {"attributes", ext_attrs}};
+        prim["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", -1 - static_cast<int>(drc.size())},
+                                                            {"attributes", ext_attrs}};
         drc.emplace_back(out.data(), out.data() + out.size());
       }
     }
@@ -232,9 +244,11 @@ int main(int argc, char** argv) {
     for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
       json& list = gltf[key];
       if (!list.is_array()) list = json::array();
-      if (std::find(list.begin(), list.end(), "KHR_draco_mesh_compression") == list.end()) list.push_back("KHR_draco_mesh_compression");
+      if (std::find(list.begin(), list.end(), "KHR_draco_mesh_compression") == list.end())
+        list.push_back("KHR_draco_mesh_compression");
     }
-    gltf["asset"]["extras"]["xf_draco_pack"] = {{"encoding", "sequential"}, {"position_bits", qp}, {"normal_bits", qn}, {"texcoord_bits", qt}};
+    gltf["asset"]["extras"]["xf_draco_pack"] = {
+        {"encoding", "sequential"}, {"position_bits", qp}, {"normal_bits", qn}, {"texcoord_bits", qt}};
     write_glb(argv[2], gltf, bin);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xf_draco_pack: %s\n", e.what());

@@ -43,15 +43,18 @@ std::vector<std::array<std::uint32_t, 2>> neighbour_pairs(std::span<const glm::v
   return pairs;
 }
 
-std::vector<float> pair_distances(std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs) {
+std::vector<float> pair_distances(std::span<const glm::vec3> pores,
+                                  std::span<const std::array<std::uint32_t, 2>> pairs) {
   std::vector<float> out(pairs.size(), 0.0f);
   for (std::size_t i = 0; i < pairs.size(); ++i)
-    if (pairs[i][0] < pores.size() && pairs[i][1] < pores.size()) out[i] = glm::length(pores[pairs[i][1]] - pores[pairs[i][0]]);
+    if (pairs[i][0] < pores.size() && pairs[i][1] < pores.size())
+      out[i] = glm::length(pores[pairs[i][1]] - pores[pairs[i][0]]);
   return out;
 }
 
-StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32_t, 2>> pairs, std::span<const float> distances,
-                double secreted, float handover_volume, float kept_fraction, std::vector<Handover>& out) {
+StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32_t, 2>> pairs,
+                std::span<const float> distances, double secreted, float handover_volume, float kept_fraction,
+                std::vector<Handover>& out) {
   StepResult result;
   const std::size_t n = volumes.size();
   if (n == 0) return result;

@@ -23,15 +23,22 @@ int run_inspect(const xf::cli::Args& args) {
   xf::LoadOptions options;
   options.mesh_name = args.get_or("mesh", "");
   if (auto u = args.get("units")) {
-    if (*u == "m") options.units = xf::Units::metres;
-    else if (*u == "cm") options.units = xf::Units::centimetres;
-    else if (*u == "mm") options.units = xf::Units::millimetres;
-    else throw std::invalid_argument("--units must be m, cm or mm");
+    if (*u == "m")
+      options.units = xf::Units::metres;
+    else if (*u == "cm")
+      options.units = xf::Units::centimetres;
+    else if (*u == "mm")
+      options.units = xf::Units::millimetres;
+    else
+      throw std::invalid_argument("--units must be m, cm or mm");
   }
   if (auto u = args.get("up")) {
-    if (*u == "y") options.up = xf::UpAxis::y;
-    else if (*u == "z") options.up = xf::UpAxis::z;
-    else throw std::invalid_argument("--up must be y or z");
+    if (*u == "y")
+      options.up = xf::UpAxis::y;
+    else if (*u == "z")
+      options.up = xf::UpAxis::z;
+    else
+      throw std::invalid_argument("--up must be y or z");
   }
   options.skip_unsupported_textures = args.has("skip-unsupported-textures");
   options.use_sidecar = !args.has("no-sidecar");
@@ -99,6 +106,8 @@ int run_inspect(const xf::cli::Args& args) {
 
 }  // namespace
 
-XF_COMMAND(inspect, "FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures] [--no-sidecar] [--no-landmarks]",
-           "print what a glTF/GLB face asset holds (meshes, morph targets, rig, regions, units), as JSON",
-           (std::vector<std::string>{"skip-unsupported-textures", "no-sidecar", "no-landmarks"}), run_inspect);
+XF_COMMAND(
+    inspect,
+    "FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures] [--no-sidecar] [--no-landmarks]",
+    "print what a glTF/GLB face asset holds (meshes, morph targets, rig, regions, units), as JSON",
+    (std::vector<std::string>{"skip-unsupported-textures", "no-sidecar", "no-landmarks"}), run_inspect);

@@ -35,7 +35,8 @@ double round6(double x) { return std::isfinite(x) ? std::round(x * 1e6) / 1e6 : 
 
 std::string lower_extension(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -54,19 +55,22 @@ void write_obj(const std::filesystem::path& file, const xf::FaceMesh& mesh, cons
   out << "# posed by xf pose (ExtremeFace); metres, +Y up\n";
   char line[128];
   for (const glm::vec3& p : face.positions) {
-    std::snprintf(line, sizeof line, "v %.7g %.7g %.7g\n", static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
+    std::snprintf(line, sizeof line, "v %.7g %.7g %.7g\n", static_cast<double>(p.x), static_cast<double>(p.y),
+                  static_cast<double>(p.z));
     out << line;
   }
   for (const glm::vec3& n : face.normals) {
-    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", static_cast<double>(n.x), static_cast<double>(n.y), static_cast<double>(n.z));
+    std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", static_cast<double>(n.x), static_cast<double>(n.y),
+                  static_cast<double>(n.z));
     out << line;
   }
   for (const xf::FacePrimitive& prim : primitives_of(mesh)) {
     out << "g " << (prim.name.empty() ? "primitive" : prim.name) << "\n";
-    for (std::uint32_t t = prim.first_triangle; t < prim.first_triangle + prim.triangle_count && t < mesh.triangles.size(); ++t) {
+    for (std::uint32_t t = prim.first_triangle;
+         t < prim.first_triangle + prim.triangle_count && t < mesh.triangles.size(); ++t) {
       const auto& tri = mesh.triangles[t];
-      out << "f " << tri[0] + 1 << "//" << tri[0] + 1 << " " << tri[1] + 1 << "//" << tri[1] + 1 << " " << tri[2] + 1 << "//"
-          << tri[2] + 1 << "\n";
+      out << "f " << tri[0] + 1 << "//" << tri[0] + 1 << " " << tri[1] + 1 << "//" << tri[1] + 1 << " " << tri[2] + 1
+          << "//" << tri[2] + 1 << "\n";
     }
   }
   if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
@@ -90,25 +94,36 @@ void write_glb(const std::filesystem::path& file, const xf::FaceMesh& mesh, cons
   }
   const std::size_t pos_offset = bin.size();
   append(face.positions.data(), nv * sizeof(glm::vec3));
-  views.push_back({{"buffer", 0}, {"byteOffset", pos_offset}, {"byteLength", nv * sizeof(glm::vec3)}, {"target", 34962}});
-  accessors.push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", nv}, {"type", "VEC3"},
-                       {"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}});
+  views.push_back(
+      {{"buffer", 0}, {"byteOffset", pos_offset}, {"byteLength", nv * sizeof(glm::vec3)}, {"target", 34962}});
+  accessors.push_back({{"bufferView", 0},
+                       {"componentType", 5126},
+                       {"count", nv},
+                       {"type", "VEC3"},
+                       {"min", {lo.x, lo.y, lo.z}},
+                       {"max", {hi.x, hi.y, hi.z}}});
   const std::size_t nrm_offset = bin.size();
   append(face.normals.data(), nv * sizeof(glm::vec3));
-  views.push_back({{"buffer", 0}, {"byteOffset", nrm_offset}, {"byteLength", nv * sizeof(glm::vec3)}, {"target", 34962}});
+  views.push_back(
+      {{"buffer", 0}, {"byteOffset", nrm_offset}, {"byteLength", nv * sizeof(glm::vec3)}, {"target", 34962}});
   accessors.push_back({{"bufferView", 1}, {"componentType", 5126}, {"count", nv}, {"type", "VEC3"}});
   for (const xf::FacePrimitive& prim : primitives_of(mesh)) {
     std::vector<std::uint32_t> idx;
-    for (std::uint32_t t = prim.first_triangle; t < prim.first_triangle + prim.triangle_count && t < mesh.triangles.size(); ++t)
+    for (std::uint32_t t = prim.first_triangle;
+         t < prim.first_triangle + prim.triangle_count && t < mesh.triangles.size(); ++t)
       idx.insert(idx.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
     if (idx.empty()) continue;
     const std::size_t off = bin.size();
     append(idx.data(), idx.size() * sizeof(std::uint32_t));
-    views.push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", idx.size() * sizeof(std::uint32_t)}, {"target", 34963}});
-    accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}});
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", off}, {"byteLength", idx.size() * sizeof(std::uint32_t)}, {"target", 34963}});
+    accessors.push_back(
+        {{"bufferView", views.size() - 1}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}});
     materials.push_back({{"name", prim.material_name.empty() ? prim.name : prim.material_name}});
-    prims.push_back({{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", accessors.size() - 1},
-                     {"material", materials.size() - 1}, {"mode", 4}});
+    prims.push_back({{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
+                     {"indices", accessors.size() - 1},
+                     {"material", materials.size() - 1},
+                     {"mode", 4}});
   }
   json doc = {{"asset", {{"version", "2.0"}, {"generator", "xf pose (ExtremeFace)"}}},
               {"scene", 0},
@@ -172,8 +187,10 @@ int run_pose(const Args& args) {
     if (!kind || !fam.defined[static_cast<std::size_t>(*kind)]) {
       std::string known;
       for (std::size_t k = 0; k < emotion_count; ++k)
-        if (fam.defined[k]) known += (known.empty() ? "" : ", ") + std::string(emotion_name(static_cast<EmotionKind>(k)));
-      xf::cli::print_error("unknown_expression", "family '" + pose.family + "' has no expression '" + expression + "' (it has: " + known + ")");
+        if (fam.defined[k])
+          known += (known.empty() ? "" : ", ") + std::string(emotion_name(static_cast<EmotionKind>(k)));
+      xf::cli::print_error("unknown_expression", "family '" + pose.family + "' has no expression '" + expression +
+                                                     "' (it has: " + known + ")");
       return 2;
     }
     emotion[*kind] = static_cast<float>(intensity);
@@ -190,7 +207,8 @@ int run_pose(const Args& args) {
 
   const LoadResult loaded = load_face(file);
   if (!loaded.face) {
-    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed", loaded.error ? loaded.error->message : "no face",
+    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed",
+                         loaded.error ? loaded.error->message : "no face",
                          loaded.error ? loaded.error->json_pointer : "");
     return 1;
   }
@@ -220,14 +238,21 @@ int run_pose(const Args& args) {
   json au_list = json::array();
   json unmapped = json::array();
   const auto& cat = catalogue();
-  auto contains = [](const std::vector<std::size_t>& v, std::size_t x) { return std::find(v.begin(), v.end(), x) != v.end(); };
+  auto contains = [](const std::vector<std::size_t>& v, std::size_t x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+  };
   for (std::size_t i = 0; i < au_count; ++i) {
     const float l = pose.intensity[au_slot(i, 0)], r = pose.intensity[au_slot(i, 1)];
     if (l == 0.0f && r == 0.0f) continue;
     const bool inexpressible = contains(rig.mapping.inexpressible_aus, i);
-    au_list.push_back({{"code", au_label(i)}, {"name", cat[i].name}, {"left", round6(l)}, {"right", round6(r)},
+    au_list.push_back({{"code", au_label(i)},
+                       {"name", cat[i].name},
+                       {"left", round6(l)},
+                       {"right", round6(r)},
                        {"letter", std::string(1, intensity_letter(std::max(l, r)))},
-                       {"rig", inexpressible ? "none" : contains(rig.mapping.approximate_aus, i) ? "approximate" : "mapped"}});
+                       {"rig", inexpressible                              ? "none"
+                               : contains(rig.mapping.approximate_aus, i) ? "approximate"
+                                                                          : "mapped"}});
     if (inexpressible) unmapped.push_back({{"code", au_label(i)}, {"name", cat[i].name}});
   }
   out["aus"] = au_list;
@@ -258,8 +283,10 @@ int run_pose(const Args& args) {
       }
     }
     const glm::vec3 disp = face.positions[at] - mesh.rest_positions[at];
-    regions[r.name] = {{"max_displacement_mm", round6(1000.0 * worst)}, {"vertex", at},
-                       {"displacement_mm", {round6(1000.0 * disp.x), round6(1000.0 * disp.y), round6(1000.0 * disp.z)}}};
+    regions[r.name] = {
+        {"max_displacement_mm", round6(1000.0 * worst)},
+        {"vertex", at},
+        {"displacement_mm", {round6(1000.0 * disp.x), round6(1000.0 * disp.y), round6(1000.0 * disp.z)}}};
   }
   out["regions"] = regions;
   out["max_displacement_mm"] = round6(1000.0 * overall);
@@ -267,8 +294,10 @@ int run_pose(const Args& args) {
   if (const auto o = args.get("out")) {
     const std::string ext = lower_extension(*o);
     try {
-      if (ext == ".obj") write_obj(*o, mesh, face);
-      else if (ext == ".glb") write_glb(*o, mesh, face);
+      if (ext == ".obj")
+        write_obj(*o, mesh, face);
+      else if (ext == ".glb")
+        write_glb(*o, mesh, face);
       else {
         xf::cli::print_error("bad_output", "--out must end in .glb or .obj", *o);
         return 2;
@@ -285,6 +314,9 @@ int run_pose(const Args& args) {
 
 }  // namespace
 
-XF_COMMAND(pose, "FILE --expression NAME [--intensity X] [--family seed|emfacs] [--au CODE:X ...] [--time T] [--out posed.glb|posed.obj] [--rig FILE] [--presets FILE]",
-           "pose a face asset with a FACS expression; prints AU intensities, morph weights, unmapped AUs and per-region displacement (mm) as JSON",
+XF_COMMAND(pose,
+           "FILE --expression NAME [--intensity X] [--family seed|emfacs] [--au CODE:X ...] [--time T] [--out "
+           "posed.glb|posed.obj] [--rig FILE] [--presets FILE]",
+           "pose a face asset with a FACS expression; prints AU intensities, morph weights, unmapped AUs and "
+           "per-region displacement (mm) as JSON",
            {}, run_pose);

@@ -16,14 +16,14 @@
 
 #include <components/emotion.hpp>
 #include <components/face.hpp>
+#include <components/particle.hpp>
 #include <components/skin_tone.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
-#include <components/particle.hpp>
 
-#include "commands/render_scene.hpp"
 #include "command.hpp"
+#include "commands/render_scene.hpp"
 
 namespace {
 
@@ -47,7 +47,8 @@ int run_render(const Args& args) {
   const auto out = args.get("out");
   if (!out) throw std::invalid_argument("--out DIR is required");
   int width = 640, height = 480;
-  if (!parse_size(args.get_or("size", "640x480"), width, height)) throw std::invalid_argument("--size must be WxH, e.g. 1280x720");
+  if (!parse_size(args.get_or("size", "640x480"), width, height))
+    throw std::invalid_argument("--size must be WxH, e.g. 1280x720");
   const double seconds = args.number_or("seconds", 2.0);
   const double fps = args.number_or("fps", 10.0);
   const double msaa = args.number_or("msaa", 4.0);
@@ -72,7 +73,8 @@ int run_render(const Args& args) {
   if (expression != "neutral") {
     for (std::size_t k = 0; k < xf::emotion_count; ++k)
       if (xf::emotion_name(static_cast<xf::EmotionKind>(k)) == expression) emotion = static_cast<xf::EmotionKind>(k);
-    if (!emotion) throw std::invalid_argument("--expression must be neutral or an emotion (anger, fear, happiness, sadness, ...)");
+    if (!emotion)
+      throw std::invalid_argument("--expression must be neutral or an emotion (anger, fear, happiness, sadness, ...)");
   }
   std::optional<xf::Fitzpatrick> skin;
   if (const auto s = args.get("skin")) {
@@ -82,7 +84,8 @@ int run_render(const Args& args) {
 
   const xf::LoadResult loaded = xf::load_face(args.positional()[0]);
   if (!loaded.face) {
-    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed", loaded.error ? loaded.error->message : "cannot load the face",
+    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed",
+                         loaded.error ? loaded.error->message : "cannot load the face",
                          loaded.error ? loaded.error->json_pointer : "");
     return 1;
   }
@@ -95,7 +98,8 @@ int run_render(const Args& args) {
 
   try {
     xf::render::GlContext context(xf::render::ContextOptions{width, height, false, false, "xf render"});
-    auto renderer = std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{width, height, static_cast<int>(msaa)});
+    auto renderer =
+        std::make_shared<xf::render::Renderer>(xf::render::RendererOptions{width, height, static_cast<int>(msaa)});
     xf::World world;
     xf::Schedule schedule;
     const xf::Entity npc = xf::cli::build_scene(world, schedule, loaded.face);
@@ -134,13 +138,16 @@ int run_render(const Args& args) {
     std::size_t particles = 0;
     if (world.is_registered<xf::Particle>()) particles = world.storage<xf::Particle>().size();
     std::printf(
-        "{\"frames\": %d, \"particles\": %zu, \"size\": [%d, %d], \"wall_ms_per_frame\": %.3f, \"render_ms_per_frame\": %.3f, "
+        "{\"frames\": %d, \"particles\": %zu, \"size\": [%d, %d], \"wall_ms_per_frame\": %.3f, "
+        "\"render_ms_per_frame\": %.3f, "
         "\"state_hash\": \"0x%016llx\", \"ticks\": %llu, \"camera\": \"%s\", \"sweat\": \"%s\", \"tears\": %s, "
         "\"expression\": \"%s\", \"renderer\": \"%s\", \"out\": \"%s\", \"contact_sheet\": \"%s\"}\n",
-        frames, particles, width, height, wall_s * 1e3 / frames, render_s * 1e3 / frames, static_cast<unsigned long long>(world.hash_state()),
-        static_cast<unsigned long long>(xf::clock(world).tick), std::string(xf::render::camera_preset_name(settings.camera)).c_str(),
+        frames, particles, width, height, wall_s * 1e3 / frames, render_s * 1e3 / frames,
+        static_cast<unsigned long long>(world.hash_state()), static_cast<unsigned long long>(xf::clock(world).tick),
+        std::string(xf::render::camera_preset_name(settings.camera)).c_str(),
         std::string(xf::sweat_style_name(settings.sweat)).c_str(), settings.tears ? "true" : "false",
-        xf::cli::json_escape(expression).c_str(), xf::cli::json_escape(context.renderer_name()).c_str(), xf::cli::json_escape(*out).c_str(),
+        xf::cli::json_escape(expression).c_str(), xf::cli::json_escape(context.renderer_name()).c_str(),
+        xf::cli::json_escape(*out).c_str(),
         xf::cli::json_escape((std::filesystem::path(*out) / "contact_sheet.png").string()).c_str());
     return 0;
   } catch (const xf::render::RenderError& e) {
@@ -151,7 +158,9 @@ int run_render(const Args& args) {
 
 }  // namespace
 
-XF_COMMAND(render,
-           "FILE [--expression NAME] [--intensity X] [--sweat particle|texture|dropping|off] [--tears on|off] [--skin TYPE] "
-           "[--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] [--ids] --out DIR",
-           "simulate an expression on a face and render it headless to PNG frames + contact_sheet.png (JSON summary)", {"ids"}, run_render);
+XF_COMMAND(
+    render,
+    "FILE [--expression NAME] [--intensity X] [--sweat particle|texture|dropping|off] [--tears on|off] [--skin TYPE] "
+    "[--camera NAME] [--seconds S] [--fps N] [--size WxH] [--msaa N] [--ids] --out DIR",
+    "simulate an expression on a face and render it headless to PNG frames + contact_sheet.png (JSON summary)", {"ids"},
+    run_render);

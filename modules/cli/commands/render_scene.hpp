@@ -30,8 +30,8 @@ inline xf::Entity build_scene(xf::World& world, xf::Schedule& schedule, std::sha
 // dropping off it, or none (texture sweat and "off" keep the emitters' drive, which runs the
 // texture). Tears off: the tear emitters make nothing. `sweat_rate`/`tear_rate` (µL/s at full
 // drive) replace the emitters' rates where given.
-inline void steer_emitters(xf::World& world, xf::Entity npc, const xf::RenderSettings& settings, float sweat_rate = -1.0f,
-                           float tear_rate = -1.0f) {
+inline void steer_emitters(xf::World& world, xf::Entity npc, const xf::RenderSettings& settings,
+                           float sweat_rate = -1.0f, float tear_rate = -1.0f) {
   if (!world.is_registered<xf::FluidEmitter>()) return;
   world.view<xf::FluidEmitter>().each([&](xf::FluidEmitter& em) {
     if (em.face != npc) return;

@@ -46,7 +46,9 @@ std::string cat(const Parts&... parts) {
 std::string vec3(glm::dvec3 v) { return cat("[", num(v.x), ", ", num(v.y), ", ", num(v.z), "]"); }
 
 std::string srgb8(glm::dvec3 srgb) {
-  const auto q = [](double c) { return std::to_string(static_cast<int>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0))); };
+  const auto q = [](double c) {
+    return std::to_string(static_cast<int>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)));
+  };
   return cat("[", q(srgb.x), ", ", q(srgb.y), ", ", q(srgb.z), "]");
 }
 
@@ -78,15 +80,31 @@ double parse_double(const std::string& text, const std::string& what) {
 xf::EmotionKind parse_emotion(const std::string& name) {
   for (std::size_t k = 0; k < xf::emotion_count; ++k)
     if (xf::emotion_name(static_cast<xf::EmotionKind>(k)) == name) return static_cast<xf::EmotionKind>(k);
-  throw std::invalid_argument("unknown emotion '" + name + "' (anger, fear, happiness, sadness, surprise, disgust, contempt, embarrassment)");
+  throw std::invalid_argument("unknown emotion '" + name +
+                              "' (anger, fear, happiness, sadness, surprise, disgust, contempt, embarrassment)");
 }
 
 std::vector<std::string_view> standard_regions() {
   namespace r = xf::region_names;
-  return {r::forehead_left, r::forehead_middle, r::forehead_right, r::brow_left, r::brow_right, r::upper_lid_left,
-          r::upper_lid_right, r::lower_lid_left, r::lower_lid_right, r::inner_eye_corner_left, r::inner_eye_corner_right,
-          r::lower_lid_margin_left, r::lower_lid_margin_right, r::cheek_left, r::cheek_right, r::nose, r::upper_lip,
-          r::chin, r::jaw_line};
+  return {r::forehead_left,
+          r::forehead_middle,
+          r::forehead_right,
+          r::brow_left,
+          r::brow_right,
+          r::upper_lid_left,
+          r::upper_lid_right,
+          r::lower_lid_left,
+          r::lower_lid_right,
+          r::inner_eye_corner_left,
+          r::inner_eye_corner_right,
+          r::lower_lid_margin_left,
+          r::lower_lid_margin_right,
+          r::cheek_left,
+          r::cheek_right,
+          r::nose,
+          r::upper_lip,
+          r::chin,
+          r::jaw_line};
 }
 
 int run_table() {
@@ -98,16 +116,18 @@ int run_table() {
   const auto& s = table.spec();
   const auto axis = [](const char* name, const xf::skin::TableAxis& a) {
     return std::string("\"") + name + "\": {\"min\": " + num(a.min) + ", \"max\": " + num(a.max) +
-           ", \"nodes\": " + std::to_string(a.nodes) + ", \"spacing\": \"" + (a.sqrt_spacing ? "quadratic" : "uniform") + "\"}";
+           ", \"nodes\": " + std::to_string(a.nodes) + ", \"spacing\": \"" +
+           (a.sqrt_spacing ? "quadratic" : "uniform") + "\"}";
   };
-  std::printf("{\"entries\": %zu, \"build_ms\": %s, \"axes\": {%s, %s, %s, %s},\n \"error\": {\"max_delta_e76\": %s, "
-              "\"mean_delta_e76\": %s, \"samples\": %zu, \"worst\": {\"melanin\": %s, \"eumelanin_ratio\": %s, "
-              "\"hemoglobin\": %s, \"oxygenation\": %s}}}\n",
-              table.entries(), num(std::chrono::duration<double, std::milli>(t1 - t0).count()).c_str(),
-              axis("melanin", s.melanin).c_str(), axis("eumelanin_ratio", s.eumelanin_ratio).c_str(),
-              axis("hemoglobin", s.hemoglobin).c_str(), axis("oxygenation", s.oxygenation).c_str(),
-              num(e.max_delta_e76).c_str(), num(e.mean_delta_e76).c_str(), e.samples, num(e.worst.melanin).c_str(),
-              num(e.worst.eumelanin_ratio).c_str(), num(e.worst.hemoglobin).c_str(), num(e.worst.oxygenation).c_str());
+  std::printf(
+      "{\"entries\": %zu, \"build_ms\": %s, \"axes\": {%s, %s, %s, %s},\n \"error\": {\"max_delta_e76\": %s, "
+      "\"mean_delta_e76\": %s, \"samples\": %zu, \"worst\": {\"melanin\": %s, \"eumelanin_ratio\": %s, "
+      "\"hemoglobin\": %s, \"oxygenation\": %s}}}\n",
+      table.entries(), num(std::chrono::duration<double, std::milli>(t1 - t0).count()).c_str(),
+      axis("melanin", s.melanin).c_str(), axis("eumelanin_ratio", s.eumelanin_ratio).c_str(),
+      axis("hemoglobin", s.hemoglobin).c_str(), axis("oxygenation", s.oxygenation).c_str(),
+      num(e.max_delta_e76).c_str(), num(e.mean_delta_e76).c_str(), e.samples, num(e.worst.melanin).c_str(),
+      num(e.worst.eumelanin_ratio).c_str(), num(e.worst.hemoglobin).c_str(), num(e.worst.oxygenation).c_str());
   return 0;
 }
 
@@ -120,8 +140,10 @@ int run_emotion(const Args& args, const xf::SkinTone& tone, const std::string& p
     for (const std::string& item : split_commas(spec)) {
       const auto colon = item.find(':');
       const std::string name = item.substr(0, colon);
-      const double value = colon == std::string::npos ? intensity : parse_double(item.substr(colon + 1), "--emotion " + name);
-      if (!(value >= 0.0 && value <= 1.0)) throw std::invalid_argument("--emotion " + name + ": intensity must be in [0, 1]");
+      const double value =
+          colon == std::string::npos ? intensity : parse_double(item.substr(colon + 1), "--emotion " + name);
+      if (!(value >= 0.0 && value <= 1.0))
+        throw std::invalid_argument("--emotion " + name + ": intensity must be in [0, 1]");
       emotion[parse_emotion(name)] = static_cast<float>(value);
       names += (names.empty() ? "" : ", ") + ("\"" + name + "\": " + num(value));
     }
@@ -151,9 +173,9 @@ int run_emotion(const Args& args, const xf::SkinTone& tone, const std::string& p
   const xf::Emotion at_rest{};
   std::string out = "{\"preset\": " + (preset.empty() ? std::string("null") : "\"" + preset + "\"") +
                     ", \"melanin\": " + num(tone.melanin) + ", \"eumelanin_ratio\": " + num(tone.eumelanin_ratio) +
-                    ", \"rest\": {\"hemoglobin\": " + num(tone.rest.hemoglobin) + ", \"oxygenation\": " +
-                    num(tone.rest.oxygenation) + "}, \"emotion\": {" + names + "}, \"release_s\": " + num(release) +
-                    ", \"tick_s\": " + num(tick) + ",\n \"times\": [";
+                    ", \"rest\": {\"hemoglobin\": " + num(tone.rest.hemoglobin) +
+                    ", \"oxygenation\": " + num(tone.rest.oxygenation) + "}, \"emotion\": {" + names +
+                    "}, \"release_s\": " + num(release) + ", \"tick_s\": " + num(tick) + ",\n \"times\": [";
   std::vector<std::size_t> order(seconds.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return seconds[a] < seconds[b]; });
@@ -169,10 +191,10 @@ int run_emotion(const Args& args, const xf::SkinTone& tone, const std::string& p
     std::string s = "\n  {\"t\": " + num(static_cast<double>(ticks_done) * tick) + ", \"regions\": [";
     for (std::size_t r = 0; r < regions.size(); ++r) {
       const xf::BloodState b = state.regions[r];
-      const xf::skin::SkinColor c =
-          model.color({state.melanin, state.eumelanin_ratio, b.hemoglobin, b.oxygenation});
-      s += std::string(r ? "," : "") + "\n    {\"region\": \"" + std::string(regions[r]) + "\", \"hemoglobin\": " +
-           num(b.hemoglobin) + ", \"oxygenation\": " + num(b.oxygenation) + ", " + color_fields(c) + "}";
+      const xf::skin::SkinColor c = model.color({state.melanin, state.eumelanin_ratio, b.hemoglobin, b.oxygenation});
+      s += std::string(r ? "," : "") + "\n    {\"region\": \"" + std::string(regions[r]) +
+           "\", \"hemoglobin\": " + num(b.hemoglobin) + ", \"oxygenation\": " + num(b.oxygenation) + ", " +
+           color_fields(c) + "}";
     }
     snapshots[i] = s + "]}";
   }
@@ -182,7 +204,8 @@ int run_emotion(const Args& args, const xf::SkinTone& tone, const std::string& p
 }
 
 int run_skin(const Args& args) {
-  if (!args.positional().empty()) throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
+  if (!args.positional().empty())
+    throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
   if (args.has("table")) return run_table();
   xf::SkinTone tone;
   std::string preset;
@@ -207,7 +230,8 @@ int run_skin(const Args& args) {
   const auto& shared = xf::default_skin_table();
   const xf::skin::SkinModel& model = *shared.model;
   const xf::skin::SkinColor c = model.color(params);
-  const xf::skin::SkinColor via_table = model.color_of_xyz(xf::skin::linear_srgb_to_xyz(shared.table->linear_rgb(params)));
+  const xf::skin::SkinColor via_table =
+      model.color_of_xyz(xf::skin::linear_srgb_to_xyz(shared.table->linear_rgb(params)));
   std::string out = "{\"melanin\": " + num(params.melanin) + ", \"eumelanin_ratio\": " + num(params.eumelanin_ratio) +
                     ", \"hemoglobin\": " + num(params.hemoglobin) + ", \"oxygenation\": " + num(params.oxygenation) +
                     ", \"preset\": " + (preset.empty() ? std::string("null") : "\"" + preset + "\"") +
@@ -229,8 +253,9 @@ int run_skin(const Args& args) {
 
 }  // namespace
 
-XF_COMMAND(skin,
-           "--melanin CM [--eumelanin-ratio B] --hemoglobin CH --oxygenation G [--preset I..VI] [--spectrum] [--json] | "
-           "--preset TYPE --emotion NAME[:I] --seconds T1,T2,... [--intensity I] [--release S] [--tick DT] | --table",
-           "skin colour from melanin and blood (sRGB, linear RGB, XYZ, CIELAB, ITA), blush over time, table error",
-           (std::vector<std::string>{"spectrum", "json", "table"}), run_skin);
+XF_COMMAND(
+    skin,
+    "--melanin CM [--eumelanin-ratio B] --hemoglobin CH --oxygenation G [--preset I..VI] [--spectrum] [--json] | "
+    "--preset TYPE --emotion NAME[:I] --seconds T1,T2,... [--intensity I] [--release S] [--tick DT] | --table",
+    "skin colour from melanin and blood (sRGB, linear RGB, XYZ, CIELAB, ITA), blush over time, table error",
+    (std::vector<std::string>{"spectrum", "json", "table"}), run_skin);

@@ -56,14 +56,15 @@ xf::render::Image read_window(const xf::render::GlContext& context) {
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
   const std::size_t stride = static_cast<std::size_t>(w) * 4u;
   for (int y = 0; y < h; ++y)
-    std::copy_n(rows.data() + static_cast<std::size_t>(h - 1 - y) * stride, stride, img.rgba.data() + static_cast<std::size_t>(y) * stride);
+    std::copy_n(rows.data() + static_cast<std::size_t>(h - 1 - y) * stride, stride,
+                img.rgba.data() + static_cast<std::size_t>(y) * stride);
   return img;
 }
 
 // The panel: every widget writes straight into the world or the render settings, so changes take
 // effect on the next tick.
-void panel(xf::World& world, xf::Entity npc, Tuning& t, xf::render::OrbitCamera& orbit, const xf::render::FaceFrame& frame,
-           double fps) {
+void panel(xf::World& world, xf::Entity npc, Tuning& t, xf::render::OrbitCamera& orbit,
+           const xf::render::FaceFrame& frame, double fps) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("ExtremeFace");
@@ -111,10 +112,12 @@ void panel(xf::World& world, xf::Entity npc, Tuning& t, xf::render::OrbitCamera&
     xf::cli::steer_emitters(world, npc, settings, t.sweat_rate, t.tear_rate);
     if (world.is_registered<xf::FluidEmitter>())
       world.view<xf::FluidEmitter>().each([&](xf::FluidEmitter& em) {
-        if (em.face == npc && em.kind == xf::FluidKind::sweat) em.pattern = static_cast<xf::SweatPattern>(t.sweat_pattern);
+        if (em.face == npc && em.kind == xf::FluidKind::sweat)
+          em.pattern = static_cast<xf::SweatPattern>(t.sweat_pattern);
       });
   }
-  if (world.is_registered<xf::SkinTone>() && world.has<xf::SkinTone>(npc) && ImGui::CollapsingHeader("Skin and blush")) {
+  if (world.is_registered<xf::SkinTone>() && world.has<xf::SkinTone>(npc) &&
+      ImGui::CollapsingHeader("Skin and blush")) {
     auto& tone = world.get<xf::SkinTone>(npc);
     const char* types[] = {"I", "II", "III", "IV", "V", "VI"};
     if (ImGui::Combo("skin type", &t.skin, types, 6)) {
@@ -160,15 +163,16 @@ int run_view(const Args& args) {
   {
     const std::string size = args.get_or("size", "1280x720");
     const auto x = size.find('x');
-    if (x == std::string::npos || std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0 || width > 8192 ||
-        height > 8192)
+    if (x == std::string::npos || std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 ||
+        height <= 0 || width > 8192 || height > 8192)
       throw std::invalid_argument("--size must be WxH, e.g. 1280x720");
   }
   const double max_frames = args.number_or("frames", 0.0);
   if (!(max_frames >= 0.0)) throw std::invalid_argument("--frames must be >= 0");
   const xf::LoadResult loaded = xf::load_face(args.positional()[0]);
   if (!loaded.face) {
-    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed", loaded.error ? loaded.error->message : "cannot load the face");
+    xf::cli::print_error(loaded.error ? loaded.error->code : "load_failed",
+                         loaded.error ? loaded.error->message : "cannot load the face");
     return 1;
   }
   try {
@@ -225,7 +229,8 @@ int run_view(const Args& args) {
       tuning.step = false;
 
       context.framebuffer_size(fb_w, fb_h);
-      if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height())) renderer->resize(fb_w, fb_h);
+      if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height()))
+        renderer->resize(fb_w, fb_h);
       schedule.run_render(world);
       renderer->present(fb_w, fb_h);
       ui.end_frame();
@@ -238,7 +243,8 @@ int run_view(const Args& args) {
       context.swap_buffers();
     }
     std::printf("{\"frames\": %ld, \"ticks\": %llu, \"state_hash\": \"0x%016llx\"}\n", frames,
-                static_cast<unsigned long long>(xf::clock(world).tick), static_cast<unsigned long long>(world.hash_state()));
+                static_cast<unsigned long long>(xf::clock(world).tick),
+                static_cast<unsigned long long>(world.hash_state()));
     return 0;
   } catch (const xf::render::RenderError& e) {
     xf::cli::print_error(e.code(), e.what());
@@ -249,4 +255,5 @@ int run_view(const Args& args) {
 }  // namespace
 
 XF_COMMAND(view, "FILE [--size WxH] [--expression NAME] [--skin TYPE] [--frames N] [--screenshot PNG]",
-           "interactive viewer: orbit camera and a live ImGui panel (emotions, AUs, sweat, tears, blush, skin, time)", {}, run_view);
+           "interactive viewer: orbit camera and a live ImGui panel (emotions, AUs, sweat, tears, blush, skin, time)",
+           {}, run_view);

@@ -7,8 +7,8 @@
 namespace xf {
 
 Schedule::Schedule() {
-  for (std::string_view name : {stage::gameplay, stage::expression, stage::emit, stage::sph_step,
-                                stage::surface_constraint, stage::blush})
+  for (std::string_view name :
+       {stage::gameplay, stage::expression, stage::emit, stage::sph_step, stage::surface_constraint, stage::blush})
     stages_.push_back(Stage{std::string(name), {}});
 }
 
@@ -16,10 +16,12 @@ Schedule::Stage& Schedule::find_stage(std::string_view name) {
   for (Stage& s : stages_)
     if (s.name == name) return s;
   if (name == stage::render)
-    throw std::invalid_argument("xf::Schedule: the render stage takes render systems (add_render_system), which read only");
+    throw std::invalid_argument(
+        "xf::Schedule: the render stage takes render systems (add_render_system), which read only");
   std::string known;
   for (const Stage& s : stages_) known += (known.empty() ? "" : ", ") + s.name;
-  throw std::invalid_argument("xf::Schedule: unknown stage '" + std::string(name) + "' (stages: " + known + ", render)");
+  throw std::invalid_argument("xf::Schedule: unknown stage '" + std::string(name) + "' (stages: " + known +
+                              ", render)");
 }
 
 void Schedule::check_new_system(const std::string& name, const void* identity) const {
@@ -33,7 +35,8 @@ void Schedule::check_new_system(const std::string& name, const void* identity) c
                                sys.name + "' in stage '" + s.name + "'");
     }
   for (const RenderSystem& sys : render_systems_) {
-    if (sys.name == name) throw std::logic_error("xf::Schedule: system '" + name + "' is already registered in stage 'render'");
+    if (sys.name == name)
+      throw std::logic_error("xf::Schedule: system '" + name + "' is already registered in stage 'render'");
     if (identity != nullptr && sys.identity == identity)
       throw std::logic_error("xf::Schedule: the function registered as '" + name + "' is already registered as '" +
                              sys.name + "' in stage 'render'");
@@ -73,8 +76,12 @@ void Schedule::insert_stage(std::string_view existing, std::string name, int off
   stages_.insert(stages_.begin() + pos, Stage{std::move(name), {}});
 }
 
-void Schedule::add_stage_before(std::string_view existing, std::string name) { insert_stage(existing, std::move(name), 0); }
-void Schedule::add_stage_after(std::string_view existing, std::string name) { insert_stage(existing, std::move(name), 1); }
+void Schedule::add_stage_before(std::string_view existing, std::string name) {
+  insert_stage(existing, std::move(name), 0);
+}
+void Schedule::add_stage_after(std::string_view existing, std::string name) {
+  insert_stage(existing, std::move(name), 1);
+}
 
 void Schedule::run_tick(World& world) const {
   for (const Stage& s : stages_) {

@@ -19,8 +19,8 @@ void expect_name(ReadArchive& ar, const std::string& expected, const char* kind)
   std::string got;
   io(ar, got);
   if (got != expected)
-    throw SnapshotError(std::string("xf snapshot: expected ") + kind + " '" + expected + "' but the buffer has '" + got +
-                        "' (the world's registrations differ from the snapshot's)");
+    throw SnapshotError(std::string("xf snapshot: expected ") + kind + " '" + expected + "' but the buffer has '" +
+                        got + "' (the world's registrations differ from the snapshot's)");
 }
 }  // namespace
 

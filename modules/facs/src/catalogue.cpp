@@ -36,7 +36,8 @@ constexpr std::array<AuInfo, au_count> kCatalogue{{
     {CodeKind::au, 22, "Lip Funneler", "orbicularis oris", 0.30f, 0.50f, false},
     {CodeKind::au, 23, "Lip Tightener", "orbicularis oris", 0.20f, 0.40f, false},
     {CodeKind::au, 24, "Lip Pressor", "orbicularis oris", 0.20f, 0.40f, false},
-    {CodeKind::au, 25, "Lips Part", "depressor labii inferioris, or relaxation of mentalis or orbicularis oris", 0.15f, 0.30f, false},
+    {CodeKind::au, 25, "Lips Part", "depressor labii inferioris, or relaxation of mentalis or orbicularis oris", 0.15f,
+     0.30f, false},
     {CodeKind::au, 26, "Jaw Drop", "masseter; relaxed temporalis and internal pterygoid", 0.25f, 0.40f, true},
     {CodeKind::au, 27, "Mouth Stretch", "pterygoids, digastric", 0.30f, 0.50f, true},
     {CodeKind::au, 28, "Lip Suck", "orbicularis oris", 0.30f, 0.50f, false},
@@ -44,10 +45,13 @@ constexpr std::array<AuInfo, au_count> kCatalogue{{
     {CodeKind::au, 39, "Nostril Compressor", "nasalis, pars transversa, and depressor septi nasi", 0.30f, 0.50f, false},
     {CodeKind::au, 41, "Lid Droop", "relaxation of levator palpebrae superioris", 0.40f, 0.50f, false},
     {CodeKind::au, 42, "Slit", "orbicularis oculi", 0.30f, 0.40f, false},
-    {CodeKind::au, 43, "Eyes Closed", "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis", 0.20f, 0.30f, false},
+    {CodeKind::au, 43, "Eyes Closed", "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis",
+     0.20f, 0.30f, false},
     {CodeKind::au, 44, "Squint", "orbicularis oculi, pars palpebralis", 0.20f, 0.40f, false},
-    {CodeKind::au, 45, "Blink", "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis", 0.10f, 0.15f, false},
-    {CodeKind::au, 46, "Wink", "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis (one eye)", 0.10f, 0.20f, false},
+    {CodeKind::au, 45, "Blink", "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis",
+     0.10f, 0.15f, false},
+    {CodeKind::au, 46, "Wink",
+     "relaxation of levator palpebrae superioris; orbicularis oculi, pars palpebralis (one eye)", 0.10f, 0.20f, false},
     {CodeKind::ad, 19, "Tongue Show", "tongue out", 0.30f, 0.40f, true},
     {CodeKind::ad, 29, "Jaw Thrust", "jaw pushed forward", 0.30f, 0.40f, true},
     // Jaw sideways and the gaze codes are directional: their left/right slots mean "towards the
@@ -63,9 +67,12 @@ constexpr std::array<AuInfo, au_count> kCatalogue{{
 
 constexpr std::string_view prefix_of(CodeKind k) {
   switch (k) {
-    case CodeKind::au: return "AU";
-    case CodeKind::ad: return "AD";
-    case CodeKind::eye: return "M";
+    case CodeKind::au:
+      return "AU";
+    case CodeKind::ad:
+      return "AD";
+    case CodeKind::eye:
+      return "M";
   }
   return "AU";
 }
@@ -127,9 +134,12 @@ AuCode parse_au_code(std::string_view code) {
   };
   auto take_side = [&](char c) -> bool {
     const char u = upper(c);
-    if (u == 'L') out.side = Side::left;
-    else if (u == 'R') out.side = Side::right;
-    else return false;
+    if (u == 'L')
+      out.side = Side::left;
+    else if (u == 'R')
+      out.side = Side::right;
+    else
+      return false;
     return true;
   };
   // FACS writes the side first ("R12"); exporters and games write it last ("12R", "AU12_L").
@@ -162,7 +172,8 @@ AuCode parse_au_code(std::string_view code) {
   if (!s.empty() && take_side(s.front())) s.remove_prefix(1);
   if (!s.empty()) {
     const char u = upper(s.front());
-    if (s.size() != 1 || u < 'A' || u > 'E') bad_code(code, "unexpected trailing characters (an intensity is one letter A-E)");
+    if (s.size() != 1 || u < 'A' || u > 'E')
+      bad_code(code, "unexpected trailing characters (an intensity is one letter A-E)");
     out.intensity = letter_intensity(u);
   }
 
@@ -178,7 +189,8 @@ AuCode parse_au_code(std::string_view code) {
 
 AuSetting parse_au_setting(std::string_view text) {
   const auto colon = text.rfind(':');
-  if (colon == std::string_view::npos) throw FacsError("AU setting '" + std::string(text) + "': expected CODE:X, e.g. 12R:0.8");
+  if (colon == std::string_view::npos)
+    throw FacsError("AU setting '" + std::string(text) + "': expected CODE:X, e.g. 12R:0.8");
   AuSetting out;
   out.code = parse_au_code(text.substr(0, colon));
   const std::string_view v = text.substr(colon + 1);

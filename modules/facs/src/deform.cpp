@@ -22,7 +22,8 @@ void build_csr(std::size_t keys, const std::vector<std::pair<std::uint32_t, std:
 
 // Unnormalised (area-weighted) triangle normal, written out in scalars: this runs for every moved
 // triangle every tick and must inline into the sweep.
-[[gnu::always_inline]] inline void triangle_normal(const glm::vec3* p, const std::array<std::uint32_t, 3>& t, glm::vec3& out) {
+[[gnu::always_inline]] inline void triangle_normal(const glm::vec3* p, const std::array<std::uint32_t, 3>& t,
+                                                   glm::vec3& out) {
   const glm::vec3& a = p[t[0]];
   const glm::vec3& b = p[t[1]];
   const glm::vec3& c = p[t[2]];
@@ -71,7 +72,8 @@ void write_group_normal(const DeformCache& c, const DeformState& s, std::uint32_
   const float len2 = n.x * n.x + n.y * n.y + n.z * n.z;
   // Degenerate (zero-area) neighbourhoods keep their rest normal: never a NaN.
   const glm::vec3 unit = (len2 > 1e-30f && std::isfinite(len2)) ? n * (1.0f / std::sqrt(len2)) : c.fallback_normals[g];
-  for (std::uint32_t k = c.group_member_offsets[g]; k < c.group_member_offsets[g + 1]; ++k) normals[c.group_members[k]] = unit;
+  for (std::uint32_t k = c.group_member_offsets[g]; k < c.group_member_offsets[g + 1]; ++k)
+    normals[c.group_members[k]] = unit;
 }
 
 // Normals after positions changed. `moved(v)` says whether vertex v moved. One sweep recomputes
@@ -111,12 +113,15 @@ DeformCache DeformCache::build(const FaceMesh& mesh) {
   c.target_count = mesh.morph_targets.size();
   for (const auto& t : mesh.triangles)
     for (std::uint32_t v : t)
-      if (v >= nv) throw std::invalid_argument("xf::facs::DeformCache: triangle index " + std::to_string(v) + " out of range");
+      if (v >= nv)
+        throw std::invalid_argument("xf::facs::DeformCache: triangle index " + std::to_string(v) + " out of range");
   for (const MorphTarget& m : mesh.morph_targets) {
     if (m.vertices.size() != m.position_deltas.size())
-      throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name + "' has mismatched vertex/delta counts");
+      throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name +
+                                  "' has mismatched vertex/delta counts");
     for (std::uint32_t v : m.vertices)
-      if (v >= nv) throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name + "' vertex out of range");
+      if (v >= nv)
+        throw std::invalid_argument("xf::facs::DeformCache: morph target '" + m.name + "' vertex out of range");
   }
 
   // Weld groups (identity when the asset has no weld map).
@@ -182,7 +187,8 @@ DeformCache DeformCache::build(const FaceMesh& mesh) {
 
 void deform_full(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<float>& weights,
                  std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
-  if (weights.size() != c.target_count) throw std::invalid_argument("xf::facs::deform_full: one weight per morph target expected");
+  if (weights.size() != c.target_count)
+    throw std::invalid_argument("xf::facs::deform_full: one weight per morph target expected");
   positions.resize(c.vertex_count);
   normals.resize(c.vertex_count);
   prepare(c, s);
@@ -207,9 +213,11 @@ void deform_dense(const FaceMesh& mesh, const DeformCache& c, DeformState& s, co
 
 }  // namespace
 
-std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& c, DeformState& s, const std::vector<std::uint32_t>& changed,
-                           const std::vector<float>& weights, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
-  if (weights.size() != c.target_count || !s.valid_for(c) || positions.size() != c.vertex_count || normals.size() != c.vertex_count)
+std::size_t deform_changed(const FaceMesh& mesh, const DeformCache& c, DeformState& s,
+                           const std::vector<std::uint32_t>& changed, const std::vector<float>& weights,
+                           std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  if (weights.size() != c.target_count || !s.valid_for(c) || positions.size() != c.vertex_count ||
+      normals.size() != c.vertex_count)
     throw std::invalid_argument("xf::facs::deform_changed: state does not match the mesh (run deform_full first)");
   s.dirty_vertices.clear();
   if (changed.empty()) return 0;

@@ -65,7 +65,8 @@ float au_intensity(const AuPose& pose, std::size_t au, Side side) {
   return side == Side::left ? l : side == Side::right ? r : std::max(l, r);
 }
 
-void pose_targets(const FacsLibrary& lib, const AuPose& pose, const Emotion* emotion, std::array<float, au_slot_count>& targets) {
+void pose_targets(const FacsLibrary& lib, const AuPose& pose, const Emotion* emotion,
+                  std::array<float, au_slot_count>& targets) {
   targets.fill(0.0f);
   if (pose.use_emotion && emotion) {
     const PresetFamily* family = lib.presets.find(pose.family);
@@ -76,15 +77,22 @@ void pose_targets(const FacsLibrary& lib, const AuPose& pose, const Emotion* emo
     if (!pose.manual_active[i]) continue;
     const float m = sanitize(pose.manual[i]);
     switch (pose.manual_blend) {
-      case ManualBlend::add: targets[i] = std::min(targets[i] + m, 1.0f); break;
-      case ManualBlend::max: targets[i] = std::max(targets[i], m); break;
-      case ManualBlend::replace: targets[i] = m; break;
+      case ManualBlend::add:
+        targets[i] = std::min(targets[i] + m, 1.0f);
+        break;
+      case ManualBlend::max:
+        targets[i] = std::max(targets[i], m);
+        break;
+      case ManualBlend::replace:
+        targets[i] = m;
+        break;
     }
   }
   apply_target_rules(lib.rules, targets);
 }
 
-void step_pose(const FacsLibrary& lib, AuPose& pose, const Emotion* emotion, std::int64_t t0_ns, std::int64_t t1_ns, Pcg32& rng) {
+void step_pose(const FacsLibrary& lib, AuPose& pose, const Emotion* emotion, std::int64_t t0_ns, std::int64_t t1_ns,
+               Pcg32& rng) {
   std::array<float, au_slot_count> targets;
   pose_targets(lib, pose, emotion, targets);
 
@@ -132,8 +140,8 @@ FaceRig FaceRig::build(const FaceMesh& mesh, const FacsLibrary& lib) {
   return rig;
 }
 
-bool pose_face(const FaceMesh& mesh, const FaceRig& rig, DeformState& state, const std::array<float, au_slot_count>& intensity,
-               Face& face, bool full) {
+bool pose_face(const FaceMesh& mesh, const FaceRig& rig, DeformState& state,
+               const std::array<float, au_slot_count>& intensity, Face& face, bool full) {
   const std::size_t nv = mesh.rest_positions.size();
   const std::size_t nt = mesh.morph_targets.size();
   bool resized = false;

@@ -74,9 +74,12 @@ inline AuCode au_code_at(const std::string& code, std::string_view origin, const
 inline std::string pointer_key(std::string_view key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }

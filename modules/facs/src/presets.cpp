@@ -50,7 +50,8 @@ PresetLibrary parse_presets(std::string_view json_text, std::string_view origin)
     const std::string fptr = "/families/" + pointer_key(fname);
     PresetFamily family;
     family.name = fname;
-    if (const auto s = fam.find("source"); fam.is_object() && s != fam.end()) family.source = string_of(*s, origin, fptr + "/source");
+    if (const auto s = fam.find("source"); fam.is_object() && s != fam.end())
+      family.source = string_of(*s, origin, fptr + "/source");
     const json& emos = member(fam, origin, fptr, "emotions");
     if (!emos.is_object()) json_fail(origin, fptr + "/emotions", "expected an object of emotions");
     for (const auto& [ename, aus] : emos.items()) {
@@ -122,7 +123,8 @@ void emotion_targets(const PresetFamily& family, const Emotion& emotion, float g
   for (std::size_t i = 0; i < au_slot_count; ++i) targets[i] = 1.0f - keep[i];
 }
 
-void preset_targets(const PresetFamily& family, EmotionKind emotion, float x, std::array<float, au_slot_count>& targets) {
+void preset_targets(const PresetFamily& family, EmotionKind emotion, float x,
+                    std::array<float, au_slot_count>& targets) {
   Emotion e;
   e[emotion] = x;
   emotion_targets(family, e, 1.0f, targets);

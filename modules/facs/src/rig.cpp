@@ -32,13 +32,15 @@ bool is_separator(char c) { return c == '_' || c == '-' || c == ' '; }
 std::string compact(std::string_view s) {
   std::string out;
   for (char c : s)
-    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::size_t letters = 0;
   while (letters < out.size() && std::isalpha(static_cast<unsigned char>(out[letters]))) ++letters;
   const std::string_view prefix(out.data(), letters);
   if ((prefix == "au" || prefix == "ad" || prefix == "m") && letters < out.size()) {
     bool all_digits = true;
-    for (std::size_t i = letters; i < out.size(); ++i) all_digits = all_digits && std::isdigit(static_cast<unsigned char>(out[i]));
+    for (std::size_t i = letters; i < out.size(); ++i)
+      all_digits = all_digits && std::isdigit(static_cast<unsigned char>(out[i]));
     if (all_digits) {
       std::size_t z = letters;
       while (z + 1 < out.size() && out[z] == '0') ++z;
@@ -55,10 +57,14 @@ std::optional<std::size_t> facs_target(const std::string& base) {
   if (letters == base.size() || letters == 0) return std::nullopt;
   const std::string prefix = base.substr(0, letters);
   CodeKind kind;
-  if (prefix == "au") kind = CodeKind::au;
-  else if (prefix == "ad") kind = CodeKind::ad;
-  else if (prefix == "m") kind = CodeKind::eye;
-  else return std::nullopt;
+  if (prefix == "au")
+    kind = CodeKind::au;
+  else if (prefix == "ad")
+    kind = CodeKind::ad;
+  else if (prefix == "m")
+    kind = CodeKind::eye;
+  else
+    return std::nullopt;
   unsigned n = 0;
   for (std::size_t i = letters; i < base.size(); ++i) {
     if (!std::isdigit(static_cast<unsigned char>(base[i]))) return std::nullopt;
@@ -85,7 +91,8 @@ Channel parse_channel(const std::string& s, std::string_view origin, const std::
 
 std::size_t plain_au(const json& v, std::string_view origin, const std::string& ptr) {
   const AuCode c = detail::au_code_at(detail::string_of(v, origin, ptr), origin, ptr);
-  if (c.side != Side::both || c.intensity) detail::json_fail(origin, ptr, "expected a plain AU code (sides are chosen by 'channel')");
+  if (c.side != Side::both || c.intensity)
+    detail::json_fail(origin, ptr, "expected a plain AU code (sides are chosen by 'channel')");
   return c.au;
 }
 
@@ -101,19 +108,26 @@ void parse_map_into(const json& map, std::string_view origin, const std::string&
       const std::string eptr = aptr + "/" + std::to_string(i);
       if (!e.is_object()) detail::json_fail(origin, eptr, "expected an object");
       MapEntry m;
-      if (const auto t = e.find("target"); t != e.end()) m.names.push_back(detail::string_of(*t, origin, eptr + "/target"));
+      if (const auto t = e.find("target"); t != e.end())
+        m.names.push_back(detail::string_of(*t, origin, eptr + "/target"));
       if (const auto a = e.find("any_of"); a != e.end()) {
-        if (!a->is_array() || a->empty()) detail::json_fail(origin, eptr + "/any_of", "expected a non-empty array of names");
-        for (std::size_t k = 0; k < a->size(); ++k) m.names.push_back(detail::string_of((*a)[k], origin, eptr + "/any_of/" + std::to_string(k)));
+        if (!a->is_array() || a->empty())
+          detail::json_fail(origin, eptr + "/any_of", "expected a non-empty array of names");
+        for (std::size_t k = 0; k < a->size(); ++k)
+          m.names.push_back(detail::string_of((*a)[k], origin, eptr + "/any_of/" + std::to_string(k)));
       }
       if (m.names.empty()) detail::json_fail(origin, eptr, "needs \"target\" or \"any_of\"");
       if (const auto s = e.find("side"); s != e.end()) {
         const std::string side = detail::string_of(*s, origin, eptr + "/side");
-        if (side == "L") m.side = TargetSide::left;
-        else if (side == "R") m.side = TargetSide::right;
-        else detail::json_fail(origin, eptr + "/side", "side must be L or R");
+        if (side == "L")
+          m.side = TargetSide::left;
+        else if (side == "R")
+          m.side = TargetSide::right;
+        else
+          detail::json_fail(origin, eptr + "/side", "side must be L or R");
       }
-      if (const auto c = e.find("channel"); c != e.end()) m.channel = parse_channel(detail::string_of(*c, origin, eptr + "/channel"), origin, eptr + "/channel");
+      if (const auto c = e.find("channel"); c != e.end())
+        m.channel = parse_channel(detail::string_of(*c, origin, eptr + "/channel"), origin, eptr + "/channel");
       m.gain = detail::optional_number(e, "gain", 1.0f, origin, eptr, -2.0f, 2.0f);
       if (const auto ap = e.find("approximate"); ap != e.end()) {
         if (!ap->is_boolean()) detail::json_fail(origin, eptr + "/approximate", "expected true or false");
@@ -157,7 +171,8 @@ NormalizedName normalize_target_name(std::string_view name) {
     out.side = (n.back() == 'L' || n.back() == 'l') ? TargetSide::left : TargetSide::right;
     stem = n.substr(0, n.size() - 2);
   } else if (n.size() >= 2 && (n.back() == 'L' || n.back() == 'R') &&
-             (std::islower(static_cast<unsigned char>(n[n.size() - 2])) || std::isdigit(static_cast<unsigned char>(n[n.size() - 2])))) {
+             (std::islower(static_cast<unsigned char>(n[n.size() - 2])) ||
+              std::isdigit(static_cast<unsigned char>(n[n.size() - 2])))) {
     out.side = n.back() == 'L' ? TargetSide::left : TargetSide::right;
     stem = n.substr(0, n.size() - 1);
   }
@@ -207,7 +222,8 @@ RigOverride parse_rig_override(std::string_view json_text, std::string_view orig
   }
   if (const auto ig = doc.find("ignore"); ig != doc.end()) {
     if (!ig->is_array()) detail::json_fail(origin, "/ignore", "expected an array of target names");
-    for (std::size_t i = 0; i < ig->size(); ++i) o.ignore.push_back(detail::string_of((*ig)[i], origin, "/ignore/" + std::to_string(i)));
+    for (std::size_t i = 0; i < ig->size(); ++i)
+      o.ignore.push_back(detail::string_of((*ig)[i], origin, "/ignore/" + std::to_string(i)));
   }
   return o;
 }
@@ -216,7 +232,8 @@ RigOverride load_rig_override_file(const std::filesystem::path& file) {
   return parse_rig_override(detail::read_text_file(file), file.string());
 }
 
-RigMapping build_rig_mapping(const std::vector<std::string>& target_names, const RigMapTable& table, const RigOverride* override_file) {
+RigMapping build_rig_mapping(const std::vector<std::string>& target_names, const RigMapTable& table,
+                             const RigOverride* override_file) {
   const std::size_t n = target_names.size();
   std::vector<NormalizedName> norm;
   norm.reserve(n);
@@ -263,9 +280,12 @@ RigMapping build_rig_mapping(const std::vector<std::string>& target_names, const
         for (std::size_t t = 0; t < n; ++t) {
           if (ignored[t] || direct[t]) continue;
           TargetSide side;
-          if (norm[t].whole == c) side = TargetSide::none;       // "jawLeft": Left is part of the name
-          else if (norm[t].base == c) side = norm[t].side;
-          else continue;
+          if (norm[t].whole == c)
+            side = TargetSide::none;  // "jawLeft": Left is part of the name
+          else if (norm[t].base == c)
+            side = norm[t].side;
+          else
+            continue;
           if (e.side != TargetSide::none && side != e.side) continue;
           per_target[t].push_back({static_cast<std::uint16_t>(au), resolve(e.channel, side), e.gain});
           (e.approximate ? approx : exact)[au] = true;
@@ -290,19 +310,23 @@ RigMapping build_rig_mapping(const std::vector<std::string>& target_names, const
   out.term_offsets.reserve(n + 1);
   out.term_offsets.push_back(0);
   for (std::size_t t = 0; t < n; ++t) {
-    std::stable_sort(per_target[t].begin(), per_target[t].end(), [](const RigTerm& a, const RigTerm& b) { return a.au < b.au; });
+    std::stable_sort(per_target[t].begin(), per_target[t].end(),
+                     [](const RigTerm& a, const RigTerm& b) { return a.au < b.au; });
     out.terms.insert(out.terms.end(), per_target[t].begin(), per_target[t].end());
     out.term_offsets.push_back(static_cast<std::uint32_t>(out.terms.size()));
     if (per_target[t].empty() && !ignored[t]) out.unmapped_targets.push_back(target_names[t]);
   }
   for (std::size_t au = 0; au < au_count; ++au) {
-    if (!exact[au] && !approx[au]) out.inexpressible_aus.push_back(au);
-    else if (!exact[au]) out.approximate_aus.push_back(au);
+    if (!exact[au] && !approx[au])
+      out.inexpressible_aus.push_back(au);
+    else if (!exact[au])
+      out.approximate_aus.push_back(au);
   }
   return out;
 }
 
-void morph_weights(const RigMapping& mapping, const std::array<float, au_slot_count>& intensity, std::vector<float>& weights) {
+void morph_weights(const RigMapping& mapping, const std::array<float, au_slot_count>& intensity,
+                   std::vector<float>& weights) {
   const std::size_t n = mapping.target_count();
   weights.resize(n);
   for (std::size_t t = 0; t < n; ++t) {

@@ -18,7 +18,8 @@ RuleSet parse_rules(std::string_view json_text, std::string_view origin) {
   if (!rules.is_array()) json_fail(origin, "/rules", "expected an array of rules");
   auto au_at = [&](const json& v, const std::string& ptr) {
     const AuCode c = au_code_at(string_of(v, origin, ptr), origin, ptr);
-    if (c.side != Side::both || c.intensity) json_fail(origin, ptr, "rules apply per side to plain AU codes (no side or letter)");
+    if (c.side != Side::both || c.intensity)
+      json_fail(origin, ptr, "rules apply per side to plain AU codes (no side or letter)");
     return c.au;
   };
   for (std::size_t i = 0; i < rules.size(); ++i) {
@@ -30,7 +31,8 @@ RuleSet parse_rules(std::string_view json_text, std::string_view origin) {
     if (type == "exclusive" || type == "chain") {
       rule.type = type == "chain" ? RuleType::chain : RuleType::exclusive;
       const json& aus = member(r, origin, ptr, "aus");
-      if (!aus.is_array() || aus.size() < 2 || aus.size() > 8) json_fail(origin, ptr + "/aus", "expected 2 to 8 AU codes");
+      if (!aus.is_array() || aus.size() < 2 || aus.size() > 8)
+        json_fail(origin, ptr + "/aus", "expected 2 to 8 AU codes");
       for (std::size_t k = 0; k < aus.size(); ++k) rule.aus.push_back(au_at(aus[k], ptr + "/aus/" + std::to_string(k)));
       rule.budget = optional_number(r, "budget", 1.0f, origin, ptr, 0.0f, 2.0f);
     } else if (type == "coactivate") {
@@ -70,7 +72,9 @@ RuleSet parse_rules(std::string_view json_text, std::string_view origin) {
   return set;
 }
 
-RuleSet load_rules_file(const std::filesystem::path& file) { return parse_rules(detail::read_text_file(file), file.string()); }
+RuleSet load_rules_file(const std::filesystem::path& file) {
+  return parse_rules(detail::read_text_file(file), file.string());
+}
 
 const RuleSet& builtin_rules() {
   static const RuleSet set = parse_rules(detail::builtin_rules_json, "builtin rules.json");
@@ -102,8 +106,12 @@ void share_budget(const Rule& r, std::array<float, au_slot_count>& slots, std::s
 void apply(const Rule& r, std::array<float, au_slot_count>& slots) {
   for (std::size_t side = 0; side < 2; ++side) {
     switch (r.type) {
-      case RuleType::exclusive: share_budget(r, slots, side, true); break;
-      case RuleType::chain: share_budget(r, slots, side, false); break;
+      case RuleType::exclusive:
+        share_budget(r, slots, side, true);
+        break;
+      case RuleType::chain:
+        share_budget(r, slots, side, false);
+        break;
       case RuleType::clamp: {
         float& v = slots[au_slot(r.aus[0], side)];
         v = std::min(v, r.max);

@@ -281,8 +281,9 @@ std::uint32_t NeighbourGrid::bucket_of_slot(std::uint32_t k) const {
   return static_cast<std::uint32_t>(std::upper_bound(first, last, k) - first) - 1u;
 }
 
-std::size_t NeighbourGrid::forward_ranges_of_bucket(std::uint32_t bucket, std::array<IndexRange, max_forward_ranges>& out,
-                                                    IndexRange& own, std::uint32_t* candidates) const {
+std::size_t NeighbourGrid::forward_ranges_of_bucket(std::uint32_t bucket,
+                                                    std::array<IndexRange, max_forward_ranges>& out, IndexRange& own,
+                                                    std::uint32_t* candidates) const {
   std::size_t count = 0;
   std::uint32_t slots = 0;
   // The cell at +x is the next bucket: the slots right after the own bucket's, unless the table

@@ -55,7 +55,7 @@ struct AheadRun {
 
 struct ForceInputs {
   const ForceRecord* records;
-  const float* rho;       // ρ and p in sorted order
+  const float* rho;  // ρ and p in sorted order
   const float* pressure;
   float h, coh_tail;
   bool cohesion;

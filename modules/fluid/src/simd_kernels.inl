@@ -43,7 +43,8 @@ template <class F, class I>
 // instead of 7 scalar adds per vector (a particle with a handful of neighbours has one group of
 // sums to do and would spend most of its time here).
 [[gnu::always_inline]] inline f8 pair_sums(f8 a, f8 b) {
-  return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14) + __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
+  return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14) +
+         __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
 }
 [[gnu::always_inline]] inline f8 lane_sums8(f8 v0, f8 v1, f8 v2, f8 v3, f8 v4, f8 v5, f8 v6, f8 v7) {
   // Level 1: lanes (0+1), (2+3), (4+5), (6+7) of two vectors side by side.
@@ -95,7 +96,8 @@ template <class F, class I>
 
 // Compaction without a branch per candidate: all eight lanes' slots (t + lane) are written at the
 // end of the list, which then advances by the number of hits (bits: the hit lanes).
-[[gnu::always_inline]] inline void append_hits(std::int32_t t, unsigned bits, std::uint32_t* list, std::uint32_t& count) {
+[[gnu::always_inline]] inline void append_hits(std::int32_t t, unsigned bits, std::uint32_t* list,
+                                               std::uint32_t& count) {
   const i8 packed = splati(t) + load8i(compact.offsets[bits]);
   std::memcpy(list + count, &packed, sizeof packed);
   count += compact.popcount[bits];
@@ -103,8 +105,8 @@ template <class F, class I>
 
 // One group of eight candidates starting at slot t.
 [[gnu::always_inline]] inline void scan_group(const float* xs, const float* ys, const float* zs, std::int32_t t,
-                                              i8 valid, f8 px, f8 py, f8 pz, f8 lim, f8& acc,
-                                              std::uint32_t* list, std::uint32_t& count) {
+                                              i8 valid, f8 px, f8 py, f8 pz, f8 lim, f8& acc, std::uint32_t* list,
+                                              std::uint32_t& count) {
   const auto at = static_cast<std::size_t>(t);
   const i8 hit = distance_test(px, py, pz, load8(xs + at), load8(ys + at), load8(zs + at), valid, lim, acc);
   append_hits(t, mask_bits(hit), list, count);
@@ -154,18 +156,18 @@ ScanResult scan(const float* xs, const float* ys, const float* zs, const IndexRa
   for (int l = 0; l < 8; ++l) r[l] = *reinterpret_cast<const f8_alias*>(&records[idx[l]]);
   f8 t[8], u[8];
   for (int q = 0; q < 4; ++q) {
-    t[2 * q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 8, 1, 9, 4, 12, 5, 13);       // unpacklo
+    t[2 * q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 8, 1, 9, 4, 12, 5, 13);        // unpacklo
     t[2 * q + 1] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 2, 10, 3, 11, 6, 14, 7, 15);  // unpackhi
   }
   for (int q = 0; q < 2; ++q) {
     const int a = 4 * q;
-    u[a + 0] = __builtin_shufflevector(t[a + 0], t[a + 2], 0, 1, 8, 9, 4, 5, 12, 13);  // shuffle 1:0:1:0
+    u[a + 0] = __builtin_shufflevector(t[a + 0], t[a + 2], 0, 1, 8, 9, 4, 5, 12, 13);    // shuffle 1:0:1:0
     u[a + 1] = __builtin_shufflevector(t[a + 0], t[a + 2], 2, 3, 10, 11, 6, 7, 14, 15);  // shuffle 3:2:3:2
     u[a + 2] = __builtin_shufflevector(t[a + 1], t[a + 3], 0, 1, 8, 9, 4, 5, 12, 13);
     u[a + 3] = __builtin_shufflevector(t[a + 1], t[a + 3], 2, 3, 10, 11, 6, 7, 14, 15);
   }
   for (int k = 0; k < 4; ++k) {
-    out[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);       // permute2f128 0x20
+    out[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);        // permute2f128 0x20
     out[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);  // permute2f128 0x31
   }
 }
@@ -219,7 +221,7 @@ template <class F, class I>
 
 ForceSums force_sums(const ForceInputs& in, std::uint32_t i, const std::uint32_t* list, std::size_t n) {
   const ForceRecord& rec = in.records[i];
-  const ForceSelf<f8> self{splat(rec.x),  splat(rec.y),  splat(rec.z),           splat(rec.vx),
+  const ForceSelf<f8> self{splat(rec.x),  splat(rec.y),  splat(rec.z),          splat(rec.vx),
                            splat(rec.vy), splat(rec.vz), splat(in.pressure[i]), splat(in.rho[i])};
   const f8 h = splat(in.h), tail = splat(in.coh_tail);
   f8 acc[9];
@@ -426,7 +428,8 @@ void cell_coords(const float* x, const float* y, const float* z, std::size_t n, 
   const auto coords16 = [&](const float* v, std::int32_t* out) {
     const __m512 c = _mm512_maskz_roundscale_ps(all, _mm512_mul_ps(_mm512_loadu_ps(v + i), scale),
                                                 _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
-    _mm512_storeu_si512(out + i, _mm512_maskz_cvttps_epi32(all, _mm512_maskz_min_ps(all, _mm512_maskz_max_ps(all, c, lo), hi)));
+    _mm512_storeu_si512(out + i,
+                        _mm512_maskz_cvttps_epi32(all, _mm512_maskz_min_ps(all, _mm512_maskz_max_ps(all, c, lo), hi)));
   };
   for (; i + 16 <= n; i += 16) {
     coords16(x, cx);
@@ -437,7 +440,8 @@ void cell_coords(const float* x, const float* y, const float* z, std::size_t n, 
   const __m256 scale = _mm256_set1_ps(inv_cell), lo = _mm256_set1_ps(-limit), hi = _mm256_set1_ps(limit);
   const auto coords8 = [&](const float* v, std::int32_t* out) {
     const __m256 c = _mm256_floor_ps(_mm256_mul_ps(_mm256_loadu_ps(v + i), scale));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(c, lo), hi)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i),
+                        _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(c, lo), hi)));
   };
   for (; i + 8 <= n; i += 8) {
     coords8(x, cx);
@@ -518,7 +522,8 @@ void scan_cell_regs(const float* xs, const float* ys, const float* zs, const Ind
       for (int half = 0; half < 2; ++half) {
         const auto bits = static_cast<__mmask8>(hit >> (8u * static_cast<unsigned>(half)));
         std::uint32_t& c = count[2 * r + half];
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(list[2 * r + half] + c), _mm256_maskz_compress_epi32(bits, slots));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(list[2 * r + half] + c),
+                            _mm256_maskz_compress_epi32(bits, slots));
         c += static_cast<std::uint32_t>(__builtin_popcount(bits));
       }
     }
@@ -541,10 +546,18 @@ void scan_cell_regs(const float* xs, const float* ys, const float* zs, const Ind
 void scan_cell(const float* xs, const float* ys, const float* zs, const IndexRange* ranges, std::size_t range_count,
                const float* const* xyz, std::size_t m, float h2, std::uint32_t* const* lists, ScanResult* out) {
   switch ((m + 1) / 2) {
-    case 1: scan_cell_regs<1>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
-    case 2: scan_cell_regs<2>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
-    case 3: scan_cell_regs<3>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
-    default: scan_cell_regs<4>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out); break;
+    case 1:
+      scan_cell_regs<1>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out);
+      break;
+    case 2:
+      scan_cell_regs<2>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out);
+      break;
+    case 3:
+      scan_cell_regs<3>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out);
+      break;
+    default:
+      scan_cell_regs<4>(xs, ys, zs, ranges, range_count, xyz, m, h2, lists, out);
+      break;
   }
 }
 
@@ -555,10 +568,12 @@ void scan_cell(const float* xs, const float* ys, const float* zs, const IndexRan
   typedef float f8_alias __attribute__((vector_size(32), may_alias));
   f16 r[8];
   for (int l = 0; l < 8; ++l)
-    r[l] = join(*reinterpret_cast<const f8_alias*>(&records[ia[l]]), *reinterpret_cast<const f8_alias*>(&records[ib[l]]));
+    r[l] =
+        join(*reinterpret_cast<const f8_alias*>(&records[ia[l]]), *reinterpret_cast<const f8_alias*>(&records[ib[l]]));
   f16 t[8], u[8];
   for (int q = 0; q < 4; ++q) {
-    t[2 * q] = __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29);
+    t[2 * q] =
+        __builtin_shufflevector(r[2 * q], r[2 * q + 1], 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29);
     t[2 * q + 1] =
         __builtin_shufflevector(r[2 * q], r[2 * q + 1], 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31);
   }
@@ -604,9 +619,14 @@ template <bool Cohesion>
 void force_sums_pair(const ForceInputs& in, std::uint32_t a, const std::uint32_t* list_a, std::size_t n_a,
                      std::uint32_t b, const std::uint32_t* list_b, std::size_t n_b, ForceSums out[2]) {
   const ForceRecord &ra = in.records[a], &rb = in.records[b];
-  const ForceSelf<f16> self{halves(ra.x, rb.x),   halves(ra.y, rb.y),   halves(ra.z, rb.z),
-                            halves(ra.vx, rb.vx), halves(ra.vy, rb.vy), halves(ra.vz, rb.vz),
-                            halves(in.pressure[a], in.pressure[b]), halves(in.rho[a], in.rho[b])};
+  const ForceSelf<f16> self{halves(ra.x, rb.x),
+                            halves(ra.y, rb.y),
+                            halves(ra.z, rb.z),
+                            halves(ra.vx, rb.vx),
+                            halves(ra.vy, rb.vy),
+                            halves(ra.vz, rb.vz),
+                            halves(in.pressure[a], in.pressure[b]),
+                            halves(in.rho[a], in.rho[b])};
   const f16 h = halves(in.h, in.h), tail = halves(in.coh_tail, in.coh_tail);
   f16 acc[9];
   for (f16& v : acc) v = f16{};
@@ -653,14 +673,11 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
     return f16{a, a, a, a, b, b, b, b, c, c, c, c, d, d, d, d};
   };
   const ForceRecord* rec = in.records;
-  const ForceSelf<f16> self{quarters([&](std::uint32_t i) { return rec[i].x; }),
-                            quarters([&](std::uint32_t i) { return rec[i].y; }),
-                            quarters([&](std::uint32_t i) { return rec[i].z; }),
-                            quarters([&](std::uint32_t i) { return rec[i].vx; }),
-                            quarters([&](std::uint32_t i) { return rec[i].vy; }),
-                            quarters([&](std::uint32_t i) { return rec[i].vz; }),
-                            quarters([&](std::uint32_t i) { return in.pressure[i]; }),
-                            quarters([&](std::uint32_t i) { return in.rho[i]; })};
+  const ForceSelf<f16> self{
+      quarters([&](std::uint32_t i) { return rec[i].x; }),       quarters([&](std::uint32_t i) { return rec[i].y; }),
+      quarters([&](std::uint32_t i) { return rec[i].z; }),       quarters([&](std::uint32_t i) { return rec[i].vx; }),
+      quarters([&](std::uint32_t i) { return rec[i].vy; }),      quarters([&](std::uint32_t i) { return rec[i].vz; }),
+      quarters([&](std::uint32_t i) { return in.pressure[i]; }), quarters([&](std::uint32_t i) { return in.rho[i]; })};
   const f16 h = halves(in.h, in.h), tail = halves(in.coh_tail, in.coh_tail);
   f16 acc[9];
   for (f16& v : acc) v = f16{};
@@ -687,11 +704,11 @@ void force_sums_quad(const ForceInputs& in, const std::uint32_t* particles, cons
 }  // namespace
 
 #if defined(XF_SIMD_WIDE)
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, &scan_cell, &force_sums_pair, &force_sums_quad, &cell_coords,
-                          &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
+const SimdKernels kernels{XF_SIMD_NAME, &scan,   &force_sums,  &scan_cell,      &force_sums_pair, &force_sums_quad,
+                          &cell_coords, &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
 #else
-const SimdKernels kernels{XF_SIMD_NAME, &scan, &force_sums, nullptr, nullptr, nullptr, &cell_coords,
-                          &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
+const SimdKernels kernels{XF_SIMD_NAME, &scan,   &force_sums,  nullptr,         nullptr,     nullptr,
+                          &cell_coords, &bounds, &move_in_box, &scan_ahead_run, &pair_forces};
 #endif
 
 }  // namespace xf::fluid::detail::XF_SIMD_NS

@@ -11,8 +11,8 @@
 namespace xf::fluid::detail {
 const SimdKernels* avx512_kernels() {
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                                __builtin_cpu_supports("popcnt") &&
-                                __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+                                __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("avx512dq") &&
+                                __builtin_cpu_supports("avx512bw");
   return supported ? &avx512::kernels : nullptr;
 }
 }  // namespace xf::fluid::detail

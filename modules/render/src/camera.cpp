@@ -25,10 +25,14 @@ float fit_distance(float half_height, float half_width, float aspect, float fov_
 
 std::string_view camera_preset_name(CameraPreset preset) {
   switch (preset) {
-    case CameraPreset::front: return "front";
-    case CameraPreset::three_quarter: return "three_quarter";
-    case CameraPreset::forehead: return "forehead";
-    case CameraPreset::eye_cheek: return "eye_cheek";
+    case CameraPreset::front:
+      return "front";
+    case CameraPreset::three_quarter:
+      return "three_quarter";
+    case CameraPreset::forehead:
+      return "forehead";
+    case CameraPreset::eye_cheek:
+      return "eye_cheek";
   }
   return "front";
 }
@@ -107,7 +111,8 @@ Camera OrbitCamera::camera() const {
 OrbitCamera OrbitCamera::around(const FaceFrame& frame) {
   OrbitCamera orbit;
   orbit.target = frame.centre;
-  orbit.distance = fit_distance(0.5f * frame.height * 1.3f, 0.5f * frame.width * 1.3f, 16.0f / 9.0f, orbit.fov_y_degrees);
+  orbit.distance =
+      fit_distance(0.5f * frame.height * 1.3f, 0.5f * frame.width * 1.3f, 16.0f / 9.0f, orbit.fov_y_degrees);
   return orbit;
 }
 

@@ -11,8 +11,8 @@ namespace xf::render {
 namespace {
 
 bool landmarks_usable(const FaceMesh& mesh) {
-  return mesh.landmarks.size() == 68 &&
-         std::all_of(mesh.landmarks.begin(), mesh.landmarks.end(), [&](std::uint32_t v) { return v < mesh.rest_positions.size(); });
+  return mesh.landmarks.size() == 68 && std::all_of(mesh.landmarks.begin(), mesh.landmarks.end(),
+                                                    [&](std::uint32_t v) { return v < mesh.rest_positions.size(); });
 }
 
 // Which surface each triangle is: from its primitive (name + class) where the mesh lists
@@ -67,14 +67,16 @@ float signed_distance_xy(const std::vector<glm::vec2>& poly, glm::vec2 p) {
 
 // Eyebrows along the landmark brow contours (multi-PIE 17–21 and 22–26, which trace the brow's
 // upper edge): thick at the head beside the nose, thinning and fading towards the tail.
-void paint_brows_from_landmarks(const FaceMesh& mesh, const std::vector<char>& front_skin, std::vector<glm::vec4>& layers) {
+void paint_brows_from_landmarks(const FaceMesh& mesh, const std::vector<char>& front_skin,
+                                std::vector<glm::vec4>& layers) {
   const auto lm = [&](int i) { return mesh.rest_positions[mesh.landmarks[static_cast<std::size_t>(i)]]; };
   const float face_width = glm::length(lm(16) - lm(0));
   const float centre_x = 0.5f * (lm(0).x + lm(16).x);
   for (const std::array<int, 2> range : {std::array<int, 2>{17, 21}, std::array<int, 2>{22, 26}}) {
     std::vector<glm::vec3> line;
     for (int i = range[0]; i <= range[1]; ++i) line.push_back(lm(i));
-    if (std::abs(line.front().x - centre_x) > std::abs(line.back().x - centre_x)) std::reverse(line.begin(), line.end());
+    if (std::abs(line.front().x - centre_x) > std::abs(line.back().x - centre_x))
+      std::reverse(line.begin(), line.end());
     const float head = 0.040f * face_width, tail = 0.016f * face_width;  // half thickness
     // The contour is the brow's upper edge: the hair lies below it.
     std::vector<glm::vec3> centre = line;
@@ -95,7 +97,8 @@ void paint_brows_from_landmarks(const FaceMesh& mesh, const std::vector<char>& f
 }
 
 // Lip vermilion: inside the outer lip contour (multi-PIE 48–59), on the front of the face.
-void paint_lips_from_landmarks(const FaceMesh& mesh, const std::vector<char>& front_skin, std::vector<glm::vec4>& layers) {
+void paint_lips_from_landmarks(const FaceMesh& mesh, const std::vector<char>& front_skin,
+                               std::vector<glm::vec4>& layers) {
   std::vector<glm::vec2> outer;
   float front_z = -std::numeric_limits<float>::infinity();
   for (int i = 48; i <= 59; ++i) {
@@ -119,7 +122,8 @@ void paint_from_regions(const FaceMesh& mesh, const FaceFrame& frame, const std:
     if (r.name != region_names::brow_left && r.name != region_names::brow_right) continue;
     for (std::size_t i = 0; i < r.vertices.size(); ++i)
       if (r.vertices[i] < layers.size() && front_skin[r.vertices[i]])
-        layers[r.vertices[i]].x = std::max(layers[r.vertices[i]].x, smoothstep(0.3f, 0.8f, i < r.weights.size() ? r.weights[i] : 1.0f));
+        layers[r.vertices[i]].x =
+            std::max(layers[r.vertices[i]].x, smoothstep(0.3f, 0.8f, i < r.weights.size() ? r.weights[i] : 1.0f));
   }
   const float half_w = 0.17f * frame.width, half_h = 0.055f * frame.width;
   for (std::size_t v = 0; v < mesh.rest_positions.size(); ++v) {
@@ -139,7 +143,9 @@ float paint_eyes(const FaceMesh& mesh, const std::vector<SurfaceKind>& vertex_ki
   int eyes = 0;
   for (int side = 0; side < 2; ++side) {
     const auto on_side = [&](std::size_t v) { return (mesh.rest_positions[v].x >= 0.0f) == (side == 0); };
-    const auto is_eye = [&](std::size_t v) { return vertex_kinds[v] == SurfaceKind::sclera || vertex_kinds[v] == SurfaceKind::iris; };
+    const auto is_eye = [&](std::size_t v) {
+      return vertex_kinds[v] == SurfaceKind::sclera || vertex_kinds[v] == SurfaceKind::iris;
+    };
     glm::dvec3 sum{0.0};
     std::size_t count = 0;
     bool has_iris_layer = false;
@@ -173,7 +179,8 @@ float paint_eyes(const FaceMesh& mesh, const std::vector<SurfaceKind>& vertex_ki
 void paint_cavity(const FaceMesh& mesh, const std::vector<SurfaceKind>& vertex_kinds, std::vector<glm::vec4>& layers) {
   float front = -std::numeric_limits<float>::infinity();
   for (std::size_t v = 0; v < vertex_kinds.size(); ++v)
-    if (vertex_kinds[v] == SurfaceKind::teeth || vertex_kinds[v] == SurfaceKind::mouth) front = std::max(front, mesh.rest_positions[v].z);
+    if (vertex_kinds[v] == SurfaceKind::teeth || vertex_kinds[v] == SurfaceKind::mouth)
+      front = std::max(front, mesh.rest_positions[v].z);
   for (std::size_t v = 0; v < vertex_kinds.size(); ++v)
     if (vertex_kinds[v] == SurfaceKind::teeth || vertex_kinds[v] == SurfaceKind::mouth)
       layers[v].z = std::exp(-(front - mesh.rest_positions[v].z) / 0.012f);
@@ -192,7 +199,8 @@ void paint_lashes(const FaceMesh& mesh, const std::vector<SurfaceKind>& vertex_k
   float nearest = std::numeric_limits<float>::infinity(), farthest = 0.0f;
   for (std::size_t i = 0; i < lashes.size(); ++i) {
     float best = std::numeric_limits<float>::infinity();
-    for (std::size_t e : eyeballs) best = std::min(best, glm::length(mesh.rest_positions[lashes[i]] - mesh.rest_positions[e]));
+    for (std::size_t e : eyeballs)
+      best = std::min(best, glm::length(mesh.rest_positions[lashes[i]] - mesh.rest_positions[e]));
     distance[i] = best;
     nearest = std::min(nearest, best);
     farthest = std::max(farthest, best);
@@ -225,7 +233,8 @@ FacePaint paint_face(const FaceMesh& mesh, const FaceFrame& frame) {
 
   std::vector<char> front_skin(nv, 0);
   for (std::size_t v = 0; v < nv; ++v)
-    front_skin[v] = paint.vertex_kinds[v] == SurfaceKind::skin && v < mesh.rest_normals.size() && mesh.rest_normals[v].z > -0.2f;
+    front_skin[v] =
+        paint.vertex_kinds[v] == SurfaceKind::skin && v < mesh.rest_normals.size() && mesh.rest_normals[v].z > -0.2f;
   if (landmarks_usable(mesh)) {
     paint_brows_from_landmarks(mesh, front_skin, paint.layers);
     paint_lips_from_landmarks(mesh, front_skin, paint.layers);
@@ -269,7 +278,8 @@ std::vector<float> sweat_zone(const FaceMesh& mesh, const FacePaint& paint, cons
   std::vector<float> zone(nv, 0.0f);
   bool from_regions = false;
   for (const FaceRegion& r : mesh.regions) {
-    if (r.name != region_names::forehead_left && r.name != region_names::forehead_middle && r.name != region_names::forehead_right)
+    if (r.name != region_names::forehead_left && r.name != region_names::forehead_middle &&
+        r.name != region_names::forehead_right)
       continue;
     for (std::size_t i = 0; i < r.vertices.size(); ++i) {
       if (r.vertices[i] >= nv) continue;

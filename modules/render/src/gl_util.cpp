@@ -66,17 +66,19 @@ void check(std::string_view where) {
   if (error == GL_NO_ERROR) return;
   while (glGetError() != GL_NO_ERROR) {
   }
-  throw RenderError("gl_error", "OpenGL error 0x" + [&] {
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "%04x", static_cast<unsigned>(error));
-    return std::string(buf);
-  }() + " in " + std::string(where));
+  throw RenderError(
+      "gl_error", "OpenGL error 0x" + [&] {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%04x", static_cast<unsigned>(error));
+        return std::string(buf);
+      }() + " in " + std::string(where));
 }
 
 void check_framebuffer(std::string_view where) {
   const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw RenderError("framebuffer", "framebuffer incomplete (status " + std::to_string(status) + ") in " + std::string(where));
+    throw RenderError("framebuffer",
+                      "framebuffer incomplete (status " + std::to_string(status) + ") in " + std::string(where));
 }
 
 GLint uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }

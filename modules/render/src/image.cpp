@@ -32,10 +32,14 @@
 
 namespace xf::render {
 
-Image::Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(std::max(w, 0)) * static_cast<std::size_t>(std::max(h, 0)) * 4u, 0) {}
+Image::Image(int w, int h)
+    : width(w),
+      height(h),
+      rgba(static_cast<std::size_t>(std::max(w, 0)) * static_cast<std::size_t>(std::max(h, 0)) * 4u, 0) {}
 
 void write_png(const std::filesystem::path& path, const Image& image, bool keep_alpha) {
-  if (image.empty() || image.rgba.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4u)
+  if (image.empty() ||
+      image.rgba.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4u)
     throw RenderError("png_write", "cannot write an empty or malformed image to " + path.string());
   int ok = 0;
   if (keep_alpha) {
@@ -49,7 +53,9 @@ void write_png(const std::filesystem::path& path, const Image& image, bool keep_
     }
     ok = stbi_write_png(path.c_str(), image.width, image.height, 3, rgb.data(), image.width * 3);
   }
-  if (ok == 0) throw RenderError("png_write", "cannot write PNG " + path.string() + " (does the folder exist and is it writable?)");
+  if (ok == 0)
+    throw RenderError("png_write",
+                      "cannot write PNG " + path.string() + " (does the folder exist and is it writable?)");
 }
 
 Image read_png(const std::filesystem::path& path) {
@@ -96,7 +102,8 @@ Image contact_sheet(std::span<const Image> frames, int columns, int max_tile_wid
   if (frames.empty()) throw RenderError("contact_sheet", "a contact sheet needs at least one frame");
   const int fw = frames.front().width, fh = frames.front().height;
   for (const Image& f : frames)
-    if (f.width != fw || f.height != fh) throw RenderError("contact_sheet", "contact sheet frames must all have the same size");
+    if (f.width != fw || f.height != fh)
+      throw RenderError("contact_sheet", "contact sheet frames must all have the same size");
   const int n = static_cast<int>(frames.size());
   if (columns <= 0) columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   columns = std::min(columns, n);
@@ -129,8 +136,9 @@ Image contact_sheet(std::span<const Image> frames, int columns, int max_tile_wid
 
 ImageDiff compare_images(const Image& a, const Image& b, int threshold) {
   if (a.width != b.width || a.height != b.height)
-    throw RenderError("image_size", "images differ in size: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " vs " +
-                                        std::to_string(b.width) + "x" + std::to_string(b.height));
+    throw RenderError("image_size", "images differ in size: " + std::to_string(a.width) + "x" +
+                                        std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
+                                        std::to_string(b.height));
   ImageDiff diff;
   std::size_t over = 0;
   double total = 0.0;

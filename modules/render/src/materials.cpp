@@ -8,14 +8,22 @@ namespace xf::render {
 
 std::string_view surface_kind_name(SurfaceKind kind) {
   switch (kind) {
-    case SurfaceKind::skin: return "skin";
-    case SurfaceKind::sclera: return "sclera";
-    case SurfaceKind::iris: return "iris";
-    case SurfaceKind::teeth: return "teeth";
-    case SurfaceKind::tear_film: return "tear_film";
-    case SurfaceKind::lashes: return "lashes";
-    case SurfaceKind::mouth: return "mouth";
-    case SurfaceKind::hidden: return "hidden";
+    case SurfaceKind::skin:
+      return "skin";
+    case SurfaceKind::sclera:
+      return "sclera";
+    case SurfaceKind::iris:
+      return "iris";
+    case SurfaceKind::teeth:
+      return "teeth";
+    case SurfaceKind::tear_film:
+      return "tear_film";
+    case SurfaceKind::lashes:
+      return "lashes";
+    case SurfaceKind::mouth:
+      return "mouth";
+    case SurfaceKind::hidden:
+      return "hidden";
   }
   return "skin";
 }
@@ -84,7 +92,8 @@ SurfaceMaterial default_material(SurfaceKind kind) {
 
 SurfaceKind surface_kind_for(MaterialClass material_class, std::string_view material_name) {
   std::string name(material_name);
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const auto has = [&](std::string_view s) { return name.find(s) != std::string::npos; };
   // The ICT head's EyeOcclusion / EyeBlend are shells meant for screen-space shading tricks; drawn
   // opaque they would hide the eyes, so they are not drawn.
@@ -93,12 +102,18 @@ SurfaceKind surface_kind_for(MaterialClass material_class, std::string_view mate
   if (has("sclera")) return SurfaceKind::sclera;
   if (has("gum") || has("tongue") || has("mouth")) return SurfaceKind::mouth;
   switch (material_class) {
-    case MaterialClass::skin: return SurfaceKind::skin;
-    case MaterialClass::eye: return SurfaceKind::sclera;
-    case MaterialClass::teeth: return SurfaceKind::teeth;
-    case MaterialClass::lacrimal_fluid: return SurfaceKind::tear_film;
-    case MaterialClass::lashes: return SurfaceKind::lashes;
-    case MaterialClass::other: return SurfaceKind::mouth;
+    case MaterialClass::skin:
+      return SurfaceKind::skin;
+    case MaterialClass::eye:
+      return SurfaceKind::sclera;
+    case MaterialClass::teeth:
+      return SurfaceKind::teeth;
+    case MaterialClass::lacrimal_fluid:
+      return SurfaceKind::tear_film;
+    case MaterialClass::lashes:
+      return SurfaceKind::lashes;
+    case MaterialClass::other:
+      return SurfaceKind::mouth;
   }
   return SurfaceKind::skin;
 }

@@ -7,8 +7,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
-#include "gl_util.hpp"
 #include "face_paint.hpp"
+#include "gl_util.hpp"
 #include "props.hpp"
 #include "shaders.hpp"
 #include "skin_detail.hpp"
@@ -42,10 +42,13 @@ constexpr std::size_t program_families = 3;
 // Which specialised face program draws a surface: its code and varyings only.
 shaders::FaceFamily program_family(SurfaceKind kind) {
   switch (kind) {
-    case SurfaceKind::skin: return shaders::FaceFamily::skin;
+    case SurfaceKind::skin:
+      return shaders::FaceFamily::skin;
     case SurfaceKind::sclera:
-    case SurfaceKind::iris: return shaders::FaceFamily::eye;
-    default: return shaders::FaceFamily::other;
+    case SurfaceKind::iris:
+      return shaders::FaceFamily::eye;
+    default:
+      return shaders::FaceFamily::other;
   }
 }
 
@@ -82,13 +85,15 @@ void attribute(GLuint location, GLuint buffer, GLint components) {
 
 GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   const std::size_t nv = mesh.rest_positions.size();
-  if (nv == 0 || mesh.triangles.empty()) throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has no vertices or triangles");
+  if (nv == 0 || mesh.triangles.empty())
+    throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has no vertices or triangles");
   if (mesh.rest_normals.size() != nv)
     throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has " + std::to_string(mesh.rest_normals.size()) +
                                       " normals for " + std::to_string(nv) + " vertices");
   for (const auto& tri : mesh.triangles)
     for (std::uint32_t v : tri)
-      if (v >= nv) throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has a triangle index past its vertices");
+      if (v >= nv)
+        throw RenderError("bad_mesh", "face mesh '" + mesh.name + "' has a triangle index past its vertices");
 
   GpuMesh gpu;
   gpu.vertex_count = nv;
@@ -106,7 +111,8 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
     const auto kind = static_cast<SurfaceKind>(k);
     DrawGroup group{kind, static_cast<GLsizei>(indices.size()), 0};
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      if (paint.triangle_kinds[t] == kind) indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+      if (paint.triangle_kinds[t] == kind)
+        indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
     group.index_count = static_cast<GLsizei>(indices.size()) - group.first_index;
     if (group.index_count > 0) gpu.groups.push_back(group);
   }
@@ -138,7 +144,8 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   buffer(a_fold, gpu.detail->folds().data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
   glGenBuffers(1, &gpu.ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   gl::check("uploading face mesh");
   return gpu;
@@ -184,7 +191,8 @@ struct Renderer::Impl {
   }
   void set_lights(GLuint program, const LightRig& rig) const;
   enum class Pass { opaque, transparent, ids };
-  void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig, Pass pass);
+  void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig,
+                 Pass pass);
   void draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj, bool ids_pass);
   void draw_ids(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj);
 };
@@ -258,8 +266,8 @@ void Renderer::Impl::set_lights(GLuint program, const LightRig& rig) const {
   glUniform3fv(gl::uniform(program, "u_ground"), 1, glm::value_ptr(rig.ground));
 }
 
-void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig,
-                               Pass pass) {
+void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye,
+                               const LightRig& rig, Pass pass) {
   const FaceMesh& mesh = *face.mesh;
   GpuMesh& gpu = gpu_mesh(mesh);
   glBindVertexArray(gpu.vao);
@@ -270,7 +278,8 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     const auto& normals = face.normals.empty() ? std::span<const glm::vec3>(mesh.rest_normals) : face.normals;
     stream(gpu.vbo[a_position], positions.data(), gpu.vertex_count * sizeof(glm::vec3));
     stream(gpu.vbo[a_normal], normals.data(), gpu.vertex_count * sizeof(glm::vec3));
-    if (!face.skin_albedo.empty()) stream(gpu.vbo[a_skin_albedo], face.skin_albedo.data(), gpu.vertex_count * sizeof(glm::vec3));
+    if (!face.skin_albedo.empty())
+      stream(gpu.vbo[a_skin_albedo], face.skin_albedo.data(), gpu.vertex_count * sizeof(glm::vec3));
     if (face.wetness.empty()) {
       glDisableVertexAttribArray(a_wetness);
       glVertexAttrib1f(a_wetness, 0.0f);
@@ -314,7 +323,8 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     const float iris_scale = gpu.iris_radius / 0.0059f;
     glUniform1f(gl::uniform(p, "u_iris_radius"), gpu.iris_radius);
     glUniform1f(gl::uniform(p, "u_pupil_radius"), iris_scale * (0.001f + 0.0028f * dilation));
-    glUniform1f(gl::uniform(p, "u_sclera_red"), std::isfinite(face.sclera_redness) ? std::clamp(face.sclera_redness, 0.0f, 1.0f) : 0.0f);
+    glUniform1f(gl::uniform(p, "u_sclera_red"),
+                std::isfinite(face.sclera_redness) ? std::clamp(face.sclera_redness, 0.0f, 1.0f) : 0.0f);
     glUniform1f(gl::uniform(p, "u_max_curvature"), preintegrated_max_curvature_per_m);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, preintegrated_texture);
@@ -324,7 +334,8 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     glUniform1i(gl::uniform(p, "u_noise"), 2);
 
     glUniform1f(gl::uniform(p, "u_sweat_intensity"), intensity);
-    glUniform1f(gl::uniform(p, "u_sweat_sheen"), std::isfinite(face.sweat_sheen) ? std::clamp(face.sweat_sheen, 0.0f, 1.0f) : 0.0f);
+    glUniform1f(gl::uniform(p, "u_sweat_sheen"),
+                std::isfinite(face.sweat_sheen) ? std::clamp(face.sweat_sheen, 0.0f, 1.0f) : 0.0f);
     glUniform1f(gl::uniform(p, "u_sweat_middle"), sweat_pattern_middle_weight(sweat.pattern));
     glUniform2f(gl::uniform(p, "u_sweat_centre"), gpu.frame.centre.x, gpu.frame.forehead_half_width);
     glUniform1f(gl::uniform(p, "u_sweat_tile"), 0.03f);
@@ -388,7 +399,8 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   glBindVertexArray(0);
 }
 
-void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj, bool ids_pass) {
+void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view, const glm::mat4& proj,
+                                   bool ids_pass) {
   std::vector<glm::vec4> spheres;
   spheres.reserve(frame.droplets.size());
   for (const Droplet& d : frame.droplets) {
@@ -423,7 +435,8 @@ void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view
   glUniform1i(gl::uniform(p, "u_scene"), 0);
   glBindVertexArray(quad_vao);
   glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.size() * sizeof(glm::vec4)), spheres.data(), GL_STREAM_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.size() * sizeof(glm::vec4)), spheres.data(),
+               GL_STREAM_DRAW);
   glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(spheres.size()));
   glBindVertexArray(0);
 }
@@ -449,10 +462,12 @@ void Renderer::Impl::draw_ids(const FrameDesc& frame, const glm::mat4& view, con
 }
 
 Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (epoxy_gl_version() < 33) throw RenderError("no_gl33", "xf::render::Renderer needs a current OpenGL 3.3 core context (create a GlContext first)");
+  if (epoxy_gl_version() < 33)
+    throw RenderError("no_gl33",
+                      "xf::render::Renderer needs a current OpenGL 3.3 core context (create a GlContext first)");
   if (options.width <= 0 || options.height <= 0 || options.width > 16384 || options.height > 16384)
-    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " + std::to_string(options.width) + "x" +
-                                      std::to_string(options.height));
+    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " +
+                                      std::to_string(options.width) + "x" + std::to_string(options.height));
   Impl& s = *impl_;
   s.width = options.width;
   s.height = options.height;
@@ -486,7 +501,8 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   const std::vector<std::uint8_t> noise = xf::render::noise_texture();
   glGenTextures(1, &s.noise_texture);
   glBindTexture(GL_TEXTURE_2D, s.noise_texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, noise_texture_size, noise_texture_size, 0, GL_RGBA, GL_UNSIGNED_BYTE, noise.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, noise_texture_size, noise_texture_size, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               noise.data());
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -527,7 +543,8 @@ Renderer::~Renderer() {
 
 void Renderer::resize(int width, int height) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
-    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw RenderError("bad_size", "frame size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
+                                      std::to_string(height));
   if (width == impl_->width && height == impl_->height) return;
   impl_->destroy_targets();
   impl_->width = width;
@@ -547,8 +564,8 @@ void Renderer::render(const FrameDesc& frame) {
     const std::size_t nv = f.mesh->rest_positions.size();
     const auto check_span = [&](std::size_t size, const char* what) {
       if (size != 0 && size != nv)
-        throw RenderError("bad_face", std::string("face '") + f.mesh->name + "' has " + std::to_string(size) + " " + what + " for " +
-                                          std::to_string(nv) + " vertices");
+        throw RenderError("bad_face", std::string("face '") + f.mesh->name + "' has " + std::to_string(size) + " " +
+                                          what + " for " + std::to_string(nv) + " vertices");
     };
     check_span(f.positions.size(), "positions");
     check_span(f.normals.size(), "normals");
@@ -574,7 +591,8 @@ void Renderer::render(const FrameDesc& frame) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (s.samples > 0) glEnable(GL_MULTISAMPLE);
 
-  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::opaque);
+  for (const FaceInstance& f : frame.faces)
+    s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::opaque);
   // The room (props.cpp), after the faces so the depth test skips what they hide.
   if (!frame.props.empty() && !s.props) s.props = std::make_unique<PropPass>();
   if (s.props) s.props->draw(frame.props, frame.lamp, frame.lights, view_proj, frame.camera.eye, false);
@@ -582,7 +600,8 @@ void Renderer::render(const FrameDesc& frame) {
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-  for (const FaceInstance& f : frame.faces) s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::transparent);
+  for (const FaceInstance& f : frame.faces)
+    s.draw_face(f, view_proj, frame.camera.eye, frame.lights, Impl::Pass::transparent);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 
@@ -598,7 +617,8 @@ void Renderer::render(const FrameDesc& frame) {
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, s.resolved.colour);
   glUniform1i(gl::uniform(s.post_program, "u_frame"), 0);
-  glUniform1f(gl::uniform(s.post_program, "u_exposure"), std::isfinite(frame.exposure) ? std::max(frame.exposure, 0.0f) : 1.0f);
+  glUniform1f(gl::uniform(s.post_program, "u_exposure"),
+              std::isfinite(frame.exposure) ? std::max(frame.exposure, 0.0f) : 1.0f);
   const glm::vec3 top = srgb_to_linear(frame.background_top), bottom = srgb_to_linear(frame.background_bottom);
   glUniform3fv(gl::uniform(s.post_program, "u_bg_top"), 1, glm::value_ptr(top));
   glUniform3fv(gl::uniform(s.post_program, "u_bg_bottom"), 1, glm::value_ptr(bottom));
@@ -623,7 +643,8 @@ Image read_target(GLuint fbo, int width, int height) {
   gl::check("reading a frame back");
   const std::size_t stride = static_cast<std::size_t>(width) * 4u;
   for (int y = 0; y < height; ++y)
-    std::copy_n(rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride, image.rgba.data() + static_cast<std::size_t>(y) * stride);
+    std::copy_n(rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride,
+                image.rgba.data() + static_cast<std::size_t>(y) * stride);
   return image;
 }
 }  // namespace
@@ -644,7 +665,8 @@ void Renderer::present(int framebuffer_width, int framebuffer_height) const {
   const float sx = static_cast<float>(framebuffer_width) / static_cast<float>(s.width);
   const float sy = static_cast<float>(framebuffer_height) / static_cast<float>(s.height);
   const float scale = std::min(sx, sy);
-  const int w = static_cast<int>(static_cast<float>(s.width) * scale), h = static_cast<int>(static_cast<float>(s.height) * scale);
+  const int w = static_cast<int>(static_cast<float>(s.width) * scale),
+            h = static_cast<int>(static_cast<float>(s.height) * scale);
   const int x0 = (framebuffer_width - w) / 2, y0 = (framebuffer_height - h) / 2;
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);

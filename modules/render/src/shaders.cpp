@@ -6,28 +6,30 @@ namespace xf::render::shaders {
 // used for skin by Weyrich et al. 2006): Beckmann facet distribution D, the V-cavity masking term G,
 // Schlick's Fresnel F; f = D G F / (4 (n·l)(n·v)). Multiplied by π so that it shares units with the
 // diffuse term written as albedo × E × (n·l). And the sky/ground environment for reflections.
-#define XF_GLSL_COMMON                                                                                  \
-  "const float PI = 3.14159265358979;\n"                                                                \
-  "uniform vec3 u_sky;\n"                                                                               \
-  "uniform vec3 u_ground;\n"                                                                            \
-  "uniform vec3 u_light_dir[3];\n"                                                                      \
-  "uniform vec3 u_light_radiance[3];\n"                                                                 \
-  "float schlick(float f0, float c) { float k = 1.0 - clamp(c, 0.0, 1.0); return f0 + (1.0 - f0) * k * k * k * k * k; }\n" \
-  "float torrance_sparrow(vec3 n, vec3 v, vec3 l, float m, float f0) {\n"                               \
-  "  float nl = dot(n, l); float nv = dot(n, v);\n"                                                     \
-  "  if (nl <= 0.0 || nv <= 0.0) return 0.0;\n"                                                         \
-  "  vec3 h = normalize(l + v);\n"                                                                      \
-  "  float nh = max(dot(n, h), 1e-4); float vh = max(dot(v, h), 1e-4);\n"                               \
-  "  float nh2 = nh * nh; float m2 = m * m;\n"                                                          \
-  "  float d = exp((nh2 - 1.0) / (m2 * nh2)) / (PI * m2 * nh2 * nh2);\n"                               \
-  "  float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));\n"                                \
-  "  return PI * d * g * schlick(f0, vh) / (4.0 * nl * nv) * nl;\n"                                     \
-  "}\n"                                                                                                 \
-  "vec3 environment(vec3 dir) {\n"                                                                      \
-  "  float t = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);\n"                                                   \
-  "  vec3 c = mix(u_ground, u_sky, smoothstep(0.3, 0.7, t));\n"                                         \
-  "  for (int i = 0; i < 3; ++i) c += u_light_radiance[i] * 0.35 * smoothstep(0.93, 0.99, dot(dir, u_light_dir[i]));\n" \
-  "  return c;\n"                                                                                       \
+#define XF_GLSL_COMMON                                                                                               \
+  "const float PI = 3.14159265358979;\n"                                                                             \
+  "uniform vec3 u_sky;\n"                                                                                            \
+  "uniform vec3 u_ground;\n"                                                                                         \
+  "uniform vec3 u_light_dir[3];\n"                                                                                   \
+  "uniform vec3 u_light_radiance[3];\n"                                                                              \
+  "float schlick(float f0, float c) { float k = 1.0 - clamp(c, 0.0, 1.0); return f0 + (1.0 - f0) * k * k * k * k * " \
+  "k; }\n"                                                                                                           \
+  "float torrance_sparrow(vec3 n, vec3 v, vec3 l, float m, float f0) {\n"                                            \
+  "  float nl = dot(n, l); float nv = dot(n, v);\n"                                                                  \
+  "  if (nl <= 0.0 || nv <= 0.0) return 0.0;\n"                                                                      \
+  "  vec3 h = normalize(l + v);\n"                                                                                   \
+  "  float nh = max(dot(n, h), 1e-4); float vh = max(dot(v, h), 1e-4);\n"                                            \
+  "  float nh2 = nh * nh; float m2 = m * m;\n"                                                                       \
+  "  float d = exp((nh2 - 1.0) / (m2 * nh2)) / (PI * m2 * nh2 * nh2);\n"                                             \
+  "  float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));\n"                                             \
+  "  return PI * d * g * schlick(f0, vh) / (4.0 * nl * nv) * nl;\n"                                                  \
+  "}\n"                                                                                                              \
+  "vec3 environment(vec3 dir) {\n"                                                                                   \
+  "  float t = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);\n"                                                                \
+  "  vec3 c = mix(u_ground, u_sky, smoothstep(0.3, 0.7, t));\n"                                                      \
+  "  for (int i = 0; i < 3; ++i) c += u_light_radiance[i] * 0.35 * smoothstep(0.93, 0.99, dot(dir, "                 \
+  "u_light_dir[i]));\n"                                                                                              \
+  "  return c;\n"                                                                                                    \
   "}\n"
 
 // Attribute locations: renderer.cpp's Attribute enum, in the same order.
@@ -345,7 +347,9 @@ void main() {
 }  // namespace
 
 std::string face_fragment(FaceFamily family) {
-  const char* define = family == FaceFamily::skin ? "#define XF_SKIN 1\n" : family == FaceFamily::eye ? "#define XF_EYE 1\n" : "#define XF_OTHER 1\n";
+  const char* define = family == FaceFamily::skin  ? "#define XF_SKIN 1\n"
+                       : family == FaceFamily::eye ? "#define XF_EYE 1\n"
+                                                   : "#define XF_OTHER 1\n";
   return std::string("#version 330 core\n") + define + face_fragment_body;
 }
 

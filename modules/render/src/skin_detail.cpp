@@ -8,8 +8,8 @@
 namespace xf::render {
 namespace {
 
-constexpr int fold_smoothing_passes = 8;   // ~a centimetre of neighbourhood on a face's ~2 mm edges
-constexpr float fold_depth_m = 0.003f;     // a concavity this deep is fully occluded
+constexpr int fold_smoothing_passes = 8;  // ~a centimetre of neighbourhood on a face's ~2 mm edges
+constexpr float fold_depth_m = 0.003f;    // a concavity this deep is fully occluded
 
 }  // namespace
 
@@ -17,7 +17,8 @@ SkinDetail::SkinDetail(const FaceMesh& mesh, const FacePaint& paint) {
   const std::size_t nv = mesh.rest_positions.size();
   weld_.resize(nv);
   for (std::size_t v = 0; v < nv; ++v)
-    weld_[v] = mesh.topology.weld.size() == nv && mesh.topology.weld[v] < nv ? mesh.topology.weld[v] : static_cast<std::uint32_t>(v);
+    weld_[v] = mesh.topology.weld.size() == nv && mesh.topology.weld[v] < nv ? mesh.topology.weld[v]
+                                                                             : static_cast<std::uint32_t>(v);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     if (tri[0] >= nv || tri[1] >= nv || tri[2] >= nv) continue;
@@ -28,7 +29,8 @@ SkinDetail::SkinDetail(const FaceMesh& mesh, const FacePaint& paint) {
       edges_.push_back({a, b});
     }
     if (t >= paint.triangle_kinds.size() || paint.triangle_kinds[t] != SurfaceKind::skin) continue;
-    const glm::vec3 p0 = mesh.rest_positions[tri[0]], e1 = mesh.rest_positions[tri[1]] - p0, e2 = mesh.rest_positions[tri[2]] - p0;
+    const glm::vec3 p0 = mesh.rest_positions[tri[0]], e1 = mesh.rest_positions[tri[1]] - p0,
+                    e2 = mesh.rest_positions[tri[2]] - p0;
     const glm::vec3 n = glm::cross(e1, e2);
     const float area = 0.5f * glm::length(n), len1 = glm::length(e1);
     if (!(area > 1e-12f) || !(len1 > 0.0f)) continue;
@@ -69,7 +71,8 @@ void SkinDetail::update(std::span<const glm::vec3> positions, std::span<const gl
     // Only an anisotropic squeeze buckles the skin into lines; a uniform one just thickens it.
     const float drive = std::max(0.0f, 1.0f - s_min) * smoothstep(0.0f, 0.06f, s_max - s_min);
     if (!(drive > 0.0f)) continue;
-    glm::vec2 e = std::abs(c12) > 1e-12f ? glm::vec2(mean - spread - c22, c12) : (c11 < c22 ? glm::vec2(1, 0) : glm::vec2(0, 1));
+    glm::vec2 e =
+        std::abs(c12) > 1e-12f ? glm::vec2(mean - spread - c22, c12) : (c11 < c22 ? glm::vec2(1, 0) : glm::vec2(0, 1));
     e = glm::normalize(e);
     const glm::vec3 d = e.x * t.u + e.y * t.w;
     const float k = t.area * drive;
@@ -106,7 +109,8 @@ void SkinDetail::update(std::span<const glm::vec3> positions, std::span<const gl
   for (int pass = 0; pass < fold_smoothing_passes; ++pass) {
     std::fill(smooth_b_.begin(), smooth_b_.end(), glm::vec3(0.0f));
     for (const auto& e : edges_) smooth_b_[e[0]] += smooth_a_[e[1]], smooth_b_[e[1]] += smooth_a_[e[0]];
-    for (std::size_t v = 0; v < nv; ++v) smooth_a_[v] = edge_count_[v] > 0.0f ? smooth_b_[v] / edge_count_[v] : smooth_a_[v];
+    for (std::size_t v = 0; v < nv; ++v)
+      smooth_a_[v] = edge_count_[v] > 0.0f ? smooth_b_[v] / edge_count_[v] : smooth_a_[v];
   }
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t r = weld_[v];
@@ -131,7 +135,8 @@ std::vector<float> preintegrated_skin_table(int size) {
                                              {7.41f, {0.078f, 0.0f, 0.0f}}}};
   const auto diffusion = [&](float r_mm) {
     glm::vec3 sum(0.0f);
-    for (const Gaussian& g : profile) sum += g.weight * std::exp(-r_mm * r_mm / (2.0f * g.variance)) / (2.0f * 3.14159265f * g.variance);
+    for (const Gaussian& g : profile)
+      sum += g.weight * std::exp(-r_mm * r_mm / (2.0f * g.variance)) / (2.0f * 3.14159265f * g.variance);
     return sum;
   };
   std::vector<float> table(static_cast<std::size_t>(size) * static_cast<std::size_t>(size) * 3u);
@@ -139,7 +144,8 @@ std::vector<float> preintegrated_skin_table(int size) {
   for (int j = 0; j < size; ++j) {
     // Penner's integral around a ring of radius r: light falling at angle θ + x scatters to the
     // point at arc angle x, weighted by the profile at the chord 2r sin(x/2).
-    const float curvature = (static_cast<float>(j) + 0.5f) / static_cast<float>(size) * preintegrated_max_curvature_per_m;
+    const float curvature =
+        (static_cast<float>(j) + 0.5f) / static_cast<float>(size) * preintegrated_max_curvature_per_m;
     const float r_mm = 1000.0f / curvature;
     const float arc_mm = std::min(3.14159265f * r_mm, 9.0f);
     for (int i = 0; i < size; ++i) {
@@ -154,7 +160,8 @@ std::vector<float> preintegrated_skin_table(int size) {
         den += w;
       }
       const glm::vec3 d = num / glm::max(den, glm::vec3(1e-20f));
-      float* texel = &table[(static_cast<std::size_t>(j) * static_cast<std::size_t>(size) + static_cast<std::size_t>(i)) * 3u];
+      float* texel =
+          &table[(static_cast<std::size_t>(j) * static_cast<std::size_t>(size) + static_cast<std::size_t>(i)) * 3u];
       texel[0] = d.r, texel[1] = d.g, texel[2] = d.b;
     }
   }
@@ -164,7 +171,8 @@ std::vector<float> preintegrated_skin_table(int size) {
 std::vector<std::uint8_t> noise_texture() {
   constexpr int size = noise_texture_size, cells = noise_texture_cells, per_cell = size / cells;
   const auto lattice = [](int i, int j) {
-    std::uint32_t x = static_cast<std::uint32_t>((i & (cells - 1)) * 73856093) ^ static_cast<std::uint32_t>((j & (cells - 1)) * 19349663);
+    std::uint32_t x = static_cast<std::uint32_t>((i & (cells - 1)) * 73856093) ^
+                      static_cast<std::uint32_t>((j & (cells - 1)) * 19349663);
     x ^= x >> 16;
     x *= 0x7feb352du;
     x ^= x >> 15;
@@ -173,7 +181,9 @@ std::vector<std::uint8_t> noise_texture() {
     return static_cast<float>(x >> 8) / 16777216.0f;
   };
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(size) * size * 4u);
-  const auto to_byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  const auto to_byte = [](float v) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const float fx = (static_cast<float>(x) + 0.5f) / per_cell, fy = (static_cast<float>(y) + 0.5f) / per_cell;

@@ -64,9 +64,12 @@ SweatNormalMap make_sweat_normal_map(int size, std::uint32_t seed, int beads) {
 
 float sweat_pattern_middle_weight(SweatPattern pattern) {
   switch (pattern) {
-    case SweatPattern::sides: return 0.0f;
-    case SweatPattern::sides_and_middle: return 0.35f;
-    case SweatPattern::whole_forehead: return 1.0f;
+    case SweatPattern::sides:
+      return 0.0f;
+    case SweatPattern::sides_and_middle:
+      return 0.35f;
+    case SweatPattern::whole_forehead:
+      return 1.0f;
   }
   return 1.0f;
 }
@@ -82,7 +85,8 @@ std::vector<SweatDecal> sweat_decals(const TextureSweat& sweat, const FaceFrame&
   // The slowest drop (3 mm/s) crossing the zone bounds how far back spawned drops can still show.
   const double max_life = static_cast<double>(span) / 0.003 + 1.0;
   const auto newest = static_cast<std::int64_t>(std::floor(sweat.time_s * rate));
-  const auto oldest = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((sweat.time_s - max_life) * rate)));
+  const auto oldest =
+      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((sweat.time_s - max_life) * rate)));
   for (std::int64_t k = newest; k >= oldest && static_cast<int>(out.size()) < max_sweat_decals; --k) {
     const double birth = static_cast<double>(k) / rate;
     const double age = sweat.time_s - birth;

@@ -53,7 +53,9 @@ double srgb_encode(double linear) {
   return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
 }
 
-glm::dvec3 srgb_encode(glm::dvec3 linear) { return {srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z)}; }
+glm::dvec3 srgb_encode(glm::dvec3 linear) {
+  return {srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z)};
+}
 
 double srgb_decode(double encoded) {
   const double c = std::fmin(1.0, std::fmax(0.0, encoded));
@@ -87,12 +89,18 @@ ItaClass ita_class(double ita) {
 
 const char* ita_class_name(ItaClass c) {
   switch (c) {
-    case ItaClass::very_light: return "very light";
-    case ItaClass::light: return "light";
-    case ItaClass::intermediate: return "intermediate";
-    case ItaClass::tan: return "tan";
-    case ItaClass::brown: return "brown";
-    case ItaClass::dark: return "dark";
+    case ItaClass::very_light:
+      return "very light";
+    case ItaClass::light:
+      return "light";
+    case ItaClass::intermediate:
+      return "intermediate";
+    case ItaClass::tan:
+      return "tan";
+    case ItaClass::brown:
+      return "brown";
+    case ItaClass::dark:
+      return "dark";
   }
   return "?";
 }

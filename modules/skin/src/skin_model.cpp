@@ -9,7 +9,8 @@ namespace xf::skin {
 void validate(const SkinParams& p) {
   const auto check = [](double v, const char* name) {
     if (!(v >= 0.0 && v <= 1.0))
-      throw std::invalid_argument(std::string("skin parameter ") + name + " must be in [0, 1], got " + std::to_string(v));
+      throw std::invalid_argument(std::string("skin parameter ") + name + " must be in [0, 1], got " +
+                                  std::to_string(v));
   };
   check(p.melanin, "melanin (C_m)");
   check(p.eumelanin_ratio, "eumelanin ratio (beta)");
@@ -43,7 +44,8 @@ double kubelka_munk_semi_infinite(double k, double s) {
 SkinModel::SkinModel(const SpectralData& data, double step_nm)
     : colorimetry_(data, optics::first_nm, optics::last_nm, step_nm) {
   if (colorimetry_.size() > optics::max_samples)
-    throw std::invalid_argument("SkinModel: grid finer than 1 nm (" + std::to_string(colorimetry_.size()) + " samples)");
+    throw std::invalid_argument("SkinModel: grid finer than 1 nm (" + std::to_string(colorimetry_.size()) +
+                                " samples)");
   for (const double nm : colorimetry_.wavelengths()) {
     coeff_.eumelanin.push_back(6.6e10 * std::pow(nm, -3.33));
     coeff_.pheomelanin.push_back(2.9e14 * std::pow(nm, -4.75));
@@ -58,10 +60,12 @@ SkinModel::SkinModel(const SpectralData& data, double step_nm)
 void SkinModel::epidermis(double melanin, double eumelanin_ratio, std::span<double> reflectance,
                           std::span<double> transmittance) const {
   for (std::size_t i = 0; i < samples(); ++i) {
-    const double mua = melanin * (eumelanin_ratio * coeff_.eumelanin[i] + (1.0 - eumelanin_ratio) * coeff_.pheomelanin[i]) +
-                       (1.0 - melanin) * coeff_.baseline[i];
-    const KmLayer layer = kubelka_munk_slab(optics::km_k_per_mua * mua, optics::km_s_per_musp * coeff_.reduced_scattering[i],
-                                            optics::epidermis_thickness_mm);
+    const double mua =
+        melanin * (eumelanin_ratio * coeff_.eumelanin[i] + (1.0 - eumelanin_ratio) * coeff_.pheomelanin[i]) +
+        (1.0 - melanin) * coeff_.baseline[i];
+    const KmLayer layer =
+        kubelka_munk_slab(optics::km_k_per_mua * mua, optics::km_s_per_musp * coeff_.reduced_scattering[i],
+                          optics::epidermis_thickness_mm);
     reflectance[i] = layer.reflectance;
     transmittance[i] = layer.transmittance;
   }
@@ -71,7 +75,8 @@ void SkinModel::dermis(double hemoglobin, double oxygenation, std::span<double> 
   for (std::size_t i = 0; i < samples(); ++i) {
     const double mua = hemoglobin * (oxygenation * coeff_.oxy_blood[i] + (1.0 - oxygenation) * coeff_.deoxy_blood[i]) +
                        (1.0 - hemoglobin) * coeff_.baseline[i];
-    reflectance[i] = kubelka_munk_semi_infinite(optics::km_k_per_mua * mua, optics::km_s_per_musp * coeff_.reduced_scattering[i]);
+    reflectance[i] =
+        kubelka_munk_semi_infinite(optics::km_k_per_mua * mua, optics::km_s_per_musp * coeff_.reduced_scattering[i]);
   }
 }
 

@@ -87,7 +87,8 @@ glm::dvec3 SkinTable::linear_rgb(const SkinParams& p) const {
   glm::dvec3 out{0.0};
   for (std::size_t corner = 0; corner < 16; ++corner) {
     const std::size_t dm = corner & 1u, db = (corner >> 1u) & 1u, dh = (corner >> 2u) & 1u, dg = (corner >> 3u) & 1u;
-    const double w = (dm ? cm.t : 1.0 - cm.t) * (db ? cb.t : 1.0 - cb.t) * (dh ? ch.t : 1.0 - ch.t) * (dg ? cg.t : 1.0 - cg.t);
+    const double w =
+        (dm ? cm.t : 1.0 - cm.t) * (db ? cb.t : 1.0 - cb.t) * (dh ? ch.t : 1.0 - ch.t) * (dg ? cg.t : 1.0 - cg.t);
     out += w * glm::dvec3(rgb_[index(cm.i + dm, cb.i + db, ch.i + dh, cg.i + dg)]);
   }
   return out;
@@ -150,7 +151,8 @@ TableErrorReport SkinTable::measure_error(const SkinModel& model, std::size_t ra
     for (std::size_t b = 0; b + 1 < spec_.eumelanin_ratio.nodes; ++b)
       for (std::size_t h = 0; h + 1 < spec_.hemoglobin.nodes; ++h)
         for (std::size_t g = 0; g + 1 < spec_.oxygenation.nodes; ++g)
-          visit({mid(spec_.melanin, m), mid(spec_.eumelanin_ratio, b), mid(spec_.hemoglobin, h), mid(spec_.oxygenation, g)});
+          visit({mid(spec_.melanin, m), mid(spec_.eumelanin_ratio, b), mid(spec_.hemoglobin, h),
+                 mid(spec_.oxygenation, g)});
   Pcg32 rng = Pcg32::seeded(0x5c1full);
   const auto draw = [&rng](const TableAxis& a) {
     return a.min + (a.max - a.min) * static_cast<double>(rng.uniform01());

@@ -71,8 +71,9 @@ SpectrumTable parse_spectrum_table(std::string_view text, std::string_view sourc
       if (line_number == 1) {
         const auto names = split(line, separator);
         if (names.size() != value_columns + 1)
-          fail(source, line_number, "header has " + std::to_string(names.size()) + " columns, expected " +
-                                        std::to_string(value_columns + 1));
+          fail(
+              source, line_number,
+              "header has " + std::to_string(names.size()) + " columns, expected " + std::to_string(value_columns + 1));
         for (std::size_t c = 1; c < names.size(); ++c) table.column_names.emplace_back(trim(names[c]));
       }
       continue;
@@ -84,12 +85,13 @@ SpectrumTable parse_spectrum_table(std::string_view text, std::string_view sourc
     }
     const auto fields = split(line, separator);
     if (fields.size() != value_columns + 1)
-      fail(source, line_number, "row has " + std::to_string(fields.size()) + " fields, expected " +
-                                    std::to_string(value_columns + 1));
+      fail(source, line_number,
+           "row has " + std::to_string(fields.size()) + " fields, expected " + std::to_string(value_columns + 1));
     const double nm = parse_number(fields[0], source, line_number);
     if (!table.wavelength_nm.empty() && nm <= table.wavelength_nm.back())
-      fail(source, line_number, "wavelengths must increase (" + std::to_string(nm) + " nm after " +
-                                    std::to_string(table.wavelength_nm.back()) + " nm)");
+      fail(source, line_number,
+           "wavelengths must increase (" + std::to_string(nm) + " nm after " +
+               std::to_string(table.wavelength_nm.back()) + " nm)");
     table.wavelength_nm.push_back(nm);
     for (std::size_t c = 0; c < value_columns; ++c)
       table.values[c].push_back(parse_number(fields[c + 1], source, line_number));

@@ -50,7 +50,8 @@ std::filesystem::path extract_drc() {
   std::uint32_t jlen = 0;
   std::memcpy(&jlen, b.data() + 12, 4);
   const nlohmann::json g = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + jlen);
-  const auto view = g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"].get<std::size_t>();
+  const auto view =
+      g["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"].get<std::size_t>();
   const auto off = g["bufferViews"][view].value("byteOffset", std::size_t{0});
   const auto len = g["bufferViews"][view]["byteLength"].get<std::size_t>();
   const std::size_t bin = 20 + jlen + 8;

@@ -103,7 +103,8 @@ void BM_PoseFace_IctFace_AllTargetsChanging(benchmark::State& state) {
   xf::facs::pose_face(*mesh, rig, ds, intensity, face, true);
   int phase = 0;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < xf::au_slot_count; ++i) intensity[i] = 0.3f + 0.2f * static_cast<float>((phase + static_cast<int>(i)) % 3);
+    for (std::size_t i = 0; i < xf::au_slot_count; ++i)
+      intensity[i] = 0.3f + 0.2f * static_cast<float>((phase + static_cast<int>(i)) % 3);
     ++phase;
     xf::facs::pose_face(*mesh, rig, ds, intensity, face, false);
     benchmark::DoNotOptimize(face.positions.data());

@@ -69,18 +69,16 @@ void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level, b
   state.counters["candidates"] = static_cast<double>(candidates) / (iters * n);
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["ns_per_pair"] = benchmark::Counter(static_cast<double>(pairs) * 1e-9 / iters,
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_pair"] =
+      benchmark::Counter(static_cast<double>(pairs) * 1e-9 / iters,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void BM_S1_DamBreak(benchmark::State& state) {
   run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best);
 }
 // One thread with each compiled copy of the hot loops (0 baseline, 1 AVX2, 2 AVX-512; the label
 // says which ran: a copy the CPU lacks falls back to a narrower one).
-void BM_S1_DamBreakByCopy(benchmark::State& state) {
-  run_dam_break(state, 1, static_cast<SimdLevel>(state.range(0)));
-}
+void BM_S1_DamBreakByCopy(benchmark::State& state) { run_dam_break(state, 1, static_cast<SimdLevel>(state.range(0))); }
 // The grid's cells always hashed, as before the dense layout (the same neighbours: see neighbour_grid.hpp).
 void BM_S1_DamBreakHashedGrid(benchmark::State& state) {
   run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, false);

@@ -30,7 +30,8 @@ struct Scene {
 };
 
 // Rest + Σ w·Δ, and area-weighted normals of the result (what the expression stage hands over).
-void deform(const xf::FaceMesh& mesh, float weight, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+void deform(const xf::FaceMesh& mesh, float weight, std::vector<glm::vec3>& positions,
+            std::vector<glm::vec3>& normals) {
   positions = mesh.rest_positions;
   for (const xf::MorphTarget& t : mesh.morph_targets)
     for (std::size_t i = 0; i < t.vertices.size(); ++i) positions[t.vertices[i]] += weight * t.position_deltas[i];
@@ -51,7 +52,8 @@ Scene& scene() {
     sc.context = std::make_unique<GlContext>(ContextOptions{1280, 720, false, false, "xf_render_bench"});
     sc.renderer = std::make_unique<Renderer>(RendererOptions{1280, 720, 4});
     sc.renderer_no_msaa = std::make_unique<Renderer>(RendererOptions{1280, 720, 0});
-    const xf::LoadResult r = xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
+    const xf::LoadResult r =
+        xf::load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
     if (!r.face) throw RenderError("load", r.error ? r.error->message : "cannot load the ICT head");
     sc.mesh = r.face;
     deform(*sc.mesh, 0.6f, sc.positions, sc.normals);
@@ -60,7 +62,8 @@ Scene& scene() {
     sc.wetness.resize(sc.positions.size());
     for (std::size_t v = 0; v < sc.positions.size(); ++v) {
       const glm::vec3 p = sc.mesh->rest_positions[v];
-      const float cheek = std::exp(-glm::dot(glm::vec2(p) - glm::vec2(f.left_cheek), glm::vec2(p) - glm::vec2(f.left_cheek)) / 4e-4f);
+      const float cheek =
+          std::exp(-glm::dot(glm::vec2(p) - glm::vec2(f.left_cheek), glm::vec2(p) - glm::vec2(f.left_cheek)) / 4e-4f);
       sc.colours[v] = glm::mix(glm::vec3(0.50f, 0.31f, 0.23f), glm::vec3(0.55f, 0.22f, 0.2f), cheek);
       sc.wetness[v] = p.y > f.brow_y ? 0.4f : 0.0f;
     }

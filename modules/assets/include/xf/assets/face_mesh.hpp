@@ -20,7 +20,7 @@ enum class MaterialClass : std::uint8_t { skin, eye, teeth, lacrimal_fluid, lash
 std::string_view material_class_name(MaterialClass m);
 
 struct FacePrimitive {
-  std::string name;           // glTF mesh/primitive or material name it came from
+  std::string name;  // glTF mesh/primitive or material name it came from
   std::string material_name;
   MaterialClass material = MaterialClass::other;
   std::uint32_t first_vertex = 0, vertex_count = 0;
@@ -30,10 +30,10 @@ struct FacePrimitive {
 // Sparse morph target: only the vertices it moves.
 struct MorphTarget {
   std::string name;
-  std::vector<std::uint32_t> vertices;        // ascending
-  std::vector<glm::vec3> position_deltas;     // one per entry of `vertices`, face space metres
-  std::vector<glm::vec3> normal_deltas;       // empty when the asset has none
-  std::vector<glm::vec3> tangent_deltas;      // empty when the asset has none
+  std::vector<std::uint32_t> vertices;     // ascending
+  std::vector<glm::vec3> position_deltas;  // one per entry of `vertices`, face space metres
+  std::vector<glm::vec3> normal_deltas;    // empty when the asset has none
+  std::vector<glm::vec3> tangent_deltas;   // empty when the asset has none
   float default_weight = 0.0f;
 };
 
@@ -42,10 +42,10 @@ std::string_view region_source_name(RegionSource s);
 
 // A named part of the face with smooth membership weights (1 inside, falling to 0 at the border).
 struct FaceRegion {
-  std::string name;                           // see region_names below
-  std::vector<std::uint32_t> vertices;        // ascending
-  std::vector<float> weights;                 // one per entry of `vertices`, in (0, 1]
-  std::vector<std::uint32_t> triangles;       // ascending; triangles whose vertices are all in the region
+  std::string name;                      // see region_names below
+  std::vector<std::uint32_t> vertices;   // ascending
+  std::vector<float> weights;            // one per entry of `vertices`, in (0, 1]
+  std::vector<std::uint32_t> triangles;  // ascending; triangles whose vertices are all in the region
   RegionSource source = RegionSource::automatic;
 };
 
@@ -78,7 +78,7 @@ struct FaceTopology {
   // on a boundary. Computed on welded vertices, so seams where the exporter split vertices (UV
   // seams) are crossed.
   std::vector<std::array<std::uint32_t, 3>> triangle_neighbours;
-  std::vector<std::uint32_t> weld;            // vertex -> representative vertex of its welded group
+  std::vector<std::uint32_t> weld;  // vertex -> representative vertex of its welded group
   // CSR over welded groups, indexed by representative: the triangles around group r are
   // vertex_triangles[offsets[r] .. offsets[r + 1]) (empty for a vertex that is not its group's
   // representative). Size vertices + 1. Each group's list is stored once, so the table stays
@@ -100,14 +100,14 @@ struct FaceMesh {
   std::string source_path;
   std::vector<glm::vec3> rest_positions;
   std::vector<glm::vec3> rest_normals;
-  std::vector<glm::vec2> uvs;                 // empty when the asset has none
+  std::vector<glm::vec2> uvs;  // empty when the asset has none
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<MaterialClass> triangle_materials;  // one per triangle (from its primitive)
   std::vector<FacePrimitive> primitives;
   std::vector<MorphTarget> morph_targets;
   FaceTopology topology;
   std::vector<FaceRegion> regions;
-  std::vector<std::uint32_t> landmarks;       // vertex indices (68 multi-PIE points where the asset has them)
+  std::vector<std::uint32_t> landmarks;  // vertex indices (68 multi-PIE points where the asset has them)
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};
 
   [[nodiscard]] const FaceRegion* find_region(std::string_view region_name) const;

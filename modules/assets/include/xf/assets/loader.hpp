@@ -34,13 +34,13 @@ std::string_view units_name(Units u);
 std::string_view up_axis_name(UpAxis u);
 
 struct LoadOptions {
-  std::string mesh_name;                 // empty: the mesh with the most morph targets
-  std::optional<Units> units;            // empty: detect (glTF metres; a 15-60 cm tall head is a head; a
-                                         // height fitting no unit is scaled from the face's anatomy)
-  std::optional<UpAxis> up;              // empty: detect (glTF is +Y up)
+  std::string mesh_name;                   // empty: the mesh with the most morph targets
+  std::optional<Units> units;              // empty: detect (glTF metres; a 15-60 cm tall head is a head; a
+                                           // height fitting no unit is scaled from the face's anatomy)
+  std::optional<UpAxis> up;                // empty: detect (glTF is +Y up)
   bool skip_unsupported_textures = false;  // load geometry of files that require texture-only extensions we lack
-  bool use_sidecar = true;               // <asset>.regions.json beside the file
-  bool use_landmarks = true;             // 68 landmarks in mesh.extras
+  bool use_sidecar = true;                 // <asset>.regions.json beside the file
+  bool use_landmarks = true;               // 68 landmarks in mesh.extras
 };
 
 struct LoadError {
@@ -52,40 +52,40 @@ struct LoadError {
 namespace error_codes {
 inline constexpr const char* file_not_found = "file_not_found";
 inline constexpr const char* io_error = "io_error";
-inline constexpr const char* too_large = "too_large";              // a size beyond the caps in limits
+inline constexpr const char* too_large = "too_large";  // a size beyond the caps in limits
 inline constexpr const char* empty_file = "empty_file";
-inline constexpr const char* bad_glb = "bad_glb";                  // header, version, length or chunk layout
-inline constexpr const char* truncated = "truncated";              // GLB or buffer shorter than it says
-inline constexpr const char* bad_json = "bad_json";                // not JSON at all
-inline constexpr const char* invalid_gltf = "invalid_gltf";        // JSON that breaks the glTF schema
+inline constexpr const char* bad_glb = "bad_glb";            // header, version, length or chunk layout
+inline constexpr const char* truncated = "truncated";        // GLB or buffer shorter than it says
+inline constexpr const char* bad_json = "bad_json";          // not JSON at all
+inline constexpr const char* invalid_gltf = "invalid_gltf";  // JSON that breaks the glTF schema
 inline constexpr const char* unsupported_version = "unsupported_version";
 inline constexpr const char* unsupported_extension = "unsupported_extension";
-inline constexpr const char* path_escape = "path_escape";          // ".." or a path leaving the asset folder
+inline constexpr const char* path_escape = "path_escape";  // ".." or a path leaving the asset folder
 inline constexpr const char* absolute_path = "absolute_path";
-inline constexpr const char* uri_scheme = "uri_scheme";            // any scheme but data:
+inline constexpr const char* uri_scheme = "uri_scheme";  // any scheme but data:
 inline constexpr const char* bad_data_uri = "bad_data_uri";
-inline constexpr const char* out_of_bounds = "out_of_bounds";      // accessor/bufferView past its storage
+inline constexpr const char* out_of_bounds = "out_of_bounds";  // accessor/bufferView past its storage
 inline constexpr const char* index_out_of_range = "index_out_of_range";
-inline constexpr const char* non_finite = "non_finite";            // NaN or infinity in geometry
+inline constexpr const char* non_finite = "non_finite";  // NaN or infinity in geometry
 inline constexpr const char* draco_error = "draco_error";
 inline constexpr const char* meshopt_error = "meshopt_error";
-inline constexpr const char* no_mesh = "no_mesh";                  // no triangle mesh to make a face of
-inline constexpr const char* mesh_not_found = "mesh_not_found";    // LoadOptions::mesh_name matched nothing
+inline constexpr const char* no_mesh = "no_mesh";                // no triangle mesh to make a face of
+inline constexpr const char* mesh_not_found = "mesh_not_found";  // LoadOptions::mesh_name matched nothing
 inline constexpr const char* bad_sidecar = "bad_sidecar";
-inline constexpr const char* tinygltf_error = "tinygltf_error";    // tinygltf refused what we accepted
+inline constexpr const char* tinygltf_error = "tinygltf_error";  // tinygltf refused what we accepted
 }  // namespace error_codes
 
 // Caps checked before allocation (also stated in the README).
 namespace limits {
-inline constexpr std::uint64_t max_file_bytes = 1ull << 30;        // .glb / .gltf / external .bin: 1 GiB
-inline constexpr std::uint64_t max_json_bytes = 64ull << 20;       // JSON text: 64 MiB
+inline constexpr std::uint64_t max_file_bytes = 1ull << 30;          // .glb / .gltf / external .bin: 1 GiB
+inline constexpr std::uint64_t max_json_bytes = 64ull << 20;         // JSON text: 64 MiB
 inline constexpr std::uint64_t max_total_buffer_bytes = 1ull << 30;  // all buffers together: 1 GiB
-inline constexpr std::uint64_t max_image_bytes = 64ull << 20;      // one image file: 64 MiB
-inline constexpr std::uint64_t max_accessor_count = 1ull << 24;    // elements in one accessor
-inline constexpr std::uint64_t max_face_vertices = 1ull << 22;     // vertices in the face mesh (4 Mi)
-inline constexpr std::uint64_t max_face_triangles = 1ull << 23;    // triangles in the face mesh (8 Mi)
+inline constexpr std::uint64_t max_image_bytes = 64ull << 20;        // one image file: 64 MiB
+inline constexpr std::uint64_t max_accessor_count = 1ull << 24;      // elements in one accessor
+inline constexpr std::uint64_t max_face_vertices = 1ull << 22;       // vertices in the face mesh (4 Mi)
+inline constexpr std::uint64_t max_face_triangles = 1ull << 23;      // triangles in the face mesh (8 Mi)
 inline constexpr std::uint64_t max_morph_targets = 1024;
-inline constexpr std::uint64_t max_array_entries = 1ull << 20;     // entries in any top-level glTF array
+inline constexpr std::uint64_t max_array_entries = 1ull << 20;  // entries in any top-level glTF array
 inline constexpr std::uint32_t max_node_depth = 256;
 inline constexpr std::uint64_t max_load_bytes = 2ull << 30;  // memory one load may hold: 2 GiB (see above)
 }  // namespace limits
@@ -95,7 +95,7 @@ struct PrimitiveInfo {
   std::uint32_t mesh = 0, primitive = 0;
   std::string material_name;
   MaterialClass material = MaterialClass::other;
-  int mode = 4;                              // glTF primitive mode
+  int mode = 4;  // glTF primitive mode
   std::uint64_t vertex_count = 0, triangle_count = 0;
   std::uint32_t morph_target_count = 0;
   bool draco = false;
@@ -113,7 +113,7 @@ struct SceneInfo {
   std::string generator;
   std::vector<std::string> extensions_used, extensions_required;
   std::vector<MeshInfo> meshes;
-  std::int64_t face_mesh = -1;           // index into meshes of the mesh made into the face
+  std::int64_t face_mesh = -1;  // index into meshes of the mesh made into the face
   Units units = Units::metres;
   UpAxis up = UpAxis::y;
   bool units_detected = false, up_detected = false;  // false: given by the caller or assumed
@@ -129,8 +129,8 @@ struct LoadResult {
   std::shared_ptr<const FaceMesh> face;  // null on failure
   std::optional<LoadError> error;        // set on failure
   std::vector<std::string> warnings;
-  SceneInfo scene;                       // filled as far as loading got
-  std::uint64_t memory_bytes = 0;        // memory the load counted against limits::max_load_bytes
+  SceneInfo scene;                 // filled as far as loading got
+  std::uint64_t memory_bytes = 0;  // memory the load counted against limits::max_load_bytes
 };
 
 LoadResult load_face(const std::filesystem::path& file, const LoadOptions& options = {});

@@ -12,7 +12,8 @@ namespace xf {
 // ARKit-named targets (eyeBlink, browInnerUp, browOuterUp, mouthSmile, jawOpen; cheekSquint and
 // eyeSquint where present). A sidecar is a file: use load_face. Reasons for missing regions go to
 // `warnings`.
-std::vector<FaceRegion> derive_regions(const FaceMesh& mesh, RegionSource source, std::vector<std::string>* warnings = nullptr);
+std::vector<FaceRegion> derive_regions(const FaceMesh& mesh, RegionSource source,
+                                       std::vector<std::string>* warnings = nullptr);
 
 // How well two versions of one region agree: the share of each one's core (weight >= 0.5) that
 // the other contains (at any weight). Both at least 0.8 is what the tests ask of the landmark and

@@ -23,9 +23,9 @@ TargetName parse_target_name(std::string_view name);
 std::optional<std::size_t> find_target(const std::vector<std::string>& names, std::string_view base, Side side);
 
 struct RigInfo {
-  std::string convention = "unknown";     // "arkit52", "facs" or "unknown"
-  std::vector<std::string> aus;           // AUs with at least one target, e.g. "AU1", "AU12"
-  std::vector<std::string> arkit_missing; // ARKit-52 shapes not found (arkit52 only)
+  std::string convention = "unknown";      // "arkit52", "facs" or "unknown"
+  std::vector<std::string> aus;            // AUs with at least one target, e.g. "AU1", "AU12"
+  std::vector<std::string> arkit_missing;  // ARKit-52 shapes not found (arkit52 only)
 };
 RigInfo recognise_rig(const std::vector<std::string>& target_names);
 

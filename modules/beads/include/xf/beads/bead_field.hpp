@@ -24,26 +24,28 @@ float gland_weight(std::uint32_t pore);
 // Pairs (a < b) of pores closer than `reach` (m) at rest, sorted: the beads that can coalesce.
 std::vector<std::array<std::uint32_t, 2>> neighbour_pairs(std::span<const glm::vec3> pores, float reach);
 // Each pair's distance (m) at rest, in the pairs' order.
-std::vector<float> pair_distances(std::span<const glm::vec3> pores, std::span<const std::array<std::uint32_t, 2>> pairs);
+std::vector<float> pair_distances(std::span<const glm::vec3> pores,
+                                  std::span<const std::array<std::uint32_t, 2>> pairs);
 
 struct Handover {
   std::uint32_t pore = 0;
 };
 
 struct StepResult {
-  double evaporated = 0.0;     // m³
-  std::uint32_t merges = 0;    // beads that coalesced into a neighbour
+  double evaporated = 0.0;   // m³
+  std::uint32_t merges = 0;  // beads that coalesced into a neighbour
 };
 
 // One tick of the field. Every bead first keeps `kept_fraction` of its volume (the rest
 // evaporates; 1 keeps all). `secreted` (m³) is shared among the pores by gland weight; touching
 // beads (cap radii summing past their distance) coalesce into the larger one (ties: the lower
-// index; `distances` are the pairs' rest distances); then every bead holding at least `handover_volume` gives that volume up as one
-// particle (at most 4 per bead and tick), appended to `out` in pore order. `volumes` and the result stay finite and
-// non-negative; volume is conserved: before + secreted = after + handovers × handover_volume +
-// the evaporated volume.
-StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32_t, 2>> pairs, std::span<const float> distances,
-                double secreted, float handover_volume, float kept_fraction, std::vector<Handover>& out);
+// index; `distances` are the pairs' rest distances); then every bead holding at least `handover_volume` gives that
+// volume up as one particle (at most 4 per bead and tick), appended to `out` in pore order. `volumes` and the result
+// stay finite and non-negative; volume is conserved: before + secreted = after + handovers × handover_volume + the
+// evaporated volume.
+StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32_t, 2>> pairs,
+                std::span<const float> distances, double secreted, float handover_volume, float kept_fraction,
+                std::vector<Handover>& out);
 
 double total_volume(std::span<const float> volumes);
 

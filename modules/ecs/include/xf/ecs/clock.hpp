@@ -11,10 +11,10 @@ class Schedule;
 class World;
 
 struct FixedClock {
-  std::int64_t tick_ns = 16'666'667;         // 1/60 s, rounded to the nanosecond
-  std::int64_t max_frame_ns = 250'000'000;   // frame deltas are clamped here (spiral-of-death guard)
+  std::int64_t tick_ns = 16'666'667;        // 1/60 s, rounded to the nanosecond
+  std::int64_t max_frame_ns = 250'000'000;  // frame deltas are clamped here (spiral-of-death guard)
   std::int64_t accumulator_ns = 0;
-  std::uint64_t tick = 0;                    // fixed ticks run so far
+  std::uint64_t tick = 0;  // fixed ticks run so far
 
   [[nodiscard]] float dt() const { return static_cast<float>(static_cast<double>(tick_ns) * 1e-9); }
   [[nodiscard]] double seconds() const { return static_cast<double>(tick) * static_cast<double>(tick_ns) * 1e-9; }

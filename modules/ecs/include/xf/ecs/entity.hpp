@@ -32,8 +32,7 @@ class EntityRegistry {
   // Returns false (and does nothing) for a stale or null handle.
   bool destroy(Entity e);
   [[nodiscard]] bool alive(Entity e) const {
-    return e.index < generations_.size() && generations_[e.index] == e.generation &&
-           (alive_bits_[e.index] != 0);
+    return e.index < generations_.size() && generations_[e.index] == e.generation && (alive_bits_[e.index] != 0);
   }
   [[nodiscard]] std::size_t alive_count() const { return alive_count_; }
   [[nodiscard]] std::size_t slot_count() const { return generations_.size(); }

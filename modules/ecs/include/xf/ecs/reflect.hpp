@@ -26,7 +26,9 @@
 namespace xf {
 
 template <class T>
-concept Reflected = requires { xf_fields(static_cast<const T*>(nullptr)); };
+concept Reflected = requires {
+  xf_fields(static_cast<const T*>(nullptr));
+};
 
 // Thrown by restore() on a buffer that is not a snapshot of this world's layout.
 struct SnapshotError : std::runtime_error {

@@ -40,14 +40,15 @@ class Schedule {
   // two names; callables (lambdas, std::function) by name only.
   void add_system(std::string_view stage_name, std::string system_name, void (*fn)(World&));
   template <class F>
-    requires(!std::is_pointer_v<std::decay_t<F>> && std::is_invocable_v<F&, World&>)
-  void add_system(std::string_view stage_name, std::string system_name, F&& fn) {
+  requires(!std::is_pointer_v<std::decay_t<F>> &&
+           std::is_invocable_v<F&, World&>) void add_system(std::string_view stage_name, std::string system_name,
+                                                            F&& fn) {
     add_system_impl(stage_name, std::move(system_name), SystemFn(std::forward<F>(fn)), nullptr);
   }
   void add_render_system(std::string system_name, void (*fn)(const World&));
   template <class F>
-    requires(!std::is_pointer_v<std::decay_t<F>> && std::is_invocable_v<F&, const World&>)
-  void add_render_system(std::string system_name, F&& fn) {
+  requires(!std::is_pointer_v<std::decay_t<F>> &&
+           std::is_invocable_v<F&, const World&>) void add_render_system(std::string system_name, F&& fn) {
     add_render_system_impl(std::move(system_name), RenderSystemFn(std::forward<F>(fn)), nullptr);
   }
   void add_stage_before(std::string_view existing, std::string name);

@@ -72,7 +72,8 @@ class World {
                                "register it as Persistence::transient");
     }
     const std::uint32_t id = detail::type_id<T>();
-    if (id < storages_.size() && storages_[id]) throw std::logic_error("xf::World: component '" + name + "' registered twice");
+    if (id < storages_.size() && storages_[id])
+      throw std::logic_error("xf::World: component '" + name + "' registered twice");
     check_unique_name(name);
     if (storages_.size() <= id) storages_.resize(id + 1);
     auto storage = std::make_unique<Storage<T>>(std::move(name), persistence == Persistence::state);
@@ -178,7 +179,8 @@ class World {
         throw std::logic_error("xf::World: state resource '" + name + "' has no field listing (xf_fields)");
       check_unique_name(name);
     }
-    auto holder = std::make_unique<ResourceHolder<T>>(std::move(name), std::move(value), persistence == Persistence::state);
+    auto holder =
+        std::make_unique<ResourceHolder<T>>(std::move(name), std::move(value), persistence == Persistence::state);
     auto* raw = holder.get();
     resources_[id] = std::move(holder);
     resource_order_.push_back(raw);
@@ -283,8 +285,8 @@ template <class... Ts>
 class View {
   static_assert(sizeof...(Ts) >= 1, "a view needs at least one component");
   template <class T>
-  using storage_ptr = std::conditional_t<std::is_const_v<T>, const Storage<std::remove_const_t<T>>*,
-                                         Storage<std::remove_const_t<T>>*>;
+  using storage_ptr =
+      std::conditional_t<std::is_const_v<T>, const Storage<std::remove_const_t<T>>*, Storage<std::remove_const_t<T>>*>;
 
  public:
   explicit View(storage_ptr<Ts>... storages) : storages_(storages...) {
@@ -410,7 +412,8 @@ Group<Ts...> World::group() {
   for (auto& g : groups_)
     if (g->owned == owned) return Group<Ts...>(g.get(), &storage<Ts>()...);
   for (StorageBase* s : owned)
-    if (s->owner_group != nullptr) throw std::logic_error("xf::World::group: storage '" + s->name() + "' already belongs to another group");
+    if (s->owner_group != nullptr)
+      throw std::logic_error("xf::World::group: storage '" + s->name() + "' already belongs to another group");
   auto base = std::make_unique<GroupBase>();
   base->owned = owned;
   for (StorageBase* s : owned) s->owner_group = base.get();
@@ -424,8 +427,10 @@ Group<Ts...> World::group() {
 template <class T>
 void CommandBuffer::add(Entity e, T value) {
   commands_.push_back([e, v = std::move(value)](World& w) mutable {
-    if (w.alive(e)) w.add<T>(e, std::move(v));
-    else return false;
+    if (w.alive(e))
+      w.add<T>(e, std::move(v));
+    else
+      return false;
     return true;
   });
 }

@@ -27,12 +27,12 @@ enum class Side : std::uint8_t { left = 0, right = 1, both = 2 };
 
 struct AuInfo {
   CodeKind kind;
-  std::uint16_t number;       // 12 for AU12, 19 for AD19, 61 for M61
-  std::string_view name;      // FACS name ("Lip Corner Puller")
-  std::string_view basis;     // muscular basis / what moves
-  float onset_s;              // default rise time to apex
-  float offset_s;             // default fall time back to neutral
-  bool bilateral_only;        // true where a side makes no sense (jaw, gaze codes are directional)
+  std::uint16_t number;    // 12 for AU12, 19 for AD19, 61 for M61
+  std::string_view name;   // FACS name ("Lip Corner Puller")
+  std::string_view basis;  // muscular basis / what moves
+  float onset_s;           // default rise time to apex
+  float offset_s;          // default fall time back to neutral
+  bool bilateral_only;     // true where a side makes no sense (jaw, gaze codes are directional)
 };
 
 inline constexpr std::size_t au_count = au_catalogue_size;
@@ -51,14 +51,14 @@ std::size_t au_index(std::string_view label);
 // pronounced), D (severe or extreme), E (maximum). We map them to 0.2, 0.4, 0.6, 0.8, 1.0 — the
 // linear 1–5 scale automated coders (e.g. OpenFace) use, divided by 5 — and read an intensity back
 // as the letter whose value is nearest (bands 0–0.3 A, 0.3–0.5 B, 0.5–0.7 C, 0.7–0.9 D, 0.9–1 E).
-float letter_intensity(char letter);  // throws FacsError for anything but A–E (either case)
+float letter_intensity(char letter);     // throws FacsError for anything but A–E (either case)
 char intensity_letter(float intensity);  // '0' for zero (not scored)
 
 // A parsed FACS code: "R12C" = AU12, right side, intensity C.
 struct AuCode {
-  std::size_t au = 0;                 // catalogue index
+  std::size_t au = 0;  // catalogue index
   Side side = Side::both;
-  std::optional<float> intensity;     // from a trailing letter, if any
+  std::optional<float> intensity;  // from a trailing letter, if any
 };
 // Accepts an optional "AU"/"AD"/"M" prefix (case-insensitive, "AU" assumed for plain numbers), an
 // optional side prefix "L"/"R" (FACS style) or suffix "L"/"R"/"_L"/"_R", leading zeros ("AU01"),

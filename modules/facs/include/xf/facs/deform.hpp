@@ -2,11 +2,11 @@
 // Mesh deformation: sparse morph blend and area-weighted normals, consistent across UV seams.
 //
 // Positions are rebuilt from the rest pose as rest + sum_t w_t * delta_t over the targets that
-// move a vertex, added in ascending target order (targets at weight zero add nothing). So a vertex's position depends only on
-// the current weights — never on history — and updating just the vertices of targets whose weight
-// changed gives bit-for-bit the same mesh as rebuilding everything. Normals are the normalised sum of
-// the (unnormalised, hence area-weighted) cross products of every triangle around a vertex's weld
-// group (FaceTopology::weld), so vertices split at UV seams get one shared normal.
+// move a vertex, added in ascending target order (targets at weight zero add nothing). So a vertex's position depends
+// only on the current weights — never on history — and updating just the vertices of targets whose weight changed gives
+// bit-for-bit the same mesh as rebuilding everything. Normals are the normalised sum of the (unnormalised, hence
+// area-weighted) cross products of every triangle around a vertex's weld group (FaceTopology::weld), so vertices split
+// at UV seams get one shared normal.
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -27,9 +27,9 @@ void retarget(AuChannel& c, float target, std::int64_t t_ns, float onset_s, floa
 // An autonomic blink (AU45) as a pulse: closing, a short closed phase, reopening. Returns the lid
 // closure 0..1 at `since_start_s` seconds after the blink began (0 outside the blink).
 struct BlinkShape {
-  float close_s = 0.10f;   // VanderWerf et al. 2003: the lid closes in ~0.1 s
+  float close_s = 0.10f;  // VanderWerf et al. 2003: the lid closes in ~0.1 s
   float hold_s = 0.03f;
-  float open_s = 0.17f;    // and reopens more slowly, ~0.15-0.2 s
+  float open_s = 0.17f;  // and reopens more slowly, ~0.15-0.2 s
   [[nodiscard]] float total_s() const { return close_s + hold_s + open_s; }
 };
 float blink_value(const BlinkShape& shape, double since_start_s);

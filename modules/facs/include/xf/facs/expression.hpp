@@ -46,11 +46,13 @@ float au_intensity(const AuPose& pose, std::size_t au, Side side = Side::both);
 
 // The AU targets this pose asks for at the moment (emotion preset blend, hand-set AUs, target
 // rules). Throws FacsError when pose.family names no loaded family.
-void pose_targets(const FacsLibrary& lib, const AuPose& pose, const Emotion* emotion, std::array<float, au_slot_count>& targets);
+void pose_targets(const FacsLibrary& lib, const AuPose& pose, const Emotion* emotion,
+                  std::array<float, au_slot_count>& targets);
 
 // One fixed tick from t0_ns to t1_ns: targets (re)start envelope segments at t0, values are the
 // envelopes at t1, plus the autonomic blink (drawn from `rng`), then the output rules.
-void step_pose(const FacsLibrary& lib, AuPose& pose, const Emotion* emotion, std::int64_t t0_ns, std::int64_t t1_ns, Pcg32& rng);
+void step_pose(const FacsLibrary& lib, AuPose& pose, const Emotion* emotion, std::int64_t t0_ns, std::int64_t t1_ns,
+               Pcg32& rng);
 
 // The rig of one mesh: AU->morph mapping and deformation precomputation.
 struct FaceRig {
@@ -62,7 +64,7 @@ struct FaceRig {
 // Writes face.morph_weights from the pose and, where weights changed (or `full`), positions and
 // normals. Returns true when positions changed. Face arrays of the wrong size are reset from the
 // mesh first. previous_positions is the caller's business (the system keeps it at tick start).
-bool pose_face(const FaceMesh& mesh, const FaceRig& rig, DeformState& state, const std::array<float, au_slot_count>& intensity,
-               Face& face, bool full);
+bool pose_face(const FaceMesh& mesh, const FaceRig& rig, DeformState& state,
+               const std::array<float, au_slot_count>& intensity, Face& face, bool full);
 
 }  // namespace xf::facs

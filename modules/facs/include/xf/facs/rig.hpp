@@ -22,8 +22,8 @@ enum class TargetSide : std::uint8_t { none, left, right };
 // A target name reduced to a comparable form: exporter prefix dropped, lower case, separators
 // removed, a side suffix split off, FACS numbers without leading zeros ("AU01" -> "au1").
 struct NormalizedName {
-  std::string whole;      // the whole name, compacted (for names where Left/Right is a direction: jawLeft)
-  std::string base;       // without the side suffix
+  std::string whole;  // the whole name, compacted (for names where Left/Right is a direction: jawLeft)
+  std::string base;   // without the side suffix
   TargetSide side = TargetSide::none;
 };
 NormalizedName normalize_target_name(std::string_view name);
@@ -33,15 +33,15 @@ NormalizedName normalize_target_name(std::string_view name);
 enum class Channel : std::uint8_t { same, left, right, max };
 
 struct MapEntry {
-  std::vector<std::string> names;   // candidate target names (normalised when matched); first present wins
+  std::vector<std::string> names;      // candidate target names (normalised when matched); first present wins
   TargetSide side = TargetSide::none;  // restrict to targets of this side (none: any)
   Channel channel = Channel::same;
   float gain = 1.0f;
-  bool approximate = false;         // no dedicated shape: documented approximation
+  bool approximate = false;  // no dedicated shape: documented approximation
 };
 
 struct RigMapTable {
-  std::array<std::vector<MapEntry>, au_count> map{};   // by catalogue index
+  std::array<std::vector<MapEntry>, au_count> map{};  // by catalogue index
   std::array<bool, au_count> defined{};
 };
 
@@ -69,26 +69,28 @@ RigOverride load_rig_override_file(const std::filesystem::path& file);
 // The compiled mapping for one mesh: per morph target, a short list of (AU, channel, gain) terms.
 struct RigTerm {
   std::uint16_t au = 0;
-  Channel channel = Channel::same;   // resolved: never `same` here (left, right or max)
+  Channel channel = Channel::same;  // resolved: never `same` here (left, right or max)
   float gain = 1.0f;
 };
 
 struct RigMapping {
   std::vector<std::string> target_names;
-  std::vector<std::uint32_t> term_offsets;    // CSR, size targets + 1
+  std::vector<std::uint32_t> term_offsets;  // CSR, size targets + 1
   std::vector<RigTerm> terms;
-  std::vector<std::string> unmapped_targets;  // targets no AU drives (minus ignored ones)
-  std::vector<std::size_t> inexpressible_aus; // catalogue AUs that drive nothing on this rig
-  std::vector<std::size_t> approximate_aus;   // AUs driven only through approximations
-  std::array<bool, au_count> facs_named{};    // AUs this rig has FACS-named targets for
+  std::vector<std::string> unmapped_targets;   // targets no AU drives (minus ignored ones)
+  std::vector<std::size_t> inexpressible_aus;  // catalogue AUs that drive nothing on this rig
+  std::vector<std::size_t> approximate_aus;    // AUs driven only through approximations
+  std::array<bool, au_count> facs_named{};     // AUs this rig has FACS-named targets for
 
   [[nodiscard]] std::size_t target_count() const { return target_names.size(); }
 };
 
-RigMapping build_rig_mapping(const std::vector<std::string>& target_names, const RigMapTable& table = builtin_arkit_map(),
+RigMapping build_rig_mapping(const std::vector<std::string>& target_names,
+                             const RigMapTable& table = builtin_arkit_map(),
                              const RigOverride* override_file = nullptr);
 
 // Morph weights from AU intensities: w_t = clamp(sum gain * slot, 0, 1).
-void morph_weights(const RigMapping& mapping, const std::array<float, au_slot_count>& intensity, std::vector<float>& weights);
+void morph_weights(const RigMapping& mapping, const std::array<float, au_slot_count>& intensity,
+                   std::vector<float>& weights);
 
 }  // namespace xf::facs

@@ -23,7 +23,7 @@ enum class RuleType : std::uint8_t {
 
 struct Rule {
   RuleType type = RuleType::exclusive;
-  std::vector<std::size_t> aus;   // exclusive/chain: the group; clamp: one AU
+  std::vector<std::size_t> aus;  // exclusive/chain: the group; clamp: one AU
   std::size_t source = 0, target = 0;
   float budget = 1.0f, threshold = 0.0f, gain = 1.0f, max = 1.0f;
   std::string why;

@@ -33,7 +33,8 @@ struct Camera {
 
 // A preset framed on `frame` (in face space), then carried into world space by `face_to_world`.
 // `aspect` is width / height: the close-ups keep their subject in frame on tall or wide images.
-Camera preset_camera(CameraPreset preset, const FaceFrame& frame, float aspect, const glm::mat4& face_to_world = glm::mat4(1.0f));
+Camera preset_camera(CameraPreset preset, const FaceFrame& frame, float aspect,
+                     const glm::mat4& face_to_world = glm::mat4(1.0f));
 
 // Orbit camera for the viewer: yaw/pitch around a target at a distance.
 struct OrbitCamera {

@@ -10,14 +10,14 @@
 namespace xf::render {
 
 struct FaceFrame {
-  glm::vec3 centre{0.0f};          // middle of the face (between the eyes and the mouth)
-  float height = 0.2f;             // chin to hairline, metres
-  float width = 0.15f;             // cheek to cheek, metres
-  glm::vec3 forehead{0.0f};        // middle of the forehead, on the skin
+  glm::vec3 centre{0.0f};    // middle of the face (between the eyes and the mouth)
+  float height = 0.2f;       // chin to hairline, metres
+  float width = 0.15f;       // cheek to cheek, metres
+  glm::vec3 forehead{0.0f};  // middle of the forehead, on the skin
   float forehead_half_width = 0.05f;
-  float brow_y = 0.0f;             // top of the brows (the sweat zone starts above)
-  float hairline_y = 0.1f;         // top of the forehead (the sweat zone ends below)
-  glm::vec3 left_eye{0.0f};        // character's left (+X)
+  float brow_y = 0.0f;       // top of the brows (the sweat zone starts above)
+  float hairline_y = 0.1f;   // top of the forehead (the sweat zone ends below)
+  glm::vec3 left_eye{0.0f};  // character's left (+X)
   glm::vec3 right_eye{0.0f};
   glm::vec3 left_cheek{0.0f};
   glm::vec3 right_cheek{0.0f};

@@ -36,15 +36,15 @@ struct RendererOptions {
 struct FaceInstance {
   const FaceMesh* mesh = nullptr;
   glm::mat4 face_to_world{1.0f};
-  std::span<const glm::vec3> positions;   // face space, one per mesh vertex
+  std::span<const glm::vec3> positions;  // face space, one per mesh vertex
   std::span<const glm::vec3> normals;
-  std::span<const glm::vec3> skin_albedo; // linear RGB diffuse albedo per vertex (the skin model's output)
-  std::span<const float> wetness;         // 0..1 per vertex: water film left by sweat and tears
-  float oiliness = 0.3f;                  // 0 dry .. 1 very oily (sebum)
-  float tear_film = 0.0f;                 // 0 resting film .. 1 brimming (crying)
-  float pupil_dilation = 0.35f;           // 0 constricted (2 mm pupil) .. 1 dilated (7.6 mm); 0.35 indoor rest
-  float sclera_redness = 0.0f;            // 0 white .. 1 bloodshot (after crying)
-  float sweat_sheen = 0.0f;               // 0..1: a film of sweat over the sweat zone between the beads
+  std::span<const glm::vec3> skin_albedo;  // linear RGB diffuse albedo per vertex (the skin model's output)
+  std::span<const float> wetness;          // 0..1 per vertex: water film left by sweat and tears
+  float oiliness = 0.3f;                   // 0 dry .. 1 very oily (sebum)
+  float tear_film = 0.0f;                  // 0 resting film .. 1 brimming (crying)
+  float pupil_dilation = 0.35f;            // 0 constricted (2 mm pupil) .. 1 dilated (7.6 mm); 0.35 indoor rest
+  float sclera_redness = 0.0f;             // 0 white .. 1 bloodshot (after crying)
+  float sweat_sheen = 0.0f;                // 0..1: a film of sweat over the sweat zone between the beads
   TextureSweat texture_sweat{};
 };
 
@@ -60,9 +60,9 @@ struct FrameDesc {
   std::vector<FaceInstance> faces;
   std::vector<Droplet> droplets;
   float exposure = 1.0f;
-  glm::vec3 background_top{0.10f, 0.11f, 0.13f};     // sRGB-encoded gradient behind the face
+  glm::vec3 background_top{0.10f, 0.11f, 0.13f};  // sRGB-encoded gradient behind the face
   glm::vec3 background_bottom{0.03f, 0.03f, 0.035f};
-  bool ids = false;  // also render the ids image (read_ids)
+  bool ids = false;         // also render the ids image (read_ids)
   std::vector<Prop> props;  // the room around the faces (xf/render/props.hpp), drawn opaque before them
   PropLamp lamp{};          // a point light for the props only (the faces keep the light rig)
 };

@@ -28,10 +28,10 @@ enum class SweatPattern : std::uint8_t { sides, sides_and_middle, whole_forehead
 float sweat_pattern_middle_weight(SweatPattern pattern);
 
 struct TextureSweat {
-  float intensity = 0.0f;       // 0..1: how much of the zone the bead texture covers
-  float drops_per_second = 0.0; // sliding decals spawned per second (0: none)
+  float intensity = 0.0f;        // 0..1: how much of the zone the bead texture covers
+  float drops_per_second = 0.0;  // sliding decals spawned per second (0: none)
   SweatPattern pattern = SweatPattern::whole_forehead;
-  double time_s = 0.0;          // simulation time; the decals are a function of it
+  double time_s = 0.0;  // simulation time; the decals are a function of it
   std::uint32_t seed = 0x5eed5u;
 };
 
@@ -41,7 +41,7 @@ struct SweatDecal {
   glm::vec2 head{0.0f};
   glm::vec2 tail{0.0f};
   float radius = 0.0015f;
-  float fade = 1.0f;            // 0..1, drops fade out near the brows
+  float fade = 1.0f;  // 0..1, drops fade out near the brows
 };
 
 inline constexpr int max_sweat_decals = 32;

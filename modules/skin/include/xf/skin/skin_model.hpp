@@ -48,10 +48,10 @@
 namespace xf::skin {
 
 struct SkinParams {
-  double melanin = 0.045;         // C_m
-  double eumelanin_ratio = 0.7;   // β
-  double hemoglobin = 0.03;       // C_h
-  double oxygenation = 0.93;      // γ
+  double melanin = 0.045;        // C_m
+  double eumelanin_ratio = 0.7;  // β
+  double hemoglobin = 0.03;      // C_h
+  double oxygenation = 0.93;     // γ
 };
 
 // std::invalid_argument naming the parameter when one is NaN or outside [0, 1].
@@ -66,7 +66,7 @@ inline constexpr double scattering_power = 1.421;           // Jacques 2013, ski
 inline constexpr double km_k_per_mua = 2.0;                 // K = 2 μa
 inline constexpr double km_s_per_musp = 0.75;               // S = (3/4) μs'
 inline constexpr double first_nm = 380.0, last_nm = 780.0, step_nm = 5.0;
-inline constexpr std::size_t max_samples = 401;             // 380–780 at 1 nm
+inline constexpr std::size_t max_samples = 401;  // 380–780 at 1 nm
 }  // namespace optics
 
 struct SkinColor {
@@ -105,15 +105,16 @@ class SkinModel {
   [[nodiscard]] const SkinCoefficients& coefficients() const { return coeff_; }
 
   // Layer spectra on the grid (spans of samples() entries).
-  void epidermis(double melanin, double eumelanin_ratio, std::span<double> reflectance, std::span<double> transmittance) const;
+  void epidermis(double melanin, double eumelanin_ratio, std::span<double> reflectance,
+                 std::span<double> transmittance) const;
   void dermis(double hemoglobin, double oxygenation, std::span<double> reflectance) const;
   // XYZ of the stacked layers given their spectra.
   [[nodiscard]] glm::dvec3 xyz_of_layers(std::span<const double> r_epi, std::span<const double> t_epi,
                                          std::span<const double> r_derm) const;
 
   [[nodiscard]] std::vector<double> reflectance(const SkinParams& p) const;  // validates p
-  [[nodiscard]] glm::dvec3 xyz(const SkinParams& p) const;                  // validates p
-  [[nodiscard]] SkinColor color(const SkinParams& p) const;                 // validates p
+  [[nodiscard]] glm::dvec3 xyz(const SkinParams& p) const;                   // validates p
+  [[nodiscard]] SkinColor color(const SkinParams& p) const;                  // validates p
   [[nodiscard]] SkinColor color_of_xyz(glm::dvec3 xyz) const;
 
  private:

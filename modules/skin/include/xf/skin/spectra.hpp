@@ -20,8 +20,8 @@ struct SpectraError : std::runtime_error {
 // A table of spectra sampled at increasing wavelengths: column c's value at wavelength_nm[i] is
 // values[c][i].
 struct SpectrumTable {
-  std::string source;                       // file name it was parsed from
-  std::vector<std::string> column_names;    // value columns (the header's names after "wavelength")
+  std::string source;                     // file name it was parsed from
+  std::vector<std::string> column_names;  // value columns (the header's names after "wavelength")
   std::vector<double> wavelength_nm;
   std::vector<std::vector<double>> values;
 
