@@ -1,7 +1,10 @@
 #include "gl_util.hpp"
 
+#include <array>
 #include <cstdio>
 #include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
 
 #include "xf/render/error.hpp"
 
@@ -82,5 +85,18 @@ void check_framebuffer(std::string_view where) {
 }
 
 GLint uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+void set_lights(GLuint program, const LightRig& rig) {
+  std::array<glm::vec3, 3> dirs{}, radiance{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const float len = glm::length(rig.lights[i].direction);
+    dirs[i] = len > 0.0f ? rig.lights[i].direction / len : glm::vec3(0, 0, 1);
+    radiance[i] = rig.lights[i].radiance;
+  }
+  glUniform3fv(uniform(program, "u_light_dir"), 3, glm::value_ptr(dirs[0]));
+  glUniform3fv(uniform(program, "u_light_radiance"), 3, glm::value_ptr(radiance[0]));
+  glUniform3fv(uniform(program, "u_sky"), 1, glm::value_ptr(rig.sky));
+  glUniform3fv(uniform(program, "u_ground"), 1, glm::value_ptr(rig.ground));
+}
 
 }  // namespace xf::render::gl

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "xf/render/lights.hpp"
+
 namespace xf::render::gl {
 
 // Compiles and links a program from vertex + fragment sources; throws RenderError{"shader", log}.
@@ -17,5 +19,8 @@ void check(std::string_view where);
 void check_framebuffer(std::string_view where);
 
 GLint uniform(GLuint program, const char* name);
+
+// Sets a program's u_light_dir[3] (unit), u_light_radiance[3], u_sky and u_ground from the rig.
+void set_lights(GLuint program, const LightRig& rig);
 
 }  // namespace xf::render::gl

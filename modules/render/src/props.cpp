@@ -223,16 +223,7 @@ void PropPass::draw(std::span<const Prop> props, const PropLamp& lamp, const Lig
   if (props.empty()) return;
   const GLuint p = program_;
   glUseProgram(p);
-  std::array<glm::vec3, 3> dirs{}, radiance{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const float len = glm::length(rig.lights[i].direction);
-    dirs[i] = len > 0.0f ? rig.lights[i].direction / len : glm::vec3(0, 0, 1);
-    radiance[i] = rig.lights[i].radiance;
-  }
-  glUniform3fv(gl::uniform(p, "u_light_dir"), 3, glm::value_ptr(dirs[0]));
-  glUniform3fv(gl::uniform(p, "u_light_radiance"), 3, glm::value_ptr(radiance[0]));
-  glUniform3fv(gl::uniform(p, "u_sky"), 1, glm::value_ptr(rig.sky));
-  glUniform3fv(gl::uniform(p, "u_ground"), 1, glm::value_ptr(rig.ground));
+  gl::set_lights(p, rig);
   glUniform3fv(gl::uniform(p, "u_lamp_position"), 1, glm::value_ptr(lamp.position));
   glUniform3fv(gl::uniform(p, "u_lamp_radiance"), 1, glm::value_ptr(lamp.radiance));
   glUniform3fv(gl::uniform(p, "u_eye"), 1, glm::value_ptr(eye));

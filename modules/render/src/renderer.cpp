@@ -189,7 +189,6 @@ struct Renderer::Impl {
     if (it == meshes.end()) it = meshes.emplace(&mesh, make_gpu_mesh(mesh)).first;
     return it->second;
   }
-  void set_lights(GLuint program, const LightRig& rig) const;
   enum class Pass { opaque, transparent, ids };
   void draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye, const LightRig& rig,
                  Pass pass);
@@ -251,19 +250,6 @@ void Renderer::Impl::destroy_targets() {
     glDeleteTextures(1, &t->colour);
   }
   msaa = resolved = scene_copy = output = ids = Target{};
-}
-
-void Renderer::Impl::set_lights(GLuint program, const LightRig& rig) const {
-  std::array<glm::vec3, 3> dirs{}, radiance{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const float len = glm::length(rig.lights[i].direction);
-    dirs[i] = len > 0.0f ? rig.lights[i].direction / len : glm::vec3(0, 0, 1);
-    radiance[i] = rig.lights[i].radiance;
-  }
-  glUniform3fv(gl::uniform(program, "u_light_dir"), 3, glm::value_ptr(dirs[0]));
-  glUniform3fv(gl::uniform(program, "u_light_radiance"), 3, glm::value_ptr(radiance[0]));
-  glUniform3fv(gl::uniform(program, "u_sky"), 1, glm::value_ptr(rig.sky));
-  glUniform3fv(gl::uniform(program, "u_ground"), 1, glm::value_ptr(rig.ground));
 }
 
 void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_proj, const glm::vec3& eye,
@@ -345,7 +331,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, sweat_texture);
     glUniform1i(gl::uniform(p, "u_sweat_map"), 0);
-    set_lights(p, rig);
+    gl::set_lights(p, rig);
   };
   const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
   const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
@@ -429,7 +415,7 @@ void Renderer::Impl::draw_droplets(const FrameDesc& frame, const glm::mat4& view
   const glm::vec3 top = srgb_to_linear(frame.background_top), bottom = srgb_to_linear(frame.background_bottom);
   glUniform3fv(gl::uniform(p, "u_bg_top"), 1, glm::value_ptr(top));
   glUniform3fv(gl::uniform(p, "u_bg_bottom"), 1, glm::value_ptr(bottom));
-  set_lights(p, frame.lights);
+  gl::set_lights(p, frame.lights);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, scene_copy.colour);
   glUniform1i(gl::uniform(p, "u_scene"), 0);
