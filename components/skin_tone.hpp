@@ -11,7 +11,7 @@
 
 namespace xf {
 
-// Hemoglobin range the skin table covers (seed 000 table 1).
+// Hemoglobin range the skin table covers (the colour paper's table 1).
 inline constexpr float max_hemoglobin = 0.1f;
 // Caps on what gameplay may set in BlushDynamics (blend_radius_m, exaggeration).
 inline constexpr float max_blend_radius_m = 0.1f;

@@ -25,7 +25,7 @@
 
 namespace xf {
 
-// How sweat is shown (seed 001 lets the user choose at run time): as the fluid's particles on the
+// How sweat is shown (the extreme-sweating paper lets the user choose at run time): as the fluid's particles on the
 // skin, as particles dropping off the face, as the bead texture with sliding decals, or not at all.
 // `particle` and `dropping` draw whatever particles the fluid stages made; `texture` draws the
 // texture sweat instead of the particles.

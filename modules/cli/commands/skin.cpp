@@ -224,7 +224,7 @@ int run_skin(const Args& args) {
   const xf::skin::SkinParams params{tone.melanin, tone.eumelanin_ratio, tone.rest.hemoglobin, tone.rest.oxygenation};
   xf::skin::validate(params);
   if (!(tone.rest.hemoglobin <= xf::max_hemoglobin))
-    throw std::invalid_argument("--hemoglobin must be in [0, 0.1] (seed 000 table 1)");
+    throw std::invalid_argument("--hemoglobin must be in [0, 0.1] (the skin model's measured range)");
   if (args.has("emotion")) return run_emotion(args, tone, preset);
 
   const auto& shared = xf::default_skin_table();

@@ -1,5 +1,5 @@
 #pragma once
-// Texture-based sweat, the alternative of seed 001 (Basori & Qasim 2014, §3.3 and §4.2.4): a sweat
+// Texture-based sweat, the alternative of the extreme-sweating paper (Basori & Qasim 2014, §3.3 and §4.2.4): a sweat
 // normal map of beads over the forehead with an alpha mask that is non-zero only in the sweat zone,
 // and drops as decals that spawn at the top of the forehead and slide down it.
 //
@@ -21,7 +21,7 @@ struct SweatNormalMap {
 };
 SweatNormalMap make_sweat_normal_map(int size = 256, std::uint32_t seed = 0x5eed5u, int beads = 220);
 
-// The three sweating patterns of seed 001 §4.2.3: sides of the forehead only; heavy at the sides
+// The three sweating patterns of Basori & Qasim 2014 §4.2.3: sides of the forehead only; heavy at the sides
 // and a little in the middle; all over the forehead. `middle_weight` is how much the middle sweats
 // relative to the sides.
 enum class SweatPattern : std::uint8_t { sides, sides_and_middle, whole_forehead };

@@ -1,6 +1,6 @@
 #pragma once
 // Spectral two-layer skin: an epidermis coloured by melanin over a dermis coloured by blood, after
-// Donner & Jensen (2006, "A Spectral BSSRDF for Shading Human Skin") as seed 000 (§3.5, eqs. 14–15)
+// Donner & Jensen (2006, "A Spectral BSSRDF for Shading Human Skin") as the colour-sweat-tears paper (§3.5, eqs. 14–15)
 // uses it. Parameters:
 //   C_m  melanin volume fraction of the epidermis            (0–0.5 in Donner & Jensen; ~0.01–0.3 in skin)
 //   β    eumelanin share of that melanin (1 − β pheomelanin)  (0–1)
