@@ -171,8 +171,8 @@ std::vector<float> preintegrated_skin_table(int size) {
 std::vector<std::uint8_t> noise_texture() {
   constexpr int size = noise_texture_size, cells = noise_texture_cells, per_cell = size / cells;
   const auto lattice = [](int i, int j) {
-    std::uint32_t x = static_cast<std::uint32_t>((i & (cells - 1)) * 73856093) ^
-                      static_cast<std::uint32_t>((j & (cells - 1)) * 19349663);
+    std::uint32_t x = static_cast<std::uint32_t>(i & (cells - 1)) * 73856093u ^
+                      static_cast<std::uint32_t>(j & (cells - 1)) * 19349663u;
     x ^= x >> 16;
     x *= 0x7feb352du;
     x ^= x >> 15;
