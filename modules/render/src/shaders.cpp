@@ -184,9 +184,11 @@ void main() {
       vec3 along = d * d;  // weight of each axis' lines
       vec3 slope = along * sin(phase);
       float valley = dot(along, smoothstep(0.4, 1.0, -cos(phase)));
+      // Real lines break and fade along their length: a slow noise sets each stretch's depth.
+      float depth = strength * smoothstep(0.15, 0.65, vnoise(v_rest.xy / 0.006 + 7.3));
       vec3 t = tangent_part(u_model_rotation * slope, n);
-      n = normalize(n + t * (0.55 * strength));
-      occlusion *= 1.0 - 0.3 * strength * valley;
+      n = normalize(n + t * (0.7 * depth));
+      occlusion *= 1.0 - 0.35 * depth * valley;
     }
     // Pores: fine normal noise, faded out where a pixel covers more skin than a pore's size.
     float pores = u_ids ? 0.0 : 1.0 - smoothstep(0.00025, 0.0008, footprint);
