@@ -1,6 +1,6 @@
 # xf::system_render — the render stage: reads Face, SkinColor, Emotion (and the fluid's particles
 # and wetness when that module is built) and draws them with xf::render. Changes nothing.
-set(XF_SYSTEM_RENDER_DEPS xf::ecs xf::components xf::beads xf::render)
+set(XF_SYSTEM_RENDER_DEPS xf::ecs xf::components xf::beads xf::surface xf::render)
 if(TARGET xf::fluid)
   list(APPEND XF_SYSTEM_RENDER_DEPS xf::fluid)
 endif()

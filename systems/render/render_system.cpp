@@ -15,6 +15,7 @@
 #include <xf/assets/face_mesh.hpp>
 #include <xf/beads/bead_field.hpp>
 #include <xf/ecs/clock.hpp>
+#include <xf/surface/geometry.hpp>
 
 namespace xf {
 namespace {
@@ -91,10 +92,7 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
     for (std::size_t i = 0; i < em.bead_volumes.size(); ++i) {
       const float radius = beads::cap_radius(em.bead_volumes[i]);
       if (!(radius > 2.0e-5f) || em.pore_triangles[i] >= mesh.triangles.size()) continue;
-      const auto& tri = mesh.triangles[em.pore_triangles[i]];
-      const glm::vec2 bc = em.pore_barycentrics[i];
-      const glm::vec3 on_skin = face->positions[tri[0]] * (1.0f - bc.x - bc.y) + face->positions[tri[1]] * bc.x +
-                                face->positions[tri[2]] * bc.y;
+      const glm::vec3 on_skin = surface::point_on(mesh, face->positions, em.pore_triangles[i], em.pore_barycentrics[i]);
       frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(on_skin, 1.0f)), radius});
     }
   });
