@@ -403,6 +403,17 @@ TEST(HostileRegression, MeshoptStatedSizesNeedTheirBytes) {
   }
 }
 
+// Found by the fuzzer in CI: a quad almost flat in the up axis fits no unit, so the anatomy rule
+// scales it by ~1e42, which overflowed its morph deltas. Refused, never loaded non-finite.
+TEST(HostileRegression, AnatomyScaleOverflowingFloatIsNonFinite) {
+  const xf::LoadResult r = load_both_ways(hostile + "/anatomy_scale_overflow.glb");
+  ASSERT_FALSE(r.face);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(r.error->code, "non_finite");
+  EXPECT_EQ(r.error->json_pointer, "/meshes/0");
+  EXPECT_NE(r.error->message.find("head height"), std::string::npos) << r.error->message;
+}
+
 // The Box with its mesh node scaled by 1e39 (a finite double) loaded with every position +-inf:
 // the non-finite check ran before the node transform.
 TEST(HostileRegression, NodeScaleOverflowingFloatIsNonFinite) {

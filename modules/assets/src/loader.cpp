@@ -641,6 +641,20 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   }
   scene.scale = scale;
   if (scale != 1.0 || scene.up != UpAxis::y) to_face_space(face, scale, scene.up);
+  if (scale > 1.0) {
+    // Enlarging (the anatomy rule) can overflow what was finite in file units.
+    const auto finite = [](const glm::vec3& v) {
+      return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    bool ok = std::all_of(face.rest_positions.begin(), face.rest_positions.end(), finite);
+    for (const MorphTarget& t : face.morph_targets)
+      ok = ok && std::all_of(t.position_deltas.begin(), t.position_deltas.end(), finite);
+    if (!ok)
+      fail(error_codes::non_finite,
+           "scaling the face by " + std::to_string(scale) + " to metres (" + scene.scale_rule +
+               ") made a position or morph delta not finite; pass units to override",
+           "/meshes/" + std::to_string(chosen));
+  }
 
   // Which primitive is skin: named so, else the one with the most triangles (a single-material scan).
   if (std::none_of(face.primitives.begin(), face.primitives.end(),
