@@ -85,8 +85,7 @@ TEST(Playthrough, DefaultEveningReachesEachExtremeAndItsFramesShowTheNpcs) {
     for (const std::string& tile : beat.tiles) EXPECT_TRUE(fs::exists(p.out_dir / tile)) << tile;
     if (beat.focus_seat < 0) continue;
     EXPECT_TRUE(fs::exists(p.out_dir / beat.detail_frame)) << "the body up close at beat " << i + 1;
-    char ids_name[32];
-    std::snprintf(ids_name, sizeof ids_name, "ids_%02zu_focus.png", i + 1);
+    const std::string ids_name = "ids_" + std::string(i + 1 < 10 ? "0" : "") + std::to_string(i + 1) + "_focus.png";
     const xf::render::Image ids = xf::render::read_png(p.out_dir / ids_name);
     const auto seat = static_cast<std::uint32_t>(beat.focus_seat);
     const xf::render::Camera cam = game::focus_camera(*s, seat, 320.0f / 180.0f);

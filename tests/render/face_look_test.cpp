@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include <components/emotion.hpp>
 #include <components/fluid_emitter.hpp>
@@ -49,11 +51,13 @@ struct Fluids {
   xf::SweatPattern pattern = xf::SweatPattern::forehead;
 };
 
-// A character in `emotion` (neutral when empty) at `intensity` for `seconds`, then one frame.
-// Sweat or tears off: their emitters make nothing (the same seed and time otherwise). `inspect`
-// sees the world before it is dropped.
-Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front,
-           float intensity = 1.0f, Fluids fluids = {}, const std::function<void(const World&)>& inspect = {}) {
+// A character in `emotion` (neutral when empty) at `intensity`, filmed: one shot at each of `at`
+// (seconds, ascending). Sweat or tears off: their emitters make nothing (the same seed and time
+// otherwise). `each_tick` sees the world after every tick, `inspect` before it is dropped.
+std::vector<Shot> film(std::optional<EmotionKind> emotion, std::span<const float> at,
+                       CameraPreset camera = CameraPreset::front, float intensity = 1.0f, Fluids fluids = {},
+                       const std::function<void(const World&)>& each_tick = {},
+                       const std::function<void(const World&)>& inspect = {}) {
   World world;
   Schedule schedule;
   install_extreme_face(world, schedule, {.seed = 42});
@@ -69,11 +73,25 @@ Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camer
       em.rate = 0.0f;
   });
   if (emotion) world.get<Emotion>(npc)[*emotion] = intensity;
-  const auto ticks = static_cast<int>(std::lround(seconds / clock(world).dt()));
-  for (int t = 0; t < std::max(ticks, 1); ++t) run_fixed_tick(world, schedule);
-  schedule.run_render(world);
+  std::vector<Shot> shots;
+  int tick = 0;
+  for (const float seconds : at) {
+    const auto ticks = std::max(static_cast<int>(std::lround(seconds / clock(world).dt())), 1);
+    for (; tick < ticks; ++tick) {
+      run_fixed_tick(world, schedule);
+      if (each_tick) each_tick(world);
+    }
+    schedule.run_render(world);
+    shots.push_back({look_renderer().read_pixels(), look_renderer().read_ids()});
+  }
   if (inspect) inspect(world);
-  return {look_renderer().read_pixels(), look_renderer().read_ids()};
+  return shots;
+}
+
+Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camera = CameraPreset::front,
+           float intensity = 1.0f, Fluids fluids = {}, const std::function<void(const World&)>& inspect = {}) {
+  const std::array<float, 1> at{seconds};
+  return std::move(film(emotion, at, camera, intensity, fluids, {}, inspect).front());
 }
 
 const Shot& neutral_shot() {
@@ -345,6 +363,60 @@ TEST(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
     ASSERT_GT(beads, 100u);
     EXPECT_GE(static_cast<double>(inside), 0.8 * static_cast<double>(beads)) << "pattern " << static_cast<int>(pattern);
   }
+}
+
+// Writes `shots` as one row to face_look/<name>.png and the last one at full size, to look at.
+void write_sheet(const std::string& name, const std::vector<Shot>& shots) {
+  std::vector<Image> frames;
+  for (const Shot& s : shots) frames.push_back(s.frame);
+  const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
+  std::filesystem::create_directories(out);
+  write_png(out / (name + ".png"), contact_sheet(frames, static_cast<int>(frames.size()), 320));
+  write_png(out / (name + "_last.png"), frames.back());  // full size
+}
+
+constexpr std::array<float, 5> sheet_times{0.1f, 5.0f, 10.0f, 15.0f, 20.0f};
+
+TEST(SweatLook, By20SecondsAtLeastThreeDropsHaveRunTwoCentimetresDown) {
+  // Each particle's emission point, and how far below it (face space, down −y) it has been on the
+  // skin; drops are told apart by where they started (more than 4 mm apart).
+  struct Run {
+    glm::vec3 start{0.0f};
+    float furthest = 0.0f;
+  };
+  std::map<std::uint64_t, Run> runs;
+  const auto track = [&](const World& w) {
+    w.view<const Particle>().each([&](Entity e, const Particle& p) {
+      auto [it, fresh] = runs.try_emplace((std::uint64_t{e.generation} << 32) | e.index, Run{p.position, 0.0f});
+      if (p.state != ParticleState::free_fall)
+        it->second.furthest = std::max(it->second.furthest, it->second.start.y - p.position.y);
+    });
+  };
+  const std::vector<Shot> shots =
+      film(EmotionKind::fear, sheet_times, CameraPreset::forehead, 1.0f, {.sweat = true, .tears = false}, track);
+  write_sheet("fear_sweat_0-20s", shots);
+  std::vector<glm::vec3> drops;
+  for (const auto& [id, run] : runs)
+    if (run.furthest >= 0.02f &&
+        std::none_of(drops.begin(), drops.end(), [&](glm::vec3 d) { return glm::distance(d, run.start) < 0.004f; }))
+      drops.push_back(run.start);
+  EXPECT_GE(drops.size(), 3u) << "drops that ran 2 cm down the skin, of " << runs.size() << " particles";
+}
+
+// Sadness and anger over 0–20 s, written as contact sheets to look at; the tears and the flush grow.
+TEST(FluidLook, TearsSpreadAndTheAngerFlushDeepensOverTwentySeconds) {
+  const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
+  const std::vector<Shot> sad = film(EmotionKind::sadness, sheet_times, CameraPreset::eye_cheek);
+  write_sheet("sadness_tears_0-20s", sad);
+  EXPECT_GT(region_change(sad[4], sad[0], cheeks).changed, region_change(sad[1], sad[0], cheeks).changed)
+      << "more of the cheek is wet at 20 s than at 5 s";
+  const std::vector<Shot> anger = film(EmotionKind::anger, sheet_times, CameraPreset::front);
+  write_sheet("anger_flush_0-20s", anger);
+  const auto cheek_a = [&](const Shot& s) {
+    return mean_a_star(
+        s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, cheeks); });
+  };
+  EXPECT_GT(cheek_a(anger[2]), cheek_a(anger[0]) + 3.0) << "the cheeks redden within 10 s";
 }
 
 TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {

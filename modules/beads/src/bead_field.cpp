@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace xf::beads {
 
@@ -66,19 +67,35 @@ StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32
       v = left;
     }
   if (std::isfinite(secreted) && secreted > 0.0) {
+    thread_local std::vector<float> weight;
+    weight.resize(n);
     double weight_sum = 0.0;
-    for (std::uint32_t i = 0; i < n; ++i) weight_sum += gland_weight(i);
-    for (std::uint32_t i = 0; i < n; ++i) volumes[i] += static_cast<float>(secreted * gland_weight(i) / weight_sum);
+    for (std::uint32_t i = 0; i < n; ++i) weight[i] = gland_weight(i), weight_sum += weight[i];
+    for (std::uint32_t i = 0; i < n; ++i) volumes[i] += static_cast<float>(secreted * weight[i] / weight_sum);
   }
   for (float& v : volumes)
     if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
+  // Touching needs r_a + r_b > d, so the larger bead's radius past d / 2: pairs whose beads are both
+  // well under the volume of a d / 2 cap are passed over without a cube root (1 % margin, so the
+  // shortcut never decides a pair the exact test would merge). Radii are taken once a tick and bead
+  // (-1: not yet), and again after a merge.
+  thread_local std::vector<float> radius;
+  radius.assign(n, -1.0f);
+  const auto radius_of = [&](std::uint32_t i) {
+    if (radius[i] < 0.0f) radius[i] = cap_radius(volumes[i]);
+    return radius[i];
+  };
+  constexpr float half_cap = (2.0f / 3.0f) * 3.14159265358979f * 0.125f * 0.99f;  // × d³: a d / 2 cap, less 1 %
   for (std::size_t k = 0; k < pairs.size() && k < distances.size(); ++k) {
     const auto [a, b] = pairs[k];
     if (a >= n || b >= n || volumes[a] <= 0.0f || volumes[b] <= 0.0f) continue;
-    if (!(cap_radius(volumes[a]) + cap_radius(volumes[b]) > distances[k])) continue;
+    const float d = distances[k];
+    if (std::max(volumes[a], volumes[b]) < half_cap * d * d * d) continue;
+    if (!(radius_of(a) + radius_of(b) > d)) continue;
     const std::uint32_t keep = volumes[b] > volumes[a] ? b : a, gone = keep == a ? b : a;
     volumes[keep] += volumes[gone];
     volumes[gone] = 0.0f;
+    radius[keep] = -1.0f;
     ++result.merges;
   }
   if (!(handover_volume > 0.0f)) return result;

@@ -10,3 +10,7 @@ if(TARGET xf::system_fluid AND TARGET xf::assets AND EXISTS ${CMAKE_CURRENT_SOUR
     target_compile_definitions(xf_bench_fluid_s2 PRIVATE XF_HAVE_ASSETS=1)
   endif()
 endif()
+# S3: 8 plugin characters in full fear and sadness (the bead field, tears), the fluid stages timed.
+if(TARGET xf::extreme_face AND TARGET xf::assets)
+  xf_add_benchmark(xf_bench_fluid_s3 SOURCES bench_s3_emotional_faces.cpp DEPS xf::extreme_face xf::assets)
+endif()
