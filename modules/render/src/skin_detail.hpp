@@ -41,6 +41,7 @@ class SkinDetail {
   std::vector<std::uint32_t> weld_;
   std::vector<float> edge_count_;
   std::vector<glm::vec4> wrinkles_;
+  std::vector<float> gain_;  // per vertex: how deep its region's lines may go (wrinkle_gain)
   std::vector<float> folds_;
   std::vector<glm::vec3> smooth_a_, smooth_b_;
   std::vector<std::array<float, 7>> tensors_;  // symmetric 3x3 (6) + area
