@@ -2,7 +2,7 @@
 // SkinTone: what colours one character's skin — melanin in the epidermis, blood in the dermis — and
 // how that blood answers emotions (the blush system's dynamics), plus the current blood state of
 // every face region. Spectral model: modules/skin (xf/skin/skin_model.hpp); dynamics:
-// systems/blush/blush_dynamics.hpp.
+// xf/blush/dynamics.hpp.
 #include <cstdint>
 #include <optional>
 #include <string_view>

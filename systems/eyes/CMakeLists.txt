@@ -1,2 +1,3 @@
-# xf::system_eyes — the eyes stage: emotion → pupil, sclera redness, tear film, over time.
-xf_add_system(eyes SOURCES eye_dynamics.cpp eyes_system.cpp DEPS xf::ecs xf::components)
+# xf::system_eyes — the eyes stage: runs xf::eyes per character (emotion → pupil, sclera redness,
+# tear film, over time).
+xf_add_system(eyes SOURCES eyes_system.cpp DEPS xf::ecs xf::components xf::eyes)

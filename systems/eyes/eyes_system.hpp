@@ -5,7 +5,7 @@
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
 
-#include "systems/eyes/eye_dynamics.hpp"
+#include <xf/eyes/eye_dynamics.hpp>
 
 namespace xf {
 

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <systems/blush/blush_dynamics.hpp>
+#include <xf/blush/dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/schedule.hpp>

@@ -3,7 +3,7 @@
 //   xf skin --preset III                         (Fitzpatrick preset; explicit options override it)
 //   xf skin --preset III --emotion anger --seconds 0,5,10,30 [--intensity 1] [--release 20]
 //   xf skin --table                              (lookup-table size, build time, ΔE76 against direct)
-// Prints JSON. The emotion mode runs the blush dynamics (systems/blush/blush_dynamics.hpp, the same
+// Prints JSON. The emotion mode runs the blush dynamics (xf/blush/dynamics.hpp, the same
 // code as the blush system) at fixed ticks over the standard face regions.
 #include <algorithm>
 #include <chrono>
@@ -17,7 +17,7 @@
 
 #include <components/emotion.hpp>
 #include <components/skin_tone.hpp>
-#include <systems/blush/blush_dynamics.hpp>
+#include <xf/blush/dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
 #include <xf/assets/face_mesh.hpp>
 #include <xf/skin/skin_table.hpp>

@@ -1,4 +1,4 @@
-#include "systems/blush/blush_dynamics.hpp"
+#include "xf/blush/dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>

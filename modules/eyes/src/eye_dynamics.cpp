@@ -1,4 +1,4 @@
-#include "systems/eyes/eye_dynamics.hpp"
+#include "xf/eyes/eye_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
