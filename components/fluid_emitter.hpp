@@ -27,14 +27,12 @@
 #include <vector>
 
 #include <components/emotion.hpp>
+#include <xf/assets/sweat_pattern.hpp>
 #include <xf/ecs/entity.hpp>
 
 namespace xf {
 
 enum class FluidKind : std::uint8_t { sweat, tears };
-// Seed 001's three sweating scenarios: the sides of the forehead; the sides and a little of the
-// middle; the whole forehead.
-enum class SweatPattern : std::uint8_t { sides, sides_middle, forehead };
 enum class FaceSide : std::uint8_t { left, right };  // the character's own left (+X)
 enum class EmitMode : std::uint8_t {
   surface,   // drops form on the skin and run along it

@@ -1,4 +1,5 @@
 #include "game.hpp"
+#include <components/face.hpp>
 
 #include <cmath>
 #include <cstdio>

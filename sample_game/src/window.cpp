@@ -4,6 +4,7 @@
 // bodies) and the HUD are the headless playthrough's (scene.cpp); the panel shows what each NPC
 // feels and what their body does, and offers the same actions.
 #include "window.hpp"
+#include <components/face.hpp>
 
 #include "scene.hpp"
 

@@ -9,6 +9,7 @@
 //
 // Reads: Face (mesh id), Emotion (optional: none means at rest), the FaceLibrary resource.
 // Writes: SkinTone::regions, SkinColor (added on the first tick an entity has a Face and SkinTone).
+#include <components/face.hpp>
 #include <components/skin_color.hpp>
 #include <components/skin_tone.hpp>
 #include <xf/blush/shading.hpp>

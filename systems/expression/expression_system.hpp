@@ -8,6 +8,7 @@
 // positions change.
 //
 // Reads: Emotion, AuPose, clock, FaceLibrary, FacsLibrary. Writes: AuPose, Face, the RNG (blinks).
+#include <components/face.hpp>
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>
 #include <xf/facs/expression.hpp>

@@ -38,18 +38,9 @@ std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
       return {{region_names::lower_lid_margin_left, 1.0f}, {region_names::inner_eye_corner_left, 1.0f}};
     return {{region_names::lower_lid_margin_right, 1.0f}, {region_names::inner_eye_corner_right, 1.0f}};
   }
-  switch (em.pattern) {
-    case SweatPattern::sides:
-      return {{region_names::forehead_left, 1.0f}, {region_names::forehead_right, 1.0f}};
-    case SweatPattern::sides_middle:  // "a little bit in the middle": a quarter of the density
-      return {{region_names::forehead_left, 1.0f},
-              {region_names::forehead_right, 1.0f},
-              {region_names::forehead_middle, 0.25f}};
-    case SweatPattern::forehead:
-      break;
-  }
-  return {
-      {region_names::forehead_left, 1.0f}, {region_names::forehead_middle, 1.0f}, {region_names::forehead_right, 1.0f}};
+  std::vector<surface::WeightedRegion> out;
+  for (const PatternRegion& r : sweat_pattern_regions(em.pattern)) out.push_back({r.name, r.weight});
+  return out;
 }
 
 // Where each pore of the emitter sits on `positions` (the rest pose or the current one).

@@ -10,6 +10,7 @@
 //
 //   xf::install_fluid(world, schedule);             // after install_core(); needs a FaceLibrary
 //   world.add<xf::FluidEmitter>(world.create(), xf::make_sweat_emitter(face_entity));
+#include <components/face.hpp>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>

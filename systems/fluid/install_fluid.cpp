@@ -1,3 +1,4 @@
+#include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
 #include <xf/fluid/sph.hpp>
 

@@ -20,18 +20,6 @@
 namespace xf {
 namespace {
 
-render::SweatPattern texture_pattern(SweatPattern p) {
-  switch (p) {
-    case SweatPattern::sides:
-      return render::SweatPattern::sides;
-    case SweatPattern::sides_middle:
-      return render::SweatPattern::sides_and_middle;
-    case SweatPattern::forehead:
-      return render::SweatPattern::whole_forehead;
-  }
-  return render::SweatPattern::whole_forehead;
-}
-
 // What the fluid emitters of one face say: their lagged drives (so the texture sweat and the tear
 // film build and fade with the same lags as the particles) and the sweat pattern.
 struct EmitterDrive {
@@ -209,15 +197,15 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
     // Beads and running drops leave a film over the sweating zone.
     if (settings.sweat == SweatStyle::particle && emitters != nullptr && emitters->has_sweat) {
       inst.sweat_sheen = 0.6f * emitters->sweat;
-      inst.texture_sweat.pattern = texture_pattern(emitters->pattern);
+      inst.texture_sweat.pattern = emitters->pattern;
     }
     if (settings.sweat == SweatStyle::texture) {
       float drive = settings.texture_drive.value_or(0.0f);
-      render::SweatPattern pattern = settings.pattern;
+      SweatPattern pattern = settings.pattern;
       if (!settings.texture_drive) {
         if (emitters != nullptr && emitters->has_sweat) {
           drive = emitters->sweat;
-          pattern = texture_pattern(emitters->pattern);
+          pattern = emitters->pattern;
         } else if (emotion != nullptr) {
           drive = texture_sweat_drive(*emotion);
         }

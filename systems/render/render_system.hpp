@@ -43,7 +43,7 @@ struct RenderSettings {
   // sweat_thresholds()), unless `texture_drive` is set (0..1).
   float texture_intensity = 1.0f;
   float texture_drops_per_second = 2.0f;
-  render::SweatPattern pattern = render::SweatPattern::whole_forehead;
+  SweatPattern pattern = SweatPattern::forehead;
   std::optional<float> texture_drive;
   bool draw_particles = true;
   // Tear film on the lid margins thickens with the eyes' state, else the tear emitters' drive, else

@@ -1,5 +1,6 @@
 // Expressions on the real ICT head: the face moves the way FACS says each emotion moves it.
 #include <gtest/gtest.h>
+#include <components/face.hpp>
 
 #include <algorithm>
 #include <string>

@@ -1,4 +1,5 @@
 #include "test_face_fixture.hpp"
+#include <components/face.hpp>
 
 #include <xf/fluid/sph.hpp>
 #include <xf/math/rng.hpp>

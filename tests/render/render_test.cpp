@@ -100,7 +100,7 @@ TEST(RenderCameras, FaceCoversTheExpectedPartOfTheFrame) {
 TEST(RenderDeterminism, SameInputsGiveBitIdenticalFrames) {
   const FaceMesh& mesh = test_face();
   FaceInstance inst;
-  inst.texture_sweat = {0.8f, 2.0f, SweatPattern::whole_forehead, 3.0, 7u};
+  inst.texture_sweat = {0.8f, 2.0f, SweatPattern::forehead, 3.0, 7u};
   FrameDesc frame = frame_for(mesh, CameraPreset::three_quarter, &inst);
   const FaceFrame& f = test_renderer().face_frame(mesh);
   frame.droplets.push_back({f.forehead + glm::vec3(0.01f, 0.0f, 0.001f), 0.0015f});
@@ -201,7 +201,7 @@ TEST(RenderSweat, TextureSweatChangesForeheadPixelsOnly) {
   const FaceFrame& f = test_renderer().face_frame(mesh);
   const Image before = render(frame_for(mesh, CameraPreset::front));
   FaceInstance inst;
-  inst.texture_sweat = {1.0f, 3.0f, SweatPattern::whole_forehead, 4.0, 11u};
+  inst.texture_sweat = {1.0f, 3.0f, SweatPattern::forehead, 4.0, 11u};
   const FrameDesc frame = frame_for(mesh, CameraPreset::front, &inst);
   const Image after = render(frame);
   dump(after, "sweat_texture_front");

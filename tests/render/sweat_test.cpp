@@ -76,8 +76,8 @@ TEST(SweatDecals, BoundedAndSidePatternKeepsTheMiddleDry) {
   EXPECT_EQ(static_cast<int>(decals.size()), max_sweat_decals);
   for (const SweatDecal& d : decals) EXPECT_GE(std::abs(d.head.x) / frame().forehead_half_width, 0.349f);
   EXPECT_EQ(sweat_pattern_middle_weight(SweatPattern::sides), 0.0f);
-  EXPECT_GT(sweat_pattern_middle_weight(SweatPattern::whole_forehead),
-            sweat_pattern_middle_weight(SweatPattern::sides_and_middle));
+  EXPECT_GT(sweat_pattern_middle_weight(SweatPattern::forehead),
+            sweat_pattern_middle_weight(SweatPattern::sides_middle));
 }
 
 TEST(Materials, KindsFromNamesAndClasses) {

@@ -61,16 +61,6 @@ std::optional<std::uint32_t> FaceMesh::find_morph_target(std::string_view target
   return std::nullopt;
 }
 
-Face make_face(const FaceMesh& mesh, FaceMeshId id) {
-  Face face;
-  face.mesh = id;
-  face.positions = mesh.rest_positions;
-  face.previous_positions = mesh.rest_positions;
-  face.normals = mesh.rest_normals;
-  face.morph_weights.assign(mesh.morph_targets.size(), 0.0f);
-  return face;
-}
-
 void apply_morph_targets(const FaceMesh& mesh, const std::vector<float>& weights, std::vector<glm::vec3>& positions) {
   positions = mesh.rest_positions;
   const std::size_t n = std::min(weights.size(), mesh.morph_targets.size());

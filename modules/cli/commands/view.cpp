@@ -108,7 +108,7 @@ void panel(xf::World& world, xf::Entity npc, Tuning& t, xf::render::OrbitCamera&
     ImGui::SliderFloat("tear rate uL/s", &t.tear_rate, 0.0f, 30.0f);
     settings.sweat = static_cast<xf::SweatStyle>(t.sweat_style);
     settings.tears = t.tears;
-    settings.pattern = static_cast<xf::render::SweatPattern>(t.sweat_pattern);
+    settings.pattern = static_cast<xf::SweatPattern>(t.sweat_pattern);
     xf::cli::steer_emitters(world, npc, settings, t.sweat_rate, t.tear_rate);
     if (world.is_registered<xf::FluidEmitter>())
       world.view<xf::FluidEmitter>().each([&](xf::FluidEmitter& em) {

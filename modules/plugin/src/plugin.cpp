@@ -4,6 +4,7 @@
 
 #include <components/emotion.hpp>
 #include <components/eyes.hpp>
+#include <components/face.hpp>
 #include <systems/blush/blush_system.hpp>
 #include <systems/expression/expression_system.hpp>
 #include <systems/eyes/eyes_system.hpp>

@@ -62,18 +62,6 @@ SweatNormalMap make_sweat_normal_map(int size, std::uint32_t seed, int beads) {
   return map;
 }
 
-float sweat_pattern_middle_weight(SweatPattern pattern) {
-  switch (pattern) {
-    case SweatPattern::sides:
-      return 0.0f;
-    case SweatPattern::sides_and_middle:
-      return 0.35f;
-    case SweatPattern::whole_forehead:
-      return 1.0f;
-  }
-  return 1.0f;
-}
-
 std::vector<SweatDecal> sweat_decals(const TextureSweat& sweat, const FaceFrame& frame) {
   std::vector<SweatDecal> out;
   if (!(sweat.drops_per_second > 0.0f) || !(sweat.time_s > 0.0) || !std::isfinite(sweat.time_s)) return out;

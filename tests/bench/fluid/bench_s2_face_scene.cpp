@@ -9,6 +9,7 @@
 // the SPH working sets are one per thread, reused face after face, so they add their size divided
 // by all particles), collider_kib_per_mesh (the falling drops' collider, shared by the faces).
 #include <benchmark/benchmark.h>
+#include <components/face.hpp>
 
 #include <cmath>
 #include <memory>

@@ -89,7 +89,7 @@ FrameDesc frame(const Scene& s, bool extreme) {
     inst.wetness = s.wetness;
     inst.oiliness = 0.8f;
     inst.tear_film = 1.0f;
-    inst.texture_sweat = {1.0f, 3.0f, SweatPattern::whole_forehead, 6.0, 3u};
+    inst.texture_sweat = {1.0f, 3.0f, xf::SweatPattern::forehead, 6.0, 3u};
     fd.droplets = s.droplets;
   }
   fd.faces.push_back(inst);

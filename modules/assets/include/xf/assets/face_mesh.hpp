@@ -12,8 +12,6 @@
 #include <string_view>
 #include <vector>
 
-#include <components/face.hpp>
-
 namespace xf {
 
 enum class MaterialClass : std::uint8_t { skin, eye, teeth, lacrimal_fluid, lashes, other };
@@ -113,21 +111,6 @@ struct FaceMesh {
   [[nodiscard]] const FaceRegion* find_region(std::string_view region_name) const;
   [[nodiscard]] std::optional<std::uint32_t> find_morph_target(std::string_view target_name) const;
 };
-
-// World resource holding every loaded face mesh; Face::mesh indexes it. Transient (assets are
-// loaded again, not snapshotted): restore a snapshot into a world that has the same library.
-struct FaceLibrary {
-  std::vector<std::shared_ptr<const FaceMesh>> meshes;
-
-  FaceMeshId add(std::shared_ptr<const FaceMesh> mesh) {
-    meshes.push_back(std::move(mesh));
-    return static_cast<FaceMeshId>(meshes.size() - 1);
-  }
-  [[nodiscard]] const FaceMesh& get(FaceMeshId id) const { return *meshes.at(id); }
-};
-
-// A Face component at rest for `mesh` (positions/normals copied from the rest pose, weights zero).
-Face make_face(const FaceMesh& mesh, FaceMeshId id);
 
 // rest_positions + sum of weight * position_deltas, into `positions` (resized). A zero weight adds
 // nothing, so all-zero weights give the rest positions bit for bit. `weights` may be shorter than

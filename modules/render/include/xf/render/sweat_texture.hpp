@@ -12,6 +12,8 @@
 
 #include "xf/render/face_frame.hpp"
 
+#include <xf/assets/sweat_pattern.hpp>
+
 namespace xf::render {
 
 // A tileable RGBA8 bead pattern: RGB = tangent-space normal (×0.5+0.5), A = bead coverage.
@@ -21,17 +23,11 @@ struct SweatNormalMap {
 };
 SweatNormalMap make_sweat_normal_map(int size = 256, std::uint32_t seed = 0x5eed5u, int beads = 220);
 
-// The three sweating patterns of Basori & Qasim 2014 §4.2.3: sides of the forehead only; heavy at the sides
-// and a little in the middle; all over the forehead. `middle_weight` is how much the middle sweats
-// relative to the sides.
-enum class SweatPattern : std::uint8_t { sides, sides_and_middle, whole_forehead };
-float sweat_pattern_middle_weight(SweatPattern pattern);
-
 struct TextureSweat {
-  float intensity = 0.0f;        // 0..1: how much of the zone the bead texture covers
-  float drops_per_second = 0.0;  // sliding decals spawned per second (0: none)
-  SweatPattern pattern = SweatPattern::whole_forehead;
-  double time_s = 0.0;  // simulation time; the decals are a function of it
+  float intensity = 0.0f;                         // 0..1: how much of the zone the bead texture covers
+  float drops_per_second = 0.0;                   // sliding decals spawned per second (0: none)
+  SweatPattern pattern = SweatPattern::forehead;  // xf/assets/sweat_pattern.hpp
+  double time_s = 0.0;                            // simulation time; the decals are a function of it
   std::uint32_t seed = 0x5eed5u;
 };
 
