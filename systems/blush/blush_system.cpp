@@ -1,5 +1,6 @@
 #include "systems/blush/blush_system.hpp"
 
+#include <components/detail.hpp>
 #include <components/face.hpp>
 #include <components/sanitize.hpp>
 #include <components/skin_color.hpp>
@@ -16,6 +17,7 @@ void blush_system(World& world) {
   const skin::SkinTable& table = *world.resource<SkinTableResource>().table;
   const Emotion at_rest{};
   const bool has_emotion = world.is_registered<Emotion>();
+  const bool have_detail = world.is_registered<Detail>();
   world.view<const Face, SkinTone>().each([&](Entity e, const Face& face, SkinTone& tone) {
     if (face.mesh >= library.meshes.size() || !library.meshes[face.mesh]) return;  // no mesh: nothing to colour
     sanitize(tone);  // gameplay may write anything into SkinTone and Emotion (components/sanitize.hpp)
@@ -24,7 +26,10 @@ void blush_system(World& world) {
     if (emotion) sanitize(*emotion);
     update_region_blood(tone, data.responses, emotion ? *emotion : at_rest, dt);
     const skin::BloodSlice slice = table.slice(tone.melanin, tone.eumelanin_ratio);
-    if (SkinColor* out = world.try_get<SkinColor>(e)) {
+    SkinColor* out = world.try_get<SkinColor>(e);
+    // A far face is re-coloured only on its update ticks (components/detail.hpp); its blood steps on.
+    if (out != nullptr && have_detail && !full_update_due(world.try_get<Detail>(e), e, clock(world).tick)) return;
+    if (out != nullptr) {
       shade_vertices(data, tone.regions, tone.rest, slice, out->linear_rgb, out->blood, tone.blush.exaggeration);
       out->oiliness = tone.oiliness;
       ++out->revision;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <components/au_pose.hpp>
+#include <components/detail.hpp>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/sanitize.hpp>
@@ -23,6 +24,7 @@ struct FaceToDeform {
   const AuPose* pose;
   Face* face;
   const facs::FaceRig* rig;
+  bool deform;  // false: a far face between its updates (components/detail.hpp), only kept still
 };
 
 // Transient per-world cache: per mesh, the compiled rig; per entity, the deformation working state
@@ -89,6 +91,15 @@ void deform_face(ExpressionRuntime::EntityEntry& rec, const facs::FaceRig& rig, 
   rec.written_weights = face.morph_weights;
 }
 
+// A face left as it is this tick: the skin does not move, so previous_positions catches up with
+// positions (the fluid stages carry drops by their difference).
+void hold_still(ExpressionRuntime::EntityEntry& rec, Face& face) {
+  if (rec.used && rec.synced_revision == face.revision && face.previous_positions.size() == face.positions.size())
+    return;
+  face.previous_positions = face.positions;
+  rec.synced_revision = face.revision;
+}
+
 }  // namespace
 
 void expression_system(World& world) {
@@ -102,6 +113,7 @@ void expression_system(World& world) {
 
   // The poses step in storage order on this thread: they draw from the one world RNG.
   std::vector<FaceToDeform>& todo = rt.todo;
+  const bool have_detail = world.is_registered<Detail>();  // the plugin registers it; a bare world may not
   todo.clear();
   world.view<AuPose>().each([&](Entity e, AuPose& pose) {
     // Gameplay may write anything into AuPose and Emotion: made sane before use (components/sanitize.hpp).
@@ -112,7 +124,8 @@ void expression_system(World& world) {
     if (!faces) return;
     Face* face = world.try_get<Face>(e);
     if (face == nullptr || face->mesh >= faces->meshes.size() || !faces->meshes[face->mesh]) return;  // AUs only
-    todo.push_back({e, &pose, face, &rig_for(rt, lib, *faces->meshes[face->mesh], face->mesh)});
+    const bool due = !have_detail || full_update_due(world.try_get<Detail>(e), e, clk.tick);
+    todo.push_back({e, &pose, face, &rig_for(rt, lib, *faces->meshes[face->mesh], face->mesh), due});
     if (rt.entities.size() <= e.index) rt.entities.resize(e.index + 1);
   });
   // The faces deform independently (each writes only its own Face and runtime entry), on the
@@ -122,6 +135,10 @@ void expression_system(World& world) {
   std::sort(todo.begin(), todo.end(), [](const FaceToDeform& a, const FaceToDeform& b) { return a.entity < b.entity; });
   jobs::for_items(workers(world), todo.size(), [&](std::size_t k, unsigned) {
     const FaceToDeform& f = todo[k];
+    if (!f.deform) {
+      hold_still(rt.entities[f.entity.index], *f.face);
+      return;
+    }
     deform_face(rt.entities[f.entity.index], *f.rig, *faces->meshes[f.face->mesh], f.entity, *f.pose, *f.face);
   });
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include <components/detail.hpp>
 #include <components/emotion.hpp>
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
@@ -102,6 +103,7 @@ void emit_system(World& world) {
   }
   const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return surface::face_entry(per_face, f).second; };
 
+  const bool have_detail = world.is_registered<Detail>();
   std::vector<beads::Handover> handovers;
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
     const Face* face = world.try_get<Face>(em.face);
@@ -124,10 +126,13 @@ void emit_system(World& world) {
     const double rate_ul =
         std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
     const bool beads_here = bead_mode(em);
+    // A far character's sweat stays in its beads and its tears in the tear film (components/detail.hpp).
+    const bool far = have_detail && is_far(world.try_get<Detail>(em.face));
     std::uint32_t due = 0;
     if (beads_here) {
       if (!(rate_ul > 0.0) && em.bead_volumes.empty()) return;  // nothing secreted yet, nothing to dry
     } else {
+      if (far) return;
       em.owed += static_cast<float>(rate_ul * dt / particle_volume_ul);
       if (!std::isfinite(em.owed) || em.owed < 0.0f) em.owed = 0.0f;
       due = static_cast<std::uint32_t>(std::min(em.owed, 1.0e6f));
@@ -181,7 +186,7 @@ void emit_system(World& world) {
       // The secretion feeds the pores' beads; a bead big enough to run (bead_run_particles
       // particles' volume) is handed over as that many particles, together.
       const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
-      const float handover = bead_run_particles * particle_volume;
+      const float handover = far ? 0.0f : bead_run_particles * particle_volume;  // 0: none handed over
       handovers.clear();
       beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, rate_ul * 1e-9 * dt, handover,
                   std::exp(-dt / bead_evaporation_s), handovers);

@@ -6,6 +6,7 @@
 
 #include <map>
 
+#include <components/detail.hpp>
 #include <components/eyes.hpp>
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
@@ -71,8 +72,10 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
   // The sweat beads that have not run yet: caps on the skin, drawn as the sphere of that radius
   // centred on the skin (its outer half is the cap).
   if (skip_sweat || !have_emitters || library == nullptr) return;
+  const bool have_detail = world.is_registered<Detail>();
   world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
     if (em.kind != FluidKind::sweat || em.bead_volumes.size() != em.pore_triangles.size()) return;
+    if (have_detail && is_far(world.try_get<Detail>(em.face))) return;  // drawn as the texture sweat
     const Face* face = world.try_get<Face>(em.face);
     if (face == nullptr || face->mesh >= library->meshes.size() || !library->meshes[face->mesh]) return;
     const FaceMesh& mesh = *library->meshes[face->mesh];
@@ -156,6 +159,7 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
   const std::map<std::uint32_t, EmitterDrive> drives = emitter_drives(world);
   const bool have_wetness = world.is_registered<Wetness>();
   const bool have_eyes = world.is_registered<Eyes>();
+  const bool have_detail = world.is_registered<Detail>();
   bool framed = false;
   world.view<const Face>().each([&](Entity e, const Face& face) {
     if (face.mesh >= library->meshes.size() || !library->meshes[face.mesh]) return;
@@ -194,12 +198,15 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
       else if (emotion != nullptr)
         inst.tear_film = tear_film_drive(*emotion);
     }
+    // A far character's particle sweat is drawn as the texture sweat (components/detail.hpp).
+    const bool far = have_detail && is_far(world.try_get<Detail>(e));
+    const SweatStyle sweat = settings.sweat == SweatStyle::particle && far ? SweatStyle::texture : settings.sweat;
     // Beads and running drops leave a film over the sweating zone.
-    if (settings.sweat == SweatStyle::particle && emitters != nullptr && emitters->has_sweat) {
+    if (sweat == SweatStyle::particle && emitters != nullptr && emitters->has_sweat) {
       inst.sweat_sheen = 0.6f * emitters->sweat;
       inst.texture_sweat.pattern = emitters->pattern;
     }
-    if (settings.sweat == SweatStyle::texture) {
+    if (sweat == SweatStyle::texture) {
       float drive = settings.texture_drive.value_or(0.0f);
       SweatPattern pattern = settings.pattern;
       if (!settings.texture_drive) {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include <components/detail.hpp>
 #include <components/emotion.hpp>
 #include <components/eyes.hpp>
 #include <components/face.hpp>
@@ -20,6 +21,7 @@ void install_extreme_face(World& world, Schedule& schedule, const ExtremeFaceCon
   world.register_component<Emotion>("Emotion");
   world.register_component<Face>("Face");
   world.register_component<Character>("Character");
+  world.register_component<Detail>("Detail");
   // The worker threads every stage shares, then each stage's part, in stage order.
   install_workers(world, config.threads);
   install_expression(world, schedule);
@@ -41,6 +43,7 @@ Entity spawn_character(World& world, FaceMeshId mesh_id, const CharacterOptions&
   world.add<Face>(e, std::move(face));
   world.add<Emotion>(e);
   world.add<Eyes>(e);
+  world.add<Detail>(e);  // near; the game sets it from its camera
   ensure_au_pose(world, e);
   world.add<SkinTone>(e, skin_tone_preset(options.skin));
 

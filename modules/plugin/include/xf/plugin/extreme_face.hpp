@@ -18,6 +18,7 @@
 #include <glm/glm.hpp>
 
 #include <components/character.hpp>
+#include <components/detail.hpp>
 #include <components/face.hpp>
 #include <components/fluid_emitter.hpp>
 #include <components/skin_tone.hpp>
@@ -55,7 +56,7 @@ struct CharacterOptions {
 };
 
 // Creates a character wearing `mesh`, at rest, with every component the installed stages need:
-// Face, Emotion, AuPose, SkinTone, Eyes, Character, and its emitters as entities of their own (the
+// Face, Emotion, AuPose, SkinTone, Eyes, Detail (near), Character, and its emitters as entities of their own (the
 // fluid stages give the face its Wetness on the first tick).
 Entity spawn_character(World& world, FaceMeshId mesh, const CharacterOptions& options = {});
 
