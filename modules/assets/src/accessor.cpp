@@ -94,6 +94,8 @@ const tinygltf::Accessor& accessor_at(const tinygltf::Model& model, int index, c
 
 std::size_t components_of(const tinygltf::Accessor& a, const std::string& ptr) {
   const int n = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  // Float MAT4 (a skin's inverse bind matrices) has no column padding: 16 floats an element.
+  if (n == 16 && a.type == TINYGLTF_TYPE_MAT4 && a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return 16;
   if (n <= 0 || n > 4) fail(error_codes::invalid_gltf, "expected a SCALAR or VEC2-4 accessor", ptr);
   return static_cast<std::size_t>(n);
 }

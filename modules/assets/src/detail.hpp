@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -69,6 +70,11 @@ struct Document {
   bool meshopt = false;    // EXT_meshopt_compression decoded into fallback buffers
   bool rewritten = false;  // tinygltf gets `json` re-serialised (draco / meshopt)
   std::vector<std::string> warnings;
+  // Each image's encoded bytes (glTF image index -> bytes), kept by tinygltf's image callback for
+  // the loader to decode the face's textures; charged to the load's budget as they are kept.
+  bool keep_images = true;
+  std::map<int, std::vector<std::uint8_t>> image_bytes;
+  std::optional<LoadError> image_failure;  // a charge that failed inside the callback
 };
 
 Document read_document(const std::filesystem::path& file, const LoadOptions& options);

@@ -967,6 +967,7 @@ Document read_document(const std::filesystem::path& file, const LoadOptions& opt
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   doc.glb = ext == ".glb";
+  doc.keep_images = options.load_textures;
   check_document(doc, options);
   return doc;
 }
@@ -980,6 +981,7 @@ Document read_document_from_memory(std::vector<std::uint8_t> bytes, const LoadOp
   charge(bytes.size(), "the asset's bytes", "");
   doc.bytes = std::move(bytes);
   if (doc.bytes.empty()) fail(error_codes::empty_file, "no bytes to load", "");
+  doc.keep_images = options.load_textures;
   check_document(doc, options);
   return doc;
 }

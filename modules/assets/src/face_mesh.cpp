@@ -23,6 +23,81 @@ std::string_view material_class_name(MaterialClass m) {
   return "other";
 }
 
+std::string_view face_part_name(FacePart p) {
+  switch (p) {
+    case FacePart::unknown:
+      return "unknown";
+    case FacePart::skin:
+      return "skin";
+    case FacePart::eyeball:
+      return "eyeball";
+    case FacePart::sclera:
+      return "sclera";
+    case FacePart::iris:
+      return "iris";
+    case FacePart::cornea:
+      return "cornea";
+    case FacePart::pupil:
+      return "pupil";
+    case FacePart::eye_overlay:
+      return "eye_overlay";
+    case FacePart::lacrimal_fluid:
+      return "lacrimal_fluid";
+    case FacePart::teeth:
+      return "teeth";
+    case FacePart::tongue:
+      return "tongue";
+    case FacePart::mouth:
+      return "mouth";
+    case FacePart::lashes:
+      return "lashes";
+    case FacePart::brows:
+      return "brows";
+    case FacePart::other:
+      return "other";
+  }
+  return "unknown";
+}
+
+MaterialClass material_class_of(FacePart p) {
+  switch (p) {
+    case FacePart::skin:
+      return MaterialClass::skin;
+    case FacePart::eyeball:
+    case FacePart::sclera:
+    case FacePart::iris:
+    case FacePart::cornea:
+    case FacePart::pupil:
+      return MaterialClass::eye;
+    case FacePart::lacrimal_fluid:
+      return MaterialClass::lacrimal_fluid;
+    case FacePart::teeth:
+      return MaterialClass::teeth;
+    case FacePart::lashes:
+    case FacePart::brows:
+      return MaterialClass::lashes;
+    case FacePart::unknown:
+    case FacePart::eye_overlay:
+    case FacePart::tongue:
+    case FacePart::mouth:
+    case FacePart::other:
+      return MaterialClass::other;
+  }
+  return MaterialClass::other;
+}
+
+std::string_view texture_role_name(TextureRole r) {
+  switch (r) {
+    case TextureRole::base_color:
+      return "base colour";
+    case TextureRole::normal:
+      return "normal";
+    case TextureRole::occlusion:
+      return "occlusion";
+  }
+  return "base colour";
+}
+
 std::string_view region_source_name(RegionSource s) {
   switch (s) {
     case RegionSource::sidecar:
@@ -48,6 +123,24 @@ std::string_view units_name(Units u) {
 }
 
 std::string_view up_axis_name(UpAxis u) { return u == UpAxis::z ? "z" : "y"; }
+
+std::string_view axis_name(Axis a) {
+  switch (a) {
+    case Axis::pos_x:
+      return "+X";
+    case Axis::neg_x:
+      return "-X";
+    case Axis::pos_y:
+      return "+Y";
+    case Axis::neg_y:
+      return "-Y";
+    case Axis::pos_z:
+      return "+Z";
+    case Axis::neg_z:
+      return "-Z";
+  }
+  return "+Z";
+}
 
 const FaceRegion* FaceMesh::find_region(std::string_view region_name) const {
   for (const FaceRegion& r : regions)

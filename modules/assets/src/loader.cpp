@@ -1,6 +1,8 @@
 // load_face: validated document -> tinygltf model -> FaceMesh in face space (metres, +Y up).
 #include <draco/compression/decode.h>
+#include <stb_image.h>
 #include <tiny_gltf.h>
+
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -141,20 +143,167 @@ std::vector<std::string> target_names_of(const json& doc_json, const tinygltf::M
   return names;
 }
 
-MaterialClass classify_material(std::string name) {
-  std::transform(name.begin(), name.end(), name.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  auto has = [&](const char* w) { return name.find(w) != std::string::npos; };
-  if (has("lacrimal") || has("tear") || has("caruncle")) return MaterialClass::lacrimal_fluid;
-  if (has("lash")) return MaterialClass::lashes;
-  if (has("teeth") || has("tooth")) return MaterialClass::teeth;
-  // Transparent overlays around the eye (ICT's eye blend / occlusion shells) are not the eyeball.
-  if (has("occlusion") || has("blend") || has("shadow") || has("gum") || has("tongue") || has("mouth"))
-    return MaterialClass::other;
-  if (has("sclera") || has("iris") || has("cornea") || has("pupil") || has("eyeball") || has("eye"))
-    return MaterialClass::eye;
-  if (has("skin") || has("face") || has("head") || has("body") || has("neck") || has("ear")) return MaterialClass::skin;
-  return MaterialClass::other;
+// ---- part names ------------------------------------------------------------------------------
+// The one table that names the parts of a head (material, mesh and node names are all read through
+// it): lower-case ASCII with common accented letters folded ("œil" -> "oeil", "Zähne" -> "zahne"),
+// first matching row wins. Covers English, German, Spanish, French, Italian and Portuguese exporter
+// spellings. The order keeps the ICT head's classes: lacrimal before lashes before teeth, the eye
+// shells (occlusion / blend) and the mouth before the eye, skin last.
+std::string fold_name(std::string_view in) {
+  std::string out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto c = static_cast<unsigned char>(in[i]);
+    if (c < 0x80) {
+      out += static_cast<char>(std::tolower(c));
+      continue;
+    }
+    if (i + 1 >= in.size()) break;
+    const auto d = static_cast<unsigned char>(in[i + 1]);
+    const char* folded = "";
+    if (c == 0xC3) {
+      if ((d >= 0xA0 && d <= 0xA5) || (d >= 0x80 && d <= 0x85))
+        folded = "a";
+      else if (d == 0xA7 || d == 0x87)
+        folded = "c";
+      else if ((d >= 0xA8 && d <= 0xAB) || (d >= 0x88 && d <= 0x8B))
+        folded = "e";
+      else if ((d >= 0xAC && d <= 0xAF) || (d >= 0x8C && d <= 0x8F))
+        folded = "i";
+      else if (d == 0xB1 || d == 0x91)
+        folded = "n";
+      else if ((d >= 0xB2 && d <= 0xB6) || (d >= 0x92 && d <= 0x96) || d == 0xB8 || d == 0x98)
+        folded = "o";
+      else if ((d >= 0xB9 && d <= 0xBC) || (d >= 0x99 && d <= 0x9C))
+        folded = "u";
+      else if (d == 0x9F)
+        folded = "ss";
+    } else if (c == 0xC5 && (d == 0x93 || d == 0x92)) {
+      folded = "oe";
+    }
+    out += folded;
+    ++i;  // two-byte sequences only; longer ones lose their continuation bytes below
+    while (i + 1 < in.size() && (static_cast<unsigned char>(in[i + 1]) & 0xC0) == 0x80) ++i;
+  }
+  return out;
+}
+
+struct PartRow {
+  FacePart part;
+  std::array<const char*, 8> words;
+};
+// clang-format off
+constexpr std::array<PartRow, 16> part_table{{
+    {FacePart::lacrimal_fluid, {"lacrimal", "tear", "caruncle", "lagrim", "larme", "tranenfilm", nullptr, nullptr}},
+    {FacePart::brows, {"brow", "braue", "ceja", "sourcil", "sopracc", "sobrancel", nullptr, nullptr}},
+    {FacePart::lashes, {"lash", "wimper", "pestan", "cils", "ciglia", "cilio", nullptr, nullptr}},
+    {FacePart::mouth, {"zahnfleisch", "gingiva", "encia", "gencive", nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::teeth, {"teeth", "tooth", "zahn", "zahne", "diente", "dents", "denti", "dentes"}},
+    {FacePart::eye_overlay, {"occlusion", "blend", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::other, {"shadow", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::mouth, {"gum", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::tongue, {"tongue", "zunge", "lengua", "langue", "lingua", nullptr, nullptr, nullptr}},
+    {FacePart::mouth, {"mouth", "mund", "boca", "bouche", "bocca", nullptr, nullptr, nullptr}},
+    {FacePart::skin, {"eyelid", "augenlid", "parpado", "paupiere", "palpebr", nullptr, nullptr, nullptr}},
+    {FacePart::sclera, {"sclera", "sklera", "esclera", "sclerotique", nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::iris, {"iris", "regenbogenhaut", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::cornea, {"cornea", "hornhaut", "cornee", nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::pupil, {"pupil", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}},
+    {FacePart::eyeball, {"eye", "auge", "ojo", "oeil", "occhi", "olho", "augapfel", "globo"}},
+}};
+constexpr std::array<const char*, 22> skin_words{
+    "skin", "face", "head", "body", "neck", "ear", "haut", "gesicht", "kopf", "hals", "piel",
+    "cara", "cabeza", "cuello", "peau", "visage", "tete", "pelle", "viso", "testa", "rosto", "cabeca"};
+// clang-format on
+
+struct PartName {
+  FacePart part = FacePart::unknown;
+  Side side = Side::none;
+};
+
+Side side_of_name(std::string_view name) {
+  const std::string f = fold_name(name);
+  auto has = [&](const char* w) { return f.find(w) != std::string::npos; };
+  for (const char* w : {"left", "links", "izquierd", "gauche", "sinistr", "esquerd"})
+    if (has(w)) return Side::left;
+  for (const char* w : {"right", "rechts", "derech", "droit", "destr", "direit"})
+    if (has(w)) return Side::right;
+  // A lone L / R token ("Eye_L", "L_Eye", "Auge.L.001") or a capital L / R ending a camel-case
+  // word ("EyeL").
+  std::string token;
+  Side found = Side::none;
+  auto flush = [&] {
+    if (token == "l" || token == "lt") found = Side::left;
+    if (token == "r" || token == "rt") found = Side::right;
+    token.clear();
+  };
+  for (char c : f) {
+    if (std::isalpha(static_cast<unsigned char>(c)))
+      token += c;
+    else
+      flush();
+    if (found != Side::none) return found;
+  }
+  flush();
+  if (found != Side::none) return found;
+  if (name.size() >= 2 && std::islower(static_cast<unsigned char>(name[name.size() - 2]))) {
+    if (name.back() == 'L') return Side::left;
+    if (name.back() == 'R') return Side::right;
+  }
+  return Side::none;
+}
+
+PartName classify_part(std::string_view name) {
+  PartName out;
+  if (name.empty()) return out;
+  const std::string f = fold_name(name);
+  auto has = [&](const char* w) { return w && f.find(w) != std::string::npos; };
+  for (const PartRow& row : part_table)
+    if (std::any_of(row.words.begin(), row.words.end(), has)) {
+      out.part = row.part;
+      break;
+    }
+  if (out.part == FacePart::unknown && std::any_of(skin_words.begin(), skin_words.end(), has))
+    out.part = FacePart::skin;
+  out.side = side_of_name(name);
+  return out;
+}
+
+// The first of the names (material, mesh, node) that the table knows; the side from the first that
+// has one.
+PartName classify_names(std::initializer_list<std::string_view> names) {
+  PartName out;
+  for (std::string_view n : names) {
+    const PartName p = classify_part(n);
+    if (out.part == FacePart::unknown) out.part = p.part;
+    if (out.side == Side::none) out.side = p.side;
+  }
+  return out;
+}
+
+// Parts of a head worth taking from other meshes into the face.
+bool is_head_part(FacePart p) {
+  switch (p) {
+    case FacePart::eyeball:
+    case FacePart::sclera:
+    case FacePart::iris:
+    case FacePart::cornea:
+    case FacePart::pupil:
+    case FacePart::eye_overlay:
+    case FacePart::lacrimal_fluid:
+    case FacePart::teeth:
+    case FacePart::tongue:
+    case FacePart::mouth:
+    case FacePart::lashes:
+    case FacePart::brows:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool is_eye_part(FacePart p) {
+  return p == FacePart::eyeball || p == FacePart::sclera || p == FacePart::iris || p == FacePart::cornea ||
+         p == FacePart::pupil;
 }
 
 glm::dmat4 node_local(const tinygltf::Node& n) {
@@ -171,13 +320,20 @@ glm::dmat4 node_local(const tinygltf::Node& n) {
   return m;
 }
 
-// World matrix of the first node (depth first, default scene first) that instances mesh m.
+// Every node that instances a mesh, depth first (default scene first, then every other root), with
+// its world matrix. A skinned mesh's node transform is ignored (glTF 2.0, 3.7.3.3): it stands in
+// its bind pose, placed by its first (root) joint's world matrix times that joint's inverse bind
+// matrix; joints and weights are not read.
 struct Placement {
   int node = -1;  // -1: the mesh is in no node (identity)
+  int mesh = -1;
   glm::dmat4 world{1.0};
+  std::string node_name;
+  bool skinned = false;
+  std::string skin_note;  // the warning a skinned instance gets when the face uses it
 };
 
-std::optional<Placement> mesh_transform(const tinygltf::Model& model, int m) {
+std::vector<Placement> mesh_instances(const tinygltf::Model& model) {
   std::vector<int> roots;
   const int scene = model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
   if (scene >= 0 && static_cast<std::size_t>(scene) < model.scenes.size())
@@ -191,18 +347,94 @@ std::optional<Placement> mesh_transform(const tinygltf::Model& model, int m) {
     if (!is_child[i]) roots.push_back(static_cast<int>(i));
   std::vector<std::pair<int, glm::dmat4>> stack;
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, glm::dmat4(1.0));
+  std::vector<glm::dmat4> world(model.nodes.size(), glm::dmat4(1.0));
+  std::vector<bool> seen(model.nodes.size(), false);
+  std::vector<Placement> out;
   std::size_t visits = 0;
   while (!stack.empty()) {
     auto [ni, parent] = stack.back();
     stack.pop_back();
     if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || ++visits > 4 * model.nodes.size() + 16)
       continue;
-    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
-    const glm::dmat4 world = parent * node_local(node);
-    if (node.mesh == m) return Placement{ni, world};
-    for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, world);
+    const auto n = static_cast<std::size_t>(ni);
+    if (seen[n]) continue;  // a scene root is also among "every other root"
+    seen[n] = true;
+    const tinygltf::Node& node = model.nodes[n];
+    const glm::dmat4 w = parent * node_local(node);
+    world[n] = w;
+    if (node.mesh >= 0 && static_cast<std::size_t>(node.mesh) < model.meshes.size())
+      out.push_back(Placement{ni, node.mesh, w, node.name, node.skin >= 0, {}});
+    for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, w);
   }
-  return std::nullopt;
+  for (Placement& pl : out) {
+    if (!pl.skinned) continue;
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(pl.node)];
+    const std::string where =
+        "node " + std::to_string(pl.node) + (pl.node_name.empty() ? "" : " (" + pl.node_name + ")");
+    if (static_cast<std::size_t>(node.skin) >= model.skins.size()) {
+      pl.skin_note = where + " names skin " + std::to_string(node.skin) +
+                     ", which does not exist: used without a transform, joints ignored";
+      pl.world = glm::dmat4(1.0);
+      continue;
+    }
+    const tinygltf::Skin& skin = model.skins[static_cast<std::size_t>(node.skin)];
+    std::vector<glm::dmat4> bind(skin.joints.size(), glm::dmat4(1.0));
+    bool ibm_ok = true;
+    if (skin.inverseBindMatrices >= 0) {
+      try {
+        const FloatArray ibm = read_floats(
+            model, skin.inverseBindMatrices,
+            pointer_join(pointer_join("/skins", static_cast<std::size_t>(node.skin)), "inverseBindMatrices"));
+        ibm_ok = ibm.components == 16 && ibm.count >= skin.joints.size();
+        for (std::size_t j = 0; ibm_ok && j < skin.joints.size(); ++j) {
+          glm::mat4 m = glm::make_mat4(&ibm.values[16 * j]);
+          bind[j] = glm::dmat4(m);
+        }
+      } catch (const LoadFailure&) {
+        ibm_ok = false;
+      }
+    }
+    // Joint j places the bind-pose mesh at world(j) * inverseBind(j); in the bind pose every joint
+    // agrees. The first joint (the root, as exporters list them) decides where they do not.
+    std::vector<glm::dmat4> placed;
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      const int jn = skin.joints[j];
+      if (jn < 0 || static_cast<std::size_t>(jn) >= model.nodes.size()) {
+        ibm_ok = false;
+        break;
+      }
+      placed.push_back(world[static_cast<std::size_t>(jn)] * bind[j]);
+    }
+    std::string note;
+    if (!ibm_ok || placed.empty()) {
+      pl.world = glm::dmat4(1.0);
+      note = "; its joints or inverse bind matrices are unusable, so the mesh is used as stored";
+    } else {
+      pl.world = placed[0];
+      bool finite = true;
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) finite = finite && std::isfinite(pl.world[c][r]);
+      if (!finite) {
+        pl.world = glm::dmat4(1.0);
+        note = "; its bind placement is not finite, so the mesh is used as stored";
+      }
+      for (std::size_t j = 1; j < placed.size() && note.empty(); ++j) {
+        double diff = 0.0, size = 1.0;
+        for (int c = 0; c < 4; ++c)
+          for (int r = 0; r < 4; ++r) {
+            diff = std::max(diff, std::abs(placed[j][c][r] - placed[0][c][r]));
+            size = std::max(size, std::abs(placed[0][c][r]));
+          }
+        if (!(diff <= 1e-4 * size))
+          note = "; the file poses joint node " + std::to_string(skin.joints[j]) +
+                 " away from its bind pose (that pose is not applied: the mesh is placed by its root joint)";
+      }
+    }
+    pl.skin_note = where + " is a skinned mesh (skin " + std::to_string(node.skin) + ", " +
+                   std::to_string(skin.joints.size()) +
+                   " joints): loaded in its bind pose, joints and weights ignored; morph targets still drive it" + note;
+  }
+  return out;
 }
 
 void check_finite(const std::vector<float>& v, const std::string& ptr, const char* what) {
@@ -231,14 +463,34 @@ std::vector<std::uint32_t> triangulate(int mode, const std::vector<std::uint32_t
 
 struct Built {
   std::shared_ptr<FaceMesh> face;
-  std::vector<std::size_t> gltf_primitive;  // per FacePrimitive: its index in the glTF mesh
+  std::vector<std::size_t> gltf_primitive;  // per FacePrimitive: its index in its glTF mesh
+  std::vector<std::size_t> gltf_mesh;       // per FacePrimitive: its glTF mesh
+  std::vector<bool> from_face_mesh;         // per FacePrimitive: part of the face mesh itself
   std::vector<std::int64_t> original_index;
-  std::vector<std::string> names;
+  std::vector<std::string> names;  // the face's morph target names (parts may add some)
+  bool has_ict = false, all_normals = true, any_uv = false;
+  std::vector<glm::vec3> file_normals;
+  std::vector<glm::vec2> uvs;
 };
 
-Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t m,
-                 const std::vector<DracoDecoded*>& draco_of, const Placement& placement,
-                 std::vector<std::string>& warnings) {
+// Which primitives of a mesh to take and what each is (one entry per glTF primitive).
+struct Take {
+  std::vector<bool> take;
+  std::vector<PartName> parts;
+};
+
+std::string material_name_of(const tinygltf::Model& model, const tinygltf::Primitive& prim) {
+  if (prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size())
+    return model.materials[static_cast<std::size_t>(prim.material)].name;
+  return "";
+}
+
+// Appends mesh m, placed by `placement`, to the face being built. The face mesh (is_face) comes
+// first and sets the morph targets; a part mesh's targets join the face's by name (a new name adds
+// a target).
+void add_mesh(Built& b, const Document& doc, const tinygltf::Model& model, std::size_t m,
+              const std::vector<DracoDecoded*>& draco_of, const Placement& placement, const Take& taking, bool is_face,
+              std::vector<std::string>& warnings) {
   const glm::dmat4& transform = placement.world;
   // Values finite in the file may overflow float once the node transform is applied (a scale of
   // 1e39 is a finite double): checked on the transformed values, naming the node.
@@ -253,29 +505,57 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
          placement.node >= 0 ? node_ptr : ptr);
   };
   const tinygltf::Mesh& mesh = model.meshes[m];
-  Built b;
-  b.face = std::make_shared<FaceMesh>();
+  const std::string mesh_name = mesh.name.empty() ? "mesh_" + std::to_string(m) : mesh.name;
   FaceMesh& f = *b.face;
-  f.name = mesh.name.empty() ? "mesh_" + std::to_string(m) : mesh.name;
-  f.source_path = doc.path.string();
-  b.names = target_names_of(doc.json, model, m);
-  const std::size_t ntargets = b.names.size();
-  f.morph_targets.resize(ntargets);
-  for (std::size_t t = 0; t < ntargets; ++t) {
-    f.morph_targets[t].name = b.names[t];
-    if (t < mesh.weights.size() && std::isfinite(mesh.weights[t]))
-      f.morph_targets[t].default_weight = static_cast<float>(mesh.weights[t]);
+  std::vector<std::size_t> target_of;  // this mesh's target t -> the face's target
+  if (is_face) {
+    f.name = mesh_name;
+    f.source_path = doc.path.string();
+    b.names = target_names_of(doc.json, model, m);
+    const std::size_t ntargets = b.names.size();
+    f.morph_targets.resize(ntargets);
+    for (std::size_t t = 0; t < ntargets; ++t) {
+      f.morph_targets[t].name = b.names[t];
+      if (t < mesh.weights.size() && std::isfinite(mesh.weights[t]))
+        f.morph_targets[t].default_weight = static_cast<float>(mesh.weights[t]);
+      target_of.push_back(t);
+    }
+    b.has_ict = std::all_of(mesh.primitives.begin(), mesh.primitives.end(),
+                            [](const tinygltf::Primitive& p) { return p.attributes.count("_ICT_VERTEX_INDEX") != 0; });
+  } else {
+    for (const std::string& name : target_names_of(doc.json, model, m)) {
+      std::optional<std::size_t> at;
+      for (std::size_t t = 0; t < b.names.size() && !at; ++t)
+        if (b.names[t] == name) at = t;
+      if (!at) {
+        const TargetName parsed = parse_target_name(name);
+        if (!parsed.base.empty()) at = find_target(b.names, parsed.base, parsed.side);
+        if (at && parse_target_name(b.names[*at]).side != parsed.side) at.reset();
+      }
+      if (!at) {
+        if (b.names.size() >= limits::max_morph_targets) {
+          warnings.push_back("mesh " + mesh_name + ": morph target " + name + " dropped (the face has " +
+                             std::to_string(limits::max_morph_targets) + " targets)");
+          target_of.push_back(SIZE_MAX);
+          continue;
+        }
+        at = b.names.size();
+        b.names.push_back(name);
+        f.morph_targets.emplace_back().name = name;
+      }
+      target_of.push_back(*at);
+    }
   }
+  const bool has_ict = b.has_ict;
+  bool& all_normals = b.all_normals;
+  bool& any_uv = b.any_uv;
+  std::vector<glm::vec3>& file_normals = b.file_normals;
+  std::vector<glm::vec2>& uvs = b.uvs;
   const glm::dmat3 lin(transform);
   const glm::dmat3 nrm = glm::transpose(glm::inverse(lin));
-  const bool has_ict = std::all_of(mesh.primitives.begin(), mesh.primitives.end(), [](const tinygltf::Primitive& p) {
-    return p.attributes.count("_ICT_VERTEX_INDEX") != 0;
-  });
-  bool all_normals = true, any_uv = false;
-  std::vector<glm::vec3> file_normals;
-  std::vector<glm::vec2> uvs;
 
   for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+    if (p < taking.take.size() && !taking.take[p]) continue;
     const tinygltf::Primitive& prim = mesh.primitives[p];
     const std::string pp = prim_ptr(m, p);
     if (triangles_for(prim.mode, 3) == 0) {
@@ -333,16 +613,22 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
     charge(static_cast<std::uint64_t>(tris.size() / 3) * 96, "the face mesh's triangles", idx_ptr);
 
     FacePrimitive fp;
-    fp.name = f.name + "/" + std::to_string(p);
-    if (prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size())
-      fp.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
-    fp.material = classify_material(fp.material_name.empty() ? fp.name : fp.material_name);
+    fp.name = mesh_name + "/" + std::to_string(p);
+    fp.material_name = material_name_of(model, prim);
+    const PartName part = p < taking.parts.size() ? taking.parts[p] : PartName{};
+    fp.part = part.part;
+    fp.side = part.side;
+    fp.material = material_class_of(part.part);
+    fp.node = placement.node;
+    fp.node_name = placement.node_name;
     fp.first_vertex = static_cast<std::uint32_t>(first);
     fp.vertex_count = static_cast<std::uint32_t>(nv);
     fp.first_triangle = static_cast<std::uint32_t>(f.triangles.size());
     fp.triangle_count = static_cast<std::uint32_t>(tris.size() / 3);
     f.primitives.push_back(fp);
     b.gltf_primitive.push_back(p);
+    b.gltf_mesh.push_back(m);
+    b.from_face_mesh.push_back(is_face);
 
     for (std::size_t i = 0; i < nv; ++i) {
       const glm::dvec4 q =
@@ -382,17 +668,20 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
       for (std::size_t i = 0; i < nv; ++i) uvs.emplace_back(uv->values[2 * i], uv->values[2 * i + 1]);
     }
     uvs.resize(f.rest_positions.size(), glm::vec2(0.0f));
-    if (has_ict) {
+    if (has_ict && is_face) {
       std::optional<FloatArray> oi = attribute("_ICT_VERTEX_INDEX");
       same_count(*oi, "_ICT_VERTEX_INDEX", 1);
       for (float v : oi->values) b.original_index.push_back(v >= 0.0f && v < 1e9f ? static_cast<std::int64_t>(v) : -1);
+    } else if (has_ict) {
+      b.original_index.resize(f.rest_positions.size(), -1);  // a part: welded by position
     }
 
     // Morph targets: kept sparse (only vertices with a non-zero delta), in face space.
     std::vector<std::uint32_t> slot_of(nv, no_neighbour);
-    for (std::size_t t = 0; t < prim.targets.size() && t < ntargets; ++t) {
+    for (std::size_t t = 0; t < prim.targets.size() && t < target_of.size(); ++t) {
+      if (target_of[t] == SIZE_MAX) continue;
       const std::string tp = pointer_join(pointer_join(pp, "targets"), t);
-      MorphTarget& target = f.morph_targets[t];
+      MorphTarget& target = f.morph_targets[target_of[t]];
       const std::array<std::pair<const char*, std::vector<glm::vec3>*>, 3> kinds{{{"POSITION", &target.position_deltas},
                                                                                   {"NORMAL", &target.normal_deltas},
                                                                                   {"TANGENT", &target.tangent_deltas}}};
@@ -450,16 +739,19 @@ Built build_face(const Document& doc, const tinygltf::Model& model, std::size_t 
         if (!kinds[k].second->empty()) kinds[k].second->resize(target.vertices.size(), glm::vec3(0.0f));
     }
   }
-  if (f.triangles.empty())
+  if (is_face && f.triangles.empty())
     fail(error_codes::no_mesh, "mesh " + f.name + " has no triangles", pointer_join("/meshes", m));
-  if (any_uv) f.uvs = std::move(uvs);
-  f.rest_normals = std::move(file_normals);
-  if (!all_normals) {
+}
+
+void finish_built(Built& b) {
+  FaceMesh& f = *b.face;
+  if (b.any_uv) f.uvs = std::move(b.uvs);
+  f.rest_normals = std::move(b.file_normals);
+  if (!b.all_normals) {
     // Some primitives had no normals: fill those from the geometry after topology (see load_face).
     f.rest_normals.resize(f.rest_positions.size(), glm::vec3(0.0f));
   }
-  if (!has_ict) b.original_index.clear();
-  return b;
+  if (!b.has_ict) b.original_index.clear();
 }
 
 // Face space is metres with +Y up: scale and rotate positions, deltas and normals in place.
@@ -468,38 +760,206 @@ constexpr double eye_distance_m = 0.062;  // adult interpupillary distance, mean
 constexpr double head_height_m = 0.23;    // chin to crown, adult
 }  // namespace anatomy
 
-// Distance between the centroids of the eye-material vertices either side of the midline (x = 0
-// or the eyes' own middle), in file units; none when the face has no eyes on both sides.
-std::optional<double> eye_distance(const FaceMesh& f) {
-  glm::dvec3 sum[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};
-  std::size_t count[2] = {0, 0};
-  double mid = 0.0;
-  std::size_t all = 0;
-  std::vector<char> eye(f.rest_positions.size(), 0);
-  for (std::size_t t = 0; t < f.triangles.size() && t < f.triangle_materials.size(); ++t)
-    if (f.triangle_materials[t] == MaterialClass::eye)
-      for (std::uint32_t v : f.triangles[t])
-        if (v < eye.size()) eye[v] = 1;
-  for (std::size_t v = 0; v < eye.size(); ++v)
-    if (eye[v]) mid += f.rest_positions[v].x, ++all;
-  if (all == 0) return std::nullopt;
-  mid /= static_cast<double>(all);
-  for (std::size_t v = 0; v < eye.size(); ++v)
-    if (eye[v]) {
-      const int side = f.rest_positions[v].x >= mid ? 0 : 1;
-      sum[side] += glm::dvec3(f.rest_positions[v]);
-      ++count[side];
-    }
-  if (count[0] == 0 || count[1] == 0) return std::nullopt;
-  return glm::length(sum[0] / static_cast<double>(count[0]) - sum[1] / static_cast<double>(count[1]));
+// The eye primitives (eyeball, sclera, iris, cornea, pupil) in two clusters: each primitive joins
+// the nearer of the two primitive centroids farthest apart. Centroids are vertex-weighted, in
+// whatever frame the positions are (file or face space).
+struct EyeGroups {
+  std::array<std::vector<std::uint32_t>, 2> prims;
+  std::array<glm::dvec3, 2> centroid{glm::dvec3(0.0), glm::dvec3(0.0)};
+  bool pair = false;
+};
+
+glm::dvec3 primitive_centroid(const FaceMesh& f, const FacePrimitive& p) {
+  glm::dvec3 sum(0.0);
+  for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
+    sum += glm::dvec3(f.rest_positions[v]);
+  return p.vertex_count ? sum / static_cast<double>(p.vertex_count) : sum;
 }
 
-void to_face_space(FaceMesh& f, double scale, UpAxis up) {
+EyeGroups eye_groups(const FaceMesh& f) {
+  EyeGroups g;
+  std::vector<std::uint32_t> eyes;
+  std::vector<glm::dvec3> c;
+  for (std::uint32_t i = 0; i < f.primitives.size(); ++i)
+    if (is_eye_part(f.primitives[i].part) && f.primitives[i].vertex_count > 0) {
+      eyes.push_back(i);
+      c.push_back(primitive_centroid(f, f.primitives[i]));
+    }
+  if (eyes.empty()) return g;
+  std::size_t ia = 0, ib = 0;
+  double best = -1.0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t k = i + 1; k < c.size(); ++k)
+      if (glm::length(c[i] - c[k]) > best) best = glm::length(c[i] - c[k]), ia = i, ib = k;
+  std::array<std::size_t, 2> count{0, 0};
+  for (std::size_t i = 0; i < eyes.size(); ++i) {
+    const int side = glm::length(c[i] - c[ia]) <= glm::length(c[i] - c[ib]) ? 0 : 1;
+    g.prims[side].push_back(eyes[i]);
+    const FacePrimitive& p = f.primitives[eyes[i]];
+    g.centroid[side] += c[i] * static_cast<double>(p.vertex_count);
+    count[side] += p.vertex_count;
+  }
+  for (int s = 0; s < 2; ++s)
+    if (count[s]) g.centroid[s] /= static_cast<double>(count[s]);
+  g.pair = ia != ib && count[0] > 0 && count[1] > 0;
+  return g;
+}
+
+// Distance between the two eyes' centroids, in file units; none without an eye on both sides.
+std::optional<double> eye_distance(const FaceMesh& f) {
+  const EyeGroups g = eye_groups(f);
+  if (!g.pair) return std::nullopt;
+  return glm::length(g.centroid[0] - g.centroid[1]);
+}
+
+// Least-squares sphere through points (|p|^2 = 2 c.p + d): centre, radius, RMS distance from it.
+struct Sphere {
+  glm::dvec3 centre{0.0};
+  double radius = 0.0, rms = 0.0;
+  bool ok = false;
+};
+
+template <class Points>
+Sphere fit_sphere(const Points& pts) {
+  Sphere s;
+  if (pts.size() < 8) return s;
+  glm::dvec3 mean(0.0);
+  for (const auto& p : pts) mean += glm::dvec3(p);
+  mean /= static_cast<double>(pts.size());
+  double a[4][5] = {};
+  for (const auto& q : pts) {
+    const glm::dvec3 p = glm::dvec3(q) - mean;  // centred for conditioning
+    const double r[4] = {2 * p.x, 2 * p.y, 2 * p.z, 1.0};
+    const double t = glm::dot(p, p);
+    for (int i = 0; i < 4; ++i) {
+      a[i][4] += r[i] * t;
+      for (int k = 0; k < 4; ++k) a[i][k] += r[i] * r[k];
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    int piv = i;
+    for (int r = i + 1; r < 4; ++r)
+      if (std::abs(a[r][i]) > std::abs(a[piv][i])) piv = r;
+    for (int k = 0; k < 5; ++k) std::swap(a[i][k], a[piv][k]);
+    if (std::abs(a[i][i]) < 1e-300) return s;
+    for (int r = 0; r < 4; ++r) {
+      if (r == i) continue;
+      const double m = a[r][i] / a[i][i];
+      for (int k = i; k < 5; ++k) a[r][k] -= m * a[i][k];
+    }
+  }
+  const glm::dvec3 c(a[0][4] / a[0][0], a[1][4] / a[1][1], a[2][4] / a[2][2]);
+  const double d = a[3][4] / a[3][3];
+  const double r2 = d + glm::dot(c, c);
+  if (!(r2 > 0.0) || !std::isfinite(r2)) return s;
+  s.centre = c + mean;
+  s.radius = std::sqrt(r2);
+  double e = 0.0;
+  for (const auto& q : pts) {
+    const double dist = glm::length(glm::dvec3(q) - s.centre) - s.radius;
+    e += dist * dist;
+  }
+  s.rms = std::sqrt(e / static_cast<double>(pts.size()));
+  s.ok = std::isfinite(s.rms);
+  return s;
+}
+
+// A closed ball: a sphere fits within 12 % of its radius and the points reach all six axis
+// directions around the centre (a shell or a cap does not).
+bool is_closed_ball(const std::vector<glm::dvec3>& pts, const Sphere& s) {
+  if (!s.ok || s.rms > 0.12 * s.radius) return false;
+  std::array<double, 6> reach{-1, -1, -1, -1, -1, -1};
+  for (const glm::dvec3& p : pts) {
+    const glm::dvec3 d = p - s.centre;
+    const double len = glm::length(d);
+    if (len <= 0.0) continue;
+    for (int ax = 0; ax < 3; ++ax) {
+      reach[2 * ax] = std::max(reach[2 * ax], d[ax] / len);
+      reach[2 * ax + 1] = std::max(reach[2 * ax + 1], -d[ax] / len);
+    }
+  }
+  return std::all_of(reach.begin(), reach.end(), [](double r) { return r > 0.9; });
+}
+
+glm::dmat3 rotation_about(const glm::dvec3& axis, double radians) {
+  return glm::dmat3(glm::rotate(glm::dmat4(1.0), radians, axis));
+}
+
+glm::dvec3 axis_vector(Axis a) {
+  switch (a) {
+    case Axis::pos_x:
+      return {1, 0, 0};
+    case Axis::neg_x:
+      return {-1, 0, 0};
+    case Axis::pos_y:
+      return {0, 1, 0};
+    case Axis::neg_y:
+      return {0, -1, 0};
+    case Axis::pos_z:
+      return {0, 0, 1};
+    case Axis::neg_z:
+      return {0, 0, -1};
+  }
+  return {0, 0, 1};
+}
+
+// The file axis perpendicular to `up` nearest to `v`, and the cosine of the angle to it.
+std::pair<Axis, double> nearest_axis(const glm::dvec3& v, const glm::dvec3& up) {
+  Axis best = Axis::pos_z;
+  double best_dot = -2.0;
+  for (Axis a : {Axis::pos_z, Axis::neg_z, Axis::pos_x, Axis::neg_x, Axis::pos_y, Axis::neg_y}) {
+    const glm::dvec3 av = axis_vector(a);
+    if (std::abs(glm::dot(av, up)) > 0.5) continue;
+    const double d = glm::dot(av, v);
+    if (d > best_dot) best_dot = d, best = a;
+  }
+  return {best, best_dot};
+}
+
+// The character's left in the file from the morph targets that come in _L / _R pairs: where the
+// left one moves things (weighted by how far) minus where the right one does. Zero without pairs.
+glm::dvec3 left_from_targets(const FaceMesh& f) {
+  std::map<std::string, std::array<int, 2>> pairs;
+  for (std::size_t t = 0; t < f.morph_targets.size(); ++t) {
+    const TargetName n = parse_target_name(f.morph_targets[t].name);
+    if (n.side == Side::none || n.base.empty()) continue;
+    auto [it, fresh] = pairs.try_emplace(n.base, std::array<int, 2>{-1, -1});
+    it->second[n.side == Side::left ? 0 : 1] = static_cast<int>(t);
+  }
+  auto centre = [&](int t) {
+    const MorphTarget& m = f.morph_targets[static_cast<std::size_t>(t)];
+    glm::dvec3 sum(0.0);
+    double w = 0.0;
+    for (std::size_t k = 0; k < m.vertices.size() && k < m.position_deltas.size(); ++k) {
+      const double len = glm::length(glm::dvec3(m.position_deltas[k]));
+      if (m.vertices[k] >= f.rest_positions.size()) continue;
+      sum += len * glm::dvec3(f.rest_positions[m.vertices[k]]);
+      w += len;
+    }
+    return std::pair{sum, w};
+  };
+  glm::dvec3 left(0.0);
+  for (const auto& [base, lr] : pairs) {
+    if (lr[0] < 0 || lr[1] < 0) continue;
+    const auto [sl, wl] = centre(lr[0]);
+    const auto [sr, wr] = centre(lr[1]);
+    if (wl > 0.0 && wr > 0.0) left += sl / wl - sr / wr;
+  }
+  return left;
+}
+
+// File -> face rotation: rows are the file's directions of the character's left (+X), up (+Y) and
+// forward (+Z).
+glm::dmat3 face_rotation(const glm::dvec3& up, const glm::dvec3& forward) {
+  const glm::dvec3 left = glm::cross(up, forward);
+  return glm::transpose(glm::dmat3(left, up, forward));  // columns -> rows
+}
+
+void to_face_space(FaceMesh& f, double scale, const glm::dmat3& rot) {
+  const bool turn = rot != glm::dmat3(1.0);  // (identity kept exact: 0 * -0 would flip zero signs)
   auto conv = [&](glm::vec3 v, double s) {
-    glm::dvec3 d(v);
-    d *= s;
-    if (up == UpAxis::z) d = glm::dvec3(d.x, d.z, -d.y);  // Z-up faces look down -Y: that becomes +Z
-    return glm::vec3(d);
+    const glm::dvec3 d = glm::dvec3(v) * s;
+    return glm::vec3(turn ? rot * d : d);
   };
   for (auto& p : f.rest_positions) p = conv(p, scale);
   for (auto& n : f.rest_normals) n = conv(n, 1.0);
@@ -508,6 +968,237 @@ void to_face_space(FaceMesh& f, double scale, UpAxis up) {
     for (auto& d : t.normal_deltas) d = conv(d, 1.0);
     for (auto& d : t.tangent_deltas) d = conv(d, 1.0);
   }
+}
+
+// Adds (vertex, delta) entries to a target, keeping its vertices ascending and its kinds aligned.
+void add_to_target(MorphTarget& t, const std::vector<std::uint32_t>& verts, const std::vector<glm::vec3>& pos,
+                   const std::vector<glm::vec3>& nrm) {
+  std::vector<std::uint32_t> v;
+  std::vector<glm::vec3> p, n, tg;
+  const bool has_n = !t.normal_deltas.empty(), has_t = !t.tangent_deltas.empty();
+  std::size_t i = 0, k = 0;
+  while (i < t.vertices.size() || k < verts.size()) {
+    if (k >= verts.size() || (i < t.vertices.size() && t.vertices[i] < verts[k])) {
+      v.push_back(t.vertices[i]);
+      p.push_back(t.position_deltas[i]);
+      if (has_n) n.push_back(t.normal_deltas[i]);
+      if (has_t) tg.push_back(t.tangent_deltas[i]);
+      ++i;
+    } else {
+      v.push_back(verts[k]);
+      p.push_back(pos[k]);
+      if (has_n) n.push_back(nrm[k]);
+      if (has_t) tg.emplace_back(0.0f);
+      ++k;
+    }
+  }
+  t.vertices = std::move(v);
+  t.position_deltas = std::move(p);
+  t.normal_deltas = std::move(n);
+  t.tangent_deltas = std::move(tg);
+}
+
+// FaceMesh::eyes (face space), and for rigid eyes on their own meshes the gaze targets made by
+// turning them about their centre.
+void find_eyes(FaceMesh& f, const std::vector<bool>& from_face_mesh, bool rigid_gaze, std::vector<std::string>& names,
+               std::vector<std::string>& warnings) {
+  const EyeGroups g = eye_groups(f);
+  for (int s = 0; s < 2; ++s) {
+    if (g.prims[s].empty()) continue;
+    // Side from geometry: the character's left is +X.
+    const int slot = g.pair ? (g.centroid[s].x >= g.centroid[1 - s].x ? 0 : 1) : (g.centroid[s].x >= 0.0 ? 0 : 1);
+    FaceEye& eye = f.eyes[static_cast<std::size_t>(slot)];
+    eye.present = true;
+    eye.primitives = g.prims[s];
+    std::sort(eye.primitives.begin(), eye.primitives.end());
+    std::vector<glm::dvec3> pts;
+    for (std::uint32_t pi : eye.primitives) {
+      const FacePrimitive& p = f.primitives[pi];
+      for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
+        pts.emplace_back(f.rest_positions[v]);
+    }
+    const Sphere sp = fit_sphere(pts);
+    eye.centre = glm::vec3(sp.ok ? sp.centre : g.centroid[s]);
+    eye.radius = static_cast<float>(sp.ok ? sp.radius : 0.0);
+  }
+  if (!rigid_gaze) return;
+  for (std::size_t slot = 0; slot < 2; ++slot) {
+    FaceEye& eye = f.eyes[slot];
+    if (!eye.present || eye.radius <= 0.0f) continue;
+    if (!std::all_of(eye.primitives.begin(), eye.primitives.end(),
+                     [&](std::uint32_t pi) { return !from_face_mesh[pi]; }))
+      continue;
+    std::vector<std::uint32_t> verts;
+    for (std::uint32_t pi : eye.primitives) {
+      const FacePrimitive& p = f.primitives[pi];
+      for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v) verts.push_back(v);
+    }
+    std::sort(verts.begin(), verts.end());
+    std::vector<char> mine(f.rest_positions.size(), 0);
+    for (std::uint32_t v : verts) mine[v] = 1;
+    const bool moved = std::any_of(f.morph_targets.begin(), f.morph_targets.end(), [&](const MorphTarget& t) {
+      return std::any_of(t.vertices.begin(), t.vertices.end(), [&](std::uint32_t v) { return mine[v] != 0; });
+    });
+    if (moved) continue;
+    const Side side = slot == 0 ? Side::left : Side::right;
+    const double a = glm::radians(static_cast<double>(gaze_rotation_degrees));
+    // Out turns the front towards the eye's own side (+X for the left eye), up turns it to +Y.
+    const double out = slot == 0 ? a : -a;
+    const std::array<std::pair<const char*, glm::dmat3>, 4> looks{{
+        {"eyeLookUp", rotation_about({1, 0, 0}, -a)},
+        {"eyeLookDown", rotation_about({1, 0, 0}, a)},
+        {"eyeLookOut", rotation_about({0, 1, 0}, out)},
+        {"eyeLookIn", rotation_about({0, 1, 0}, -out)},
+    }};
+    const glm::dvec3 c(eye.centre);
+    std::string made;
+    for (const auto& [base, rot] : looks) {
+      std::vector<glm::vec3> dp, dn;
+      for (std::uint32_t v : verts) {
+        const glm::dvec3 p(f.rest_positions[v]);
+        dp.emplace_back(rot * (p - c) + c - p);
+        const glm::dvec3 n(f.rest_normals[v]);
+        dn.emplace_back(rot * n - n);
+      }
+      std::optional<std::size_t> t = find_target(names, base, side);
+      if (t && parse_target_name(names[*t]).side != side) t.reset();
+      if (!t) {
+        if (f.morph_targets.size() >= limits::max_morph_targets) continue;
+        t = f.morph_targets.size();
+        const std::string name = std::string(base) + (slot == 0 ? "Left" : "Right");
+        names.push_back(name);
+        f.morph_targets.emplace_back().name = name;
+        made += (made.empty() ? "" : ", ") + name;
+      }
+      add_to_target(f.morph_targets[*t], verts, dp, dn);
+    }
+    eye.gaze_from_rotation = true;
+    warnings.push_back(std::string("the ") + (slot == 0 ? "left" : "right") +
+                       " eye is a rigid mesh of its own that no morph target moves: eyeLook targets turn it " +
+                       std::to_string(static_cast<int>(gaze_rotation_degrees)) + " degrees about its centre" +
+                       (made.empty() ? "" : " (added " + made + ")"));
+  }
+}
+
+// ---- textures ------------------------------------------------------------------------------
+// The base colour, normal and occlusion images of the face's materials, decoded to RGBA8 with
+// stb_image (PNG, JPEG; also what else stb reads). Dimensions are read from the header first and
+// refused past limits::max_texture_side; the decoded pixels are charged to the load's budget.
+// KTX2 (BasisU) is refused by name unless skip_unsupported_textures, as are images stb cannot read.
+bool is_ktx2(const std::vector<std::uint8_t>& b, const tinygltf::Image& im) {
+  static constexpr std::uint8_t magic[12] = {0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'};
+  if (b.size() >= 12 && std::equal(std::begin(magic), std::end(magic), b.begin())) return true;
+  std::string uri = im.uri;
+  std::transform(uri.begin(), uri.end(), uri.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return im.mimeType == "image/ktx2" || (uri.size() >= 5 && uri.compare(uri.size() - 5, 5, ".ktx2") == 0);
+}
+
+void load_textures(const Document& doc, const tinygltf::Model& model, Built& built, const LoadOptions& options,
+                   std::vector<std::string>& warnings) {
+  FaceMesh& f = *built.face;
+  std::map<int, std::int32_t> texture_of_image;
+  auto use = [&](std::size_t fp, int texture_index, int tex_coord, TextureRole role) -> std::int32_t {
+    if (texture_index < 0) return -1;
+    const std::string what =
+        std::string(texture_role_name(role)) + " texture of material \"" + f.primitives[fp].material_name + "\"";
+    if (static_cast<std::size_t>(texture_index) >= model.textures.size()) {
+      warnings.push_back(what + " names texture " + std::to_string(texture_index) + ", which does not exist: ignored");
+      return -1;
+    }
+    const int source = model.textures[static_cast<std::size_t>(texture_index)].source;
+    if (source < 0 || static_cast<std::size_t>(source) >= model.images.size()) return -1;  // e.g. BasisU only
+    if (tex_coord != 0) {
+      warnings.push_back(what + " uses TEXCOORD_" + std::to_string(tex_coord) + "; only TEXCOORD_0 is read: ignored");
+      return -1;
+    }
+    if (auto it = texture_of_image.find(source); it != texture_of_image.end()) return it->second;
+    const tinygltf::Image& im = model.images[static_cast<std::size_t>(source)];
+    const std::string ptr = pointer_join("/images", static_cast<std::size_t>(source));
+    const std::string label = "image " + std::to_string(source) +
+                              (im.uri.empty() || im.uri.rfind("data:", 0) == 0 ? "" : " (" + im.uri + ")");
+    auto give_up = [&](const char* code, const std::string& why) -> std::int32_t {
+      if (!options.skip_unsupported_textures)
+        fail(code,
+             label + ", the " + what + ", " + why +
+                 " (load with skip_unsupported_textures / --skip-unsupported-textures to read the geometry alone)",
+             ptr);
+      warnings.push_back(label + ", the " + what + ", " + why + ": skipped");
+      texture_of_image[source] = -1;
+      return -1;
+    };
+    static const std::vector<std::uint8_t> none;
+    auto bytes_it = doc.image_bytes.find(source);
+    const std::vector<std::uint8_t>& bytes = bytes_it == doc.image_bytes.end() ? none : bytes_it->second;
+    if (is_ktx2(bytes, im))
+      return give_up(error_codes::unsupported_extension, "is KTX2 / BasisU, which is not supported");
+    if (bytes.empty()) return give_up(error_codes::bad_image, "has no bytes");
+    if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      return give_up(error_codes::too_large, "is too large");
+    auto too_big = [&](const std::string& size) {
+      fail(error_codes::too_large,
+           label + ", the " + what + ", says it is " + size + " pixels; textures are capped at " +
+               std::to_string(limits::max_texture_side) + " on a side (refused before decoding)",
+           ptr);
+    };
+    // A PNG states its size in IHDR (stb_image refuses sizes past 2^30 bytes with only "too large").
+    static constexpr std::uint8_t png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (bytes.size() >= 24 && std::equal(std::begin(png_magic), std::end(png_magic), bytes.begin())) {
+      auto be32 = [&](std::size_t at) {
+        return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
+               (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
+      };
+      const std::uint32_t pw = be32(16), ph = be32(20);
+      if (pw > limits::max_texture_side || ph > limits::max_texture_side)
+        too_big(std::to_string(pw) + " x " + std::to_string(ph));
+    }
+    int w = 0, h = 0, comp = 0;
+    const int n = static_cast<int>(bytes.size());
+    if (!stbi_info_from_memory(bytes.data(), n, &w, &h, &comp)) {
+      const std::string reason = stbi_failure_reason() ? stbi_failure_reason() : "unknown";
+      if (reason == "too large") too_big("more than 2^30 bytes of");
+      return give_up(error_codes::bad_image, "is not an image stb_image reads (PNG, JPEG): " + reason);
+    }
+    if (w <= 0 || h <= 0 || static_cast<std::uint32_t>(w) > limits::max_texture_side ||
+        static_cast<std::uint32_t>(h) > limits::max_texture_side)
+      too_big(std::to_string(w) + " x " + std::to_string(h));
+    charge(static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * 4 * 2, "a decoded texture", ptr);
+    int dw = 0, dh = 0, dc = 0;
+    stbi_uc* pixels = stbi_load_from_memory(bytes.data(), n, &dw, &dh, &dc, 4);
+    if (!pixels) return give_up(error_codes::bad_image, std::string("does not decode: ") + stbi_failure_reason());
+    FaceTexture t;
+    t.name = !im.name.empty()                                   ? im.name
+             : !im.uri.empty() && im.uri.rfind("data:", 0) != 0 ? im.uri
+                                                                : "image " + std::to_string(source);
+    t.image = static_cast<std::uint32_t>(source);
+    t.width = static_cast<std::uint32_t>(dw);
+    t.height = static_cast<std::uint32_t>(dh);
+    t.rgba8.assign(pixels, pixels + static_cast<std::size_t>(dw) * static_cast<std::size_t>(dh) * 4);
+    stbi_image_free(pixels);
+    f.textures.push_back(std::move(t));
+    const auto index = static_cast<std::int32_t>(f.textures.size() - 1);
+    texture_of_image[source] = index;
+    return index;
+  };
+  for (std::size_t i = 0; i < f.primitives.size(); ++i) {
+    const tinygltf::Mesh& mesh = model.meshes[built.gltf_mesh[i]];
+    const tinygltf::Primitive& prim = mesh.primitives[built.gltf_primitive[i]];
+    if (prim.material < 0 || static_cast<std::size_t>(prim.material) >= model.materials.size()) continue;
+    const tinygltf::Material& mat = model.materials[static_cast<std::size_t>(prim.material)];
+    FacePrimitive& fp = f.primitives[i];
+    const auto& bc = mat.pbrMetallicRoughness.baseColorFactor;
+    if (bc.size() == 4)
+      fp.base_color_factor = glm::vec4(static_cast<float>(bc[0]), static_cast<float>(bc[1]), static_cast<float>(bc[2]),
+                                       static_cast<float>(bc[3]));
+    fp.base_color.texture = use(i, mat.pbrMetallicRoughness.baseColorTexture.index,
+                                mat.pbrMetallicRoughness.baseColorTexture.texCoord, TextureRole::base_color);
+    fp.normal.texture = use(i, mat.normalTexture.index, mat.normalTexture.texCoord, TextureRole::normal);
+    fp.normal.scale = static_cast<float>(mat.normalTexture.scale);
+    fp.occlusion.texture = use(i, mat.occlusionTexture.index, mat.occlusionTexture.texCoord, TextureRole::occlusion);
+    fp.occlusion.scale = static_cast<float>(mat.occlusionTexture.strength);
+  }
+  if (!f.textures.empty() && f.uvs.empty())
+    warnings.push_back("the face has textures but no TEXCOORD_0: they cannot be placed");
 }
 
 }  // namespace
@@ -540,7 +1231,9 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
       pi.mode = prim.mode;
       if (prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size())
         pi.material_name = model.materials[static_cast<std::size_t>(prim.material)].name;
-      pi.material = classify_material(pi.material_name.empty() ? info.name : pi.material_name);
+      const PartName part = classify_names({pi.material_name, info.name});
+      pi.part = part.part;
+      pi.material = material_class_of(part.part);
       pi.morph_target_count = static_cast<std::uint32_t>(prim.targets.size());
       auto dr = std::find_if(doc.draco.begin(), doc.draco.end(),
                              [&](const DracoPrimitive& d) { return d.mesh == m && d.primitive == p; });
@@ -578,18 +1271,129 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   }
   scene.face_mesh = static_cast<std::int64_t>(chosen);
 
-  std::vector<DracoDecoded> decoded;
-  decoded.reserve(doc.draco.size());
-  std::vector<DracoDecoded*> draco_of(model.meshes[chosen].primitives.size(), nullptr);
-  for (const DracoPrimitive& d : doc.draco) {
-    if (d.mesh != chosen) continue;
-    decoded.push_back(decode_draco(model, d));
-    draco_of[d.primitive] = &decoded.back();
-  }
-  const std::optional<Placement> placed = mesh_transform(model, static_cast<int>(chosen));
-  if (!placed)
+  // Draco primitives of a mesh the face takes, decoded when it is taken.
+  std::vector<std::unique_ptr<DracoDecoded>> decoded;
+  auto draco_for = [&](std::size_t m) {
+    std::vector<DracoDecoded*> of(model.meshes[m].primitives.size(), nullptr);
+    for (const DracoPrimitive& d : doc.draco) {
+      if (d.mesh != m || d.primitive >= of.size()) continue;
+      decoded.push_back(std::make_unique<DracoDecoded>(decode_draco(model, d)));
+      of[d.primitive] = decoded.back().get();
+    }
+    return of;
+  };
+  auto parts_of = [&](std::size_t m, const Placement& pl) {
+    Take t;
+    const tinygltf::Mesh& mesh = model.meshes[m];
+    for (const tinygltf::Primitive& prim : mesh.primitives) {
+      t.parts.push_back(classify_names({material_name_of(model, prim), mesh.name, pl.node_name}));
+      t.take.push_back(true);
+    }
+    return t;
+  };
+  const std::vector<Placement> instances = mesh_instances(model);
+  const auto face_at = std::find_if(instances.begin(), instances.end(),
+                                    [&](const Placement& pl) { return pl.mesh == static_cast<int>(chosen); });
+  if (face_at == instances.end())
     result.warnings.push_back("mesh " + model.meshes[chosen].name + " is not in any node; used without a transform");
-  Built built = build_face(doc, model, chosen, draco_of, placed.value_or(Placement{}), result.warnings);
+  const Placement face_placement = face_at == instances.end() ? Placement{} : *face_at;
+  Built built;
+  built.face = std::make_shared<FaceMesh>();
+  add_mesh(built, doc, model, chosen, draco_for(chosen), face_placement, parts_of(chosen, face_placement), true,
+           result.warnings);
+  scene.skinned = face_placement.skinned;
+  if (face_placement.skinned) result.warnings.push_back(face_placement.skin_note);
+
+  // Eyes, teeth, tongue, lashes and brows on meshes of their own (any node but the face's), named so
+  // by material, mesh or node; meshes no name explains are kept as candidates for unnamed eyes.
+  std::vector<const Placement*> candidates;
+  if (options.parts_from_other_meshes) {
+    std::uint32_t taken = 0;
+    for (const Placement& pl : instances) {
+      if (pl.mesh == static_cast<int>(chosen)) continue;  // the face (or another instance of it)
+      const auto m = static_cast<std::size_t>(pl.mesh);
+      Take t = parts_of(m, pl);
+      bool any = false, named = false;
+      for (std::size_t p = 0; p < t.parts.size(); ++p) {
+        t.take[p] = is_head_part(t.parts[p].part);
+        any = any || t.take[p];
+        named = named || t.parts[p].part != FacePart::unknown;
+      }
+      if (!named) candidates.push_back(&pl);
+      if (!any) continue;
+      if (++taken > limits::max_part_instances) {
+        result.warnings.push_back("more than " + std::to_string(limits::max_part_instances) + " part meshes: node " +
+                                  std::to_string(pl.node) + " and later ones left out");
+        break;
+      }
+      add_mesh(built, doc, model, m, draco_for(m), pl, t, false, result.warnings);
+      scene.skinned = scene.skinned || pl.skinned;
+      if (pl.skinned) result.warnings.push_back(pl.skin_note);
+    }
+  }
+  // Unnamed eyes: two closed balls of eyeball size, side by side inside the head, when the names
+  // found no pair.
+  if (!candidates.empty() && !eye_groups(*built.face).pair) {
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const glm::vec3& p : built.face->rest_positions)
+      lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+    const double size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    struct Ball {
+      const Placement* pl;
+      Sphere s;
+    };
+    std::vector<Ball> balls;
+    std::uint32_t examined = 0;
+    for (const Placement* pl : candidates) {
+      if (++examined > limits::max_part_instances) break;  // the first 64 unnamed meshes only
+      const auto m = static_cast<std::size_t>(pl->mesh);
+      const std::vector<DracoDecoded*> dr = draco_for(m);
+      std::vector<glm::dvec3> pts;
+      for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+        const tinygltf::Primitive& prim = model.meshes[m].primitives[p];
+        if (triangles_for(prim.mode, 3) == 0) continue;
+        const std::string ap = pointer_join(pointer_join(prim_ptr(m, p), "attributes"), "POSITION");
+        std::optional<FloatArray> pos;
+        if (dr[p] && dr[p]->attributes.count("POSITION"))
+          pos = dr[p]->attributes.at("POSITION");
+        else if (auto it = prim.attributes.find("POSITION"); it != prim.attributes.end())
+          pos = read_floats(model, it->second, ap);
+        if (!pos || pos->components != 3) continue;
+        for (std::size_t i = 0; i < pos->count; ++i)
+          pts.emplace_back(pl->world *
+                           glm::dvec4(pos->values[3 * i], pos->values[3 * i + 1], pos->values[3 * i + 2], 1.0));
+      }
+      const Sphere sp = fit_sphere(pts);
+      if (!is_closed_ball(pts, sp) || !(size > 0.0)) continue;
+      const double rel = sp.radius / size;
+      const bool inside = glm::all(glm::greaterThan(sp.centre, lo)) && glm::all(glm::lessThan(sp.centre, hi));
+      if (rel > 0.02 && rel < 0.1 && inside) balls.push_back({pl, sp});
+    }
+    for (std::size_t i = 0; i < balls.size(); ++i) {
+      std::size_t other = balls.size();
+      for (std::size_t k = i + 1; k < balls.size() && other == balls.size(); ++k) {
+        const double r = 0.5 * (balls[i].s.radius + balls[k].s.radius);
+        const double ratio = balls[i].s.radius / balls[k].s.radius;
+        const double gap = glm::length(balls[i].s.centre - balls[k].s.centre);
+        if (ratio > 0.8 && ratio < 1.25 && gap > 2.5 * r && gap < 8.0 * r) other = k;
+      }
+      if (other == balls.size()) continue;
+      std::string which;
+      for (const Ball* ball : {&balls[i], &balls[other]}) {
+        const auto m = static_cast<std::size_t>(ball->pl->mesh);
+        Take t = parts_of(m, *ball->pl);
+        for (PartName& pn : t.parts) pn.part = FacePart::eyeball;
+        add_mesh(built, doc, model, m, draco_for(m), *ball->pl, t, false, result.warnings);
+        which +=
+            (which.empty() ? "" : " and ") + ("node " + std::to_string(ball->pl->node) +
+                                              (ball->pl->node_name.empty() ? "" : " (" + ball->pl->node_name + ")"));
+      }
+      result.warnings.push_back("no eyes named: " + which +
+                                ", two closed balls of eyeball size side by side in the head, taken as the eyes");
+      break;
+    }
+  }
+  finish_built(built);
   FaceMesh& face = *built.face;
 
   // Up axis: the caller's, else evidence from jawOpen (the jaw drops along -up), else glTF's +Y.
@@ -602,6 +1406,66 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
     if (std::abs(sum.z) > 2.0 * std::abs(sum.y) && sum.z < 0.0) scene.up = UpAxis::z;
     scene.up_detected = glm::length(sum) > 0.0;
   }
+  // Facing: the caller's, else the character's left from the _L/_R morph target pairs (forward =
+  // left x up), else the eye pair (forward is across it, towards the side of the head it sits on),
+  // else glTF's +Z (-Y for a Z-up file). Snapped to the nearest file axis across up.
+  const glm::dvec3 up_vec = scene.up == UpAxis::z ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+  scene.facing = scene.up == UpAxis::z ? Axis::neg_y : Axis::pos_z;
+  scene.facing_rule = "assumed";
+  {
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const glm::vec3& p : face.rest_positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+    const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    std::optional<std::pair<Axis, double>> by_targets, by_eyes;
+    glm::dvec3 left = left_from_targets(face);
+    left -= glm::dot(left, up_vec) * up_vec;
+    if (glm::length(left) > 0.02 * extent && std::isfinite(glm::length(left)))
+      by_targets = nearest_axis(glm::normalize(glm::cross(left, up_vec)), up_vec);
+    const EyeGroups eyes = eye_groups(face);
+    if (eyes.pair) {
+      glm::dvec3 across = glm::cross(eyes.centroid[0] - eyes.centroid[1], up_vec);
+      const glm::dvec3 ahead = 0.5 * (eyes.centroid[0] + eyes.centroid[1]) - 0.5 * (lo + hi);
+      if (glm::length(across) > 0.0 && std::isfinite(glm::length(across))) {
+        across = glm::normalize(across);
+        const double side = glm::dot(ahead, across);
+        if (std::abs(side) > 0.03 * extent) by_eyes = nearest_axis(side > 0.0 ? across : -across, up_vec);
+      }
+    }
+    if (options.facing) {
+      if (std::abs(glm::dot(axis_vector(*options.facing), up_vec)) > 0.5)
+        fail(error_codes::invalid_gltf, "facing " + std::string(axis_name(*options.facing)) + " is along the up axis",
+             "");
+      scene.facing = *options.facing;
+      scene.facing_rule = "caller";
+    } else if (by_targets) {
+      scene.facing = by_targets->first;
+      scene.facing_rule = "left/right targets";
+    } else if (by_eyes) {
+      scene.facing = by_eyes->first;
+      scene.facing_rule = "eyes";
+    }
+    const std::string assumed(axis_name(scene.up == UpAxis::z ? Axis::neg_y : Axis::pos_z));
+    if (!options.facing && by_targets && by_eyes && by_targets->first != by_eyes->first)
+      result.warnings.push_back("the left/right morph targets say the face looks along " +
+                                std::string(axis_name(by_targets->first)) + ", the eyes say " +
+                                std::string(axis_name(by_eyes->first)) +
+                                ": the targets were followed; pass facing to override");
+    const std::optional<std::pair<Axis, double>> used = scene.facing_rule == "left/right targets" ? by_targets
+                                                        : scene.facing_rule == "eyes"             ? by_eyes
+                                                                                                  : std::nullopt;
+    if (used && used->second < std::cos(glm::radians(30.0)))
+      result.warnings.push_back(
+          "the face looks " + std::to_string(glm::degrees(std::acos(std::clamp(used->second, -1.0, 1.0)))) +
+          " degrees off the file's " + std::string(axis_name(scene.facing)) + " axis: turned as if along it");
+    if (std::string(axis_name(scene.facing)) != assumed && scene.facing_rule != "caller")
+      result.warnings.push_back(
+          "the face looks along " + std::string(axis_name(scene.facing)) + " in the file (found from its " +
+          (scene.facing_rule == "eyes"
+               ? std::string("eyes, in front of the head's centre")
+               : std::string("left/right morph targets: the _L ones sit on the character's left")) +
+          "): turned to face +Z; pass facing to override");
+  }
+  const glm::dmat3 rotation = face_rotation(up_vec, axis_vector(scene.facing));
   // Units: the caller's, else the head's height: 20-35 cm is a head (with some neck allowed).
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const glm::vec3& p : face.rest_positions) {
@@ -640,7 +1504,7 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
                               "; pass units to override");
   }
   scene.scale = scale;
-  if (scale != 1.0 || scene.up != UpAxis::y) to_face_space(face, scale, scene.up);
+  if (scale != 1.0 || rotation != glm::dmat3(1.0)) to_face_space(face, scale, rotation);
   if (scale > 1.0) {
     // Enlarging (the anatomy rule) can overflow what was finite in file units.
     const auto finite = [](const glm::vec3& v) {
@@ -659,15 +1523,23 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
   // Which primitive is skin: named so, else the one with the most triangles (a single-material scan).
   if (std::none_of(face.primitives.begin(), face.primitives.end(),
                    [](const FacePrimitive& p) { return p.material == MaterialClass::skin; })) {
+    // Among the face mesh's own primitives (the parts taken from other meshes come after them).
+    const auto own =
+        static_cast<std::ptrdiff_t>(std::count(built.from_face_mesh.begin(), built.from_face_mesh.end(), true));
     auto biggest = std::max_element(
-        face.primitives.begin(), face.primitives.end(),
+        face.primitives.begin(), face.primitives.begin() + own,
         [](const FacePrimitive& a, const FacePrimitive& b) { return a.triangle_count < b.triangle_count; });
     biggest->material = MaterialClass::skin;
+    biggest->part = FacePart::skin;
     std::fill_n(face.triangle_materials.begin() + biggest->first_triangle, biggest->triangle_count,
                 MaterialClass::skin);
   }
-  for (std::size_t i = 0; i < face.primitives.size(); ++i)
-    scene.meshes[chosen].primitives[built.gltf_primitive[i]].material = face.primitives[i].material;
+  for (std::size_t i = 0; i < face.primitives.size(); ++i) {
+    PrimitiveInfo& pi = scene.meshes[built.gltf_mesh[i]].primitives[built.gltf_primitive[i]];
+    pi.material = face.primitives[i].material;
+    pi.part = face.primitives[i].part;
+    pi.in_face = true;
+  }
   build_topology(face, built.original_index);
   {
     // Normals the file lacked (or zero-length ones) from the geometry, on welded vertices.
@@ -676,6 +1548,8 @@ void load_impl(Document doc, const LoadOptions& options, LoadResult& result) {
     for (std::size_t v = 0; v < face.rest_normals.size(); ++v)
       if (glm::length(face.rest_normals[v]) < 0.5f) face.rest_normals[v] = computed[v];
   }
+  find_eyes(face, built.from_face_mesh, options.rigid_eye_gaze, built.names, result.warnings);
+  if (options.load_textures) load_textures(doc, model, built, options, result.warnings);
   face.bounds_min = glm::vec3(std::numeric_limits<float>::max());
   face.bounds_max = glm::vec3(-std::numeric_limits<float>::max());
   for (const glm::vec3& p : face.rest_positions) {

@@ -33,10 +33,12 @@ bool write_file(std::string* err, const std::string&, const std::vector<unsigned
   return false;
 }
 
-// Textures are not part of the face geometry: images are checked (size, dimensions) and kept
-// undecoded, so a hostile PNG cannot cost a decode and unsupported formats need not be understood.
-bool check_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int,
-                 const unsigned char* bytes, int size, void*) {
+// Images are not decoded here: their header is read (dimensions) and their encoded bytes kept for
+// the loader, which decodes only the face's textures after checking their size (loader.cpp,
+// load_textures), so an unused or hostile image costs no decode and unsupported formats need not be
+// understood.
+bool check_image(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                 const unsigned char* bytes, int size, void* user) {
   if (size <= 0) {
     if (err) *err += "empty image\n";
     return false;
@@ -47,6 +49,17 @@ bool check_image(tinygltf::Image* image, const int, std::string* err, std::strin
     image->height = h;
     image->component = comp;
   }
+  auto* doc = static_cast<Document*>(user);
+  if (doc->keep_images && index >= 0) {
+    try {
+      charge(static_cast<std::uint64_t>(size), "an image's encoded bytes", "/images/" + std::to_string(index));
+    } catch (const LoadFailure& f) {
+      doc->image_failure = f.error;
+      if (err) *err += f.error.message + "\n";
+      return false;
+    }
+    doc->image_bytes[index].assign(bytes, bytes + size);
+  }
   return true;
 }
 
@@ -55,7 +68,7 @@ bool check_image(tinygltf::Image* image, const int, std::string* err, std::strin
 void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
   tinygltf::TinyGLTF gltf;
   gltf.SetFsCallbacks(tinygltf::FsCallbacks{&file_exists, &expand_path, &read_file, &write_file, &doc});
-  gltf.SetImageLoader(&check_image, nullptr);
+  gltf.SetImageLoader(&check_image, &doc);
   std::string err, warn;
   bool ok = false;
   if (doc.rewritten) {
@@ -70,6 +83,7 @@ void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
                                   static_cast<unsigned int>(doc.bytes.size()), doc.base_dir, tinygltf::REQUIRE_VERSION);
   }
   if (!warn.empty()) doc.warnings.push_back("tinygltf: " + warn);
+  if (doc.image_failure) throw LoadFailure(*doc.image_failure);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     fail(error_codes::tinygltf_error, "tinygltf refused the file: " + err, "");

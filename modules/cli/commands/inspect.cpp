@@ -1,11 +1,14 @@
-// `xf inspect FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures]
-//                  [--no-sidecar] [--no-landmarks]`
+// `xf inspect FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--facing +z|-z|+x|-x|+y|-y]
+//                  [--skip-unsupported-textures] [--no-textures] [--no-sidecar] [--no-landmarks]`
 // Prints one JSON document describing a glTF / GLB face asset: extensions, meshes and primitives
 // with counts, morph target names, the rig convention and the AUs it can express, the face regions
-// found (vertex counts, source), units and up axis chosen, bounding box in metres, warnings.
+// found (vertex counts, source), units, up axis and facing chosen, the face's parts (eyes, teeth, ...
+// and the node each came from), the eyes (centre, radius), the decoded textures, bounding box in
+// metres, warnings.
 // On failure: {"error": {code, message, where (JSON pointer)}} and exit status 1.
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cstdio>
 #include <string>
 #include <xf/assets/loader.hpp>
@@ -40,7 +43,19 @@ int run_inspect(const xf::cli::Args& args) {
     else
       throw std::invalid_argument("--up must be y or z");
   }
+  if (auto f = args.get("facing")) {
+    static const std::pair<const char*, xf::Axis> axes[] = {{"+x", xf::Axis::pos_x}, {"-x", xf::Axis::neg_x},
+                                                            {"+y", xf::Axis::pos_y}, {"-y", xf::Axis::neg_y},
+                                                            {"+z", xf::Axis::pos_z}, {"-z", xf::Axis::neg_z}};
+    std::string v = *f;
+    for (char& c : v) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    bool found = false;
+    for (const auto& [name, axis] : axes)
+      if (v == name) options.facing = axis, found = true;
+    if (!found) throw std::invalid_argument("--facing must be +z, -z, +x, -x, +y or -y");
+  }
   options.skip_unsupported_textures = args.has("skip-unsupported-textures");
+  options.load_textures = !args.has("no-textures");
   options.use_sidecar = !args.has("no-sidecar");
   options.use_landmarks = !args.has("no-landmarks");
 
@@ -66,6 +81,8 @@ int run_inspect(const xf::cli::Args& args) {
     for (const xf::PrimitiveInfo& p : mi.primitives)
       prims.push_back({{"material", p.material_name},
                        {"material_class", std::string(xf::material_class_name(p.material))},
+                       {"part", std::string(xf::face_part_name(p.part))},
+                       {"in_face", p.in_face},
                        {"mode", p.mode},
                        {"vertices", p.vertex_count},
                        {"triangles", p.triangle_count},
@@ -98,7 +115,38 @@ int run_inspect(const xf::cli::Args& args) {
                   {"scale", s.scale},
                   {"scale_rule", s.scale_rule},
                   {"up", std::string(xf::up_axis_name(s.up))},
-                  {"up_detected", s.up_detected}};
+                  {"up_detected", s.up_detected},
+                  {"facing", std::string(xf::axis_name(s.facing))},
+                  {"facing_rule", s.facing_rule}};
+  out["skinned"] = s.skinned;
+  json parts = json::array();
+  for (const xf::FacePrimitive& p : f.primitives)
+    parts.push_back(
+        {{"name", p.name},
+         {"material", p.material_name},
+         {"part", std::string(xf::face_part_name(p.part))},
+         {"material_class", std::string(xf::material_class_name(p.material))},
+         {"node", p.node},
+         {"node_name", p.node_name},
+         {"vertices", p.vertex_count},
+         {"textures",
+          {{"base_color", p.base_color.texture}, {"normal", p.normal.texture}, {"occlusion", p.occlusion.texture}}}});
+  out["parts"] = parts;
+  json eyes = json::array();
+  for (std::size_t e = 0; e < f.eyes.size(); ++e) {
+    const xf::FaceEye& eye = f.eyes[e];
+    if (!eye.present) continue;
+    eyes.push_back({{"side", e == 0 ? "left" : "right"},
+                    {"centre_m", vec3(eye.centre)},
+                    {"radius_m", eye.radius},
+                    {"primitives", eye.primitives},
+                    {"gaze_from_rotation", eye.gaze_from_rotation}});
+  }
+  out["eyes"] = eyes;
+  json textures = json::array();
+  for (const xf::FaceTexture& t : f.textures)
+    textures.push_back({{"name", t.name}, {"image", t.image}, {"width", t.width}, {"height", t.height}});
+  out["textures"] = textures;
   out["bounds_m"] = {{"min", vec3(f.bounds_min)}, {"max", vec3(f.bounds_max)}};
   std::printf("%s\n", out.dump(2, ' ', false, json::error_handler_t::replace).c_str());
   return 0;
@@ -106,8 +154,9 @@ int run_inspect(const xf::cli::Args& args) {
 
 }  // namespace
 
-XF_COMMAND(
-    inspect,
-    "FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--skip-unsupported-textures] [--no-sidecar] [--no-landmarks]",
-    "print what a glTF/GLB face asset holds (meshes, morph targets, rig, regions, units), as JSON",
-    (std::vector<std::string>{"skip-unsupported-textures", "no-sidecar", "no-landmarks"}), run_inspect);
+XF_COMMAND(inspect,
+           "FILE [--mesh NAME] [--units m|cm|mm] [--up y|z] [--facing +z|-z|+x|-x|+y|-y] [--skip-unsupported-textures] "
+           "[--no-textures] [--no-sidecar] [--no-landmarks]",
+           "print what a glTF/GLB face asset holds (meshes, morph targets, rig, regions, units), as JSON",
+           (std::vector<std::string>{"skip-unsupported-textures", "no-textures", "no-sidecar", "no-landmarks"}),
+           run_inspect);

@@ -13,19 +13,89 @@
 #include <vector>
 
 #include <components/face.hpp>
+#include <xf/assets/rig.hpp>
 
 namespace xf {
 
 enum class MaterialClass : std::uint8_t { skin, eye, teeth, lacrimal_fluid, lashes, other };
 std::string_view material_class_name(MaterialClass m);
 
+// What a primitive is, finer than its MaterialClass (which the fluid and the renderer's shading
+// read): found from its material, mesh and node names (one table, loader.cpp classify_part, several
+// exporter languages) or, for unnamed eyeballs on their own meshes, from their shape.
+enum class FacePart : std::uint8_t {
+  unknown,  // no name matched (class other, or skin where it is the biggest primitive)
+  skin,     // face, head, neck, ears
+  eyeball,  // an eye named as a whole ("Eye_L", "EyeBall", "Auge", "ojo", "oeil")
+  sclera,   // the white
+  iris,
+  cornea,
+  pupil,
+  eye_overlay,     // transparent shells around the eye (ICT's EyeBlend / EyeOcclusion): class other
+  lacrimal_fluid,  // tear line / caruncle
+  teeth,
+  tongue,  // class other (the renderer's mouth)
+  mouth,   // gums, mouth interior: class other
+  lashes,
+  brows,  // eyebrow cards: class lashes (hair)
+  other,  // named, but nothing the face uses specially (e.g. a shadow)
+};
+std::string_view face_part_name(FacePart p);
+MaterialClass material_class_of(FacePart p);
+
+// Textures the face's materials use, decoded (PNG / JPEG via stb_image) to RGBA8.
+enum class TextureRole : std::uint8_t { base_color, normal, occlusion };
+std::string_view texture_role_name(TextureRole r);
+
+struct FaceTexture {
+  std::string name;         // the image's name, else its URI, else "image N"
+  std::uint32_t image = 0;  // index into the glTF images
+  std::uint32_t width = 0, height = 0;
+  // width * height * 4 bytes, rows from the top of the image down (as stored in the file). glTF
+  // texture coordinates have their origin at the image's top-left, so FaceMesh::uvs index this
+  // directly: texel (u * width, v * height); uploaded row 0 first to OpenGL, sample at (u, v)
+  // unflipped. Base colour is sRGB-encoded (upload as GL_SRGB8_ALPHA8); normal (tangent space,
+  // +Y up in the image as glTF says; needs tangents: none are stored, derive them from the UVs) and
+  // occlusion (red channel) are linear.
+  std::vector<std::uint8_t> rgba8;
+};
+
+// A primitive's texture: index into FaceMesh::textures, -1 for none. Only TEXCOORD_0 is read, so a
+// textureInfo naming another set is dropped with a warning.
+struct TextureRef {
+  std::int32_t texture = -1;
+  float scale = 1.0f;  // normalTexture.scale / occlusionTexture.strength (1 for base colour)
+};
+
 struct FacePrimitive {
   std::string name;  // glTF mesh/primitive or material name it came from
   std::string material_name;
   MaterialClass material = MaterialClass::other;
+  FacePart part = FacePart::unknown;
+  Side side = Side::none;  // the character's side, from the name ("_L", "Left", "links", ...); none if unnamed
+  std::int32_t node = -1;  // glTF node that placed it (-1: no node)
+  std::string node_name;
   std::uint32_t first_vertex = 0, vertex_count = 0;
   std::uint32_t first_triangle = 0, triangle_count = 0;
+  // Material of the glTF primitive (pbrMetallicRoughness.baseColorFactor, textures).
+  glm::vec4 base_color_factor{1.0f};
+  TextureRef base_color, normal, occlusion;
 };
+
+// One eye: its primitives (eyeball, sclera, iris, cornea, pupil) on one side of the face, found by
+// name or shape, and the sphere fitted to their rest positions (face space, metres).
+struct FaceEye {
+  bool present = false;
+  glm::vec3 centre{0.0f};  // sphere centre: the pivot a rigid eye turns about
+  float radius = 0.0f;
+  std::vector<std::uint32_t> primitives;  // indices into FaceMesh::primitives
+  // true where the eye came from its own mesh/node and no morph target moved it, so the loader
+  // added rotation deltas about `centre` to eyeLook{Up,Down,In,Out} (gaze_rotation_degrees at
+  // weight 1; created where the head lacked them). False for eyes inside the face mesh (the ICT
+  // head: its eyeLook targets move the lids, the eyeballs stay put).
+  bool gaze_from_rotation = false;
+};
+inline constexpr float gaze_rotation_degrees = 30.0f;
 
 // Sparse morph target: only the vertices it moves.
 struct MorphTarget {
@@ -109,6 +179,8 @@ struct FaceMesh {
   std::vector<FaceRegion> regions;
   std::vector<std::uint32_t> landmarks;  // vertex indices (68 multi-PIE points where the asset has them)
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};
+  std::vector<FaceTexture> textures;  // referenced by FacePrimitive::base_color / normal / occlusion
+  std::array<FaceEye, 2> eyes;        // [0] the character's left (+X), [1] right
 
   [[nodiscard]] const FaceRegion* find_region(std::string_view region_name) const;
   [[nodiscard]] std::optional<std::uint32_t> find_morph_target(std::string_view target_name) const;

@@ -32,15 +32,22 @@ enum class Units : std::uint8_t { metres, centimetres, millimetres };
 enum class UpAxis : std::uint8_t { y, z };
 std::string_view units_name(Units u);
 std::string_view up_axis_name(UpAxis u);
+// A file axis: the direction the face looks along in the file, before it is turned to face +Z.
+enum class Axis : std::uint8_t { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };
+std::string_view axis_name(Axis a);  // "+X", "-Z", ...
 
 struct LoadOptions {
   std::string mesh_name;                   // empty: the mesh with the most morph targets
   std::optional<Units> units;              // empty: detect (glTF metres; a 15-60 cm tall head is a head; a
                                            // height fitting no unit is scaled from the face's anatomy)
   std::optional<UpAxis> up;                // empty: detect (glTF is +Y up)
+  std::optional<Axis> facing;              // empty: detect (glTF faces +Z); must be perpendicular to up
   bool skip_unsupported_textures = false;  // load geometry of files that require texture-only extensions we lack
   bool use_sidecar = true;                 // <asset>.regions.json beside the file
   bool use_landmarks = true;               // 68 landmarks in mesh.extras
+  bool load_textures = true;               // decode the face's base colour / normal / occlusion images
+  bool parts_from_other_meshes = true;     // eyes, teeth, tongue, lashes, brows on their own meshes/nodes
+  bool rigid_eye_gaze = true;              // eyeLook* rotation deltas for eyes on their own meshes (FaceEye)
 };
 
 struct LoadError {
@@ -73,6 +80,7 @@ inline constexpr const char* no_mesh = "no_mesh";                // no triangle 
 inline constexpr const char* mesh_not_found = "mesh_not_found";  // LoadOptions::mesh_name matched nothing
 inline constexpr const char* bad_sidecar = "bad_sidecar";
 inline constexpr const char* tinygltf_error = "tinygltf_error";  // tinygltf refused what we accepted
+inline constexpr const char* bad_image = "bad_image";            // a texture the face uses is not a readable PNG / JPEG
 }  // namespace error_codes
 
 // Caps checked before allocation (also stated in the README).
@@ -88,6 +96,9 @@ inline constexpr std::uint64_t max_morph_targets = 1024;
 inline constexpr std::uint64_t max_array_entries = 1ull << 20;  // entries in any top-level glTF array
 inline constexpr std::uint32_t max_node_depth = 256;
 inline constexpr std::uint64_t max_load_bytes = 2ull << 30;  // memory one load may hold: 2 GiB (see above)
+inline constexpr std::uint32_t max_texture_side = 8192;      // decoded texture width or height
+inline constexpr std::uint32_t max_part_instances =
+    64;  // part meshes taken from other nodes (and unnamed ones tried as eyes)
 }  // namespace limits
 
 // What `xf inspect` reports about the file beyond the face itself.
@@ -95,7 +106,9 @@ struct PrimitiveInfo {
   std::uint32_t mesh = 0, primitive = 0;
   std::string material_name;
   MaterialClass material = MaterialClass::other;
-  int mode = 4;  // glTF primitive mode
+  FacePart part = FacePart::unknown;
+  bool in_face = false;  // taken into the face (the face mesh, or a part: eyes, teeth, ... on their own node)
+  int mode = 4;          // glTF primitive mode
   std::uint64_t vertex_count = 0, triangle_count = 0;
   std::uint32_t morph_target_count = 0;
   bool draco = false;
@@ -117,6 +130,12 @@ struct SceneInfo {
   Units units = Units::metres;
   UpAxis up = UpAxis::y;
   bool units_detected = false, up_detected = false;  // false: given by the caller or assumed
+  // The file axis the face looked along (after the up axis), and what said so: "caller",
+  // "left/right targets" (the _L targets sit on the character's left), "eyes" (the eye pair in
+  // front of the head's centre), "assumed" (glTF's +Z, or -Y for a Z-up file).
+  Axis facing = Axis::pos_z;
+  std::string facing_rule = "assumed";
+  bool skinned = false;  // the face (or a part) came from a skinned mesh, loaded in its bind pose
   // Metres per file unit applied to the face, and the rule that chose it: "caller", "unit" (the
   // height fits m, cm or mm), "eye distance" (the eyes ~62 mm apart), "head height" (~0.23 m).
   double scale = 1.0;
