@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  python3                         # scripts/make_test_heads.py, tests/data/hostile/make_hostile.py (stdlib only)
   libglm-dev                      # vector maths
   libtinygltf-dev nlohmann-json3-dev  # glTF 2.0 (we compile its implementation ourselves, with Draco)
   libdraco-dev draco              # Draco mesh decoding (library) and draco_decoder/encoder tools
