@@ -12,6 +12,7 @@ add_custom_target(xf_assets_ict_draco DEPENDS ${XF_ICT_DRACO})
 
 xf_add_test(xf_assets_tests
   SOURCES loader_test.cpp regions_test.cpp files_test.cpp hostile_test.cpp features_test.cpp inspect_test.cpp memory_test.cpp
+          heads_test.cpp
   DEPS xf::assets)
 add_dependencies(xf_assets_tests xf_assets_ict_draco)
 target_compile_definitions(xf_assets_tests PRIVATE XF_ICT_DRACO="${XF_ICT_DRACO}")

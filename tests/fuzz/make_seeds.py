@@ -65,6 +65,26 @@ def quad(sparse=False):
     return doc, b
 
 
+def quad_parts():
+    """The quad with what the loader reads beyond geometry: base-colour (PNG) and occlusion (JPEG)
+    textures as data: URIs (the synthetic images of tests/data/heads, made by
+    scripts/make_test_heads.py), an eye on a node of its own, and a one-joint skin."""
+    doc, b = quad()
+    heads = HERE.parent / "data" / "heads"
+    doc["images"] = [{"uri": data_uri((heads / "skin_basecolor.png").read_bytes())},
+                     {"uri": data_uri((heads / "skin_occlusion.jpg").read_bytes())}]
+    doc["textures"] = [{"source": 0}, {"source": 1}]
+    doc["materials"] = [{"name": "Face", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+                         "occlusionTexture": {"index": 1}}, {"name": "Eye_L"}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    doc["meshes"].append({"name": "Eye_L", "primitives": [{"attributes": {"POSITION": 0}, "indices": 2,
+                                                            "material": 1}]})
+    doc["nodes"] = [{"mesh": 0, "skin": 0, "children": [1, 2]}, {"mesh": 1, "translation": [0.03, 0.1, 0.02]},
+                    {"name": "Head", "translation": [0, 0.1, 0]}]
+    doc["skins"] = [{"joints": [2]}]
+    return doc, b
+
+
 def embedded(path):
     """A .gltf with every external buffer turned into a data: URI."""
     doc = json.loads(path.read_text())
@@ -85,6 +105,9 @@ def main():
     seeds["quad_sparse_target.gltf"] = dump(doc)
     doc, b = quad(sparse=True)
     seeds["quad_sparse_target.glb"] = glb(doc, b)
+    doc, b = quad_parts()
+    doc["buffers"][0]["uri"] = data_uri(b)
+    seeds["quad_textures_parts_skin.gltf"] = dump(doc)
     seeds["simple_morph_embedded.gltf"] = embedded(ASSETS / "khronos-morph" / "SimpleMorph" / "glTF" / "SimpleMorph.gltf")
     for name, data in seeds.items():
         (OUT / name).write_bytes(data)
