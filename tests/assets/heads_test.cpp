@@ -455,6 +455,24 @@ TEST(Heads, KtxAndUnreadableImagesAreRefusedByNameOrSkipped) {
   EXPECT_EQ(basisu.error->code, "unsupported_extension");
 }
 
+TEST(HostileRegression, JpegHuffmanTableOverflowIsRefusedBeforeStb) {
+  // Found by the load fuzzer: a data: URI JPEG whose DHT counts add up past 256; Debian's stb_image
+  // 2.27 writes past its table (UBSan: index 257 out of bounds for stbi_uc[257]).
+  const fs::path p = fs::path(assets).parent_path() / "hostile" / "jpeg_huffman_overflow.gltf";
+  const xf::LoadResult r = xf::load_face_from_memory(read_bytes(p));
+  EXPECT_TRUE(r.face || r.error);  // refused or loaded, never past stb's table
+  // And directly: a JPEG with one DHT of 257 codes.
+  std::vector<std::uint8_t> jpeg{0xFF, 0xD8, 0xFF, 0xC4, 0x01, 0x14, 0x00};
+  for (int i = 0; i < 16; ++i) jpeg.push_back(i == 15 ? 17 : 16);  // 15 x 16 + 17 = 257
+  jpeg.resize(jpeg.size() + 257, 0);
+  jpeg.insert(jpeg.end(), {0xFF, 0xD9});
+  TempDir dir;
+  const xf::LoadResult j = xf::load_face(textured_quad(dir.path(), "bad.jpg", jpeg, "bad"));
+  ASSERT_TRUE(j.error);
+  EXPECT_EQ(j.error->code, "bad_image");
+  EXPECT_NE(j.error->message.find("Huffman"), std::string::npos);
+}
+
 TEST(Heads, PartNamesInExporterLanguages) {
   // Each name, as the material of a second primitive-mesh on its own node, is classed as expected.
   struct Case {

@@ -81,6 +81,11 @@ Document read_document(const std::filesystem::path& file, const LoadOptions& opt
 Document read_document_from_memory(std::vector<std::uint8_t> bytes, const LoadOptions& options);
 void parse_with_tinygltf(Document& doc, tinygltf::Model& model);
 
+// Whether a JPEG's Huffman tables (DHT segments) each hold at most 256 codes. Debian's stb_image
+// 2.27 does not check this and writes past its table (fixed upstream in 2.28), so a JPEG that fails
+// it is never handed to stb (found by the load fuzzer). Non-JPEG bytes pass.
+bool jpeg_huffman_tables_fit(const std::uint8_t* bytes, std::size_t size);
+
 // JSON pointer helpers: "/meshes/0/primitives/1".
 std::string pointer(std::initializer_list<std::string_view> parts);
 std::string pointer_join(const std::string& base, std::string_view part);

@@ -1152,6 +1152,8 @@ void load_textures(const Document& doc, const tinygltf::Model& model, Built& bui
       if (pw > limits::max_texture_side || ph > limits::max_texture_side)
         too_big(std::to_string(pw) + " x " + std::to_string(ph));
     }
+    if (!jpeg_huffman_tables_fit(bytes.data(), bytes.size()))
+      return give_up(error_codes::bad_image, "is a JPEG with a Huffman table of more than 256 codes (corrupt)");
     int w = 0, h = 0, comp = 0;
     const int n = static_cast<int>(bytes.size());
     if (!stbi_info_from_memory(bytes.data(), n, &w, &h, &comp)) {

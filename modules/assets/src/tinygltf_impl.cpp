@@ -4,6 +4,8 @@
 // inclusion decides the visibility of the json type our Document holds.
 #include "detail.hpp"
 
+#include <algorithm>
+
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_ENABLE_DRACO
 #define STB_IMAGE_IMPLEMENTATION
@@ -11,6 +13,40 @@
 #include <tiny_gltf.h>
 
 namespace xf::detail {
+
+bool jpeg_huffman_tables_fit(const std::uint8_t* b, std::size_t size) {
+  if (size < 2 || b[0] != 0xFF || b[1] != 0xD8) return true;
+  std::size_t at = 2;
+  while (at + 1 < size) {
+    if (b[at] != 0xFF) {  // entropy-coded data (after SOS): skip to the next marker
+      ++at;
+      continue;
+    }
+    const std::uint8_t m = b[at + 1];
+    if (m == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    at += 2;
+    if (m == 0x00 || m == 0x01 || (m >= 0xD0 && m <= 0xD8)) continue;  // stuffed byte, TEM, RSTn, SOI
+    if (m == 0xD9) return true;                                        // EOI
+    if (at + 2 > size) return true;
+    const std::size_t len = (std::size_t{b[at]} << 8) | b[at + 1];
+    if (m == 0xC4) {
+      std::size_t p = at + 2;
+      const std::size_t end = std::min(size, at + len);
+      while (p + 17 <= end) {
+        std::size_t n = 0;
+        for (std::size_t i = 1; i <= 16; ++i) n += b[p + i];
+        if (n > 256) return false;
+        p += 17 + n;
+      }
+    }
+    at += len;
+  }
+  return true;
+}
+
 namespace {
 
 // tinygltf reads no file itself: it may only have what read_document already checked and read.
@@ -44,7 +80,8 @@ bool check_image(tinygltf::Image* image, const int index, std::string* err, std:
     return false;
   }
   int w = 0, h = 0, comp = 0;
-  if (stbi_info_from_memory(bytes, size, &w, &h, &comp) != 0) {
+  if (jpeg_huffman_tables_fit(bytes, static_cast<std::size_t>(size)) &&
+      stbi_info_from_memory(bytes, size, &w, &h, &comp) != 0) {
     image->width = w;
     image->height = h;
     image->component = comp;
