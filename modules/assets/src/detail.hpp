@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -69,11 +70,21 @@ struct Document {
   bool meshopt = false;    // EXT_meshopt_compression decoded into fallback buffers
   bool rewritten = false;  // tinygltf gets `json` re-serialised (draco / meshopt)
   std::vector<std::string> warnings;
+  // Each image's encoded bytes (glTF image index -> bytes), kept by tinygltf's image callback for
+  // the loader to decode the face's textures; charged to the load's budget as they are kept.
+  bool keep_images = true;
+  std::map<int, std::vector<std::uint8_t>> image_bytes;
+  std::optional<LoadError> image_failure;  // a charge that failed inside the callback
 };
 
 Document read_document(const std::filesystem::path& file, const LoadOptions& options);
 Document read_document_from_memory(std::vector<std::uint8_t> bytes, const LoadOptions& options);
 void parse_with_tinygltf(Document& doc, tinygltf::Model& model);
+
+// Whether a JPEG's Huffman tables (DHT segments) each hold at most 256 codes. Debian's stb_image
+// 2.27 does not check this and writes past its table (fixed upstream in 2.28), so a JPEG that fails
+// it is never handed to stb (found by the load fuzzer). Non-JPEG bytes pass.
+bool jpeg_huffman_tables_fit(const std::uint8_t* bytes, std::size_t size);
 
 // JSON pointer helpers: "/meshes/0/primitives/1".
 std::string pointer(std::initializer_list<std::string_view> parts);

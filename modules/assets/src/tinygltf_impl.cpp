@@ -4,6 +4,8 @@
 // inclusion decides the visibility of the json type our Document holds.
 #include "detail.hpp"
 
+#include <algorithm>
+
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_ENABLE_DRACO
 #define STB_IMAGE_IMPLEMENTATION
@@ -11,6 +13,40 @@
 #include <tiny_gltf.h>
 
 namespace xf::detail {
+
+bool jpeg_huffman_tables_fit(const std::uint8_t* b, std::size_t size) {
+  if (size < 2 || b[0] != 0xFF || b[1] != 0xD8) return true;
+  std::size_t at = 2;
+  while (at + 1 < size) {
+    if (b[at] != 0xFF) {  // entropy-coded data (after SOS): skip to the next marker
+      ++at;
+      continue;
+    }
+    const std::uint8_t m = b[at + 1];
+    if (m == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    at += 2;
+    if (m == 0x00 || m == 0x01 || (m >= 0xD0 && m <= 0xD8)) continue;  // stuffed byte, TEM, RSTn, SOI
+    if (m == 0xD9) return true;                                        // EOI
+    if (at + 2 > size) return true;
+    const std::size_t len = (std::size_t{b[at]} << 8) | b[at + 1];
+    if (m == 0xC4) {
+      std::size_t p = at + 2;
+      const std::size_t end = std::min(size, at + len);
+      while (p + 17 <= end) {
+        std::size_t n = 0;
+        for (std::size_t i = 1; i <= 16; ++i) n += b[p + i];
+        if (n > 256) return false;
+        p += 17 + n;
+      }
+    }
+    at += len;
+  }
+  return true;
+}
+
 namespace {
 
 // tinygltf reads no file itself: it may only have what read_document already checked and read.
@@ -33,19 +69,33 @@ bool write_file(std::string* err, const std::string&, const std::vector<unsigned
   return false;
 }
 
-// Textures are not part of the face geometry: images are checked (size, dimensions) and kept
-// undecoded, so a hostile PNG cannot cost a decode and unsupported formats need not be understood.
-bool check_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int,
-                 const unsigned char* bytes, int size, void*) {
+// Images are not decoded here: their header is read (dimensions) and their encoded bytes kept for
+// the loader, which decodes only the face's textures after checking their size (loader.cpp,
+// load_textures), so an unused or hostile image costs no decode and unsupported formats need not be
+// understood.
+bool check_image(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                 const unsigned char* bytes, int size, void* user) {
   if (size <= 0) {
     if (err) *err += "empty image\n";
     return false;
   }
   int w = 0, h = 0, comp = 0;
-  if (stbi_info_from_memory(bytes, size, &w, &h, &comp) != 0) {
+  if (jpeg_huffman_tables_fit(bytes, static_cast<std::size_t>(size)) &&
+      stbi_info_from_memory(bytes, size, &w, &h, &comp) != 0) {
     image->width = w;
     image->height = h;
     image->component = comp;
+  }
+  auto* doc = static_cast<Document*>(user);
+  if (doc->keep_images && index >= 0) {
+    try {
+      charge(static_cast<std::uint64_t>(size), "an image's encoded bytes", "/images/" + std::to_string(index));
+    } catch (const LoadFailure& f) {
+      doc->image_failure = f.error;
+      if (err) *err += f.error.message + "\n";
+      return false;
+    }
+    doc->image_bytes[index].assign(bytes, bytes + size);
   }
   return true;
 }
@@ -55,7 +105,7 @@ bool check_image(tinygltf::Image* image, const int, std::string* err, std::strin
 void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
   tinygltf::TinyGLTF gltf;
   gltf.SetFsCallbacks(tinygltf::FsCallbacks{&file_exists, &expand_path, &read_file, &write_file, &doc});
-  gltf.SetImageLoader(&check_image, nullptr);
+  gltf.SetImageLoader(&check_image, &doc);
   std::string err, warn;
   bool ok = false;
   if (doc.rewritten) {
@@ -70,6 +120,7 @@ void parse_with_tinygltf(Document& doc, tinygltf::Model& model) {
                                   static_cast<unsigned int>(doc.bytes.size()), doc.base_dir, tinygltf::REQUIRE_VERSION);
   }
   if (!warn.empty()) doc.warnings.push_back("tinygltf: " + warn);
+  if (doc.image_failure) throw LoadFailure(*doc.image_failure);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     fail(error_codes::tinygltf_error, "tinygltf refused the file: " + err, "");
