@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev  # tests and benchmarks
   xvfb xauth libgl1-mesa-dri mesa-utils  # headless rendering: Xvfb + Mesa llvmpipe
   clang-format                    # .ci/run checks the formatting (.clang-format)
+  clang-tidy                      # .ci/run runs scripts/tidy.sh (.clang-tidy)
   clang libclang-rt-14-dev        # scripts/fuzz.sh: clang 14 and its libFuzzer/ASan/UBSan runtimes (only recommended by clang)
   libegl-mesa0 fonts-dejavu-core  # the playthrough: EGL on Mesa's surfaceless platform (no display), the HUD's font
   ffmpeg                          # the playthrough's MP4 (optional: without it, pictures only)

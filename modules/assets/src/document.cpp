@@ -308,7 +308,7 @@ fs::path resolve_relative_uri(const Document& doc, const std::string& uri, const
              "\" names an external file, but this asset was loaded from memory: there is no folder to read it from "
              "(embed it as a data: URI or in the GLB's BIN chunk)",
          ptr);
-  const fs::path resolved = doc.folder / fs::path(decoded);
+  fs::path resolved = doc.folder / fs::path(decoded);
   // Symbolic links may still lead outside: compare canonical paths.
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(resolved, ec);
@@ -321,7 +321,7 @@ fs::path resolve_relative_uri(const Document& doc, const std::string& uri, const
 
 // The path tinygltf will ask its callbacks for (its JoinPath(basedir, urldecode(uri))).
 std::string tinygltf_path(const Document& doc, const std::string& uri) {
-  const std::string decoded = percent_decode(uri);
+  std::string decoded = percent_decode(uri);
   if (doc.base_dir.empty()) return decoded;
   if (doc.base_dir.back() == '/' || doc.base_dir.back() == '\\') return doc.base_dir + decoded;
   return doc.base_dir + "/" + decoded;

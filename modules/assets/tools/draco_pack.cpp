@@ -222,6 +222,7 @@ int main(int argc, char** argv) {
       remap[vi] = append(g.bin.data() + off, len, v);
     }
     std::vector<std::size_t> drc_views;
+    drc_views.reserve(drc.size());
     for (const auto& d : drc) drc_views.push_back(append(d.data(), d.size(), json::object()));
     for (json& acc : gltf["accessors"]) {
       if (acc.contains("bufferView")) acc["bufferView"] = remap.at(acc["bufferView"].get<std::size_t>());

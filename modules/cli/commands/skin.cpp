@@ -17,9 +17,9 @@
 
 #include <components/emotion.hpp>
 #include <components/skin_tone.hpp>
-#include <xf/blush/dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
 #include <xf/assets/face_mesh.hpp>
+#include <xf/blush/dynamics.hpp>
 #include <xf/skin/skin_table.hpp>
 
 #include "command.hpp"
@@ -164,6 +164,7 @@ int run_emotion(const Args& args, const xf::SkinTone& tone, const std::string& p
 
   const auto regions = standard_regions();
   std::vector<xf::RegionResponse> responses;
+  responses.reserve(regions.size());
   for (const auto r : regions) responses.push_back(xf::region_response(r));
   const xf::skin::SkinModel& model = *xf::default_skin_table().model;
 

@@ -268,6 +268,7 @@ std::string GlContext::version() const {
 // until process exit by design. Under XF_SANITIZE every program that opens a context would
 // otherwise fail at exit on memory that is not ours; our own leaks are still reported. Weak, so a
 // program with its own suppressions keeps them.
+// NOLINTNEXTLINE(bugprone-reserved-identifier): the name LeakSanitizer looks for.
 extern "C" __attribute__((weak, visibility("default"))) const char* __lsan_default_suppressions() {
   return "leak:libubsan\nleak:libGLX_mesa\nleak:libGLX\nleak:libGL.so\nleak:swrast_dri\nleak:libgallium\nleak:libLLVM\n"
          "leak:libX11\nleak:libxcb\nleak:libglfw\nleak:libepoxy\nleak:libdrm\nleak:libEGL\nleak:libgbm\n";
