@@ -34,13 +34,44 @@ Renderer& look_renderer() {
   return renderer;
 }
 
-const std::shared_ptr<const FaceMesh>& ict_head() {
-  static const std::shared_ptr<const FaceMesh> head = [] {
-    LoadResult r = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
-    return std::shared_ptr<const FaceMesh>(std::move(r.face));
+// The heads the look is checked on: the shipped ICT head, and the same head with its eyes split
+// into meshes of their own under their own nodes, named as another exporter names them
+// (tests/data/heads, scripts/make_test_heads.py).
+enum class Head { ict, split_eyes };
+std::string head_name(Head h) { return h == Head::ict ? "ict" : "split_eyes"; }
+
+const std::shared_ptr<const FaceMesh>& head_mesh(Head h) {
+  static const std::array<std::shared_ptr<const FaceMesh>, 2> heads = [] {
+    const auto load = [](const std::string& path) {
+      LoadResult r = load_face(path);
+      return std::shared_ptr<const FaceMesh>(std::move(r.face));
+    };
+    return std::array<std::shared_ptr<const FaceMesh>, 2>{
+        load(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb"),
+        load(std::string(XF_TEST_ASSETS_DIR) + "/../heads/split_eyes.gltf")};
   }();
-  return head;
+  return heads[static_cast<std::size_t>(h)];
 }
+
+// The head the running test looks at: set by each fixture's SetUp (the FaceLook tests run on both).
+Head current_head = Head::ict;
+const std::shared_ptr<const FaceMesh>& ict_head() { return head_mesh(current_head); }
+
+class FaceLook : public ::testing::TestWithParam<Head> {
+ protected:
+  void SetUp() override {
+    current_head = GetParam();
+    ASSERT_TRUE(ict_head()) << head_name(GetParam()) << " did not load";
+  }
+};
+// The sweat, tear and flush figures: on the shipped head.
+class OnTheShippedHead : public ::testing::Test {
+ protected:
+  void SetUp() override { current_head = Head::ict; }
+};
+using SweatLook = OnTheShippedHead;
+using TearLook = OnTheShippedHead;
+using FluidLook = OnTheShippedHead;
 
 struct Shot {
   Image frame, ids;
@@ -95,8 +126,10 @@ Shot shoot(std::optional<EmotionKind> emotion, float seconds, CameraPreset camer
 }
 
 const Shot& neutral_shot() {
-  static const Shot shot = shoot(std::nullopt, 0.1f);
-  return shot;
+  static std::map<Head, Shot> shots;
+  auto it = shots.find(current_head);
+  if (it == shots.end()) it = shots.emplace(current_head, shoot(std::nullopt, 0.1f)).first;
+  return it->second;
 }
 
 int material_at(const Image& ids, std::size_t pixel) { return ids.rgba[pixel * 4]; }
@@ -174,7 +207,7 @@ double high_pass_energy(const Shot& s, Pred pred) {
 
 bool face_pixel(const Image& ids, std::size_t i) { return material_at(ids, i) != 0; }
 
-TEST(FaceLook, IdsImageNamesEveryPartOfTheNeutralFace) {
+TEST_P(FaceLook, IdsImageNamesEveryPartOfTheNeutralFace) {
   const Shot& s = neutral_shot();
   ASSERT_EQ(s.ids.width, look_width);
   std::array<std::size_t, 12> count{};
@@ -189,7 +222,7 @@ TEST(FaceLook, IdsImageNamesEveryPartOfTheNeutralFace) {
   EXPECT_GT(forehead_pixels, 2000u);
 }
 
-TEST(FaceLook, ScleraIsWhiteAndTheEyesHaveNoDarkShell) {
+TEST_P(FaceLook, ScleraIsWhiteAndTheEyesHaveNoDarkShell) {
   const Shot& s = neutral_shot();
   const double skin = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); });
   const double sclera = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::sclera); });
@@ -219,7 +252,7 @@ TEST(FaceLook, ScleraIsWhiteAndTheEyesHaveNoDarkShell) {
   EXPECT_GE(around, 0.65 * skin) << "band " << around << " skin " << skin;
 }
 
-TEST(FaceLook, BrowsAreDarkerThanTheForeheadAndLipsRedderThanSkin) {
+TEST_P(FaceLook, BrowsAreDarkerThanTheForeheadAndLipsRedderThanSkin) {
   const Shot& s = neutral_shot();
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
   const double brows = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::brows); });
@@ -231,14 +264,14 @@ TEST(FaceLook, BrowsAreDarkerThanTheForeheadAndLipsRedderThanSkin) {
   EXPECT_GE(lips, skin + 6.0) << "lips a* " << lips << " skin a* " << skin;
 }
 
-TEST(FaceLook, AnOpenMouthShowsTeethBrighterThanItsInterior) {
+TEST_P(FaceLook, AnOpenMouthShowsTeethBrighterThanItsInterior) {
   const Shot s = shoot(EmotionKind::surprise, 2.0f);
   const double teeth = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::teeth); });
   const double cavity = mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::mouth_interior); });
   EXPECT_GE(teeth, 1.3 * cavity);
 }
 
-TEST(FaceLook, ExpressionWrinklesAppearWhereTheSkinIsSqueezed) {
+TEST_P(FaceLook, ExpressionWrinklesAppearWhereTheSkinIsSqueezed) {
   const Shot& neutral = neutral_shot();
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
   const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
@@ -259,7 +292,7 @@ TEST(FaceLook, ExpressionWrinklesAppearWhereTheSkinIsSqueezed) {
   EXPECT_GE(high_pass_energy(happy, skin_in(happy, cheeks)), 1.5 * high_pass_energy(neutral, skin_in(neutral, cheeks)));
 }
 
-TEST(FaceLook, PupilsDilateInFearAndTheScleraReddensAfterCrying) {
+TEST_P(FaceLook, PupilsDilateInFearAndTheScleraReddensAfterCrying) {
   const Shot& neutral = neutral_shot();
   const auto count = [](const Shot& s, PixelMaterial m) {
     std::size_t n = 0;
@@ -275,7 +308,7 @@ TEST(FaceLook, PupilsDilateInFearAndTheScleraReddensAfterCrying) {
   EXPECT_GE(red, white + 3.0) << "sclera a* after crying " << red << ", neutral " << white;
 }
 
-TEST(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
+TEST_P(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
   // And writes the contact sheet of the seven at full intensity, front and three-quarter, to look at.
   const Shot& neutral = neutral_shot();
   std::vector<Image> sheet{neutral.frame};
@@ -300,9 +333,14 @@ TEST(FaceLook, EachEmotionChangesAtLeastAFifthOfTheFace) {
   sheet.insert(sheet.end(), side.begin(), side.end());
   const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
   std::filesystem::create_directories(out);
-  write_png(out / "emotions_contact_sheet.png", contact_sheet(sheet, 8, 320));
-  EXPECT_TRUE(std::filesystem::exists(out / "emotions_contact_sheet.png"));
+  const std::string name = current_head == Head::ict ? "emotions_contact_sheet.png"
+                                                     : "emotions_contact_sheet_" + head_name(current_head) + ".png";
+  write_png(out / name, contact_sheet(sheet, 8, 320));
+  EXPECT_TRUE(std::filesystem::exists(out / name));
 }
+
+INSTANTIATE_TEST_SUITE_P(BothHeads, FaceLook, ::testing::Values(Head::ict, Head::split_eyes),
+                         [](const ::testing::TestParamInfo<Head>& info) { return head_name(info.param); });
 
 // Fraction of `region` pixels (in the `off` shot's ids) whose colour differs by more than 12 in
 // summed |ΔRGB| between the two shots, and the fraction covered by droplets in `on`.
@@ -326,7 +364,7 @@ RegionChange region_change(const Shot& on, const Shot& off, const std::vector<in
   return r;
 }
 
-TEST(SweatLook, FullFearCoversTheForeheadInBeadsAndSheen) {
+TEST_F(SweatLook, FullFearCoversTheForeheadInBeadsAndSheen) {
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
   const Shot on = shoot(EmotionKind::fear, 10.0f, CameraPreset::forehead, 1.0f, {.sweat = true, .tears = false});
   const Shot off = shoot(EmotionKind::fear, 10.0f, CameraPreset::forehead, 1.0f, {.sweat = false, .tears = false});
@@ -336,7 +374,7 @@ TEST(SweatLook, FullFearCoversTheForeheadInBeadsAndSheen) {
   EXPECT_GE(r.covered, 0.08) << "forehead pixels covered by droplets";
 }
 
-TEST(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
+TEST_F(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
   const std::array<std::pair<xf::SweatPattern, std::vector<std::string_view>>, 3> patterns{{
       {xf::SweatPattern::sides, {"forehead_left", "forehead_right"}},
       {xf::SweatPattern::sides_middle, {"forehead_left", "forehead_right", "forehead_middle"}},
@@ -385,7 +423,7 @@ double delta_e(const std::array<double, 3>& a, const std::array<double, 3>& b) {
 
 // Blood to the face a player sees: the region means of skin pixels after 10 s, sweat and tears off
 // (only the skin's colour is compared), against the neutral face at the same time.
-TEST(FluidLook, AngerFlushesHappinessColoursTheCheeksFearPales) {
+TEST_F(FluidLook, AngerFlushesHappinessColoursTheCheeksFearPales) {
   const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
   const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
   const std::vector<int> face =
@@ -418,7 +456,7 @@ void write_sheet(const std::string& name, const std::vector<Shot>& shots) {
 
 constexpr std::array<float, 5> sheet_times{0.1f, 5.0f, 10.0f, 15.0f, 20.0f};
 
-TEST(SweatLook, By20SecondsAtLeastThreeDropsHaveRunTwoCentimetresDown) {
+TEST_F(SweatLook, By20SecondsAtLeastThreeDropsHaveRunTwoCentimetresDown) {
   // Each particle's emission point, and how far below it (face space, down −y) it has been on the
   // skin; drops are told apart by where they started (more than 4 mm apart).
   struct Run {
@@ -445,7 +483,7 @@ TEST(SweatLook, By20SecondsAtLeastThreeDropsHaveRunTwoCentimetresDown) {
 }
 
 // Sadness and anger over 0–20 s, written as contact sheets to look at; the tears and the flush grow.
-TEST(FluidLook, TearsSpreadAndTheAngerFlushDeepensOverTwentySeconds) {
+TEST_F(FluidLook, TearsSpreadAndTheAngerFlushDeepensOverTwentySeconds) {
   const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
   const std::vector<Shot> sad = film(EmotionKind::sadness, sheet_times, CameraPreset::eye_cheek);
   write_sheet("sadness_tears_0-20s", sad);
@@ -460,7 +498,7 @@ TEST(FluidLook, TearsSpreadAndTheAngerFlushDeepensOverTwentySeconds) {
   EXPECT_GT(cheek_a(anger[2]), cheek_a(anger[0]) + 3.0) << "the cheeks redden within 10 s";
 }
 
-TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
+TEST_F(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
   const std::vector<int> lid_margins =
       region_ids({"lower_lid_margin_left", "lower_lid_margin_right", "lower_lid_left", "lower_lid_right"});
@@ -500,7 +538,7 @@ TEST(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   EXPECT_GE(lowest, (cheek_top + cheek_bottom) / 2) << "the streak from the lid reaches the lower half of the cheek";
 }
 
-TEST(TearLook, By20SecondsTearsFallFromTheFace) {
+TEST_F(TearLook, By20SecondsTearsFallFromTheFace) {
   std::size_t falling = 0;
   (void)shoot(
       EmotionKind::sadness, 20.0f, CameraPreset::front, 1.0f, {.sweat = false, .tears = true}, [&](const World& w) {

@@ -22,7 +22,7 @@ std::vector<SurfaceKind> kinds_of_triangles(const FaceMesh& mesh) {
   for (std::size_t t = 0; t < kinds.size() && t < mesh.triangle_materials.size(); ++t)
     kinds[t] = surface_kind_for(mesh.triangle_materials[t], "");
   for (const FacePrimitive& p : mesh.primitives) {
-    const SurfaceKind kind = surface_kind_for(p.material, p.material_name);
+    const SurfaceKind kind = surface_kind_for(p);
     const std::size_t end = std::min<std::size_t>(kinds.size(), std::size_t{p.first_triangle} + p.triangle_count);
     for (std::size_t t = p.first_triangle; t < end; ++t) kinds[t] = kind;
   }

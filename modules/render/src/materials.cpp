@@ -118,6 +118,35 @@ SurfaceKind surface_kind_for(MaterialClass material_class, std::string_view mate
   return SurfaceKind::skin;
 }
 
+SurfaceKind surface_kind_for(const FacePrimitive& primitive) {
+  switch (primitive.part) {
+    case FacePart::eye_overlay:
+      return SurfaceKind::hidden;
+    case FacePart::iris:
+    case FacePart::cornea:
+    case FacePart::pupil:
+      return SurfaceKind::iris;
+    case FacePart::eyeball:  // a whole eye: its own coordinates paint the iris and pupil on it
+    case FacePart::sclera:
+      return SurfaceKind::sclera;
+    case FacePart::teeth:
+      return SurfaceKind::teeth;
+    case FacePart::tongue:
+    case FacePart::mouth:
+      return SurfaceKind::mouth;
+    case FacePart::lacrimal_fluid:
+      return SurfaceKind::tear_film;
+    case FacePart::lashes:
+    case FacePart::brows:
+      return SurfaceKind::lashes;
+    case FacePart::skin:
+    case FacePart::unknown:
+    case FacePart::other:
+      break;
+  }
+  return surface_kind_for(primitive.material, primitive.material_name);
+}
+
 SkinSpecular skin_specular(float oiliness) {
   const float o = std::clamp(oiliness, 0.0f, 1.0f);
   // Dry skin: m ≈ 0.45 (Weyrich et al. 2006 measured Torrance–Sparrow m of 0.3–0.5 across faces);

@@ -52,6 +52,9 @@ SurfaceMaterial default_material(SurfaceKind kind);
 // Which kind a primitive is drawn as: by name first ("iris", "sclera", "occlusion", "blend",
 // "gum", "tongue"), then by class.
 SurfaceKind surface_kind_for(MaterialClass material_class, std::string_view material_name);
+// A loaded primitive's kind: by the part the loader classed it as (eyes, teeth, lashes... on any
+// exporter's names, on their own nodes), else as above by its material's name and class.
+SurfaceKind surface_kind_for(const FacePrimitive& primitive);
 
 // Skin specular as a function of oiliness (0 dry .. 1 very oily): rougher and dimmer when dry.
 struct SkinSpecular {
