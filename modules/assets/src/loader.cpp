@@ -430,9 +430,10 @@ std::vector<Placement> mesh_instances(const tinygltf::Model& model) {
                  " away from its bind pose (that pose is not applied: the mesh is placed by its root joint)";
       }
     }
-    pl.skin_note = where + " is a skinned mesh (skin " + std::to_string(node.skin) + ", " +
-                   std::to_string(skin.joints.size()) +
-                   " joints): loaded in its bind pose, joints and weights ignored; morph targets still drive it" + note;
+    pl.skin_note = where;
+    pl.skin_note += " is a skinned mesh (skin " + std::to_string(node.skin) + ", " + std::to_string(skin.joints.size());
+    pl.skin_note += " joints): loaded in its bind pose, joints and weights ignored; morph targets still drive it";
+    pl.skin_note += note;
   }
   return out;
 }
@@ -534,8 +535,10 @@ void add_mesh(Built& b, const Document& doc, const tinygltf::Model& model, std::
       }
       if (!at) {
         if (b.names.size() >= limits::max_morph_targets) {
-          warnings.push_back("mesh " + mesh_name + ": morph target " + name + " dropped (the face has " +
-                             std::to_string(limits::max_morph_targets) + " targets)");
+          std::string warning = "mesh " + mesh_name;
+          warning += ": morph target " + name;
+          warning += " dropped (the face has " + std::to_string(limits::max_morph_targets) + " targets)";
+          warnings.push_back(std::move(warning));
           target_of.push_back(SIZE_MAX);
           continue;
         }
