@@ -188,16 +188,17 @@ void breathing_system(xf::World& world) {
   auto& rng = world.resource<xf::Pcg32>();
   const std::uint64_t tick = clk.tick;
   const bool npcs = world.is_registered<Npc>();
+  const bool details = world.is_registered<xf::Detail>();
   static const std::size_t au25 = xf::facs::au_index("25"), au26 = xf::facs::au_index("26"),
                            au38 = xf::facs::au_index("38");
   const bool faces = world.is_registered<xf::AuPose>();
   world.view<Breathing, const xf::Emotion>().each([&](xf::Entity e, Breathing& b, const xf::Emotion& emotion) {
-    // Level of detail: a far NPC breathes in steps of lod_stride ticks.
-    float step = dt;
-    if (const Npc* npc = npcs ? world.try_get<Npc>(e) : nullptr; npc != nullptr && npc->lod != 0) {
-      if (!lod_runs(*npc, tick)) return;
-      step = dt * static_cast<float>(lod_stride);
-    }
+    // Level of detail: a far NPC breathes in steps of far_update_stride ticks.
+    const xf::Detail* detail = details ? world.try_get<xf::Detail>(e) : nullptr;
+    if (const Npc* npc = npcs ? world.try_get<Npc>(e) : nullptr;
+        npc != nullptr && !game_systems_run(detail, *npc, tick))
+      return;
+    const float step = game_step(detail, dt);
     const float keep = std::exp(-step / 0.08f);
     const BreathMode mode = breathing_mode(emotion);
     if (mode != b.mode) {

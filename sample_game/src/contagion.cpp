@@ -22,8 +22,8 @@ void contagion_system(xf::World& world) {
   const std::uint64_t tick = xf::clock(world).tick;
   struct Seated {
     std::uint32_t seat;
-    bool runs;   // level of detail: a far NPC catches emotions every lod_stride ticks ...
-    float step;  // ... for lod_stride ticks at a time
+    bool runs;   // level of detail: a far NPC catches emotions every far_update_stride ticks ...
+    float step;  // ... for that many ticks at a time
     Temperament t;
     xf::Emotion before;
     xf::Emotion* now;
@@ -31,9 +31,10 @@ void contagion_system(xf::World& world) {
   std::vector<Seated> table;
   std::uint32_t count = 0;
   world.view<const Npc, xf::Emotion>().each([&](const Npc&, xf::Emotion&) { ++count; });
-  world.view<const Npc, xf::Emotion>().each([&](const Npc& npc, xf::Emotion& e) {
-    table.push_back(
-        {npc.seat, lod_runs(npc, tick), npc.lod ? dt * static_cast<float>(lod_stride) : dt, npc.temperament, e, &e});
+  const bool details = world.is_registered<xf::Detail>();
+  world.view<const Npc, xf::Emotion>().each([&](xf::Entity id, const Npc& npc, xf::Emotion& e) {
+    const xf::Detail* detail = details ? world.try_get<xf::Detail>(id) : nullptr;
+    table.push_back({npc.seat, game_systems_run(detail, npc, tick), game_step(detail, dt), npc.temperament, e, &e});
   });
   const auto v = [](const xf::Emotion& e, xf::EmotionKind k) {
     return std::isfinite(e[k]) ? std::clamp(e[k], 0.0f, 1.0f) : 0.0f;

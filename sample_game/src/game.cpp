@@ -116,16 +116,11 @@ std::unique_ptr<GameSession> create_session(const GameOptions& options, std::str
 
   for (std::uint32_t seat = 0; seat < options.npc_count; ++seat) {
     const RosterEntry who = seat < std::size(roster) ? roster[seat] : guest(seat);
-    const bool far = table_of(seat) != 0;
     xf::CharacterOptions character;
     character.face_to_world = seat_pose(seat, options.npc_count, session->head_frame).face_to_world;
     character.skin = who.skin;
-    // Level of detail: the guests further back get no particle emitters (no SPH sweat and tears).
-    character.sweat = !far;
-    character.tears = !far;
     const xf::Entity npc = xf::spawn_character(session->world, session->mesh, character);
-    session->world.add<Npc>(npc,
-                            Npc{who.name, seat, who.temperament, who.skin, static_cast<std::uint8_t>(far ? 1 : 0)});
+    session->world.add<Npc>(npc, Npc{who.name, seat, who.temperament, who.skin});
     session->world.add<Breathing>(npc);
     session->npcs.push_back(npc);
   }

@@ -132,6 +132,8 @@ void npc_appraisal_system(xf::World& world) {
       for (std::size_t i = 0; i < due; ++i) {
         const PlayerEvent& ev = events.pending[i];
         if (ev.npc_seat != npc.seat) continue;
+        if (ev.action != PlayerAction::talk)
+          world.resource<GameCamera>().focus_seat = static_cast<std::int32_t>(npc.seat);
         const auto impulse = appraise(ev.action, ev.strength, npc.temperament);
         for (std::size_t k = 0; k < xf::emotion_count; ++k)
           emotion.intensity[k] = std::clamp(emotion.intensity[k] + impulse[k], 0.0f, 1.0f);
@@ -153,11 +155,21 @@ void npc_appraisal_system(xf::World& world) {
   });
 }
 
+void choose_detail_system(xf::World& world) {
+  const std::int32_t focus = world.resource<GameCamera>().focus_seat;
+  world.view<const Npc, xf::Detail>().each([&](const Npc& npc, xf::Detail& detail) {
+    const bool near = table_of(npc.seat) == 0 || static_cast<std::int32_t>(npc.seat) == focus;
+    detail.level = near ? xf::DetailLevel::near : xf::DetailLevel::far;
+  });
+}
+
 void install_game(xf::World& world, xf::Schedule& schedule) {
   world.register_component<Npc>("game.Npc");
   world.set_resource<PlayerEvents>("game.player_events", {}, xf::Persistence::state);
   world.set_resource<EmotionDecay>("game.emotion_decay", {}, xf::Persistence::state);
+  world.set_resource<GameCamera>("game.camera", {}, xf::Persistence::state);
   schedule.add_system(xf::stage::gameplay, "game.npc_appraisal", &npc_appraisal_system);
+  schedule.add_system(xf::stage::gameplay, "game.choose_detail", &choose_detail_system);
   install_contagion(world);
   schedule.add_system(xf::stage::gameplay, "game.contagion", &contagion_system);
   install_breathing(world);

@@ -8,6 +8,7 @@
 #include <tuple>
 #include <vector>
 
+#include <components/detail.hpp>
 #include <components/emotion.hpp>
 #include <components/skin_tone.hpp>
 #include <xf/ecs/schedule.hpp>
@@ -31,15 +32,8 @@ struct Npc {
   std::uint32_t seat = 0;  // where the NPC sits (0..); see arc_slot and table_of
   Temperament temperament;
   xf::Fitzpatrick skin = xf::Fitzpatrick::III;
-  // Level of detail: 0 full (the regulars' table), 1 far (the guests' tables further back: no
-  // particle emitters, and the game's contagion and breathing update every 4th tick, 4 ticks at a
-  // time, staggered by seat). Fixed at spawn from where the NPC sits, so it is the same for any
-  // camera path.
-  std::uint8_t lod = 0;
 };
-constexpr auto xf_fields(const Npc*) {
-  return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament, &Npc::skin, &Npc::lod};
-}
+constexpr auto xf_fields(const Npc*) { return std::tuple{&Npc::name, &Npc::seat, &Npc::temperament, &Npc::skin}; }
 
 // "I".."VI".
 const char* fitzpatrick_name(xf::Fitzpatrick type);
@@ -59,9 +53,26 @@ std::uint32_t arc_slot(std::uint32_t seat, std::uint32_t npc_count);
 // `far_apart` at different tables. Neighbours catch each other's emotions most (contagion.hpp).
 inline constexpr std::uint32_t far_apart = 1000;
 std::uint32_t places_apart(std::uint32_t a, std::uint32_t b, std::uint32_t npc_count);
-// Whether a far NPC's game systems run this tick (and then with dt × lod_stride).
-inline constexpr std::uint32_t lod_stride = 4;
-inline bool lod_runs(const Npc& npc, std::uint64_t tick) { return npc.lod == 0 || (tick + npc.seat) % lod_stride == 0; }
+// Who the camera frames (-1: the whole table): the target of the player's last action other than
+// talk. Game state, so the level of detail it decides replays with the game.
+struct GameCamera {
+  std::int32_t focus_seat = -1;
+};
+constexpr auto xf_fields(const GameCamera*) { return std::tuple{&GameCamera::focus_seat}; }
+
+// Each NPC's xf::Detail from the camera: near at the regulars' table and for the NPC in focus, far
+// for the guests further back (gameplay stage, after the appraisal).
+void choose_detail_system(xf::World& world);
+
+// Level of detail is ExtremeFace's (xf::Detail, set from the camera by choose_detail in game.hpp).
+// A far NPC's game systems (contagion, breathing) run every xf::far_update_stride-th tick,
+// staggered by seat, with dt × that stride; the near ones every tick.
+inline bool game_systems_run(const xf::Detail* detail, const Npc& npc, std::uint64_t tick) {
+  return !xf::is_far(detail) || (tick + npc.seat) % xf::far_update_stride == 0;
+}
+inline float game_step(const xf::Detail* detail, float dt) {
+  return xf::is_far(detail) ? dt * static_cast<float>(xf::far_update_stride) : dt;
+}
 
 enum class PlayerAction : std::uint8_t { talk, scare, amuse, insult, bad_news, comfort };
 const char* action_name(PlayerAction a);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -105,6 +106,29 @@ float back_wall_z(std::uint32_t npc_count) {
   return tables == 0 ? wall_z_m : guest_table_centre(tables).z - 1.7f;
 }
 }  // namespace
+
+int pick_npc(const GameSession& session, const xf::render::Camera& camera, int width, int height, glm::vec2 cursor) {
+  if (width <= 0 || height <= 0) return -1;
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 clip = camera.projection(aspect) * camera.view();
+  const auto n = static_cast<std::uint32_t>(session.npcs.size());
+  const float head_width_m = session.head_max.x - session.head_min.x;
+  int best = -1;
+  float best_d = std::numeric_limits<float>::infinity();
+  for (std::uint32_t seat = 0; seat < n; ++seat) {
+    const glm::vec3 centre = seat_pose(seat, n, session.head_frame).head_centre;
+    const glm::vec4 c = clip * glm::vec4(centre, 1.0f);
+    if (!(c.w > 0.0f)) continue;  // behind the camera
+    const glm::vec2 pixel((c.x / c.w * 0.5f + 0.5f) * static_cast<float>(width),
+                          (0.5f - c.y / c.w * 0.5f) * static_cast<float>(height));
+    // Half a head's width on screen at that depth: the radius that still counts as the face.
+    const glm::vec4 edge = clip * glm::vec4(centre + glm::vec3(0.5f * head_width_m, 0.0f, 0.0f), 1.0f);
+    const float radius = std::abs(edge.x / edge.w - c.x / c.w) * 0.5f * static_cast<float>(width);
+    const float d = glm::length(pixel - cursor);
+    if (d <= radius && d < best_d) best = static_cast<int>(seat), best_d = d;
+  }
+  return best;
+}
 
 SeatPose seat_pose(std::uint32_t seat, std::uint32_t npc_count, const xf::render::FaceFrame& frame) {
   SeatPose pose;

@@ -44,6 +44,11 @@ xf::render::Camera closeup_camera(const GameSession& session, std::uint32_t seat
 // cheek when crying, else a three-quarter view.
 xf::render::Camera detail_camera(const GameSession& session, std::uint32_t seat, float aspect);
 
+// The NPC under a point of the frame seen through `camera` (`cursor` in pixels from the top left of a
+// `width`×`height` frame): the one whose face centre projects nearest, within a head's width on
+// screen; -1 when none is.
+int pick_npc(const GameSession& session, const xf::render::Camera& camera, int width, int height, glm::vec2 cursor);
+
 // What a player sees on a body, in words: "sweating", "crying", "flushed", "pale", "panting", ...
 std::vector<std::string> body_words(const GameSession& session, std::uint32_t seat);
 // The strongest felt emotion and its intensity ("calm" below 0.15).

@@ -1,4 +1,4 @@
-// The windowed game. Keys: 1–8 pick an NPC; T talk, S scare, A amuse, I insult, B bad news,
+// The windowed game. A click on a face or keys 1–8 pick an NPC; T talk, S scare, A amuse, I insult, B bad news,
 // C comfort; F5 the NPC in focus at the table (the default), F6 the whole table, F1–F4 a close-up
 // camera (front, three-quarter, forehead, eye and cheek); P pause; Esc quits. The inn (room, table,
 // bodies) and the HUD are the headless playthrough's (scene.cpp); the panel shows what each NPC
@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include <components/emotion.hpp>
 #include <systems/render/render_system.hpp>
@@ -33,6 +34,7 @@ struct Controls {
   enum class View { focus, table, preset } view = View::focus;
   xf::render::CameraPreset camera = xf::render::CameraPreset::front;
   std::array<bool, GLFW_KEY_LAST + 1> was_down{};
+  bool was_clicking = false;
 };
 
 // Edge-triggered key press (one action per press, however long the key is held).
@@ -129,12 +131,27 @@ int run_window(GameSession& s, const WindowOptions& options) {
 
     xf::render::FrameTimer timer;
     long frames = 0;
+    std::optional<xf::render::Camera> last_camera;  // what the last frame was seen through (for picking)
     while (!context.should_close()) {
       glfwPollEvents();
       const double dt = timer.tick();
 
       ui.begin_frame();
       if (!ui.wants_keyboard()) keyboard(context.window(), s, controls);
+      // A click on a face picks that NPC, in the view the last frame showed.
+      const bool click = glfwGetMouseButton(context.window(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+      if (click && !controls.was_clicking && !ui.wants_mouse() && last_camera) {
+        double x = 0.0, y = 0.0;
+        glfwGetCursorPos(context.window(), &x, &y);
+        int win_w = 1, win_h = 1;
+        glfwGetWindowSize(context.window(), &win_w, &win_h);
+        const glm::vec2 cursor(
+            static_cast<float>(x) * static_cast<float>(fb_w) / static_cast<float>(std::max(win_w, 1)),
+            static_cast<float>(y) * static_cast<float>(fb_h) / static_cast<float>(std::max(win_h, 1)));
+        if (const int seat = pick_npc(s, *last_camera, fb_w, fb_h, cursor); seat >= 0)
+          controls.selected = static_cast<std::uint32_t>(seat);
+      }
+      controls.was_clicking = click;
       panel(s, controls, timer.fps());
 
       // Frame the selected NPC with the chosen camera, in the inn.
@@ -153,11 +170,14 @@ int run_window(GameSession& s, const WindowOptions& options) {
       std::snprintf(caption, sizeof caption, "t = %.1f s%s   %s", xf::clock(s.world).seconds(),
                     controls.paused ? " (paused)" : "", s.world.get<Npc>(s.npcs[controls.selected]).name.c_str());
       draw_hud(s, *settings.camera_override, fb_w, fb_h, caption, static_cast<int>(controls.selected));
+      last_camera = settings.camera_override;
       // Real time drives the fixed ticks (the clock clamps hitches); paused: no ticks, still drawn.
       const std::int64_t frame_ns = controls.paused ? 0 : static_cast<std::int64_t>(dt * 1e9);
       context.framebuffer_size(fb_w, fb_h);
       if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height()))
         renderer->resize(fb_w, fb_h);
+      // The camera frames the selected NPC: part of the game's state (its level of detail follows).
+      s.world.resource<GameCamera>().focus_seat = static_cast<std::int32_t>(controls.selected);
       xf::run_frame(s.world, s.schedule, frame_ns);
       renderer->present(fb_w, fb_h);
       ui.end_frame();

@@ -6,6 +6,7 @@
 #include <components/emotion.hpp>
 
 #include "game.hpp"
+#include "scene.hpp"
 
 namespace {
 
@@ -162,9 +163,9 @@ TEST_F(Evening, EachNpcShowsTheBodySignsOfTheirEmotion) {
   EXPECT_GT(ada.forehead_srgb.g, cleo.forehead_srgb.g) << "pallor is lighter than a flush";
 }
 
-// A crowd: 64 NPCs, the regulars at their table and 56 guests at tables of 8 further back with a
-// simple level of detail (no particle emitters; the game's contagion and breathing every 4th
-// tick), deterministic.
+// A crowd: 64 NPCs, the regulars at their table and 56 guests at tables of 8 further back, far
+// (xf::Detail) unless in focus: their skin updates and the game's contagion and breathing every 4th
+// tick, their sweat stays in the bead field; deterministic.
 TEST(GameSession, SixtyFourNpcsRunDeterministicallyWithFarGuestsAtLowDetail) {
   const std::string script = "0.1 0 scare 1.5\n0.2 10 scare 1.5\n";  // a regular and a guest
   auto a = make(script, 64);
@@ -173,14 +174,28 @@ TEST(GameSession, SixtyFourNpcsRunDeterministicallyWithFarGuestsAtLowDetail) {
   game::advance(*a, 1.0);
   game::advance(*b, 1.0);
   EXPECT_EQ(a->world.hash_state(), b->world.hash_state());
-  const auto& regular = a->world.get<game::Npc>(a->npcs[0]);
-  const auto& guest = a->world.get<game::Npc>(a->npcs[10]);
-  EXPECT_EQ(regular.lod, 0);
-  EXPECT_EQ(guest.lod, 1);
-  EXPECT_FALSE(a->world.get<xf::Character>(a->npcs[0]).sweat.is_null()) << "near: sweat and tears are simulated";
-  EXPECT_TRUE(a->world.get<xf::Character>(a->npcs[10]).sweat.is_null()) << "far: no particle emitters";
+  // The camera follows the player's last target: the scared guest is near, the other guests far.
+  EXPECT_EQ(a->world.get<xf::Detail>(a->npcs[0]).level, xf::DetailLevel::near);
+  EXPECT_EQ(a->world.get<xf::Detail>(a->npcs[10]).level, xf::DetailLevel::near) << "the guest in focus";
+  EXPECT_EQ(a->world.get<xf::Detail>(a->npcs[11]).level, xf::DetailLevel::far);
+  EXPECT_FALSE(a->world.get<xf::Character>(a->npcs[11]).sweat.is_null()) << "far NPCs keep their emitters";
   EXPECT_GT(felt(*a, 10, xf::EmotionKind::fear), 0.4f) << "the far guest still feels";
   // The guest's table-mates catch the fear (at the far guests' lower rate); the regulars do not.
   EXPECT_GT(felt(*a, 11, xf::EmotionKind::fear) + felt(*a, 9, xf::EmotionKind::fear), 0.0f);
   EXPECT_EQ(game::places_apart(0, 10, 64), game::far_apart);
+}
+
+// Mouse picking: a click on a face's centre in the table view picks that NPC; a click on the wall
+// above the heads picks none.
+TEST(GameSession, AClickOnAFacePicksThatNpc) {
+  auto s = make("", 6);
+  const int w = 640, h = 360;
+  const xf::render::Camera cam = game::table_camera(*s, static_cast<float>(w) / static_cast<float>(h));
+  const glm::mat4 clip = cam.projection(static_cast<float>(w) / static_cast<float>(h)) * cam.view();
+  for (std::uint32_t seat = 0; seat < 6; ++seat) {
+    const glm::vec4 c = clip * glm::vec4(game::seat_pose(seat, 6, s->head_frame).head_centre, 1.0f);
+    const glm::vec2 pixel((c.x / c.w * 0.5f + 0.5f) * w, (0.5f - c.y / c.w * 0.5f) * h);
+    EXPECT_EQ(game::pick_npc(*s, cam, w, h, pixel + glm::vec2(2.0f, -2.0f)), static_cast<int>(seat));
+  }
+  EXPECT_EQ(game::pick_npc(*s, cam, w, h, glm::vec2(5.0f, 5.0f)), -1) << "the top-left corner is no face";
 }
