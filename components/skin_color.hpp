@@ -15,6 +15,10 @@ struct SkinColor {
   std::vector<glm::vec2> blood;       // per vertex (C_h, γ)
   float oiliness = 0.3f;              // copied from SkinTone for the specular term
   std::uint64_t revision = 0;         // bumped whenever the colours are rewritten
+  // What the colours were shaded from: the regions' blood, the melanin and the exaggeration then
+  // (the blush stage shades again only when one of them has moved).
+  std::vector<glm::vec2> shaded_regions;
+  glm::vec3 shaded_pigment{-1.0f};  // melanin, eumelanin ratio, exaggeration
 };
 constexpr auto xf_fields(const SkinColor*) {
   return std::tuple{&SkinColor::linear_rgb, &SkinColor::blood, &SkinColor::oiliness, &SkinColor::revision};

@@ -119,10 +119,11 @@ TEST(Detail, AFarFaceMakesNoNewParticlesAndKeepsItsSweatInTheBeads) {
   EXPECT_GT(beads_after, beads_before) << "the secretion stays on the skin as beads";
 }
 
-TEST(Detail, AFarFaceDeformsAndIsRecolouredOnlyEveryFourthTick) {
+TEST(Detail, AFarFaceDeformsAndIsRecolouredAtMostEveryFourthTick) {
   ASSERT_TRUE(ict_head());
   Crowd c(2);
   c.world.get<Emotion>(c.npcs[0])[EmotionKind::surprise] = 1.0f;  // the face keeps moving for a while
+  c.world.get<Emotion>(c.npcs[0])[EmotionKind::anger] = 1.0f;     // and flushing
   c.set(c.npcs[0], DetailLevel::far);
   int deformed = 0, recoloured = 0;
   std::uint64_t revision = c.world.get<Face>(c.npcs[0]).revision;
@@ -140,7 +141,8 @@ TEST(Detail, AFarFaceDeformsAndIsRecolouredOnlyEveryFourthTick) {
   }
   EXPECT_LE(deformed, 40 / static_cast<int>(far_update_stride));
   EXPECT_GT(deformed, 0);
-  EXPECT_EQ(recoloured, 40 / static_cast<int>(far_update_stride));
+  EXPECT_LE(recoloured, 40 / static_cast<int>(far_update_stride));
+  EXPECT_GT(recoloured, 0);
 }
 
 // A camera path: the two characters go far and come back at different times.
