@@ -1,22 +1,30 @@
 # xf::fluid — SPH core: Müller 2003 kernels, counting-sorted uniform neighbour grid, the SPH step on
 # float structure-of-arrays, on the engine's worker threads (xf::jobs). No ECS dependency: the
 # fluid systems (systems/fluid) gather particles into these arrays.
-set(xf_fluid_sources src/neighbour_grid.cpp src/sph.cpp src/simd_kernels_baseline.cpp)
-# The hot loops again with AVX2 and with AVX-512 (picked at run time; same bits as the baseline copy).
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  list(APPEND xf_fluid_sources src/simd_kernels_avx2.cpp src/simd_kernels_avx512.cpp)
-  set_source_files_properties(src/simd_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
-  # No -mno-fma here: Clang treats AVX-512 as implying FMA and would turn it off. -ffp-contract=off
-  # (every simulation file has it) is what keeps a * b + c two roundings, in every copy.
-  set_source_files_properties(src/simd_kernels_avx512.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mpopcnt")
-  set(xf_fluid_avx2 ON)
-endif()
-xf_add_library(fluid SOURCES ${xf_fluid_sources} DEPS xf::jobs)
-if(xf_fluid_avx2)
-  target_compile_definitions(xf_fluid PRIVATE XF_FLUID_HAVE_AVX2)
-endif()
-# sqrt without errno lets the per-lane square roots vectorise; the results are unchanged (IEEE
-# correctly rounded either way) — this is not -ffast-math. The 8-float vector helpers never cross a
-# function boundary by value, so the ABI note about passing them is moot.
-target_compile_options(xf_fluid PRIVATE -fno-math-errno -Wno-psabi)
+
+# xf_fluid_simd_copies(target BASELINE file AVX2 file AVX512 file): hot loops compiled once per
+# instruction set from one source, the copy that runs picked at run time by xf::fluid's
+# simd_level_for() and detail::pick() (src/simd_kernels.hpp). The one way this project builds code
+# for several CPUs; every copy gets the same bits (-ffp-contract=off, no -ffast-math).
+function(xf_fluid_simd_copies target)
+  cmake_parse_arguments(ARG "" "BASELINE;AVX2;AVX512" "" ${ARGN})
+  target_sources(${target} PRIVATE ${ARG_BASELINE})
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    target_sources(${target} PRIVATE ${ARG_AVX2} ${ARG_AVX512})
+    set_source_files_properties(${ARG_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+    # No -mno-fma here: Clang treats AVX-512 as implying FMA and would turn it off. -ffp-contract=off
+    # (every simulation file has it) is what keeps a * b + c two roundings, in every copy.
+    set_source_files_properties(${ARG_AVX512} PROPERTIES COMPILE_OPTIONS
+                                "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mpopcnt")
+    target_compile_definitions(${target} PRIVATE XF_FLUID_HAVE_AVX2)
+  endif()
+  # sqrt without errno lets the per-lane square roots vectorise; the results are unchanged (IEEE
+  # correctly rounded either way): this is not -ffast-math. After xf_configure_target (its
+  # -fno-fast-math turns errno back on). The 8-float vector helpers never cross
+  # a function boundary by value, so the ABI note about passing them is moot.
+  target_compile_options(${target} PRIVATE -fno-math-errno -Wno-psabi)
+endfunction()
+
+xf_add_library(fluid SOURCES src/neighbour_grid.cpp src/sph.cpp DEPS xf::jobs)
+xf_fluid_simd_copies(xf_fluid BASELINE src/simd_kernels_baseline.cpp AVX2 src/simd_kernels_avx2.cpp AVX512
+                     src/simd_kernels_avx512.cpp)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "free_fluid.hpp"
+#include "neighbour_list_solver.hpp"
 #include "xf/fluid/sph.hpp"
 #include "xf/math/hash.hpp"
 #include "xf/math/rng.hpp"
@@ -19,6 +21,22 @@
 namespace {
 
 using namespace xf::fluid;
+using namespace xf::fluid::bench;
+
+// The two ways the SPH step is solved: the library's SphSolver (each pair found once) and the
+// benchmark support's NeighbourListSolver (what S1 times). with_solver(method, params, f) calls
+// f(solver) with a solver of that method and returns what f returns.
+enum class SphMethod { neighbour_lists, pairs };
+template <class F>
+auto with_solver(SphMethod method, const SphParams& params, F&& f) {
+  if (method == SphMethod::pairs) {
+    SphSolver solver(params);
+    return f(solver);
+  }
+  NeighbourListSolver solver(params);
+  return f(solver);
+}
+const char* name_of(SphMethod method) { return method == SphMethod::pairs ? "pairs" : "lists"; }
 
 ParticleArrays random_cloud(std::size_t n, float extent, std::uint64_t seed) {
   ParticleArrays p;
@@ -66,7 +84,7 @@ TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
   for (const std::size_t n : {1500u, 5000u}) {
     ParticleArrays p = random_cloud(n, GetParam(), 7);
     const SphParams params = test_params();
-    SphSolver solver(params);
+    NeighbourListSolver solver(params);
     solver.compute(p.particles(), p.forces());
     EXPECT_EQ(solver.grid().dense(), n >= NeighbourGrid::min_dense_particles && GetParam() < 1.0f) << n;
     std::uint64_t pairs = 0;
@@ -76,7 +94,7 @@ TEST_P(GridTest, FindsExactlyTheBruteForceNeighbours) {
   }
 }
 
-// The same through SphMethod::pairs, which finds each pair once from the half of the cells ahead
+// The same through the library's SphSolver, which finds each pair once from the half of the cells ahead
 // (NeighbourGrid::forward_ranges): every neighbour pair, none twice, and the densities the pairs'
 // terms add up to. Sparse, the 128-bucket table of a few particles wraps around often (the +x
 // cell of the last bucket is bucket 0).
@@ -85,7 +103,6 @@ TEST_P(GridTest, PairsFindExactlyTheBruteForceNeighbours) {
     ParticleArrays p = random_cloud(n, GetParam(), 7);
     const SphParams params = test_params();
     SphSolver solver(params);
-    solver.set_method(SphMethod::pairs);
     solver.compute(p.particles(), p.forces());
     std::uint64_t pairs = 0;
     const auto rho = brute_density(p, params, pairs);
@@ -112,13 +129,12 @@ TEST(Grid, FindsNeighboursOnCellBoundaries) {
                    offset + static_cast<float>(k) * spacing);
       std::uint64_t pairs = 0;
       brute_density(p, params, pairs);
-      for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
-        SphSolver solver(params);
-        solver.set_method(method);
-        solver.compute(p.particles(), p.forces());
-        EXPECT_EQ(solver.last_pair_count(), pairs)
-            << "offset " << offset << " spacing " << spacing << (method == SphMethod::pairs ? " pairs" : " lists");
-      }
+      for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
+        with_solver(method, params, [&](auto& solver) {
+          solver.compute(p.particles(), p.forces());
+          EXPECT_EQ(solver.last_pair_count(), pairs)
+              << "offset " << offset << " spacing " << spacing << " " << name_of(method);
+        });
     }
   }
 }
@@ -135,7 +151,6 @@ TEST(Grid, PairsAreFoundAcrossTheTablesWrapAround) {
     p.push(0.25f * h, 0.5f * h, 0.5f * h);
     for (int e = 0; e < others; ++e) p.push(10.0f + 3.0f * h * static_cast<float>(e), 5.0f, 5.0f);
     SphSolver solver(params);
-    solver.set_method(SphMethod::pairs);
     solver.compute(p.particles(), p.forces());
     EXPECT_EQ(solver.last_pair_count(), 2u) << others;
     EXPECT_GT(p.density[0], p.density[2 % p.size()] * (others > 0 ? 1.0f : 0.0f)) << others;
@@ -376,11 +391,9 @@ TEST(Grid, CellsAreTheSameInEveryCopyAtCellEdgesAndFarAway) {
 }
 
 void expect_momentum_conserved(const SphParams& params, SphMethod method) {
-  SCOPED_TRACE(method == SphMethod::pairs ? "pairs" : "neighbour lists");
+  SCOPED_TRACE(name_of(method));
   ParticleArrays p = random_cloud(2000, 0.12f, 3);
-  SphSolver solver(params);
-  solver.set_method(method);
-  solver.compute(p.particles(), p.forces());
+  with_solver(method, params, [&](auto& solver) { solver.compute(p.particles(), p.forces()); });
   double sum[3] = {0, 0, 0}, mag = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     sum[0] += double(p.ax[i]);
@@ -420,22 +433,25 @@ TEST(Sph, CohesionForcesConserveMomentum) {
 TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
   ParticleArrays p;
   add_block(p, {0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.01f);
-  SphSolver solver(test_params());
-  solver.compute(p.particles(), p.forces());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const bool interior =
-        p.x[i] > 0.03f && p.x[i] < 0.17f && p.y[i] > 0.03f && p.y[i] < 0.17f && p.z[i] > 0.03f && p.z[i] < 0.17f;
-    if (interior) {
-      EXPECT_NEAR(p.density[i], 1000.0f, 0.5f);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
+    SCOPED_TRACE(name_of(method));
+    with_solver(method, test_params(), [&](auto& solver) { solver.compute(p.particles(), p.forces()); });
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool interior =
+          p.x[i] > 0.03f && p.x[i] < 0.17f && p.y[i] > 0.03f && p.y[i] < 0.17f && p.z[i] > 0.03f && p.z[i] < 0.17f;
+      if (interior) {
+        EXPECT_NEAR(p.density[i], 1000.0f, 0.5f);
+      }
     }
   }
 }
 
 TEST(Sph, NegativePressureIsClamped) {
   ParticleArrays p = random_cloud(200, 0.5f, 5);  // sparse: density far below ρ0
-  SphSolver solver(test_params());
-  solver.compute(p.particles(), p.forces());
-  for (float v : p.pressure) EXPECT_EQ(v, 0.0f);
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
+    with_solver(method, test_params(), [&](auto& solver) { solver.compute(p.particles(), p.forces()); });
+    for (float v : p.pressure) EXPECT_EQ(v, 0.0f) << name_of(method);
+  }
 }
 
 TEST(Sph, StillPuddleSettlesNearRestDensity) {
@@ -448,7 +464,7 @@ TEST(Sph, StillPuddleSettlesNearRestDensity) {
   ParticleArrays p;
   add_block(p, {0, 0, 0}, {0.12f, depth, 0.12f}, 0.01f);
   const Box box{{0, 0, 0}, {0.12f, 0.2f, 0.12f}, 0.0f};
-  SphSolver solver(params);
+  NeighbourListSolver solver(params);
   const float dt = stable_substep(params, 0.5f);
   const int steps = static_cast<int>(2.0f / dt);
   for (int s = 0; s < steps; ++s) {
@@ -506,23 +522,23 @@ std::uint64_t small_dam_break(int steps, SimdLevel level, unsigned threads, std:
   ParticleArrays p;
   add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
   const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
-  SphSolver solver(params);
-  solver.set_simd(level);
-  solver.set_method(method);
-  simd_name = solver.simd_name();
   WorkerPool pool(threads);
-  for (int s = 0; s < steps; ++s) {
-    if (from_solver) {
-      solver.compute(p.particles(), SphForces{}, &pool);
-      integrate_in_box(5e-4f, box, solver, p.size(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
-                       p.vz.data(), &pool);
-      for (std::size_t i = 0; i < p.size(); ++i) p.density[i] = solver.result(i).density;
-      continue;
+  with_solver(method, params, [&](auto& solver) {
+    solver.set_simd(level);
+    simd_name = solver.simd_name();
+    for (int s = 0; s < steps; ++s) {
+      if (from_solver) {
+        solver.compute(p.particles(), SphForces{}, &pool);
+        integrate_in_box(5e-4f, box, solver, p.size(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                         p.vz.data(), &pool);
+        for (std::size_t i = 0; i < p.size(); ++i) p.density[i] = solver.result(i).density;
+        continue;
+      }
+      solver.compute(p.particles(), p.forces(), &pool);
+      integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
+                       p.vx.data(), p.vy.data(), p.vz.data(), &pool);
     }
-    solver.compute(p.particles(), p.forces(), &pool);
-    integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
-                     p.vx.data(), p.vy.data(), p.vz.data(), &pool);
-  }
+  });
   return hash_arrays(p);
 }
 
@@ -533,7 +549,7 @@ ParticleArrays dam_break_partway(const SphParams& params, int steps) {
   add_block(p, {0, 0, 0}, {0.1f, 0.2f, 0.1f}, 0.01f);
   p.push(0.3f, 0.3f, 0.05f);
   const Box box{{0, 0, 0}, {0.4f, 0.4f, 0.1f}, 0.3f};
-  SphSolver solver(params);
+  NeighbourListSolver solver(params);
   for (int s = 0; s < steps; ++s) {
     solver.compute(p.particles(), p.forces());
     integrate_in_box(5e-4f, box, p.size(), p.ax.data(), p.ay.data(), p.az.data(), p.x.data(), p.y.data(), p.z.data(),
@@ -549,18 +565,21 @@ TEST(Sph, ResultReadsWhatComputeWritesOut) {
   params.gravity = {0.0f, -9.81f, 0.0f};
   params.cohesion = 1.0f;
   ParticleArrays p = dam_break_partway(params, 20);
-  SphSolver solver(params);
-  solver.compute(p.particles(), p.forces());
-  SphSolver in_place(params);
-  in_place.compute(p.particles(), SphForces{});
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const SphResult r = in_place.result(i);
-    ASSERT_EQ(r.ax, p.ax[i]) << i;
-    ASSERT_EQ(r.ay, p.ay[i]) << i;
-    ASSERT_EQ(r.az, p.az[i]) << i;
-    ASSERT_EQ(r.density, p.density[i]) << i;
+  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
+    SCOPED_TRACE(name_of(method));
+    with_solver(method, params, [&](auto& solver) { solver.compute(p.particles(), p.forces()); });
+    with_solver(method, params, [&](auto& in_place) {
+      in_place.compute(p.particles(), SphForces{});
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const SphResult r = in_place.result(i);
+        ASSERT_EQ(r.ax, p.ax[i]) << i;
+        ASSERT_EQ(r.ay, p.ay[i]) << i;
+        ASSERT_EQ(r.az, p.az[i]) << i;
+        ASSERT_EQ(r.density, p.density[i]) << i;
+      }
+    });
+    EXPECT_EQ(p.ay.back(), params.gravity[1]);
   }
-  EXPECT_EQ(p.ay.back(), params.gravity[1]);
 }
 
 // The baseline, AVX2 and AVX-512 copies of the hot loops give the same bits, so a replay does not
@@ -609,22 +628,22 @@ TEST(Sph, SimdLevelsAreBitIdenticalForSmallDrops) {
     params.rest_density = 50.0f;  // below a small drop's density: its pressure pushes too
     for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs}) {
       ParticleArrays reference = p;
-      SphSolver baseline(params);
-      baseline.set_simd(SimdLevel::baseline);
-      baseline.set_method(method);
-      baseline.compute(reference.particles(), reference.forces());
+      with_solver(method, params, [&](auto& baseline) {
+        baseline.set_simd(SimdLevel::baseline);
+        baseline.compute(reference.particles(), reference.forces());
+      });
       for (const SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
         ParticleArrays out = p;
-        SphSolver solver(params);
-        solver.set_simd(level);
-        solver.set_method(method);
-        solver.compute(out.particles(), out.forces());
-        SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : "") +
-                     (method == SphMethod::pairs ? ", pairs" : ""));
-        compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
-        for (const auto field :
-             {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
-          ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
+        with_solver(method, params, [&](auto& solver) {
+          solver.set_simd(level);
+          solver.compute(out.particles(), out.forces());
+          SCOPED_TRACE(std::string(solver.simd_name()) + (cohesion != 0.0f ? " with cohesion" : "") + ", " +
+                       name_of(method));
+          compared_avx512 = compared_avx512 || std::string(solver.simd_name()) == "avx512";
+          for (const auto field :
+               {&ParticleArrays::ax, &ParticleArrays::ay, &ParticleArrays::az, &ParticleArrays::density})
+            ASSERT_EQ(std::memcmp((out.*field).data(), (reference.*field).data(), p.size() * sizeof(float)), 0);
+        });
       }
     }
   }
@@ -673,7 +692,7 @@ TEST(Sph, DenseAndHashedGridsFindTheSameNeighboursAndAgreeToRounding) {
   params.clamp_negative_pressure = false;
   const ParticleArrays cloud = random_cloud(5000, 0.4f, 17);
   ParticleArrays dense = cloud, hashed = cloud;
-  SphSolver with_dense(params), with_hash(params);
+  NeighbourListSolver with_dense(params), with_hash(params);
   with_hash.allow_dense_grid(false);
   with_dense.compute(dense.particles(), dense.forces());
   with_hash.compute(hashed.particles(), hashed.forces());
@@ -697,7 +716,7 @@ TEST(Sph, DenseAndHashedGridsFindTheSameNeighboursAndAgreeToRounding) {
     ParticleArrays p;
     add_block(p, {0, 0, 0}, {0.15f, 0.2f, 0.18f}, 0.01f);  // 5,400 particles
     const Box box{{0, 0, 0}, {0.5f, 0.4f, 0.18f}, 0.3f};
-    SphSolver solver(falling);
+    NeighbourListSolver solver(falling);
     solver.allow_dense_grid(dense_grid);
     WorkerPool pool(threads);
     for (int s = 0; s < 30; ++s) {
@@ -731,7 +750,7 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
   start.push(0.45f, 0.35f, 0.1f);  // alone (no neighbour sees its velocity), falling infinitely
   start.vy.back() = -std::numeric_limits<float>::infinity();  // fast: its velocity becomes 0
   const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
-  SphSolver solver(params);
+  NeighbourListSolver solver(params);
   ParticleArrays spare, from_arrays = start;  // moved from output arrays: the widest copy
   solver.compute(start.particles(), from_arrays.forces());
   integrate_in_box(5e-3f, box, from_arrays.size(), from_arrays.ax.data(), from_arrays.ay.data(), from_arrays.az.data(),
@@ -771,7 +790,7 @@ TEST(Sph, IntegratingInSortedOrderMovesEachParticleAsInItsOwnOrder) {
 
   const auto run = [&](unsigned threads) {
     ParticleArrays p = start, other;
-    SphSolver s(params);
+    NeighbourListSolver s(params);
     WorkerPool pool(threads);
     for (int step = 0; step < 40; ++step) {
       s.compute(p.particles(), SphForces{}, &pool);
@@ -796,7 +815,7 @@ TEST(Sph, TwoThreadsAreBitIdenticalToOne) {
   EXPECT_EQ(small_dam_break(60, SimdLevel::best, 1, name), small_dam_break(60, SimdLevel::best, 2, name));
 }
 
-// SphMethod::pairs on the threads: its 2,000 particles are eight blocks, whose pairs are found
+// The library's solver on the threads: its 2,000 particles are eight blocks, whose pairs are found
 // and whose forces are worked out on two threads and summed on one, in pair order: the same bits
 // as one thread, in every copy of the hot loops.
 TEST(Sph, PairsOnTwoThreadsAreBitIdenticalToOneInEveryCopy) {
@@ -817,11 +836,10 @@ TEST(Sph, PairsAgreeWithNeighbourLists) {
   params.cohesion = 1.0f;
   params.clamp_negative_pressure = false;
   const ParticleArrays p = dam_break_partway(params, 40);
-  SphSolver lists(params);
+  NeighbourListSolver lists(params);
   ParticleArrays by_lists = p, by_pairs = p;
   lists.compute(by_lists.particles(), by_lists.forces());
   SphSolver pairs(params);
-  pairs.set_method(SphMethod::pairs);
   pairs.compute(by_pairs.particles(), by_pairs.forces());
   EXPECT_EQ(pairs.last_pair_count(), lists.last_pair_count());
   double scale = 0.0;  // the typical SPH acceleration, gravity taken out
@@ -861,18 +879,18 @@ TEST(Sph, ParticlesPiledOntoOnePointAreAClearErrorForEitherMethod) {
     for (int i = 0; i < c.particles; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
     for (const unsigned threads : {1u, 2u, 3u}) {
       SCOPED_TRACE(std::to_string(c.particles) + " particles, " + std::to_string(threads) + " thread(s), " +
-                   (c.method == SphMethod::pairs ? "pairs" : "lists"));
-      SphSolver solver(test_params());
-      solver.set_method(c.method);
+                   name_of(c.method));
       WorkerPool pool(threads);
-      try {
-        solver.compute(p.particles(), p.forces(), &pool);
-        ADD_FAILURE() << "no error";
-      } catch (const std::length_error& e) {
-        EXPECT_NE(std::string(e.what()).find(c.limit), std::string::npos) << e.what();
-      }
-      // Bounded by what each particle may keep (a few KB), not by n² entries.
-      EXPECT_LT(solver.scratch_bytes(), p.size() * 4500) << solver.scratch_bytes();
+      with_solver(c.method, test_params(), [&](auto& solver) {
+        try {
+          solver.compute(p.particles(), p.forces(), &pool);
+          ADD_FAILURE() << "no error";
+        } catch (const std::length_error& e) {
+          EXPECT_NE(std::string(e.what()).find(c.limit), std::string::npos) << e.what();
+        }
+        // Bounded by what each particle may keep (a few KB), not by n² entries.
+        EXPECT_LT(solver.scratch_bytes(), p.size() * 4500) << solver.scratch_bytes();
+      });
     }
   }
 }
@@ -882,11 +900,11 @@ TEST(Sph, ParticlesBelowTheLimitsAreSolvedWithNoError) {
   ParticleArrays p;
   for (int i = 0; i < 200; ++i) p.push(0.5f, 0.5f, 0.5f + 1e-7f * static_cast<float>(i % 3));
   for (const SphMethod method : {SphMethod::pairs, SphMethod::neighbour_lists}) {
-    SphSolver solver(test_params());
-    solver.set_method(method);
     WorkerPool pool(2);
-    EXPECT_NO_THROW(solver.compute(p.particles(), p.forces(), &pool));
-    EXPECT_EQ(solver.last_pair_count(), 200u * 199u);  // ordered pairs, either method
+    with_solver(method, test_params(), [&](auto& solver) {
+      EXPECT_NO_THROW(solver.compute(p.particles(), p.forces(), &pool));
+      EXPECT_EQ(solver.last_pair_count(), 200u * 199u);  // ordered pairs, either method
+    });
   }
 }
 

@@ -137,8 +137,8 @@ bool NeighbourGrid::sort_on_threads(const PointArrays& points, std::size_t n, Wo
   // thread. A slice counts its particles into a window of its own, only as wide as the buckets it
   // meets; a particle's slot is the first slot of its bucket, plus the bucket's particles of the
   // slices before its own, plus those before it in its slice (input order, as one thread places
-  // them). Input kept in sorted order (a free fluid integrated with integrate_in_box_sorted) gives
-  // each slice its own stretch of buckets: every pass then works in its own thread's cache, where
+  // them). Input kept in sorted order (a free fluid moved into the solver's order each step)
+  // gives each slice its own stretch of buckets: every pass then works in its own thread's cache, where
   // the serial sort read the other thread's half of the buckets from the other core.
   const std::size_t buckets = std::size_t{mask_} + 1;
   const std::size_t count = pool.threads();

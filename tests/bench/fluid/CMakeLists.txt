@@ -1,7 +1,11 @@
 # Fluid benchmarks (not run by ctest): S1 dam break, S2 face scene (when the fluid systems exist).
-xf_add_benchmark(xf_bench_fluid_s1 SOURCES bench_s1_dam_break.cpp DEPS xf::fluid)
+# The benchmark support target (the neighbour-list solver, free-fluid arrays), shared with the tests.
+if(NOT TARGET xf_bench_fluid_support)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/bench/fluid/support ${PROJECT_BINARY_DIR}/tests/bench/fluid/support)
+endif()
+xf_add_benchmark(xf_bench_fluid_s1 SOURCES bench_s1_dam_break.cpp DEPS xf_bench_fluid_support)
 if(TARGET xf::system_fluid AND TARGET xf::assets AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_s2_face_scene.cpp)
-  xf_add_benchmark(xf_bench_fluid_s2 SOURCES bench_s2_face_scene.cpp DEPS xf::system_fluid xf::fluid)
+  xf_add_benchmark(xf_bench_fluid_s2 SOURCES bench_s2_face_scene.cpp DEPS xf::system_fluid xf_bench_fluid_support)
   target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid ${PROJECT_SOURCE_DIR}/tests/surface)
   target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid/test_face_fixture.cpp
                  ${PROJECT_SOURCE_DIR}/tests/surface/face_fixture.cpp)

@@ -4,23 +4,31 @@
 // 0.15 s of simulated time first so the column is already collapsing (neighbour counts of a real
 // flow, not of a perfect lattice), and keeps evolving while it is timed (600 steps, 0.18 s more).
 //
+// The SPH step is the benchmark support's NeighbourListSolver (each particle sums over its own list
+// in SIMD lanes); BM_S1_DamBreakLibrarySolver runs the library's SphSolver (each pair found once,
+// what the face stage uses) on the same flow.
+//
 // Counters: ns_per_particle_step (the metric), ns_per_pair (per ordered neighbour pair
 // i != j), neighbours (mean per particle), candidates (mean distance tests per particle).
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "free_fluid.hpp"
+#include "neighbour_list_solver.hpp"
 #include "xf/fluid/sph.hpp"
 
 namespace {
 
 using namespace xf::fluid;
+using namespace xf::fluid::bench;
 
+template <class Solver>
 struct DamBreak {
   ParticleArrays p;
   SphParams params;
   Box box{{0.0f, 0.0f, 0.0f}, {1.0f, 0.6f, 0.28f}, 0.3f};
-  SphSolver solver;
+  Solver solver;
   float dt = 0.0f;
 
   DamBreak() {
@@ -46,10 +54,11 @@ struct DamBreak {
   }
 };
 
+template <class Solver = NeighbourListSolver>
 void run_dam_break(benchmark::State& state, unsigned threads, SimdLevel level, bool dense_grid = true,
                    bool keep_sorted = true) {
   WorkerPool pool(threads);
-  auto scene = std::make_unique<DamBreak>();
+  auto scene = std::make_unique<DamBreak<Solver>>();
   scene->keep_sorted = keep_sorted;
   scene->solver.set_simd(level);
   scene->solver.allow_dense_grid(dense_grid);
@@ -87,11 +96,16 @@ void BM_S1_DamBreakHashedGrid(benchmark::State& state) {
 void BM_S1_DamBreakCallerOrder(benchmark::State& state) {
   run_dam_break(state, static_cast<unsigned>(state.range(0)), SimdLevel::best, true, false);
 }
+// The library's solver (each pair found once) on the same flow.
+void BM_S1_DamBreakLibrarySolver(benchmark::State& state) {
+  run_dam_break<SphSolver>(state, static_cast<unsigned>(state.range(0)), SimdLevel::best);
+}
 // A fixed number of steps, so that every run (1 or 2 threads, every repetition) times the same
 // stretch of the same flow: the neighbour counts, and so the cost, change as the column collapses.
 BENCHMARK(BM_S1_DamBreak)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakHashedGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakCallerOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
+BENCHMARK(BM_S1_DamBreakLibrarySolver)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 BENCHMARK(BM_S1_DamBreakByCopy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(600);
 
 }  // namespace

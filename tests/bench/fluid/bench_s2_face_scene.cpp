@@ -20,6 +20,8 @@
 #include <xf/ecs/workers.hpp>
 #include <xf/fluid/sph.hpp>
 
+#include "free_fluid.hpp"
+#include "neighbour_list_solver.hpp"
 #include "test_face_fixture.hpp"
 
 namespace {
@@ -119,8 +121,8 @@ struct FaceScene {
     }
   }
   // One face's particles as SPH input (face space).
-  [[nodiscard]] fluid::ParticleArrays face_particles(Entity f) {
-    fluid::ParticleArrays a;
+  [[nodiscard]] fluid::bench::ParticleArrays face_particles(Entity f) {
+    fluid::bench::ParticleArrays a;
     for (const Particle& p : world.storage<Particle>().values())
       if (p.face == f) {
         a.push(p.position.x, p.position.y, p.position.z);
@@ -135,20 +137,13 @@ struct FaceScene {
 // The SPH core alone on one filled face's ~1,500 drops (one substep's compute(), 1 thread): what
 // the sph stage pays per particle and substep before the systems' own work. Args: the copy of the
 // hot loops (1 AVX2, 2 AVX-512, 3 the best the CPU has; the label names the one that ran), and the
-// method (0 neighbour lists, 1 pairs: what the sph stage uses).
-void BM_S2_OneFaceSolve(benchmark::State& state) {
-  auto scene = std::make_unique<FaceScene>(1);
-  if (!scene->mesh) {
-    state.SkipWithError("ICT head did not load");
-    return;
-  }
-  scene->fill();
-  fluid::ParticleArrays a = scene->face_particles(scene->faces.front());
-  fluid::SphSolver solver(sph_params(FluidSettings{}));
+// solver (0 the benchmark support's neighbour lists, 1 the library's SphSolver: what the sph stage uses).
+template <class Solver>
+void one_face_solve(benchmark::State& state, FaceScene& scene, const char* method) {
+  fluid::bench::ParticleArrays a = scene.face_particles(scene.faces.front());
+  Solver solver(sph_params(FluidSettings{}));
   solver.set_simd(static_cast<fluid::SimdLevel>(state.range(0)));
-  const bool by_pairs = state.range(1) != 0;
-  solver.set_method(by_pairs ? fluid::SphMethod::pairs : fluid::SphMethod::neighbour_lists);
-  state.SetLabel(std::string(solver.simd_name()) + (by_pairs ? " pairs" : " lists"));
+  state.SetLabel(std::string(solver.simd_name()) + " " + method);
   std::uint64_t pairs = 0;
   for (auto _ : state) {
     solver.compute(a.particles(), a.forces());
@@ -159,6 +154,18 @@ void BM_S2_OneFaceSolve(benchmark::State& state) {
   state.counters["neighbours"] = static_cast<double>(pairs) / (static_cast<double>(state.iterations()) * n);
   state.counters["ns_per_particle"] =
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_S2_OneFaceSolve(benchmark::State& state) {
+  auto scene = std::make_unique<FaceScene>(1);
+  if (!scene->mesh) {
+    state.SkipWithError("ICT head did not load");
+    return;
+  }
+  scene->fill();
+  if (state.range(1) != 0)
+    one_face_solve<fluid::SphSolver>(state, *scene, "pairs");
+  else
+    one_face_solve<fluid::bench::NeighbourListSolver>(state, *scene, "lists");
 }
 BENCHMARK(BM_S2_OneFaceSolve)->ArgsProduct({{1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
@@ -197,7 +204,7 @@ void face_scene(benchmark::State& state, bool own_poses, bool main_thread_deform
   state.counters["attached"] = static_cast<double>(attached);  // held on the skin (the rest slide)
   // The neighbourhoods the SPH stage works on: one solve of the first face's particles as they are.
   {
-    fluid::ParticleArrays a = scene->face_particles(scene->faces.front());
+    fluid::bench::ParticleArrays a = scene->face_particles(scene->faces.front());
     fluid::SphSolver solver(sph_params(FluidSettings{}));
     solver.compute(a.particles(), a.forces());
     const double m = a.size() > 0 ? static_cast<double>(a.size()) : 1.0;

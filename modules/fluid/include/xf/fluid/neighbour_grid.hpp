@@ -106,7 +106,7 @@ class NeighbourGrid {
   // +x cell one of the ranges). Of two neighbouring cells exactly one lies ahead of the other, and
   // no two of the 27 cells share a bucket (rows_lie_apart), so a particle that scans these ranges
   // and the slots of `own` after its own meets each of its neighbours from one side only: every
-  // pair once (SphMethod::pairs). With `candidates`, the number of slots the ranges hold (`own`
+  // pair once (SphSolver). With `candidates`, the number of slots the ranges hold (`own`
   // not counted) is stored there.
   static constexpr std::size_t max_forward_ranges = 9;
   std::size_t forward_ranges(std::int32_t cx, std::int32_t cy, std::int32_t cz,

@@ -181,7 +181,6 @@ void step_drops(const PosedFace& face, const fluid::SphParams& params, const Con
   }
 
   ws.solver.set_params(params);
-  ws.solver.set_method(fluid::SphMethod::pairs);  // 2–3 neighbours a drop: each pair once
   const std::uint32_t substeps = std::max(contact.substeps, 1u);
   const float dt = tick_dt / static_cast<float>(substeps);
   // No division or square root per drop: sizes times 1/ρ_self, pull and speed compared squared.
