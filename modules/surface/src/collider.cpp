@@ -63,13 +63,11 @@ struct Builder {
 
 // Bit q set where triangle q of a leaf (of `count` <= 64, its rest bounds r[0..5][q]: lo x, y, z,
 // hi x, y, z) may meet `query`, a query box already moved back by the leaf's shift: all of them
-// at once, with no branch per triangle, in a loop the compiler runs several lanes wide (one copy
-// for each of these CPU generations, picked when the program loads). Moving the query instead of
-// the 64 bounds saves their 384 additions; the two differ by the rounding of one addition, a
-// hundred-millionth of a metre, far inside the bounds' 10 µm pad, so every triangle whose own box
-// meets the query passes either way (and only those get the exact tests that decide).
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t leaf_candidates(
-    const std::array<const float*, 6>& r, std::uint32_t count, const Box& query) {
+// at once, with no branch per triangle, in a loop the compiler vectorises. Moving the query
+// instead of the 64 bounds saves their 384 additions; the two differ by the rounding of one
+// addition, a hundred-millionth of a metre, far inside the bounds' 10 µm pad, so every triangle
+// whose own box meets the query passes either way (and only those get the exact tests that decide).
+std::uint64_t leaf_candidates(const std::array<const float*, 6>& r, std::uint32_t count, const Box& query) {
   std::array<std::uint8_t, FaceCollider::leaf_size> may_meet{};
   const float *lo_x = r[0], *lo_y = r[1], *lo_z = r[2], *hi_x = r[3], *hi_y = r[4], *hi_z = r[5];
   for (std::uint32_t q = 0; q < count; ++q)
