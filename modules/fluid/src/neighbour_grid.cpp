@@ -66,7 +66,7 @@ void NeighbourGrid::choose_layout(const PointArrays& points, std::size_t n, Work
     return;  // the hash
   dense_ = true;
   // The table shrinks to the smallest that holds the padded box: fewer buckets to clear and to
-  // sum up in the counting sort, the serial part of the build (S1: 32,768 instead of 65,536).
+  // sum up in the counting sort, the serial part of the build.
   const std::uint64_t cells = side[0] * side[1] * side[2];
   std::uint64_t fitting = min_buckets;
   while (fitting < cells) fitting *= 2;

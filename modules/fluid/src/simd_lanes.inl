@@ -104,8 +104,8 @@ template <class Full, class Partial>
 // The shuffles are the unpack / shuffle / permute2f128 ladder of an AVX 8×8 transpose, written
 // portably so the baseline copy gets the same values from SSE shuffles.
 [[gnu::always_inline]] inline void load_transposed(const ForceRecord* records, const std::uint32_t* idx, f8 out[8]) {
-  // A direct aligned vector load of each record (memcpy into an array here was lowered to two
-  // 16-byte copies through the stack and a 32-byte reload: a store-forwarding stall per record).
+  // A direct aligned vector load of each record (a memcpy into an array would go through the
+  // stack and stall on store forwarding).
   typedef float f8_alias __attribute__((vector_size(32), may_alias));
   f8 r[8];
   for (int l = 0; l < 8; ++l) r[l] = *reinterpret_cast<const f8_alias*>(&records[idx[l]]);
