@@ -7,6 +7,8 @@
 #include <limits>
 #include <numeric>
 
+#include "leaf_test.hpp"
+#include "xf/fluid/sph.hpp"
 #include "xf/surface/geometry.hpp"
 
 namespace xf::surface {
@@ -61,31 +63,31 @@ struct Builder {
   }
 };
 
-// Bit q set where triangle q of a leaf (of `count` <= 64, its rest bounds r[0..5][q]: lo x, y, z,
-// hi x, y, z) may meet `query`, a query box already moved back by the leaf's shift: all of them
-// at once, with no branch per triangle, in a loop the compiler vectorises. Moving the query
-// instead of the 64 bounds saves their 384 additions; the two differ by the rounding of one
-// addition, a hundred-millionth of a metre, far inside the bounds' 10 µm pad, so every triangle
-// whose own box meets the query passes either way (and only those get the exact tests that decide).
-std::uint64_t leaf_candidates(const std::array<const float*, 6>& r, std::uint32_t count, const Box& query) {
-  std::array<std::uint8_t, FaceCollider::leaf_size> may_meet{};
-  const float *lo_x = r[0], *lo_y = r[1], *lo_z = r[2], *hi_x = r[3], *hi_y = r[4], *hi_z = r[5];
-  for (std::uint32_t q = 0; q < count; ++q)
-    may_meet[q] = static_cast<std::uint8_t>(
-        static_cast<unsigned>(lo_x[q] <= query.hi.x) & static_cast<unsigned>(query.lo.x <= hi_x[q]) &
-        static_cast<unsigned>(lo_y[q] <= query.hi.y) & static_cast<unsigned>(query.lo.y <= hi_y[q]) &
-        static_cast<unsigned>(lo_z[q] <= query.hi.z) & static_cast<unsigned>(query.lo.z <= hi_z[q]));
-  static_assert(FaceCollider::leaf_size % 8 == 0 && FaceCollider::leaf_size <= 64,
-                "a leaf's flags fit one 64-bit mask, eight at a time");
-  static_assert(std::endian::native == std::endian::little, "the multiply below reads byte q as bit q");
-  // The flags as one bit each, so that only the (few) triangles that may meet are visited.
-  std::uint64_t candidates = 0;
-  for (std::size_t q = 0; q < FaceCollider::leaf_size; q += 8) {
-    std::uint64_t eight;  // eight 0/1 bytes; the multiply gathers their low bits into the top byte
-    std::memcpy(&eight, may_meet.data() + q, sizeof eight);
-    candidates |= ((eight * 0x0102040810204080ull) >> 56) << q;
+// The leaf test's copy for this CPU (leaf_test.hpp), picked once where the SPH loops' copy is.
+detail::LeafTest leaf_test_for_this_cpu() {
+#if defined(XF_FLUID_HAVE_AVX2)
+  switch (fluid::simd_level_for(fluid::SimdLevel::best)) {
+    case fluid::SimdLevel::avx512:
+      return &detail::avx512::leaf_candidates;
+    case fluid::SimdLevel::avx2:
+      return &detail::avx2::leaf_candidates;
+    default:
+      break;
   }
-  return candidates;
+#endif
+  return &detail::baseline::leaf_candidates;
+}
+const detail::LeafTest leaf_test = leaf_test_for_this_cpu();
+static_assert(FaceCollider::leaf_size == detail::leaf_triangles);
+
+// The triangles of a leaf that may meet `query`, a query box already moved back by the leaf's
+// shift. Moving the query instead of the 64 bounds saves their 384 additions; the two differ by
+// the rounding of one addition, a hundred-millionth of a metre, far inside the bounds' 10 µm pad,
+// so every triangle whose own box meets the query passes either way (and only those get the exact
+// tests that decide).
+std::uint64_t leaf_candidates(const std::array<const float*, 6>& r, std::uint32_t count, const Box& query) {
+  const float lo[3] = {query.lo.x, query.lo.y, query.lo.z}, hi[3] = {query.hi.x, query.hi.y, query.hi.z};
+  return leaf_test(r.data(), count, lo, hi);
 }
 
 }  // namespace
