@@ -6,8 +6,8 @@ endif()
 xf_add_benchmark(xf_bench_fluid_s1 SOURCES bench_s1_dam_break.cpp DEPS xf_bench_fluid_support)
 if(TARGET xf::system_fluid AND TARGET xf::assets AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_s2_face_scene.cpp)
   xf_add_benchmark(xf_bench_fluid_s2 SOURCES bench_s2_face_scene.cpp DEPS xf::system_fluid xf_bench_fluid_support)
-  target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid ${PROJECT_SOURCE_DIR}/tests/surface)
-  target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/fluid/test_face_fixture.cpp
+  target_include_directories(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/systems/fluid ${PROJECT_SOURCE_DIR}/tests/surface)
+  target_sources(xf_bench_fluid_s2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/systems/fluid/fluid_scene.cpp
                  ${PROJECT_SOURCE_DIR}/tests/surface/face_fixture.cpp)
   if(TARGET xf::assets)
     target_link_libraries(xf_bench_fluid_s2 PRIVATE xf::assets)

@@ -23,7 +23,7 @@
 
 #include "free_fluid.hpp"
 #include "neighbour_list_solver.hpp"
-#include "test_face_fixture.hpp"
+#include "fluid_scene.hpp"
 
 namespace {
 

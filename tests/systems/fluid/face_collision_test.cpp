@@ -10,7 +10,7 @@
 #include <systems/fluid/scratch.hpp>
 #include <xf/surface/geometry.hpp>
 
-#include "test_face_fixture.hpp"
+#include "fluid_scene.hpp"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include <xf/math/rng.hpp>
 #include <xf/surface/geometry.hpp>
 
-#include "test_face_fixture.hpp"
+#include "fluid_scene.hpp"
 
 namespace {
 

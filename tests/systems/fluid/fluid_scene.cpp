@@ -1,4 +1,4 @@
-#include "test_face_fixture.hpp"
+#include "fluid_scene.hpp"
 #include <components/face.hpp>
 
 #include <xf/fluid/sph.hpp>
