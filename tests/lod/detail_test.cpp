@@ -70,25 +70,23 @@ TEST(Detail, SwitchingEitherWayKeepsTheFluidVolumeWithinOnePercent) {
   Crowd switched(2), control(2);
   switched.ticks(600);  // 10 s: beads, running drops, tears
   control.ticks(600);
-  for (Entity npc : switched.npcs) switched.set(npc, DetailLevel::far);
-  switched.ticks(1);
-  control.ticks(1);
-  for (Entity npc : switched.npcs) {
-    const double kept = control.fluid_volume(npc);
-    ASSERT_GT(kept, 0.0);
-    EXPECT_NEAR(switched.fluid_volume(npc), kept, 0.01 * kept) << "near → far, npc " << npc.index;
-  }
+  // Switches every character of `switched` to `level`, runs both one tick, compares.
+  const auto switch_and_compare = [&](DetailLevel level, const char* what) {
+    for (Entity npc : switched.npcs) switched.set(npc, level);
+    switched.ticks(1);
+    control.ticks(1);
+    for (Entity npc : switched.npcs) {
+      const double kept = control.fluid_volume(npc);
+      ASSERT_GT(kept, 0.0);
+      EXPECT_NEAR(switched.fluid_volume(npc), kept, 0.01 * kept) << what << ", npc " << npc.index;
+    }
+  };
+  switch_and_compare(DetailLevel::far, "near → far");
   // Both far for 2 s, then one comes near again.
   for (Entity npc : control.npcs) control.set(npc, DetailLevel::far);
   switched.ticks(120);
   control.ticks(120);
-  for (Entity npc : switched.npcs) switched.set(npc, DetailLevel::near);
-  switched.ticks(1);
-  control.ticks(1);
-  for (Entity npc : switched.npcs) {
-    const double kept = control.fluid_volume(npc);
-    EXPECT_NEAR(switched.fluid_volume(npc), kept, 0.01 * kept) << "far → near, npc " << npc.index;
-  }
+  switch_and_compare(DetailLevel::near, "far → near");
 }
 
 TEST(Detail, AFarFaceMakesNoNewParticlesAndKeepsItsSweatInTheBeads) {
