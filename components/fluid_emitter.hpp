@@ -63,7 +63,8 @@ struct FluidEmitter {
 
   // State.
   float drive = 0.0f;  // 0..1, lagged arousal
-  float owed = 0.0f;   // particles owed (fraction carried between ticks)
+  float owed =
+      0.0f;  // particles owed (fraction carried between ticks); bead mode, far: µL secreted since the last step
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;

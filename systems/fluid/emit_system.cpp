@@ -187,9 +187,22 @@ void emit_system(World& world) {
       // particles' volume) is handed over as that many particles, together.
       const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
       const float handover = far ? 0.0f : bead_run_particles * particle_volume;  // 0: none handed over
+      // A far character's beads step every far_update_stride ticks (components/detail.hpp), with the
+      // secretion of the ticks between kept in `owed` (µL) meanwhile, so no volume is lost.
+      const double owed_ul = em.owed;
+      float elapsed = dt;
+      em.owed = 0.0f;
+      if (far) {
+        if (!full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick)) {
+          em.owed = static_cast<float>(rate_ul * dt + owed_ul);
+          return;
+        }
+        elapsed = dt * static_cast<float>(far_update_stride);
+      }
+      const double secreted_m3 = owed_ul > 0.0 ? (rate_ul * dt + owed_ul) * 1e-9 : rate_ul * 1e-9 * dt;
       handovers.clear();
-      beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, rate_ul * 1e-9 * dt, handover,
-                  std::exp(-dt / bead_evaporation_s), handovers);
+      beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, secreted_m3, handover,
+                  std::exp(-elapsed / bead_evaporation_s), handovers);
       for (const beads::Handover& h : handovers)
         for (std::uint32_t k = 0; k < bead_run_particles; ++k) {
           if (capped()) {
