@@ -82,6 +82,57 @@ float target_drive(const FluidEmitter& em, const Emotion* emotion) {
   return emotion_drive(em.threshold, *emotion);
 }
 
+// The lagged arousal's step (first-order, rise and fall times of their own) and the emission rate
+// (µL/s) it gives.
+double step_drive(FluidEmitter& em, const Emotion* emotion, float dt) {
+  const float target = target_drive(em, emotion);
+  const float tau = target > em.drive ? em.rise_time : em.fall_time;
+  em.drive += (target - em.drive) * (tau > 0.0f ? 1.0f - std::exp(-dt / tau) : 1.0f);
+  em.drive = std::clamp(em.drive, 0.0f, 1.0f);
+  if (!std::isfinite(em.drive)) em.drive = 0.0f;
+  return std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
+}
+
+// One tick of a bead-mode emitter's field (touches only `em`, draws no random numbers): the
+// secretion feeds the pores' beads; a bead big enough to run (bead_run_particles particles' volume)
+// is handed over, in `out`. A far character's beads hand nothing over and step every
+// far_update_stride ticks (`due`), the secretion of the ticks between kept in `owed` (µL), so no
+// volume is lost. False: nothing to do (nothing secreted yet, nothing to dry).
+bool step_bead_field(FluidEmitter& em, double rate_ul, float dt, float particle_volume, bool far, bool due,
+                     std::vector<beads::Handover>& out) {
+  out.clear();
+  if (!(rate_ul > 0.0) && em.bead_volumes.empty()) return false;
+  const float handover = far ? 0.0f : bead_run_particles * particle_volume;  // 0: none handed over
+  const double owed_ul = em.owed;
+  float elapsed = dt;
+  em.owed = 0.0f;
+  if (far) {
+    if (!due) {
+      em.owed = static_cast<float>(rate_ul * dt + owed_ul);
+      return true;
+    }
+    elapsed = dt * static_cast<float>(far_update_stride);
+  }
+  const double secreted_m3 = owed_ul > 0.0 ? (rate_ul * dt + owed_ul) * 1e-9 : rate_ul * 1e-9 * dt;
+  beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, secreted_m3, handover,
+              std::exp(-elapsed / bead_evaporation_s), out);
+  return true;
+}
+
+bool needs_sources(const FluidEmitter& em) {
+  return em.pore_triangles.empty() || (bead_mode(em) && (em.bead_volumes.size() != em.pore_triangles.size() ||
+                                                         em.bead_pair_distances.size() != em.bead_pairs.size()));
+}
+
+// A bead-mode emitter whose field is stepped ahead of the emission, on the worker threads.
+struct BeadJob {
+  FluidEmitter* em = nullptr;
+  const Emotion* emotion = nullptr;
+  bool far = false, due = false;
+  bool active = false;  // the step had something to do
+  std::vector<beads::Handover> handovers;
+};
+
 }  // namespace
 
 void emit_system(World& world) {
@@ -104,8 +155,42 @@ void emit_system(World& world) {
   const auto face_count = [&per_face](Entity f) -> std::uint32_t& { return surface::face_entry(per_face, f).second; };
 
   const bool have_detail = world.is_registered<Detail>();
+  const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
+  const auto far_of = [&](Entity face) { return have_detail && is_far(world.try_get<Detail>(face)); };
+  // The bead fields are independent: the ones ready to step (sources sampled) are stepped first, on
+  // the worker threads; the loop below then only spawns their hand-overs, in emitter order, so the
+  // world RNG is drawn in the same order as if each had been stepped in turn.
+  std::vector<BeadJob> jobs;
+  std::vector<std::int32_t> job_of;  // per emitter in view order: its job, or -1
+  world.view<FluidEmitter>().each([&](FluidEmitter& em) {
+    job_of.push_back(-1);
+    const Face* face = world.try_get<Face>(em.face);
+    if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || face->positions.empty())
+      return;
+    sanitize(em, library->get(face->mesh).triangles.size());
+    if (!bead_mode(em) || needs_sources(em)) return;
+    Emotion* emotion = world.try_get<Emotion>(em.face);
+    if (emotion) sanitize(*emotion);  // here, once: faces share their Emotion between emitters
+    const bool far = far_of(em.face);
+    job_of.back() = static_cast<std::int32_t>(jobs.size());
+    BeadJob next;
+    next.em = &em;
+    next.emotion = emotion;
+    next.far = far;
+    next.due = far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick);
+    jobs.push_back(std::move(next));
+  });
+  jobs::for_items(workers(world), jobs.size(), [&](std::size_t k, unsigned) {
+    BeadJob& job = jobs[k];
+    const double rate_ul = step_drive(*job.em, job.emotion, dt);
+    job.active = step_bead_field(*job.em, rate_ul, dt, particle_volume, job.far, job.due, job.handovers);
+  });
+
   std::vector<beads::Handover> handovers;
+  std::size_t emitter_index = 0;
   world.view<FluidEmitter>().each([&](Entity emitter_entity, FluidEmitter& em) {
+    const std::int32_t job = job_of[emitter_index++];
+    if (job >= 0 && !jobs[static_cast<std::size_t>(job)].active) return;
     const Face* face = world.try_get<Face>(em.face);
     if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || face->positions.empty()) {
       ++stats.emit_errors;
@@ -116,21 +201,13 @@ void emit_system(World& world) {
     sanitize(em, mesh.triangles.size());
     Emotion* emotion = world.try_get<Emotion>(em.face);
     if (emotion) sanitize(*emotion);
-    // Lagged arousal: first-order response, rise and fall times of their own.
-    const float target = target_drive(em, emotion);
-    const float tau = target > em.drive ? em.rise_time : em.fall_time;
-    em.drive += (target - em.drive) * (tau > 0.0f ? 1.0f - std::exp(-dt / tau) : 1.0f);
-    em.drive = std::clamp(em.drive, 0.0f, 1.0f);
-    if (!std::isfinite(em.drive)) em.drive = 0.0f;
-
-    const double rate_ul =
-        std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
+    const double rate_ul = job >= 0 ? 0.0 : step_drive(em, emotion, dt);  // a job's drive has stepped
     const bool beads_here = bead_mode(em);
     // A far character's sweat stays in its beads and its tears in the tear film (components/detail.hpp).
-    const bool far = have_detail && is_far(world.try_get<Detail>(em.face));
+    const bool far = far_of(em.face);
     std::uint32_t due = 0;
     if (beads_here) {
-      if (!(rate_ul > 0.0) && em.bead_volumes.empty()) return;  // nothing secreted yet, nothing to dry
+      if (job < 0 && !(rate_ul > 0.0) && em.bead_volumes.empty()) return;  // nothing secreted yet, nothing to dry
     } else {
       if (far) return;
       em.owed += static_cast<float>(rate_ul * dt / particle_volume_ul);
@@ -139,10 +216,7 @@ void emit_system(World& world) {
       if (due == 0) return;
       em.owed -= static_cast<float>(due);
     }
-    const bool resample =
-        em.pore_triangles.empty() || (beads_here && (em.bead_volumes.size() != em.pore_triangles.size() ||
-                                                     em.bead_pair_distances.size() != em.bead_pairs.size()));
-    if (resample && !sample_sources(mesh, *face, em, rng)) {
+    if (needs_sources(em) && !sample_sources(mesh, *face, em, rng)) {
       ++stats.emit_errors;
       return;
     }
@@ -183,27 +257,11 @@ void emit_system(World& world) {
       ++stats.emitted;
     };
     if (beads_here) {
-      // The secretion feeds the pores' beads; a bead big enough to run (bead_run_particles
-      // particles' volume) is handed over as that many particles, together.
-      const float particle_volume = settings.spacing * settings.spacing * settings.spacing;
-      const float handover = far ? 0.0f : bead_run_particles * particle_volume;  // 0: none handed over
-      // A far character's beads step every far_update_stride ticks (components/detail.hpp), with the
-      // secretion of the ticks between kept in `owed` (µL) meanwhile, so no volume is lost.
-      const double owed_ul = em.owed;
-      float elapsed = dt;
-      em.owed = 0.0f;
-      if (far) {
-        if (!full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick)) {
-          em.owed = static_cast<float>(rate_ul * dt + owed_ul);
-          return;
-        }
-        elapsed = dt * static_cast<float>(far_update_stride);
-      }
-      const double secreted_m3 = owed_ul > 0.0 ? (rate_ul * dt + owed_ul) * 1e-9 : rate_ul * 1e-9 * dt;
-      handovers.clear();
-      beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, secreted_m3, handover,
-                  std::exp(-elapsed / bead_evaporation_s), handovers);
-      for (const beads::Handover& h : handovers)
+      // Each bead handed over becomes bead_run_particles particles, together.
+      if (job < 0)
+        step_bead_field(em, rate_ul, dt, particle_volume, far,
+                        far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick), handovers);
+      for (const beads::Handover& h : job >= 0 ? jobs[static_cast<std::size_t>(job)].handovers : handovers)
         for (std::uint32_t k = 0; k < bead_run_particles; ++k) {
           if (capped()) {
             em.bead_volumes[h.pore] += particle_volume;  // refused: the volume stays on the skin
