@@ -12,9 +12,11 @@
 #include <components/fluid_emitter.hpp>
 #include <components/particle.hpp>
 #include <components/skin_color.hpp>
+#include <components/skin_tone.hpp>
 #include <components/wetness.hpp>
 #include <xf/assets/face_mesh.hpp>
 #include <xf/beads/bead_field.hpp>
+#include <xf/blush/shading.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/surface/geometry.hpp>
 
@@ -153,6 +155,8 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
   const FaceLibrary* library = world.try_resource<FaceLibrary>();
   if (library == nullptr || !world.is_registered<Face>()) return frame;
   const bool have_skin = world.is_registered<SkinColor>();
+  const bool have_tone = world.is_registered<SkinTone>();
+  const SkinTableResource* skin_table = world.try_resource<SkinTableResource>();
   const bool have_emotion = world.is_registered<Emotion>();
   const double seconds = world.has_resource<FixedClock>() ? clock(world).seconds() : 0.0;
   const float aspect = static_cast<float>(renderer.width()) / static_cast<float>(renderer.height());
@@ -177,6 +181,15 @@ render::FrameDesc build_frame(const World& world, render::Renderer& renderer, co
         inst.oiliness = skin->oiliness;
       }
     }
+    // The skin's colour at rest (its melanin, resting blood): a head's base-colour texture is
+    // modulated by the blood as the per-vertex colour over this (docs/rendering.md).
+    if (have_tone && skin_table != nullptr && skin_table->table)
+      if (const SkinTone* tone = world.try_get<SkinTone>(e)) {
+        const glm::dvec3 rest = skin_table->table->linear_rgb(
+            {tone->melanin, tone->eumelanin_ratio, tone->rest.hemoglobin, tone->rest.oxygenation});
+        if (std::isfinite(rest.x) && std::isfinite(rest.y) && std::isfinite(rest.z))
+          inst.skin_rest_albedo = glm::vec3(rest);
+      }
     if (have_wetness)
       if (const Wetness* wet = world.try_get<Wetness>(e); wet != nullptr && wet->value.size() == nv)
         inst.wetness = wet->value;

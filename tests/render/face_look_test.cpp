@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <components/emotion.hpp>
 #include <components/fluid_emitter.hpp>
 #include <components/particle.hpp>
+#include <components/skin_tone.hpp>
 #include <systems/render/render_system.hpp>
 #include <xf/assets/loader.hpp>
 #include <xf/ecs/clock.hpp>
@@ -55,7 +57,11 @@ const std::shared_ptr<const FaceMesh>& head_mesh(Head h) {
 
 // The head the running test looks at: set by each fixture's SetUp (the FaceLook tests run on both).
 Head current_head = Head::ict;
-const std::shared_ptr<const FaceMesh>& ict_head() { return head_mesh(current_head); }
+// A head that stands in for it (the textured head and its variants), while set.
+std::shared_ptr<const FaceMesh> head_override;
+// The skin type the filmed character gets (its SkinTone preset), while set.
+std::optional<Fitzpatrick> skin_type;
+const std::shared_ptr<const FaceMesh>& ict_head() { return head_override ? head_override : head_mesh(current_head); }
 
 class FaceLook : public ::testing::TestWithParam<Head> {
  protected:
@@ -93,6 +99,11 @@ std::vector<Shot> film(std::optional<EmotionKind> emotion, std::span<const float
   Schedule schedule;
   install_extreme_face(world, schedule, {.seed = 42});
   const Entity npc = spawn_character(world, add_face_mesh(world, ict_head()), {.sweat_pattern = fluids.pattern});
+  if (skin_type && world.is_registered<SkinTone>()) {
+    SkinTone tone = skin_tone_preset(*skin_type);
+    if (const SkinTone* existing = world.try_get<SkinTone>(npc)) tone.regions = existing->regions;
+    world.add<SkinTone>(npc, tone);
+  }
   RenderSettings settings;
   settings.camera = camera;
   settings.ids = true;
@@ -545,6 +556,253 @@ TEST_F(TearLook, By20SecondsTearsFallFromTheFace) {
         w.view<const Particle>().each([&](const Particle& p) { falling += p.state == ParticleState::free_fall; });
       });
   EXPECT_GE(falling, 1u) << "drops off the jaw or chin";
+}
+
+// ---- The head's own textures (tests/data/heads/textured.gltf: a base-colour PNG, a normal PNG
+// and an occlusion JPEG on the face and the back of the head), each compared with the same head,
+// the same pose and the same seed with that texture taken away.
+enum Maps : unsigned { no_maps = 0, base_map = 1, normal_map = 2, occlusion_map = 4, all_maps = 7 };
+
+const std::shared_ptr<const FaceMesh>& textured_source() {
+  static const std::shared_ptr<const FaceMesh> head = [] {
+    LoadResult r = load_face(std::string(XF_TEST_ASSETS_DIR) + "/../heads/textured.gltf");
+    return std::shared_ptr<const FaceMesh>(std::move(r.face));
+  }();
+  return head;
+}
+
+// A linear-RGB colour as an sRGB-encoded byte.
+std::uint8_t srgb_byte(double linear_value) {
+  const double c = std::clamp(linear_value, 0.0, 1.0);
+  const double e = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+  return static_cast<std::uint8_t>(std::lround(e * 255.0));
+}
+
+// A fine bump field for the normal map: 256² texels, one bump every 8 (~5 mm on the face), in
+// tangent space around +Z.
+FaceTexture fine_bumps() {
+  FaceTexture t;
+  t.name = "fine bumps";
+  t.width = t.height = 256;
+  t.rgba8.resize(std::size_t{256} * 256 * 4);
+  for (std::uint32_t y = 0; y < 256; ++y)
+    for (std::uint32_t x = 0; x < 256; ++x) {
+      const double nx = 0.45 * std::sin(2.0 * M_PI * x / 8.0), ny = 0.45 * std::sin(2.0 * M_PI * y / 8.0);
+      const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
+      std::uint8_t* p = &t.rgba8[(std::size_t{y} * 256 + x) * 4];
+      p[0] = static_cast<std::uint8_t>(std::lround((nx * 0.5 + 0.5) * 255.0));
+      p[1] = static_cast<std::uint8_t>(std::lround((ny * 0.5 + 0.5) * 255.0));
+      p[2] = static_cast<std::uint8_t>(std::lround((nz * 0.5 + 0.5) * 255.0));
+      p[3] = 255;
+    }
+  return t;
+}
+
+// A flat base colour far from any skin: linear (0.15, 0.40, 0.55), teal.
+constexpr std::array<double, 3> teal{0.15, 0.40, 0.55};
+FaceTexture flat_teal() {
+  FaceTexture t;
+  t.name = "teal";
+  t.width = t.height = 4;
+  for (int i = 0; i < 16; ++i)
+    for (std::uint8_t c : {srgb_byte(teal[0]), srgb_byte(teal[1]), srgb_byte(teal[2]), std::uint8_t{255}})
+      t.rgba8.push_back(c);
+  return t;
+}
+
+enum class Replace { none, fine_normals, teal_base };
+
+// The textured head with only `maps` left on its primitives (and, where asked, one texture
+// replaced by a test pattern). Cached per variant: a FaceMesh is the key of the renderer's cache.
+std::shared_ptr<const FaceMesh> textured_head(unsigned maps, Replace replace = Replace::none) {
+  static std::map<std::pair<unsigned, Replace>, std::shared_ptr<const FaceMesh>> heads;
+  auto& slot = heads[{maps, replace}];
+  if (slot || !textured_source()) return slot;
+  auto mesh = std::make_shared<FaceMesh>(*textured_source());
+  for (FacePrimitive& p : mesh->primitives) {
+    if (!(maps & base_map)) p.base_color.texture = -1;
+    if (!(maps & normal_map)) p.normal.texture = -1;
+    if (!(maps & occlusion_map)) p.occlusion.texture = -1;
+    if (replace == Replace::fine_normals && p.normal.texture >= 0)
+      mesh->textures[static_cast<std::size_t>(p.normal.texture)] = fine_bumps();
+    if (replace == Replace::teal_base && p.base_color.texture >= 0)
+      mesh->textures[static_cast<std::size_t>(p.base_color.texture)] = flat_teal();
+  }
+  slot = std::move(mesh);
+  return slot;
+}
+
+class TexturedLook : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    current_head = Head::ict;
+    ASSERT_TRUE(textured_source()) << "textured.gltf did not load";
+    ASSERT_FALSE(textured_source()->textures.empty()) << "textured.gltf has no textures";
+  }
+  void TearDown() override { head_override.reset(); }
+  // `emotion` at full intensity after `seconds` on the textured head with `maps`, sweat and tears off.
+  static Shot on(unsigned maps, std::optional<EmotionKind> emotion = std::nullopt, float seconds = 0.1f,
+                 Replace replace = Replace::none) {
+    head_override = textured_head(maps, replace);
+    Shot s = shoot(emotion, seconds, CameraPreset::front, 1.0f, {.sweat = false, .tears = false});
+    head_override.reset();
+    return s;
+  }
+};
+
+// Mean linear RGB of the pixels `pred` selects.
+template <class Pred>
+std::array<double, 3> mean_rgb(const Shot& s, Pred pred) {
+  std::array<double, 3> sum{};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i) {
+    if (!pred(i)) continue;
+    for (std::size_t c = 0; c < 3; ++c) sum[c] += linear(s.frame.rgba[i * 4 + c]);
+    ++n;
+  }
+  EXPECT_GT(n, 0u);
+  for (double& v : sum) v /= static_cast<double>(std::max<std::size_t>(n, 1));
+  return sum;
+}
+
+TEST_F(TexturedLook, TheSkinShowsTheBaseColourTexture) {
+  // The texture's mean colour (linear), against the skin model's colour of the untextured head.
+  const FaceTexture& base =
+      textured_source()->textures[static_cast<std::size_t>(textured_source()->primitives.front().base_color.texture)];
+  double texture_luminance = 0.0;
+  for (std::size_t i = 0; i < base.rgba8.size(); i += 4)
+    texture_luminance +=
+        0.2126 * linear(base.rgba8[i]) + 0.7152 * linear(base.rgba8[i + 1]) + 0.0722 * linear(base.rgba8[i + 2]);
+  texture_luminance /= static_cast<double>(base.rgba8.size() / 4);
+  const double skin_model_luminance = 0.3193;  // type III at rest (the default SkinTone)
+  const Shot plain = on(no_maps), textured = on(base_map),
+             teal_shot = on(base_map, std::nullopt, 0.1f, Replace::teal_base);
+  const auto skin = [](const Shot& s) { return [&s](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); }; };
+  const double ratio = mean_luminance(textured, skin(textured)) / mean_luminance(plain, skin(plain));
+  const double expected = texture_luminance / skin_model_luminance;
+  // Lit, the specular highlights (the same on both) dilute the albedo's ratio a little.
+  EXPECT_GT(ratio, 1.0 + 0.6 * (expected - 1.0)) << "texture/skin model albedo " << expected;
+  EXPECT_LT(ratio, expected * 1.05);
+  // A teal texture turns the skin teal: green and blue over red, as in the texture.
+  const std::array<double, 3> c = mean_rgb(teal_shot, skin(teal_shot)), p = mean_rgb(plain, skin(plain));
+  EXPECT_LT(p[1], p[0]) << "untextured skin is red over green";
+  EXPECT_GT(c[1] / c[0], 0.8 * teal[1] / teal[0]) << "green/red of the teal-textured skin";
+  EXPECT_GT(c[2] / c[0], 0.8 * teal[2] / teal[0]) << "blue/red of the teal-textured skin";
+  // The painted brows give way to the texture's own (this test texture has none): the brow pixels
+  // keep nearly the forehead's luminance, where the painted ones are far darker.
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  const auto brow_contrast = [&](const Shot& s) {
+    return mean_luminance(s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::brows); }) /
+           mean_luminance(
+               s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, forehead); });
+  };
+  const double painted = brow_contrast(plain), unpainted = brow_contrast(textured);
+  EXPECT_LE(painted, 0.8) << "painted brows on the untextured head";
+  EXPECT_GE(unpainted, painted + 0.15) << "no painted brows over a base-colour texture";
+}
+
+TEST_F(TexturedLook, TheNormalMapAddsFineShadingToTheSkin) {
+  const Shot plain = on(no_maps), bumpy = on(normal_map, std::nullopt, 0.1f, Replace::fine_normals),
+             shipped = on(normal_map);
+  const auto skin = [](const Shot& s) { return [&s](std::size_t i) { return is(s.ids, i, PixelMaterial::skin); }; };
+  const double flat = high_pass_energy(plain, skin(plain)), bumps = high_pass_energy(bumpy, skin(bumpy));
+  EXPECT_GE(bumps, 1.5 * flat) << "high-pass energy of skin pixels with a fine normal map vs none";
+  // The test head's own normal map (a gentle bump a texture across) changes the shading too.
+  std::size_t changed = 0, pixels = 0;
+  for (std::size_t i = 0; i < plain.ids.rgba.size() / 4; ++i) {
+    if (!is(plain.ids, i, PixelMaterial::skin)) continue;
+    ++pixels;
+    int diff = 0;
+    for (int c = 0; c < 3; ++c) diff += std::abs(int{shipped.frame.rgba[i * 4 + c]} - int{plain.frame.rgba[i * 4 + c]});
+    changed += diff > 6;
+  }
+  EXPECT_GT(static_cast<double>(changed), 0.2 * static_cast<double>(pixels))
+      << "skin pixels the shipped normal map changes";
+}
+
+TEST_F(TexturedLook, TheOcclusionMapDarkensTheSkin) {
+  const Shot plain = on(no_maps), occluded = on(occlusion_map);
+  const auto skin = [&](std::size_t i) { return is(plain.ids, i, PixelMaterial::skin); };
+  EXPECT_LE(mean_luminance(occluded, skin), 0.97 * mean_luminance(plain, skin));
+  std::size_t brighter = 0, pixels = 0;
+  for (std::size_t i = 0; i < plain.ids.rgba.size() / 4; ++i)
+    if (skin(i)) ++pixels, brighter += luminance(occluded.frame, i) > luminance(plain.frame, i) * 1.02 + 0.002;
+  EXPECT_LT(static_cast<double>(brighter), 0.005 * static_cast<double>(pixels)) << "occlusion never brightens";
+}
+
+TEST_F(TexturedLook, ATexturedHeadStillReddensInAnger) {
+  const std::vector<int> cheeks = region_ids({"cheek_left", "cheek_right"});
+  const Shot neutral = on(all_maps, std::nullopt, 10.0f), anger = on(all_maps, EmotionKind::anger, 10.0f);
+  const auto cheek_a = [&](const Shot& s) {
+    return mean_a_star(
+        s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, cheeks); });
+  };
+  EXPECT_GE(cheek_a(anger), cheek_a(neutral) + 3.0) << "cheek a* in anger vs neutral, textured head";
+  const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
+  std::filesystem::create_directories(out);
+  write_png(out / "textured_head_neutral_anger.png",
+            contact_sheet(std::vector<Image>{neutral.frame, anger.frame}, 2, 640));
+}
+
+// Brow hair follows the skin type: near-black on type VI, light ash brown on type I.
+TEST_F(OnTheShippedHead, BrowHairFollowsTheSkinType) {
+  const std::vector<int> forehead = region_ids({"forehead_left", "forehead_middle", "forehead_right"});
+  std::map<Fitzpatrick, std::array<double, 3>> brow_lab;
+  std::vector<Image> close_ups;
+  for (Fitzpatrick type : {Fitzpatrick::I, Fitzpatrick::III, Fitzpatrick::VI}) {
+    skin_type = type;
+    const Shot s = shoot(std::nullopt, 0.1f);
+    close_ups.push_back(shoot(std::nullopt, 0.1f, CameraPreset::eye_cheek).frame);
+    skin_type.reset();
+    const auto brow = [&](std::size_t i) { return is(s.ids, i, PixelMaterial::brows); };
+    const double brows = mean_luminance(s, brow);
+    const double skin = mean_luminance(
+        s, [&](std::size_t i) { return is(s.ids, i, PixelMaterial::skin) && in_regions(s.ids, i, forehead); });
+    EXPECT_LE(brows, 0.8 * skin) << "type " << static_cast<int>(type);
+    std::array<double, 3> sum{};
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.ids.rgba.size() / 4; ++i)
+      if (brow(i)) {
+        const std::array<double, 3> c = lab(s.frame, i);
+        for (std::size_t k = 0; k < 3; ++k) sum[k] += c[k];
+        ++n;
+      }
+    for (double& v : sum) v /= static_cast<double>(std::max<std::size_t>(n, 1));
+    brow_lab[type] = sum;
+  }
+  EXPECT_GE(brow_lab[Fitzpatrick::I][0], brow_lab[Fitzpatrick::III][0] + 3.0) << "type I brows lighter than III";
+  EXPECT_GE(brow_lab[Fitzpatrick::III][0], brow_lab[Fitzpatrick::VI][0] + 10.0) << "type III brows lighter than VI";
+  // Brown (yellow-red, b* > 0) on type I, not grey-black.
+  EXPECT_GE(brow_lab[Fitzpatrick::I][2], 8.0) << "type I brows b*";
+  const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
+  std::filesystem::create_directories(out);
+  write_png(out / "brows_types_I_III_VI.png", contact_sheet(close_ups, 3, 640));
+}
+
+// Lashes after crying: the same 20 s of full sadness with the tears on (the eyes' tear film
+// brimming) and off (a resting film), compared on the lash pixels of both (droplets left out).
+TEST_F(TearLook, WetLashesAfterCryingAreDarkerAndGlisten) {
+  const Shot wet = shoot(EmotionKind::sadness, 20.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = true});
+  const Shot dry = shoot(EmotionKind::sadness, 20.0f, CameraPreset::eye_cheek, 1.0f, {.sweat = false, .tears = false});
+  const auto lashes = [&](std::size_t i) {
+    return is(wet.ids, i, PixelMaterial::lashes) && is(dry.ids, i, PixelMaterial::lashes) &&
+           wet.ids.rgba[i * 4 + 2] == 0;
+  };
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < wet.ids.rgba.size() / 4; ++i) n += lashes(i);
+  ASSERT_GT(n, 200u) << "lash pixels";
+  // Darker on the whole (the hair, and the gaps between clumps show the lid behind) ...
+  const double wet_l = mean_luminance(wet, lashes), dry_l = mean_luminance(dry, lashes);
+  // ... with a sharper, brighter highlight: more of the lash pixels' energy in bright peaks.
+  const double wet_e = high_pass_energy(wet, lashes), dry_e = high_pass_energy(dry, lashes);
+  EXPECT_TRUE(wet_l <= 0.9 * dry_l || wet_e >= 1.5 * dry_e)
+      << "lash luminance wet " << wet_l << " dry " << dry_l << ", high-pass energy wet " << wet_e << " dry " << dry_e;
+  EXPECT_GE(wet_e, 1.2 * dry_e) << "wet lashes glisten";
+  const auto out = std::filesystem::path(XF_BINARY_DIR) / "face_look";
+  std::filesystem::create_directories(out);
+  write_png(out / "lashes_dry_wet_after_crying.png", contact_sheet(std::vector<Image>{dry.frame, wet.frame}, 2, 640));
+  std::cout << "lashes: luminance wet " << wet_l << " dry " << dry_l << ", energy wet " << wet_e << " dry " << dry_e
+            << "\n";
 }
 
 }  // namespace

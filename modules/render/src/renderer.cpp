@@ -6,6 +6,7 @@
 #include <string>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <xf/math/smoothstep.hpp>
 
 #include "face_paint.hpp"
 #include "gl_util.hpp"
@@ -30,6 +31,7 @@ enum Attribute : GLuint {
   a_misc,
   a_wrinkle,
   a_fold,
+  a_uv,  // TEXCOORD_0: uploaded only for heads that ship textures
   attribute_count
 };
 
@@ -52,10 +54,19 @@ shaders::FaceFamily program_family(SurfaceKind kind) {
   }
 }
 
+// The textures one glTF material gives a draw group (indices into FaceMesh::textures, -1 none).
+struct TextureSet {
+  int base = -1, normal = -1, occlusion = -1;
+  glm::vec4 base_factor{1.0f};
+  float normal_scale = 1.0f, occlusion_strength = 1.0f;
+  bool operator==(const TextureSet&) const = default;
+};
+
 struct DrawGroup {
   SurfaceKind kind = SurfaceKind::skin;
   GLsizei first_index = 0;  // in indices
   GLsizei index_count = 0;
+  int textures = -1;  // index into GpuMesh::texture_sets; -1: drawn as painted (no textures)
 };
 
 // One mesh on the GPU: static attributes (material albedo, sweat coordinates and zone) uploaded
@@ -70,7 +81,78 @@ struct GpuMesh {
   FaceFrame frame;
   float iris_radius = 0.006f;
   std::unique_ptr<SkinDetail> detail;
+  std::vector<TextureSet> texture_sets;
+  // One GL texture per FaceMesh texture and colour space, uploaded once (mipmapped); 0 = unused.
+  std::vector<GLuint> srgb_textures, linear_textures;
 };
+
+// Which surfaces take a head's own textures: skin (blended with the spectral colour), teeth and
+// the mouth. The eyes keep their painted iris (the pupil dilates), lashes their strands.
+bool takes_textures(SurfaceKind kind) {
+  return kind == SurfaceKind::skin || kind == SurfaceKind::teeth || kind == SurfaceKind::mouth;
+}
+
+bool usable_texture(const FaceMesh& mesh, int index) {
+  if (index < 0 || static_cast<std::size_t>(index) >= mesh.textures.size()) return false;
+  const FaceTexture& t = mesh.textures[static_cast<std::size_t>(index)];
+  return t.width > 0 && t.height > 0 && t.width <= 16384 && t.height <= 16384 &&
+         t.rgba8.size() == std::size_t{t.width} * t.height * 4u;
+}
+
+GLuint upload_texture(const FaceTexture& t, bool srgb) {
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Row 0 (the image's top) first: glTF UVs have their origin at the image's top-left, so they
+  // sample this unflipped.
+  glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, static_cast<GLsizei>(t.width),
+               static_cast<GLsizei>(t.height), 0, GL_RGBA, GL_UNSIGNED_BYTE, t.rgba8.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  // REPEAT: UV tiles beyond [0, 1] (the ICT head's back of the head lies in u 1..2).
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  return id;
+}
+
+// Per triangle, the texture set of its primitive (-1: none), filling gpu.texture_sets and
+// uploading each texture it names once.
+std::vector<int> texture_slots(const FaceMesh& mesh, const FacePaint& paint, GpuMesh& gpu) {
+  std::vector<int> slots(mesh.triangles.size(), -1);
+  if (mesh.textures.empty() || mesh.uvs.size() != mesh.rest_positions.size()) return slots;
+  gpu.srgb_textures.assign(mesh.textures.size(), 0);
+  gpu.linear_textures.assign(mesh.textures.size(), 0);
+  const auto texture = [&](int index, bool srgb) {
+    if (!usable_texture(mesh, index)) return -1;
+    std::vector<GLuint>& ids = srgb ? gpu.srgb_textures : gpu.linear_textures;
+    GLuint& id = ids[static_cast<std::size_t>(index)];
+    if (id == 0) id = upload_texture(mesh.textures[static_cast<std::size_t>(index)], srgb);
+    return index;
+  };
+  for (const FacePrimitive& p : mesh.primitives) {
+    if (!takes_textures(surface_kind_for(p))) continue;
+    TextureSet set;
+    set.base = texture(p.base_color.texture, true);
+    set.normal = texture(p.normal.texture, false);
+    set.occlusion = texture(p.occlusion.texture, false);
+    if (set.base < 0 && set.normal < 0 && set.occlusion < 0) continue;
+    const auto finite = [](float x, float fallback) { return std::isfinite(x) ? x : fallback; };
+    set.base_factor = glm::clamp(glm::vec4(finite(p.base_color_factor.r, 1.0f), finite(p.base_color_factor.g, 1.0f),
+                                           finite(p.base_color_factor.b, 1.0f), 1.0f),
+                                 0.0f, 1.0f);
+    set.normal_scale = std::clamp(finite(p.normal.scale, 1.0f), -8.0f, 8.0f);
+    set.occlusion_strength = std::clamp(finite(p.occlusion.scale, 1.0f), 0.0f, 1.0f);
+    auto it = std::find(gpu.texture_sets.begin(), gpu.texture_sets.end(), set);
+    if (it == gpu.texture_sets.end()) it = gpu.texture_sets.insert(gpu.texture_sets.end(), set);
+    const int slot = static_cast<int>(it - gpu.texture_sets.begin());
+    const std::size_t end = std::min<std::size_t>(slots.size(), std::size_t{p.first_triangle} + p.triangle_count);
+    for (std::size_t t = p.first_triangle; t < end; ++t)
+      if (takes_textures(paint.triangle_kinds[t])) slots[t] = slot;
+  }
+  return slots;
+}
 
 void upload(GLuint buffer, const void* data, std::size_t bytes, GLenum usage) {
   glBindBuffer(GL_ARRAY_BUFFER, buffer);
@@ -103,18 +185,22 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   gpu.iris_radius = paint.iris_radius;
   gpu.detail = std::make_unique<SkinDetail>(mesh, paint);
 
-  // Index buffer sorted by surface kind, so each material is one draw call; hidden shells dropped.
-  // (Blended kinds, lashes and the tear film, are drawn after the opaque ones.)
+  // Index buffer sorted by surface kind, then by the textures of the glTF material (painted first),
+  // so each material is one draw call; hidden shells dropped. (Blended kinds, lashes and the tear
+  // film, are drawn after the opaque ones.) A head without textures has one group per kind.
+  const std::vector<int> slots = texture_slots(mesh, paint, gpu);
   std::vector<std::uint32_t> indices;
   indices.reserve(mesh.triangles.size() * 3);
   for (int k = 0; k <= static_cast<int>(SurfaceKind::mouth); ++k) {
     const auto kind = static_cast<SurfaceKind>(k);
-    DrawGroup group{kind, static_cast<GLsizei>(indices.size()), 0};
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      if (paint.triangle_kinds[t] == kind)
-        indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
-    group.index_count = static_cast<GLsizei>(indices.size()) - group.first_index;
-    if (group.index_count > 0) gpu.groups.push_back(group);
+    for (int slot = -1; slot < static_cast<int>(gpu.texture_sets.size()); ++slot) {
+      DrawGroup group{kind, static_cast<GLsizei>(indices.size()), 0, slot};
+      for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        if (paint.triangle_kinds[t] == kind && slots[t] == slot)
+          indices.insert(indices.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+      group.index_count = static_cast<GLsizei>(indices.size()) - group.first_index;
+      if (group.index_count > 0) gpu.groups.push_back(group);
+    }
   }
 
   std::vector<glm::vec3> albedo(nv);
@@ -142,6 +228,7 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   buffer(a_misc, misc.data(), nv * sizeof(glm::vec2), 2, GL_STATIC_DRAW);
   buffer(a_wrinkle, gpu.detail->wrinkles().data(), nv * sizeof(glm::vec4), 4, GL_STREAM_DRAW);
   buffer(a_fold, gpu.detail->folds().data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
+  if (!gpu.texture_sets.empty()) buffer(a_uv, mesh.uvs.data(), nv * sizeof(glm::vec2), 2, GL_STATIC_DRAW);
   glGenBuffers(1, &gpu.ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
@@ -152,6 +239,9 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
 }
 
 void destroy(GpuMesh& gpu) {
+  for (const std::vector<GLuint>* ids : {&gpu.srgb_textures, &gpu.linear_textures})
+    for (GLuint id : *ids)
+      if (id != 0) glDeleteTextures(1, &id);
   glDeleteBuffers(static_cast<GLsizei>(gpu.vbo.size()), gpu.vbo.data());
   glDeleteBuffers(1, &gpu.ebo);
   glDeleteVertexArrays(1, &gpu.vao);
@@ -173,6 +263,9 @@ struct Target {
 struct Renderer::Impl {
   int width = 0, height = 0, samples = 0, requested_samples = 4;
   std::array<GLuint, program_families> face_programs{};  // skin, eyes, the rest (shaders.hpp)
+  // The same with the head's own textures (skin and the rest), compiled when a textured head is
+  // first drawn.
+  std::array<GLuint, program_families> textured_programs{};
   GLuint droplet_program = 0, post_program = 0;
   GLuint sweat_texture = 0, preintegrated_texture = 0, noise_texture = 0;
   GLuint quad_vao = 0, quad_vbo = 0, instance_vbo = 0, empty_vao = 0;
@@ -290,6 +383,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     decal_fade[i] = decals[i].fade;
   }
   if (pass == Pass::opaque) stats.sweat_decals += decal_count;
+  const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
   // The face's uniforms, set on each of the face programs the groups use.
   const auto set_face_uniforms = [&](GLuint p) {
     glUniform1i(gl::uniform(p, "u_ids"), pass == Pass::ids ? 1 : 0);
@@ -303,6 +397,12 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     const glm::vec3 face_x = glm::normalize(glm::mat3(face.face_to_world) * glm::vec3(1, 0, 0));
     glUniform3fv(gl::uniform(p, "u_face_x"), 1, glm::value_ptr(face_x));
     glUniform1i(gl::uniform(p, "u_has_skin_albedo"), face.skin_albedo.empty() ? 0 : 1);
+    const glm::vec3 rest = face.skin_rest_albedo;
+    const bool rest_known = std::isfinite(rest.r) && std::isfinite(rest.g) && std::isfinite(rest.b) && rest.g > 0.0f;
+    const glm::vec3 skin_rest = rest_known ? glm::clamp(rest, 0.0f, 1.0f) : glm::vec3(0.0f);
+    glUniform3fv(gl::uniform(p, "u_skin_rest"), 1, glm::value_ptr(skin_rest));
+    // Lashes soak up the tear film: wet from a brimming film, dry at the resting one.
+    glUniform1f(gl::uniform(p, "u_lash_wet"), smoothstep(0.05f, 0.6f, tear));
     // Eyes: the pupil's radius from its dilation (2–7.6 mm across on an adult iris), scaled to this
     // head's iris, and the sclera's redness.
     const float dilation = std::isfinite(face.pupil_dilation) ? std::clamp(face.pupil_dilation, 0.0f, 1.0f) : 0.35f;
@@ -333,20 +433,41 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     glUniform1i(gl::uniform(p, "u_sweat_map"), 0);
     gl::set_lights(p, rig);
   };
-  const float tear = std::isfinite(face.tear_film) ? std::clamp(face.tear_film, 0.0f, 1.0f) : 0.0f;
   const float oil = std::isfinite(face.oiliness) ? face.oiliness : 0.3f;
   GLuint p = 0;
-  const auto use = [&](SurfaceKind kind) {
-    const GLuint wanted = face_programs[static_cast<std::size_t>(program_family(kind))];
-    if (wanted == p) return;
-    p = wanted;
+  const auto use = [&](SurfaceKind kind, bool textured) {
+    const auto family = static_cast<std::size_t>(program_family(kind));
+    GLuint& program = textured ? textured_programs[family] : face_programs[family];
+    if (program == 0) {
+      const auto f = static_cast<shaders::FaceFamily>(family);
+      program = gl::make_program(shaders::textured_face_family_names[family], shaders::face_vertex(true).c_str(),
+                                 shaders::face_fragment(f, true).c_str());
+    }
+    if (program == p) return;
+    p = program;
     glUseProgram(p);
     set_face_uniforms(p);
   };
   for (const DrawGroup& g : gpu.groups) {
     const bool transparent = default_material(g.kind).opacity < 1.0f;
     if (pass != Pass::ids && transparent != (pass == Pass::transparent)) continue;
-    use(g.kind);
+    const TextureSet* textures = g.textures >= 0 ? &gpu.texture_sets[static_cast<std::size_t>(g.textures)] : nullptr;
+    use(g.kind, textures != nullptr);
+    if (textures != nullptr) {
+      const auto bind = [&](int unit, const char* sampler, const char* has, int index, bool srgb) {
+        glUniform1i(gl::uniform(p, has), index >= 0 ? 1 : 0);
+        glUniform1i(gl::uniform(p, sampler), unit);
+        glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+        const std::vector<GLuint>& uploaded = srgb ? gpu.srgb_textures : gpu.linear_textures;
+        glBindTexture(GL_TEXTURE_2D, index >= 0 ? uploaded[static_cast<std::size_t>(index)] : 0);
+      };
+      bind(3, "u_base_map", "u_has_base_map", textures->base, true);
+      bind(4, "u_normal_map", "u_has_normal_map", textures->normal, false);
+      bind(5, "u_occlusion_map", "u_has_occlusion_map", textures->occlusion, false);
+      glUniform4fv(gl::uniform(p, "u_base_factor"), 1, glm::value_ptr(textures->base_factor));
+      glUniform1f(gl::uniform(p, "u_normal_scale"), textures->normal_scale);
+      glUniform1f(gl::uniform(p, "u_occlusion_strength"), textures->occlusion_strength);
+    }
     SurfaceMaterial m = default_material(g.kind);
     float inflate = 0.0f;
     if (g.kind == SurfaceKind::skin) {
@@ -375,7 +496,7 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
   if (pass == Pass::transparent)
     for (const DrawGroup& g : gpu.groups) {
       if (g.kind != SurfaceKind::sclera) continue;
-      use(g.kind);
+      use(g.kind, false);
       glUniform1i(gl::uniform(p, "u_cornea"), 1);
       glUniform1f(gl::uniform(p, "u_inflate"), 0.0f);
       glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT,
@@ -459,7 +580,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   s.height = options.height;
   s.requested_samples = options.msaa_samples;
   for (std::size_t f = 0; f < program_families; ++f)
-    s.face_programs[f] = gl::make_program(shaders::face_family_names[f], shaders::face_vertex,
+    s.face_programs[f] = gl::make_program(shaders::face_family_names[f], shaders::face_vertex().c_str(),
                                           shaders::face_fragment(static_cast<shaders::FaceFamily>(f)).c_str());
   s.droplet_program = gl::make_program("droplet", shaders::droplet_vertex, shaders::droplet_fragment);
   s.post_program = gl::make_program("post", shaders::post_vertex, shaders::post_fragment);
@@ -516,6 +637,8 @@ Renderer::~Renderer() {
   for (auto& [mesh, gpu] : s.meshes) destroy(gpu);
   s.destroy_targets();
   for (GLuint program : s.face_programs) glDeleteProgram(program);
+  for (GLuint program : s.textured_programs)
+    if (program != 0) glDeleteProgram(program);
   glDeleteProgram(s.droplet_program);
   glDeleteProgram(s.post_program);
   glDeleteTextures(1, &s.sweat_texture);

@@ -32,8 +32,10 @@ namespace xf::render::shaders {
   "  return c;\n"                                                                                                    \
   "}\n"
 
-// Attribute locations: renderer.cpp's Attribute enum, in the same order.
-const char* const face_vertex = R"(#version 330 core
+namespace {
+// Attribute locations: renderer.cpp's Attribute enum, in the same order. The textured programs
+// (XF_TEXTURED) also read the glTF TEXCOORD_0.
+const char* const face_vertex_body = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_skin_albedo;
@@ -45,6 +47,10 @@ layout(location = 7) in vec4 a_eye;      // offset from the eye's axis (m), fron
 layout(location = 8) in vec2 a_misc;     // region index + 1, curvature (1/m)
 layout(location = 9) in vec4 a_wrinkle; // squeeze direction (rest space), amount
 layout(location = 10) in float a_fold;   // fold occlusion (1 open .. 0 deep)
+#ifdef XF_TEXTURED
+layout(location = 11) in vec2 a_uv;
+out vec2 v_uv;
+#endif
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
@@ -75,11 +81,13 @@ void main() {
   v_curvature = a_misc.y;
   v_wrinkle = a_wrinkle;
   v_fold = a_fold;
+#ifdef XF_TEXTURED
+  v_uv = a_uv;
+#endif
   gl_Position = u_view_proj * world;
 }
 )";
 
-namespace {
 const char* const face_fragment_body = XF_GLSL_COMMON R"(
 in vec3 v_world;
 in vec3 v_normal;
@@ -122,6 +130,20 @@ uniform sampler2D u_sweat_map;
 uniform int u_decal_count;
 uniform vec4 u_decals[32];      // head.xy, tail y, radius
 uniform float u_decal_fade[32];
+uniform vec3 u_skin_rest;       // the skin model's colour of this face at rest (linear); 0: not known
+uniform float u_lash_wet;       // 0 dry .. 1 lashes soaked by the tear film (crying)
+#ifdef XF_TEXTURED
+in vec2 v_uv;                   // glTF TEXCOORD_0, unflipped (row 0 of each image uploaded first)
+uniform sampler2D u_base_map;   // sRGB texture: sampled linear
+uniform sampler2D u_normal_map; // tangent space, +Y up in the image
+uniform sampler2D u_occlusion_map;
+uniform bool u_has_base_map;
+uniform bool u_has_normal_map;
+uniform bool u_has_occlusion_map;
+uniform vec4 u_base_factor;     // glTF baseColorFactor
+uniform float u_normal_scale;
+uniform float u_occlusion_strength;
+#endif
 out vec4 o_colour;
 
 const float WATER_F0 = 0.02;     // water, n = 1.33
@@ -141,6 +163,32 @@ vec2 vnoise_gradient(vec2 p) { return texture(u_noise, p / NOISE_CELLS).rg * 3.0
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
 vec3 tangent_part(vec3 dir, vec3 n) { return dir - n * dot(n, dir); }
 
+// Eyebrow hair by the skin's luminance at rest (the skin model's Fitzpatrick presets: I 0.46,
+// II 0.39, III 0.32, IV 0.24, V 0.15, VI 0.07): light ash brown on type I, brown on II-IV, near
+// black on V-VI. Hair and skin darken together with melanin (more of it, and more eumelanin).
+vec3 brow_hair(float skin) {
+  vec3 c = vec3(0.010, 0.008, 0.007);
+  c = mix(c, vec3(0.022, 0.014, 0.010), smoothstep(0.07, 0.15, skin));
+  c = mix(c, vec3(0.060, 0.036, 0.022), smoothstep(0.15, 0.28, skin));
+  c = mix(c, vec3(0.110, 0.070, 0.042), smoothstep(0.28, 0.39, skin));
+  return mix(c, vec3(0.240, 0.165, 0.100), smoothstep(0.39, 0.47, skin));
+}
+
+#ifdef XF_TEXTURED
+// The tangent frame of the UV map at this pixel, from the screen-space derivatives of position
+// and UV (the cotangent frame of Schüler 2006, "Normal mapping without precomputed tangents"):
+// no tangents stored, mirrored UV islands handled, scaled so the longer axis has unit length.
+mat3 cotangent_frame(vec3 n, vec3 p, vec2 uv) {
+  vec3 dp1 = dFdx(p), dp2 = dFdy(p);
+  vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
+  vec3 dp2perp = cross(dp2, n), dp1perp = cross(n, dp1);
+  vec3 t = dp2perp * duv1.x + dp1perp * duv2.x;
+  vec3 b = dp2perp * duv1.y + dp1perp * duv2.y;
+  float scale = inversesqrt(max(max(dot(t, t), dot(b, b)), 1e-30));
+  return mat3(t * scale, b * scale, n);
+}
+#endif
+
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
@@ -154,8 +202,37 @@ void main() {
   float opacity = u_opacity;
   float roughness = u_roughness;
   float occlusion = 1.0;
+  float lobe = 1.0;  // the skin's own specular lobe (hair over the skin hides part of it)
   int material = u_kind == 3 ? ID_TEETH : u_kind == 4 ? ID_TEAR_FILM : u_kind == 5 ? ID_LASHES : u_kind == 6 ? ID_MOUTH : ID_SKIN;
   float footprint = length(fwidth(v_rest));  // metres of skin under this pixel
+  bool painted = true;  // brows and lips painted on the skin (a base-colour texture has its own)
+#ifdef XF_TEXTURED
+  // The head's own textures: the normal map in the frame of its UVs, occlusion for the ambient
+  // and fill light, the base colour instead of the material's (on skin: modulated by the blood).
+  float ambient_occlusion = 1.0;
+  if (!u_ids) {
+    if (u_has_normal_map) {
+      vec3 tn = texture(u_normal_map, v_uv).xyz * 2.0 - 1.0;
+      tn.xy *= vec2(u_normal_scale, -u_normal_scale);  // +Y is up in the image; glTF's v runs down it
+      n = normalize(cotangent_frame(n, v_world, v_uv) * tn);
+    }
+    if (u_has_occlusion_map)
+      ambient_occlusion = 1.0 + u_occlusion_strength * (texture(u_occlusion_map, v_uv).r - 1.0);
+  }
+  if (u_has_base_map) {
+    vec3 tex = texture(u_base_map, v_uv).rgb * u_base_factor.rgb;
+#ifdef XF_SKIN
+    // The texture carries the skin's pigment at rest; the spectral model's blood acts on it as the
+    // ratio of this vertex's colour now to the face's colour at rest (1 at rest; redder in a flush,
+    // paler in fear).
+    if (u_has_skin_albedo && u_skin_rest.g > 0.0) tex *= clamp(v_skin / max(u_skin_rest, vec3(1e-4)), 0.0, 4.0);
+#endif
+    albedo = tex;
+    painted = false;
+  }
+#else
+  const float ambient_occlusion = 1.0;
+#endif
 
 #ifdef XF_EYE
   if (u_cornea) {
@@ -202,11 +279,11 @@ void main() {
       n = normalize(n - (g - n * dot(n, g)) * (0.12 * pores));
     }
     // Lip vermilion, then eyebrow hair (strands along the brow, its colour following the skin's).
-    float lip = v_paint.y;
+    float lip = painted ? v_paint.y : 0.0;
     albedo = mix(albedo, albedo * VERMILION, lip);
     roughness = mix(roughness, 0.22, lip);
     float brow = 0.0;
-    if (v_paint.x > 0.01) {
+    if (painted && v_paint.x > 0.01) {
       // Brow hairs grow up and out beside the nose, then lie along the brow towards the tail.
       float lean = mix(1.0, 0.12, clamp(abs(v_rest.x) / 0.05, 0.0, 1.0)) * sign(v_rest.x);
       vec2 along = vec2(cos(lean), sin(lean));
@@ -215,12 +292,13 @@ void main() {
       hairs = mix(hairs, 0.55, smoothstep(0.00015, 0.0007, footprint));
       brow = smoothstep(0.15, 0.8, v_paint.x) * (0.45 + 0.55 * hairs);
     }
-    vec3 hair = mix(vec3(0.012, 0.009, 0.008), vec3(0.10, 0.055, 0.03), smoothstep(0.05, 0.4, luminance(albedo)));
+    vec3 hair = brow_hair(u_skin_rest.g > 0.0 ? luminance(u_skin_rest) : luminance(albedo));
     albedo = mix(albedo, hair, 0.92 * brow);
     roughness = mix(roughness, 0.5, brow);
+    lobe = 1.0 - 0.6 * brow;
     occlusion *= mix(0.5, 1.0, v_fold);
     if (v_paint.x > 0.45) material = ID_BROWS;
-    else if (lip > 0.5) material = ID_LIPS;
+    else if (v_paint.y > 0.5) material = ID_LIPS;
   }
 #elif defined(XF_EYE)
   {
@@ -259,6 +337,17 @@ void main() {
     // Lash cards: dense at the root, strands thinning to the tip.
     float strands = vnoise(vec2(v_rest.x, v_rest.z) / 0.0004);
     strands = mix(strands, 0.5, smoothstep(0.0002, 0.0008, footprint));
+    if (!u_ids && u_lash_wet > 0.0) {
+      // Wet lashes (the tear film after crying) stick together in clumps with gaps between them,
+      // darken (water fills the cuticle, so less light scatters back out of the hair) and glisten:
+      // a smooth water coat with a sharp, bright highlight. The ids image keeps the dry lashes.
+      float clumps = smoothstep(0.3, 0.7, vnoise(vec2(v_rest.x, v_rest.z) / 0.0012 + 3.7));
+      clumps = mix(clumps, 0.5, smoothstep(0.0006, 0.0024, footprint));
+      strands = mix(strands, clumps * (0.7 + 0.6 * strands), 0.8 * u_lash_wet);
+      albedo *= 1.0 - 0.6 * u_lash_wet;
+      roughness = mix(roughness, 0.15, u_lash_wet);
+      wet = max(wet, 0.5 * u_lash_wet);
+    }
     opacity = clamp(v_paint.w * v_paint.w * (0.6 + 0.8 * strands), 0.0, 1.0) * 0.95;
     if (opacity < 0.02) discard;
   }
@@ -313,8 +402,8 @@ void main() {
   // Wet skin looks darker: light trapped by total internal reflection in the film is absorbed.
   vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet) * occlusion;
   float hemi = n.y * 0.5 + 0.5;
-  vec3 colour = diffuse_albedo * mix(u_ground, u_sky, hemi);
-  float skin_lobe = u_specular * (1.0 - 0.6 * wet);  // the water film covers the skin's own lobe
+  vec3 colour = diffuse_albedo * mix(u_ground, u_sky, hemi) * ambient_occlusion;
+  float skin_lobe = u_specular * lobe * (1.0 - 0.6 * wet);  // the water film covers the skin's own lobe
   float curvature = clamp(v_curvature / u_max_curvature, 0.0, 1.0);
   for (int i = 0; i < 3; ++i) {
     vec3 l = u_light_dir[i];
@@ -327,14 +416,14 @@ void main() {
 #else
     vec3 diffuse = clamp((dot(n, l) + u_wrap) / ((1.0 + u_wrap) * (1.0 + u_wrap)), 0.0, 1.0);
 #endif
-    colour += diffuse_albedo * diffuse * e;
+    colour += diffuse_albedo * diffuse * e * (i == 1 ? ambient_occlusion : 1.0);  // the fill: occluded
     colour += e * skin_lobe * occlusion * torrance_sparrow(n, v, l, roughness, u_f0);
     colour += e * wet * torrance_sparrow(n_water, v, l, WATER_M, WATER_F0);
   }
   vec3 r = reflect(-v, n_water);
   float nv = max(dot(n_water, v), 0.0);
   float mirror = u_reflection + 0.8 * wet;
-  colour += environment(r) * schlick(max(u_f0, WATER_F0), nv) * mirror * mix(1.0, occlusion, 0.7);
+  colour += environment(r) * schlick(max(u_f0, WATER_F0), nv) * mirror * mix(1.0, occlusion * ambient_occlusion, 0.7);
 
   if (u_kind == 4) {
     // Tear film: premultiplied, mostly clear water; more opaque at grazing angles (Fresnel).
@@ -348,11 +437,15 @@ void main() {
 
 }  // namespace
 
-std::string face_fragment(FaceFamily family) {
+std::string face_vertex(bool textured) {
+  return std::string("#version 330 core\n") + (textured ? "#define XF_TEXTURED 1\n" : "") + face_vertex_body;
+}
+
+std::string face_fragment(FaceFamily family, bool textured) {
   const char* define = family == FaceFamily::skin  ? "#define XF_SKIN 1\n"
                        : family == FaceFamily::eye ? "#define XF_EYE 1\n"
                                                    : "#define XF_OTHER 1\n";
-  return std::string("#version 330 core\n") + define + face_fragment_body;
+  return std::string("#version 330 core\n") + define + (textured ? "#define XF_TEXTURED 1\n" : "") + face_fragment_body;
 }
 
 const char* const droplet_vertex = R"(#version 330 core

@@ -46,6 +46,10 @@ struct FaceInstance {
   float sclera_redness = 0.0f;             // 0 white .. 1 bloodshot (after crying)
   float sweat_sheen = 0.0f;                // 0..1: a film of sweat over the sweat zone between the beads
   TextureSweat texture_sweat{};
+  // The skin model's colour of this character at rest (its melanin, resting blood; linear RGB); zero
+  // when not known. A head's base-colour texture is multiplied by skin_albedo / skin_rest_albedo, so
+  // the texture flushes and pales with the blood; the painted brows take their hair colour from it.
+  glm::vec3 skin_rest_albedo{0.0f};
 };
 
 // A water bead to draw as a sphere impostor.
