@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <xf/blush/dynamics.hpp>
 #include <systems/blush/blush_system.hpp>
+#include <xf/blush/dynamics.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/ecs/schedule.hpp>
 #include <xf/ecs/world.hpp>

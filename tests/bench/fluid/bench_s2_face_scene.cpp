@@ -21,9 +21,9 @@
 #include <xf/ecs/workers.hpp>
 #include <xf/fluid/sph.hpp>
 
+#include "fluid_scene.hpp"
 #include "free_fluid.hpp"
 #include "neighbour_list_solver.hpp"
-#include "fluid_scene.hpp"
 
 namespace {
 
