@@ -17,7 +17,7 @@ xf_add_library(assets
     src/regions.cpp
     src/rig.cpp
     src/tinygltf_impl.cpp
-  DEPS glm::glm
+  DEPS glm::glm xf::math
   PRIVATE_DEPS draco::draco meshoptimizer::meshoptimizer)
 # nlohmann_json is header-only in /usr/include; not linked as a target so the exported package
 # needs no find_dependency for it.

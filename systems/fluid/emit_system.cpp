@@ -17,112 +17,14 @@
 #include <xf/math/rng.hpp>
 
 #include <xf/beads/bead_field.hpp>
+#include <xf/emission/emitter.hpp>
 #include <xf/surface/geometry.hpp>
-#include <xf/surface/sampling.hpp>
 
 #include "systems/fluid/scratch.hpp"
 
 namespace xf {
 
 namespace {
-
-constexpr float bead_reach = 0.003f;          // m: beads further apart at rest never touch
-constexpr float bead_evaporation_s = 300.0f;  // s, e-folding time of a bead drying on warm skin
-// Particles a bead is handed over as once it holds their volume (1: the SPH merges them into runs).
-constexpr std::uint32_t bead_run_particles = 1;
-
-// The regions an emitter draws from, with a weight each.
-std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
-  if (!em.region.empty()) return {{em.region, 1.0f}};
-  if (em.kind == FluidKind::tears) {
-    if (em.side == FaceSide::left)
-      return {{region_names::lower_lid_margin_left, 1.0f}, {region_names::inner_eye_corner_left, 1.0f}};
-    return {{region_names::lower_lid_margin_right, 1.0f}, {region_names::inner_eye_corner_right, 1.0f}};
-  }
-  std::vector<surface::WeightedRegion> out;
-  for (const PatternRegion& r : sweat_pattern_regions(em.pattern)) out.push_back({r.name, r.weight});
-  return out;
-}
-
-// Where each pore of the emitter sits on `positions` (the rest pose or the current one).
-std::vector<glm::vec3> pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions,
-                                      const FluidEmitter& em) {
-  std::vector<glm::vec3> out(em.pore_triangles.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = surface::point_on(mesh, positions, em.pore_triangles[i], em.pore_barycentrics[i]);
-  return out;
-}
-
-bool bead_mode(const FluidEmitter& em) { return em.kind == FluidKind::sweat && em.mode == EmitMode::beads; }
-
-// The emitter's pores (sweat) or lacrimal sources (tears), sampled once; in bead mode each pore
-// gets an empty bead and its neighbours within reach.
-bool sample_sources(const FaceMesh& mesh, const Face& face, FluidEmitter& em, Pcg32& rng) {
-  const std::uint32_t count = em.kind == FluidKind::tears ? std::max(em.pore_count, 16u)
-                              : bead_mode(em)             ? std::clamp(em.bead_pores, 1u, max_emitter_pores)
-                                                          : std::max(em.pore_count, 1u);
-  const std::vector<surface::WeightedRegion> regions = source_regions(em);
-  if (!surface::sample_skin(mesh, face.positions, regions, count, rng, em.pore_triangles, em.pore_barycentrics))
-    return false;
-  em.bead_volumes.clear();
-  em.bead_pairs.clear();
-  em.bead_pair_distances.clear();
-  if (bead_mode(em)) {
-    const std::vector<glm::vec3> rest = pore_positions(mesh, mesh.rest_positions, em);
-    em.bead_volumes.assign(em.pore_triangles.size(), 0.0f);
-    em.bead_pairs = beads::neighbour_pairs(rest, bead_reach);
-    em.bead_pair_distances = beads::pair_distances(rest, em.bead_pairs);
-  }
-  return true;
-}
-
-float target_drive(const FluidEmitter& em, const Emotion* emotion) {
-  if (em.manual_drive >= 0.0f) return std::min(em.manual_drive, 1.0f);
-  if (emotion == nullptr) return 0.0f;
-  return emotion_drive(em.threshold, *emotion);
-}
-
-// The lagged arousal's step (first-order, rise and fall times of their own) and the emission rate
-// (µL/s) it gives.
-double step_drive(FluidEmitter& em, const Emotion* emotion, float dt) {
-  const float target = target_drive(em, emotion);
-  const float tau = target > em.drive ? em.rise_time : em.fall_time;
-  em.drive += (target - em.drive) * (tau > 0.0f ? 1.0f - std::exp(-dt / tau) : 1.0f);
-  em.drive = std::clamp(em.drive, 0.0f, 1.0f);
-  if (!std::isfinite(em.drive)) em.drive = 0.0f;
-  return std::max(0.0, double(em.rate)) * std::pow(double(em.drive), double(std::max(em.rate_exponent, 0.1f)));
-}
-
-// One tick of a bead-mode emitter's field (touches only `em`, draws no random numbers): the
-// secretion feeds the pores' beads; a bead big enough to run (bead_run_particles particles' volume)
-// is handed over, in `out`. A far character's beads hand nothing over and step every
-// far_update_stride ticks (`due`), the secretion of the ticks between kept in `owed` (µL), so no
-// volume is lost. False: nothing to do (nothing secreted yet, nothing to dry).
-bool step_bead_field(FluidEmitter& em, double rate_ul, float dt, float particle_volume, bool far, bool due,
-                     std::vector<beads::Handover>& out) {
-  out.clear();
-  if (!(rate_ul > 0.0) && em.bead_volumes.empty()) return false;
-  const float handover = far ? 0.0f : bead_run_particles * particle_volume;  // 0: none handed over
-  const double owed_ul = em.owed;
-  float elapsed = dt;
-  em.owed = 0.0f;
-  if (far) {
-    if (!due) {
-      em.owed = static_cast<float>(rate_ul * dt + owed_ul);
-      return true;
-    }
-    elapsed = dt * static_cast<float>(far_update_stride);
-  }
-  const double secreted_m3 = owed_ul > 0.0 ? (rate_ul * dt + owed_ul) * 1e-9 : rate_ul * 1e-9 * dt;
-  beads::step(em.bead_volumes, em.bead_pairs, em.bead_pair_distances, secreted_m3, handover,
-              std::exp(-elapsed / bead_evaporation_s), out);
-  return true;
-}
-
-bool needs_sources(const FluidEmitter& em) {
-  return em.pore_triangles.empty() || (bead_mode(em) && (em.bead_volumes.size() != em.pore_triangles.size() ||
-                                                         em.bead_pair_distances.size() != em.bead_pairs.size()));
-}
 
 // A bead-mode emitter whose field is stepped ahead of the emission, on the worker threads.
 struct BeadJob {
@@ -168,7 +70,7 @@ void emit_system(World& world) {
     if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || face->positions.empty())
       return;
     sanitize(em, library->get(face->mesh).triangles.size());
-    if (!bead_mode(em) || needs_sources(em)) return;
+    if (!emission::bead_mode(em) || emission::needs_sources(em)) return;
     Emotion* emotion = world.try_get<Emotion>(em.face);
     if (emotion) sanitize(*emotion);  // here, once: faces share their Emotion between emitters
     const bool far = far_of(em.face);
@@ -182,8 +84,8 @@ void emit_system(World& world) {
   });
   jobs::for_items(workers(world), jobs.size(), [&](std::size_t k, unsigned) {
     BeadJob& job = jobs[k];
-    const double rate_ul = step_drive(*job.em, job.emotion, dt);
-    job.active = step_bead_field(*job.em, rate_ul, dt, particle_volume, job.far, job.due, job.handovers);
+    const double rate_ul = emission::step_drive(*job.em, job.emotion, dt);
+    job.active = emission::step_bead_field(*job.em, rate_ul, dt, particle_volume, job.far, job.due, job.handovers);
   });
 
   std::vector<beads::Handover> handovers;
@@ -201,8 +103,8 @@ void emit_system(World& world) {
     sanitize(em, mesh.triangles.size());
     Emotion* emotion = world.try_get<Emotion>(em.face);
     if (emotion) sanitize(*emotion);
-    const double rate_ul = job >= 0 ? 0.0 : step_drive(em, emotion, dt);  // a job's drive has stepped
-    const bool beads_here = bead_mode(em);
+    const double rate_ul = job >= 0 ? 0.0 : emission::step_drive(em, emotion, dt);  // a job's drive has stepped
+    const bool beads_here = emission::bead_mode(em);
     // A far character's sweat stays in its beads and its tears in the tear film (components/detail.hpp).
     const bool far = far_of(em.face);
     std::uint32_t due = 0;
@@ -216,7 +118,7 @@ void emit_system(World& world) {
       if (due == 0) return;
       em.owed -= static_cast<float>(due);
     }
-    if (needs_sources(em) && !sample_sources(mesh, *face, em, rng)) {
+    if (emission::needs_sources(em) && !emission::sample_sources(mesh, face->positions, em, rng)) {
       ++stats.emit_errors;
       return;
     }
@@ -259,10 +161,11 @@ void emit_system(World& world) {
     if (beads_here) {
       // Each bead handed over becomes bead_run_particles particles, together.
       if (job < 0)
-        step_bead_field(em, rate_ul, dt, particle_volume, far,
-                        far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick), handovers);
+        emission::step_bead_field(em, rate_ul, dt, particle_volume, far,
+                                  far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick),
+                                  handovers);
       for (const beads::Handover& h : job >= 0 ? jobs[static_cast<std::size_t>(job)].handovers : handovers)
-        for (std::uint32_t k = 0; k < bead_run_particles; ++k) {
+        for (std::uint32_t k = 0; k < emission::bead_run_particles; ++k) {
           if (capped()) {
             em.bead_volumes[h.pore] += particle_volume;  // refused: the volume stays on the skin
             ++stats.refused_by_cap;

@@ -12,6 +12,7 @@
 #include <numeric>
 #include <xf/assets/regions.hpp>
 #include <xf/assets/rig.hpp>
+#include <xf/math/smoothstep.hpp>
 
 #include "build.hpp"
 #include "detail.hpp"
@@ -21,11 +22,6 @@ namespace {
 
 using nlohmann::json;
 constexpr int L = 0, R = 1;  // sides: character's left (+X), right (-X)
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 
 float segment_distance(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
   const glm::vec3 ab = b - a;

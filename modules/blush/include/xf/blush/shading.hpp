@@ -24,7 +24,7 @@ struct SkinTableResource {
   std::shared_ptr<const skin::SkinModel> model;
   std::shared_ptr<const skin::SkinTable> table;
 };
-// Built once per process on first call (a few milliseconds) and shared.
+// Built once per process on first call and shared.
 const SkinTableResource& default_skin_table();
 
 // How much each face region's blood shows at each vertex. Every skin vertex belongs to the mesh's
@@ -36,7 +36,7 @@ const SkinTableResource& default_skin_table();
 // blend into each other and into the surround over about R with no edge anywhere; distances are in
 // space, so primitive borders (M_Face / M_BackHead) and UV seams are crossed like any other place,
 // and welded vertices read their group's value. Region index nr (= mesh.regions.size()) is the
-// surround. Built once per mesh (tens of milliseconds for the ICT head).
+// surround. Built once per mesh.
 struct BlushMeshData {
   const FaceMesh* mesh = nullptr;
   float blend_radius_m = 0.0f;

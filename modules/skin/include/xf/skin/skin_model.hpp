@@ -4,15 +4,15 @@
 // uses it. Parameters:
 //   C_m  melanin volume fraction of the epidermis            (0–0.5 in Donner & Jensen; ~0.01–0.3 in skin)
 //   β    eumelanin share of that melanin (1 − β pheomelanin)  (0–1)
-//   C_h  hemoglobin (whole-blood) fraction of the dermis     (0–0.1, seed table 1)
-//   γ    oxygen saturation of that hemoglobin                (0.9–0.99 normally, seed table 1)
+//   C_h  hemoglobin (whole-blood) fraction of the dermis     (0–0.1, the colour-sweat-tears paper's table 1)
+//   γ    oxygen saturation of that hemoglobin                (0.9–0.99 normally, the same table)
 //
 // Absorption, mm^-1, at wavelength λ in nm (data/SOURCES.md):
-//   baseline  σ_b(λ)   = 0.0244 + 8.53 exp(−(λ − 154)/66.2)                 (Jacques; seed eq. 15)
+//   baseline  σ_b(λ)   = 0.0244 + 8.53 exp(−(λ − 154)/66.2)                 (Jacques; the paper's eq. 15)
 //   eumelanin σ_em(λ)  = 6.6e10 λ^−3.33,  pheomelanin σ_pm(λ) = 2.9e14 λ^−4.75  (Jacques' cm^-1 laws / 10)
 //   blood     σ_oxy/deoxy(λ) = 2.303 ε(λ) · 150 g/L / 64500 g/mol / 10         (Prahl's ε, cm^-1/M)
 //   epidermis σ_epi  = C_m (β σ_em + (1 − β) σ_pm) + (1 − C_m) σ_b          (Donner & Jensen 2006)
-//   dermis    σ_derm = C_h (γ σ_oxy + (1 − γ) σ_deoxy) + (1 − C_h) σ_b      (seed eq. 14)
+//   dermis    σ_derm = C_h (γ σ_oxy + (1 − γ) σ_deoxy) + (1 − C_h) σ_b      (the paper's eq. 14)
 // Reduced scattering, both layers: μs'(λ) = 4.60 mm^-1 · (λ / 500 nm)^−1.421, the average skin fit of
 // Jacques (2013, "Optical properties of biological tissues: a review", Phys. Med. Biol. 58 R37,
 // table 2: a = 46.0 cm^-1, b = 1.421).
