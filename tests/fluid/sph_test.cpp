@@ -405,29 +405,22 @@ void expect_momentum_conserved(const SphParams& params, SphMethod method) {
   for (double s : sum) EXPECT_LT(std::abs(s), 1e-5 * mag);
 }
 
-TEST(Sph, PressureForcesConserveMomentum) {
-  SphParams params = test_params();
-  params.viscosity = 0.0f;
-  params.clamp_negative_pressure = false;  // both signs of pressure
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
-    expect_momentum_conserved(params, method);
-}
-
-TEST(Sph, ViscosityForcesConserveMomentum) {
-  SphParams params = test_params();
-  params.stiffness = 0.0f;
-  params.viscosity = 1.0f;
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
-    expect_momentum_conserved(params, method);
-}
-
-TEST(Sph, CohesionForcesConserveMomentum) {
-  SphParams params = test_params();
-  params.stiffness = 0.0f;
-  params.viscosity = 0.0f;
-  params.cohesion = 5.0f;
-  for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
-    expect_momentum_conserved(params, method);
+// Each force on its own (pressure of both signs, viscosity, cohesion), by both solvers.
+TEST(Sph, PressureViscosityAndCohesionForcesEachConserveMomentum) {
+  struct Force {
+    float stiffness, viscosity, cohesion;
+  };
+  const SphParams base = test_params();
+  for (const Force f :
+       {Force{base.stiffness, 0.0f, base.cohesion}, Force{0.0f, 1.0f, base.cohesion}, Force{0.0f, 0.0f, 5.0f}}) {
+    SphParams params = test_params();
+    params.stiffness = f.stiffness;
+    params.viscosity = f.viscosity;
+    params.cohesion = f.cohesion;
+    params.clamp_negative_pressure = false;  // both signs of pressure
+    for (const SphMethod method : {SphMethod::neighbour_lists, SphMethod::pairs})
+      expect_momentum_conserved(params, method);
+  }
 }
 
 TEST(Sph, LatticeMassGivesRestDensityInTheBulk) {
