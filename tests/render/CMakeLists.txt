@@ -1,9 +1,11 @@
 # Render tests: need a display, so ctest runs them under xvfb-run (Mesa llvmpipe).
 xf_add_test(xf_render_tests
-  SOURCES render_test.cpp image_test.cpp sweat_test.cpp system_test.cpp cli_test.cpp procedural_face.cpp render_helpers.cpp
+  SOURCES render_test.cpp image_test.cpp sweat_test.cpp cli_test.cpp procedural_face.cpp render_helpers.cpp
+          ${PROJECT_SOURCE_DIR}/tests/systems/render/render_system_test.cpp
   DEPS xf::render xf::system_render
   LABELS render
   XVFB)
+target_include_directories(xf_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET xf::assets)
   target_compile_definitions(xf_render_tests PRIVATE XF_RENDER_HAVE_ASSETS=1)
 endif()
