@@ -14,20 +14,16 @@
 #include <components/particle.hpp>
 #include <components/skin_color.hpp>
 #include <xf/assets/loader.hpp>
+
 #include <xf/beads/bead_field.hpp>
 #include <xf/ecs/clock.hpp>
 #include <xf/plugin/extreme_face.hpp>
+#include "ict.hpp"
 
 namespace xf {
 namespace {
 
-const std::shared_ptr<const FaceMesh>& ict_head() {
-  static const std::shared_ptr<const FaceMesh> head = [] {
-    LoadResult r = load_face(std::string(XF_TEST_ASSETS_DIR) + "/ict-facekit/ICTFaceModel_57targets_sparse.glb");
-    return std::shared_ptr<const FaceMesh>(std::move(r.face));
-  }();
-  return head;
-}
+using xf::facs::test::ict_head;  // tests/facs/ict.hpp: loaded once per binary
 
 // Two characters, one terrified and sweating, one sobbing; `threads` worker threads.
 struct Crowd {
