@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 # One GoogleTest executable per area; benchmarks are built but not registered with ctest.
 if(XF_BUILD_TESTS)
-  foreach(area jobs ecs assets facs beads fluid surface skin eyes systems lod render determinism integration examples package)
+  foreach(area jobs ecs assets facs beads fluid surface skin eyes systems lod soak render determinism integration examples package)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       add_subdirectory(${area})
     endif()
