@@ -1,8 +1,9 @@
-// The windowed game. A click on a face or keys 1–8 pick an NPC; T talk, S scare, A amuse, I insult, B bad news,
-// C comfort; F5 the NPC in focus at the table (the default), F6 the whole table, F1–F4 a close-up
-// camera (front, three-quarter, forehead, eye and cheek); P pause; Esc quits. The inn (room, table,
-// bodies) and the HUD are the headless playthrough's (scene.cpp); the panel shows what each NPC
-// feels and what their body does, and offers the same actions.
+// The windowed game. A click on a face or keys 1–8 pick an NPC; T talk, S scare, A amuse, I insult,
+// B bad news, C comfort; F5 the NPC in focus at the table (the default), F6 the whole table, F1–F4
+// a close-up camera (front, three-quarter, forehead, eye and cheek); P pause, N one tick while
+// paused, M slow motion (¼ speed); Esc quits. The inn (room, table, bodies) and the HUD are the
+// headless playthrough's (scene.cpp); the panel shows what each NPC feels and what their body does,
+// and offers the same actions.
 #include "window.hpp"
 #include <components/face.hpp>
 
@@ -31,11 +32,15 @@ namespace {
 struct Controls {
   std::uint32_t selected = 0;
   bool paused = false;
+  bool step = false;   // paused: run one fixed tick on the next frame
+  float speed = 1.0f;  // 1, or slow motion
   enum class View { focus, table, preset } view = View::focus;
   xf::render::CameraPreset camera = xf::render::CameraPreset::front;
   std::array<bool, GLFW_KEY_LAST + 1> was_down{};
   bool was_clicking = false;
 };
+
+constexpr float slow_motion = 0.25f;  // M: a quarter of real time
 
 // Edge-triggered key press (one action per press, however long the key is held).
 bool pressed(GLFWwindow* window, Controls& c, int key) {
@@ -70,6 +75,8 @@ void keyboard(GLFWwindow* window, GameSession& s, Controls& c) {
   if (pressed(window, c, GLFW_KEY_F5)) c.view = Controls::View::focus;
   if (pressed(window, c, GLFW_KEY_F6)) c.view = Controls::View::table;
   if (pressed(window, c, GLFW_KEY_P)) c.paused = !c.paused;
+  if (pressed(window, c, GLFW_KEY_N)) c.step = true;
+  if (pressed(window, c, GLFW_KEY_M)) c.speed = c.speed < 1.0f ? 1.0f : slow_motion;
   if (pressed(window, c, GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
 }
 
@@ -78,10 +85,11 @@ void panel(GameSession& s, Controls& c, double fps) {
   ImGui::SetNextWindowSize(ImVec2(300, 420), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
   ImGui::Begin("The inn");
-  ImGui::Text("%.0f fps, t = %.1f s%s", fps, xf::clock(s.world).seconds(), c.paused ? " (paused)" : "");
+  ImGui::Text("%.0f fps, t = %.1f s%s%s", fps, xf::clock(s.world).seconds(), c.paused ? " (paused)" : "",
+              c.speed < 1.0f ? " (slow motion)" : "");
   ImGui::TextWrapped(
-      "1-8 pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F5 focus, F6 table, F1-F4 close-ups, P "
-      "pause");
+      "click a face or 1-8 to pick, T talk, S scare, A amuse, I insult, B bad news, C comfort, F5 focus, F6 table, "
+      "F1-F4 close-ups, P pause, N step, M slow motion");
   for (std::uint32_t i = 0; i < s.npcs.size(); ++i) {
     const xf::Entity e = s.npcs[i];
     const Npc& npc = s.world.get<Npc>(e);
@@ -171,8 +179,12 @@ int run_window(GameSession& s, const WindowOptions& options) {
                     controls.paused ? " (paused)" : "", s.world.get<Npc>(s.npcs[controls.selected]).name.c_str());
       draw_hud(s, *settings.camera_override, fb_w, fb_h, caption, static_cast<int>(controls.selected));
       last_camera = settings.camera_override;
-      // Real time drives the fixed ticks (the clock clamps hitches); paused: no ticks, still drawn.
-      const std::int64_t frame_ns = controls.paused ? 0 : static_cast<std::int64_t>(dt * 1e9);
+      // Real time drives the fixed ticks (the clock clamps hitches), slowed in slow motion; paused: no
+      // ticks, still drawn, and N steps one tick.
+      const std::int64_t tick_ns = xf::clock(s.world).tick_ns;
+      const std::int64_t frame_ns =
+          controls.paused ? (controls.step ? tick_ns : 0) : static_cast<std::int64_t>(dt * 1e9 * controls.speed);
+      controls.step = false;
       context.framebuffer_size(fb_w, fb_h);
       if (fb_w > 0 && fb_h > 0 && (fb_w != renderer->width() || fb_h != renderer->height()))
         renderer->resize(fb_w, fb_h);
