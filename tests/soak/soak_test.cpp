@@ -1,6 +1,8 @@
 // The soak: 8 characters in repeated extreme fear, sadness and anger (each emotion held 20 s in
 // turn, the characters out of step), for XF_SOAK_MINUTES simulated minutes (default 5, 2 under the
-// sanitizers; the hour is `XF_SOAK_MINUTES=60 build/release/tests/soak/xf_soak_tests`). Particle counts stay within the
+// sanitizers, where resident memory is not checked: ASan's quarantine keeps freed memory resident,
+// and LeakSanitizer checks for leaks there; the hour is
+// `XF_SOAK_MINUTES=60 build/release/tests/soak/xf_soak_tests`). Particle counts stay within the
 // caps, no state is ever NaN, resident memory at the end is within 5 % of the first minute's, and
 // two runs end on the same state hash.
 #include <gtest/gtest.h>
@@ -129,8 +131,10 @@ TEST(Soak, EightCharactersInRepeatedExtremesStayBoundedFiniteFlatAndDeterministi
   EXPECT_LE(first.most_on_a_face, fluid.max_particles_per_face);
   EXPECT_GT(first.most_particles, 0u) << "the extremes made sweat and tears";
   ASSERT_GT(first.rss_first_minute_kib, 0);
+#if XF_SOAK_CHECK_RSS
   EXPECT_LE(static_cast<double>(first.rss_end_kib), 1.05 * static_cast<double>(first.rss_first_minute_kib))
       << "resident memory grew from " << first.rss_first_minute_kib << " KiB at 1 min";
+#endif
   const SoakRun second = soak(minutes, fluid);
   EXPECT_EQ(second.hash, first.hash) << "two runs of the same soak diverged";
   std::printf(
