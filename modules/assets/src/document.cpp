@@ -10,6 +10,7 @@
 #include <set>
 
 #include "detail.hpp"
+#include "xf/assets/json_pointer.hpp"
 
 namespace xf::detail {
 
@@ -43,17 +44,7 @@ std::string pointer(std::initializer_list<std::string_view> parts) {
 }
 
 std::string pointer_join(const std::string& base, std::string_view part) {
-  // RFC 6901 escaping: "~" -> "~0", "/" -> "~1".
-  std::string out = base + "/";
-  for (char c : part) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
+  return base + "/" + json_pointer_token(part);
 }
 
 std::string pointer_join(const std::string& base, std::size_t index) { return base + "/" + std::to_string(index); }

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <xf/assets/json_pointer.hpp>
+
 #include "xf/facs/catalogue.hpp"
 
 namespace xf::facs::detail {
@@ -71,17 +73,6 @@ inline AuCode au_code_at(const std::string& code, std::string_view origin, const
 }
 
 // JSON pointer escaping for keys ("/" and "~").
-inline std::string pointer_key(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
-}
+inline std::string pointer_key(std::string_view key) { return json_pointer_token(key); }
 
 }  // namespace xf::facs::detail
