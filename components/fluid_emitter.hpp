@@ -15,9 +15,10 @@
 // secretion (reflex/emotional tearing is many times basal) and the lacrimal lake (~7–10 µL) spills
 // over. Emotional sweating on the forehead runs at roughly 0.1–1 mg/cm²/min (≈ 0.1–1 µL/s over a
 // 60 cm² forehead). A 1 mm particle is 1 µL (see FluidSettings), so at those rates a face would show
-// a drop every few seconds; the defaults are dramatised for games — sweat 30 µL/s at full drive,
-// tears 6 µL/s per eye at full crying (≈ 360 µL/min: far above physiology, visible at once) — and
-// a game wanting physiological figures sets `rate` to them.
+// a drop every few seconds; the defaults are dramatised for games — sweat 90 µL/s at full drive (the
+// bead field holds up to 3 µL a pore before a bead runs: at 30 µL/s nothing ran in the first 20 s),
+// tears 6 µL/s per eye at full crying (≈ 360 µL/min: far above physiology, visible at once) — and a
+// game wanting physiological figures sets `rate` to them.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -65,6 +66,7 @@ struct FluidEmitter {
   float drive = 0.0f;  // 0..1, lagged arousal
   float owed =
       0.0f;  // particles owed (fraction carried between ticks); bead mode, far: µL secreted since the last step
+  float swept = 0.0f;  // bead mode: µL of beads the drops took up, not yet a whole particle (xf::beads::sweep)
   std::uint64_t emitted = 0;
   std::vector<std::uint32_t> pore_triangles;  // sampled on first use (deterministic, world RNG)
   std::vector<glm::vec2> pore_barycentrics;
@@ -96,6 +98,7 @@ constexpr auto xf_fields(const FluidEmitter*) {
                     &FluidEmitter::manual_drive,
                     &FluidEmitter::drive,
                     &FluidEmitter::owed,
+                    &FluidEmitter::swept,
                     &FluidEmitter::emitted,
                     &FluidEmitter::pore_triangles,
                     &FluidEmitter::pore_barycentrics};
@@ -139,7 +142,7 @@ inline FluidEmitter make_sweat_emitter(Entity face, SweatPattern pattern = Sweat
   e.kind = FluidKind::sweat;
   e.pattern = pattern;
   e.threshold = sweat_thresholds();
-  e.rate = 30.0f;
+  e.rate = 90.0f;
   e.rise_time = 4.0f;
   e.fall_time = 12.0f;
   e.lifetime = 40.0f;

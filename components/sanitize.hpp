@@ -89,7 +89,7 @@ inline constexpr std::uint32_t max_emitter_pores = 1u << 16;
 
 // Rates, times and the exponent finite and ≥ 0 (NaN → 0: nothing emitted; the exponent NaN → the
 // default), thresholds finite (NaN → 2, "does not respond"), manual drive NaN → -1 (the emotions
-// drive), drive 0..1, owed finite ≥ 0, initial velocity finite (NaN → 0), pores capped and the
+// drive), drive 0..1, owed and swept finite ≥ 0, initial velocity finite (NaN → 0), pores capped and the
 // pore lists dropped (resampled) when they disagree or name a triangle past `triangle_count`.
 inline void sanitize(FluidEmitter& em, std::size_t triangle_count) {
   using sanitize_detail::clamp_finite;
@@ -109,6 +109,7 @@ inline void sanitize(FluidEmitter& em, std::size_t triangle_count) {
   em.manual_drive = std::clamp(em.manual_drive, -1.0f, 1.0f);
   em.drive = clamp_finite(em.drive, 0.0f, 1.0f, 0.0f);
   em.owed = clamp_finite(em.owed, 0.0f, huge, 0.0f);
+  em.swept = clamp_finite(em.swept, 0.0f, huge, 0.0f);
   bool pores_ok =
       em.pore_triangles.size() == em.pore_barycentrics.size() && em.pore_triangles.size() <= max_emitter_pores;
   for (std::size_t i = 0; pores_ok && i < em.pore_triangles.size(); ++i) {

@@ -31,7 +31,10 @@ struct BeadJob {
   FluidEmitter* em = nullptr;
   const Emotion* emotion = nullptr;
   bool far = false, due = false;
-  bool active = false;  // the step had something to do
+  const FaceMesh* mesh = nullptr;
+  bool active = false;                    // the step had something to do
+  std::vector<emission::SkinDrop> drops;  // its particles on the skin, which sweep its beads
+  std::vector<std::uint32_t> joins;       // drops a particle of swept beads joins
   std::vector<beads::Handover> handovers;
 };
 
@@ -80,10 +83,28 @@ void emit_system(World& world) {
     next.emotion = emotion;
     next.far = far;
     next.due = far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick);
+    next.mesh = &library->get(face->mesh);
     jobs.push_back(std::move(next));
   });
+  // Each near field's own particles on the skin, in storage order: the drops that sweep its beads.
+  std::vector<std::pair<Entity, std::uint32_t>> job_by_emitter;  // sorted by emitter
+  world.view<FluidEmitter>().each([&, i = std::size_t{0}](Entity e, FluidEmitter&) mutable {
+    const std::int32_t job = job_of[i++];
+    if (job >= 0 && !jobs[static_cast<std::size_t>(job)].far) job_by_emitter.emplace_back(e, std::uint32_t(job));
+  });
+  std::sort(job_by_emitter.begin(), job_by_emitter.end());
+  if (!job_by_emitter.empty())
+    for (const Particle& p : world.storage<Particle>().values()) {
+      if (p.state == ParticleState::free_fall || !(p.mass > 0.0f)) continue;
+      const auto it = std::lower_bound(job_by_emitter.begin(), job_by_emitter.end(), p.emitter,
+                                       [](const auto& entry, Entity e) { return entry.first < e; });
+      if (it == job_by_emitter.end() || it->first != p.emitter) continue;
+      jobs[it->second].drops.push_back(
+          {p.triangle, p.barycentric, p.velocity, beads::cap_radius(p.mass / settings.rest_density)});
+    }
   jobs::for_items(workers(world), jobs.size(), [&](std::size_t k, unsigned) {
     BeadJob& job = jobs[k];
+    emission::sweep_beads(*job.em, *job.mesh, job.drops, particle_volume, job.joins);
     const double rate_ul = emission::step_drive(*job.em, job.emotion, dt);
     job.active = emission::step_bead_field(*job.em, rate_ul, dt, particle_volume, job.far, job.due, job.handovers);
   });
@@ -128,19 +149,19 @@ void emit_system(World& world) {
                                                                        : std::numeric_limits<std::uint32_t>::max();
     // The caps hold: emission beyond them is refused and counted, never exceeded.
     const auto capped = [&] { return alive >= settings.max_particles || on_face >= face_cap; };
-    const auto spawn = [&](std::uint32_t pore) {
+    const auto spawn_at = [&](std::uint32_t triangle, glm::vec2 barycentric, glm::vec3 velocity) {
       Particle p;
-      p.triangle = em.pore_triangles[pore];
-      // Spread ±1/4 of the triangle around the pore: coincident particles exert no pressure on each
+      p.triangle = triangle;
+      // Spread ±1/4 of the triangle around the spot: coincident particles exert no pressure on each
       // other. Drawn one statement each (argument evaluation order is unspecified).
       const float spread_c = rng.uniform(-0.25f, 0.25f);
       const float spread_b = rng.uniform(-0.25f, 0.25f);
-      glm::vec2 bc = em.pore_barycentrics[pore] + glm::vec2(spread_b, spread_c);
+      glm::vec2 bc = barycentric + glm::vec2(spread_b, spread_c);
       bc = glm::clamp(bc, glm::vec2(0.0f), glm::vec2(1.0f));
       if (bc.x + bc.y > 1.0f) bc /= (bc.x + bc.y);
       p.barycentric = bc;
       p.position = surface::point_on(mesh, positions, p.triangle, bc);
-      p.velocity = em.initial_velocity;
+      p.velocity = velocity;
       p.mass = mass;
       p.lifetime = em.lifetime;
       p.emitter = emitter_entity;
@@ -158,6 +179,9 @@ void emit_system(World& world) {
       ++em.emitted;
       ++stats.emitted;
     };
+    const auto spawn = [&](std::uint32_t pore) {
+      spawn_at(em.pore_triangles[pore], em.pore_barycentrics[pore], em.initial_velocity);
+    };
     if (beads_here) {
       // Each bead handed over becomes bead_run_particles particles, together.
       if (job < 0)
@@ -172,6 +196,17 @@ void emit_system(World& world) {
             continue;
           }
           spawn(h.pore);
+        }
+      // The swept beads join the drops that took them, moving as they move.
+      if (job >= 0)
+        for (const std::uint32_t k : jobs[static_cast<std::size_t>(job)].joins) {
+          const emission::SkinDrop& d = jobs[static_cast<std::size_t>(job)].drops[k];
+          if (capped()) {
+            em.swept += static_cast<float>(particle_volume_ul);  // refused: kept for a later tick
+            ++stats.refused_by_cap;
+            continue;
+          }
+          spawn_at(d.triangle, d.barycentric, d.velocity);
         }
       return;
     }

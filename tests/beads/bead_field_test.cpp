@@ -1,4 +1,5 @@
-// The bead field without a world: secretion, coalescence, hand-over, evaporation, conservation.
+// The bead field without a world: secretion, coalescence, hand-over, evaporation, conservation, and
+// drops sweeping up the beads they touch.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,6 +92,51 @@ TEST(BeadField, AFloodIsHandedOverAFewAtATimeAndBadInputIsIgnored) {
   step(bad, {}, {}, std::numeric_limits<double>::quiet_NaN(), particle_volume, 1.0f, out);
   for (float v : bad) EXPECT_EQ(v, 0.0f);
   EXPECT_TRUE(out.empty());
+}
+
+// A drop running down a column of beads takes each bead its cap reaches, and only those; a bead
+// two drops both reach goes to the first; nothing is lost (the field's loss is what the drops took).
+TEST(BeadSweep, ADropTakesTheBeadsItTouchesAndOnlyThose) {
+  const auto pores = grid_pores(20, 0.0015f);         // 1.5 mm apart
+  std::vector<float> volumes(pores.size(), 0.2e-9f);  // 0.2 µL: caps 0.46 mm
+  const double before = total_volume(volumes);
+  const float bead_radius = cap_radius(0.2e-9f), drop_radius = 0.78e-3f;
+  // Two drops over pore (5, 5); the first also reaches its neighbours 1.5 mm away only if
+  // 0.46 + 0.78 mm > 1.5 mm, which it does not: it takes one bead.
+  const glm::vec3 at = pores[5 * 20 + 5];
+  const std::vector<Drop> drops = {
+      {at, drop_radius}, {at, drop_radius}, {pores[12 * 20 + 12] + glm::vec3(0.0f, 0.0f, 0.01f), drop_radius}};
+  std::vector<float> taken(drops.size(), -1.0f);
+  EXPECT_EQ(sweep(volumes, pores, drops, taken), 1u);
+  EXPECT_FLOAT_EQ(taken[0], 0.2e-9f);
+  EXPECT_EQ(taken[1], 0.0f) << "the bead went to the first drop that reached it";
+  EXPECT_EQ(taken[2], 0.0f) << "a drop 1 cm off the skin's rest surface touches nothing";
+  EXPECT_EQ(volumes[5 * 20 + 5], 0.0f);
+  EXPECT_GT(volumes[5 * 20 + 6], 0.0f);
+  // A bigger drop between four beads reaches all four (each 1.06 mm away).
+  const glm::vec3 middle = 0.5f * (pores[7 * 20 + 7] + pores[8 * 20 + 8]);
+  const std::vector<Drop> big = {{middle, 1.06e-3f - bead_radius + 1e-5f}};
+  std::vector<float> took(1);
+  EXPECT_EQ(sweep(volumes, pores, big, took), 4u);
+  EXPECT_NEAR(took[0], 4 * 0.2e-9f, 1e-15);
+  EXPECT_NEAR(total_volume(volumes) + taken[0] + took[0], before, 1e-6 * before);
+}
+
+TEST(BeadSweep, BadDropsAndFarDropsTakeNothing) {
+  const auto pores = grid_pores(10, 0.0015f);
+  std::vector<float> volumes(pores.size(), 0.5e-9f);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<Drop> drops = {{glm::vec3(nan, 0.0f, 0.0f), 1e-3f},
+                                   {pores[3], nan},
+                                   {pores[4], -1e-3f},
+                                   {glm::vec3(1e30f, -1e30f, 0.0f), 1e-3f},
+                                   {glm::vec3(inf), 1e-3f}};
+  std::vector<float> taken(drops.size());
+  EXPECT_EQ(sweep(volumes, pores, drops, taken), 0u);
+  for (float t : taken) EXPECT_EQ(t, 0.0f);
+  std::vector<float> too_short(2);
+  EXPECT_EQ(sweep(volumes, pores, drops, too_short), 0u) << "`taken` shorter than the drops: nothing done";
+  for (float v : volumes) EXPECT_EQ(v, 0.5e-9f);
 }
 
 }  // namespace

@@ -93,6 +93,32 @@ bool step_bead_field(FluidEmitter& em, double rate_ul, float dt, float particle_
   return true;
 }
 
+void sweep_beads(FluidEmitter& em, const FaceMesh& mesh, std::span<const SkinDrop> drops, float particle_volume,
+                 std::vector<std::uint32_t>& joins) {
+  joins.clear();
+  if (!bead_mode(em) || drops.empty() || em.bead_volumes.size() != em.pore_triangles.size()) return;
+  thread_local std::vector<beads::Drop> at_rest;
+  thread_local std::vector<float> taken;
+  at_rest.resize(drops.size());
+  taken.resize(drops.size());
+  for (std::size_t k = 0; k < drops.size(); ++k) {
+    const bool on_mesh = drops[k].triangle < mesh.triangles.size();
+    at_rest[k].rest_position =
+        on_mesh ? surface::point_on(mesh, mesh.rest_positions, drops[k].triangle, drops[k].barycentric)
+                : glm::vec3(0.0f);
+    at_rest[k].radius = on_mesh ? drops[k].radius : 0.0f;
+  }
+  const std::vector<glm::vec3> pores = pore_positions(mesh, mesh.rest_positions, em);
+  if (beads::sweep(em.bead_volumes, pores, at_rest, taken) == 0) return;
+  const double particle_ul = double(particle_volume) * 1e9;
+  double swept = em.swept;
+  for (std::size_t k = 0; k < drops.size(); ++k) {
+    swept += double(taken[k]) * 1e9;
+    for (; swept >= particle_ul; swept -= particle_ul) joins.push_back(static_cast<std::uint32_t>(k));
+  }
+  em.swept = static_cast<float>(swept);
+}
+
 bool needs_sources(const FluidEmitter& em) {
   return em.pore_triangles.empty() || (bead_mode(em) && (em.bead_volumes.size() != em.pore_triangles.size() ||
                                                          em.bead_pair_distances.size() != em.bead_pairs.size()));

@@ -148,6 +148,7 @@ out vec4 o_colour;
 
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
+const float TRAIL_HEIGHT = 6e-4;  // m: a running drop's trail at its thickest (a soaked vertex)
 const float WRINKLE_SPACING = 0.0045;  // metres between expression lines
 const float NOISE_CELLS = 32.0;        // lattice cells per repeat of u_noise
 // Lip vermilion over the skin's own colour: a thin epidermis over dense superficial capillaries
@@ -360,7 +361,19 @@ void main() {
   }
 
   vec3 n_water = n;
+  float film = u_kind == 0 ? clamp(v_wetness, 0.0, 1.0) : 0.0;  // the running drops' and tears' trails
 #ifdef XF_SKIN
+  // A trail is a film thicker than the sheen: where it thins out at its edges the water's surface
+  // tilts, so the trail's borders catch the light (a bump from the film's height; Mikkelsen 2010,
+  // "Bump mapping unparametrized surfaces on the GPU").
+  if (film > 0.0) {
+    float height = smoothstep(0.05, 0.6, film) * TRAIL_HEIGHT;
+    vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
+    vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
+    float det = dot(dpdx, r1);
+    vec3 surface_gradient = sign(det) * (dFdx(height) * r1 + dFdy(height) * r2);
+    n_water = normalize(abs(det) * n - surface_gradient);
+  }
   // Texture-based sweat: the bead normal map, masked to the sweat zone and pattern, then the
   // sliding drop decals with their wet trails. Only on skin.
   if (u_kind == 0 && v_sweat_zone > 0.0 && (u_sweat_intensity > 0.0 || u_decal_count > 0 || u_sweat_sheen > 0.0)) {
@@ -399,8 +412,9 @@ void main() {
   }
 #endif
 
-  // Wet skin looks darker: light trapped by total internal reflection in the film is absorbed.
-  vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet) * occlusion;
+  // Wet skin looks darker: light trapped by total internal reflection in the film is absorbed; under
+  // a trail's thicker film it goes back into the skin more often, and comes out more saturated.
+  vec3 diffuse_albedo = albedo * (1.0 - 0.12 * wet) * pow(albedo, vec3(0.12 * film)) * occlusion;
   float hemi = n.y * 0.5 + 0.5;
   vec3 colour = diffuse_albedo * mix(u_ground, u_sky, hemi) * ambient_occlusion;
   float skin_lobe = u_specular * lobe * (1.0 - 0.6 * wet);  // the water film covers the skin's own lobe

@@ -13,6 +13,7 @@
 #include <components/wetness.hpp>
 #include <systems/fluid/scratch.hpp>
 #include <xf/ecs/workers.hpp>
+#include <xf/emission/emitter.hpp>
 #include <xf/math/rng.hpp>
 #include <xf/surface/geometry.hpp>
 
@@ -288,6 +289,7 @@ TEST(FluidFace, DroppingSweatFallsFromThePoresAndLandsOnTheFaceBelow) {
   FluidScene s;
   FluidEmitter sweat = make_sweat_emitter(s.face, SweatPattern::sides);
   sweat.mode = EmitMode::dropping;
+  sweat.rate = 30.0f;  // the rate this was written for (the default is now 90 µL/s; see the note of issue 23)
   sweat.manual_drive = 1.0f;
   sweat.rise_time = 0.1f;
   s.add_emitter(sweat);
@@ -443,9 +445,11 @@ TEST(FluidFace, TwoFacesOnTwoThreadsHashTheSameAsOnOne) {
 // 0xaffb1eda36773f12 -> 0x38ffad77d9e3c648: FluidEmitter lists its bead fields (bead_pores,
 // bead_volumes, bead_pairs, bead_pair_distances) in the hash; the scene's emitters are in surface mode, so with those
 // fields left out the state still hashes to the old value (checked when the fields were added).
+// 0x38ffad77d9e3c648 -> 0xdcae9badc371823e: FluidEmitter gains `swept` (beads taken up by drops) and the
+// sweat emitters' default rate goes from 30 to 90 µL/s.
 TEST(FluidFace, TwoFaceSceneMatchesTheGoldenHash) {
   REQUIRE_HEAD();
-  constexpr std::uint64_t golden = 0x38ffad77d9e3c648ULL;
+  constexpr std::uint64_t golden = 0xdcae9badc371823eULL;
   auto [s, second] = two_face_scene(2);
   s->tick(240);
   EXPECT_GT(s->world.storage<Particle>().size(), 100u);
@@ -603,6 +607,46 @@ TEST(FluidFace, BeadFieldGrowsHandsOverAndIsDeterministic) {
   c->world.restore(snap);
   c->tick(60);
   EXPECT_EQ(c->world.hash_state(), a->world.hash_state());
+}
+
+// Drops on the skin take up the beads they touch, and what they take joins them as particles: each
+// tick, the sweat in the beads, not yet a particle (`swept`) and emitted as particles grows by what
+// the pores secreted less what the beads evaporated. Volumes in µL.
+TEST(FluidFace, RunningDropsSweepUpBeadsConservingVolume) {
+  REQUIRE_HEAD();
+  auto s = bead_scene(2);
+  const auto held = [&](double& beads, double& swept, double& emitted, float& drive, float& rate) {
+    s->world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+      beads = 0.0;
+      for (float v : em.bead_volumes) beads += double(v) * 1e9;
+      swept = em.swept;
+      emitted = static_cast<double>(em.emitted);  // 1 µL particles
+      drive = em.drive;
+      rate = em.rate;
+    });
+  };
+  const double dt = 1.0 / 60.0, kept = std::exp(-dt / emission::bead_evaporation_s);
+  double beads0 = 0.0, swept0 = 0.0, emitted0 = 0.0;
+  float drive = 0.0f, rate = 0.0f;
+  held(beads0, swept0, emitted0, drive, rate);
+  int ticks_with_joins = 0;
+  double ever_swept = 0.0;
+  for (int t = 0; t < 1200; ++t) {
+    s->tick();
+    double beads1 = 0.0, swept1 = 0.0, emitted1 = 0.0;
+    held(beads1, swept1, emitted1, drive, rate);
+    const double secreted = double(rate) * std::pow(double(drive), 1.5) * dt;
+    const double evaporated = (1.0 - kept) * beads0;  // at most: swept beads no longer evaporate
+    const double change = (beads1 + swept1 + emitted1) - (beads0 + swept0 + emitted0);
+    ASSERT_NEAR(change, secreted - evaporated, 1e-3 + 1e-6 * beads0) << "tick " << t;
+    const auto new_particles = static_cast<std::uint64_t>(emitted1 - emitted0);
+    ticks_with_joins += new_particles % emission::bead_run_particles != 0 ? 1 : 0;
+    ever_swept = std::max(ever_swept, swept1);
+    beads0 = beads1, swept0 = swept1, emitted0 = emitted1;
+  }
+  EXPECT_GT(ticks_with_joins, 5) << "drops grew by the beads they swept, not only by whole hand-overs";
+  EXPECT_GT(ever_swept, 0.0);
+  EXPECT_EQ(s->world.resource<FluidStats>().ever_inside, 0u);
 }
 
 TEST(FluidFace, SnapshotRestoreReplaysIdentically) {

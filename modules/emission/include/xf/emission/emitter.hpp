@@ -5,6 +5,7 @@
 // (and reads Emotion), as xf::facs works on AuPose; the emit stage (systems/fluid) runs it per
 // emitter and turns what it hands over into particles with the world's RNG.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -20,8 +21,9 @@ namespace xf::emission {
 
 inline constexpr float bead_reach = 0.003f;          // m: beads further apart at rest never touch
 inline constexpr float bead_evaporation_s = 300.0f;  // s, e-folding time of a bead drying on warm skin
-// Particles a bead is handed over as once it holds their volume (1: the SPH merges them into runs).
-inline constexpr std::uint32_t bead_run_particles = 1;
+// Particles a bead is handed over as once it holds their volume: 3 µL, a bead 2.3 mm across, runs
+// at once as one drop (a single particle's pinning outweighs gravity; three together do not).
+inline constexpr std::uint32_t bead_run_particles = 3;
 
 // Sweat in bead mode: a bead field that hands beads over to the SPH.
 bool bead_mode(const FluidEmitter& em);
@@ -44,5 +46,21 @@ double step_drive(FluidEmitter& em, const Emotion* emotion, float dt);
 // volume is lost. False: nothing to do (nothing secreted yet, nothing to dry).
 bool step_bead_field(FluidEmitter& em, double rate_ul, float dt, float particle_volume, bool far, bool due,
                      std::vector<beads::Handover>& out);
+
+// A drop on the skin as the emit stage found it: the triangle and barycentric it sits on, its
+// velocity (relative to the skin) and its cap radius.
+struct SkinDrop {
+  std::uint32_t triangle = 0;
+  glm::vec2 barycentric{0.0f};
+  glm::vec3 velocity{0.0f};
+  float radius = 0.0f;
+};
+
+// A bead-mode emitter's beads that touch `drops` coalesce into them (beads::sweep, at rest): a
+// running drop takes up the beads in its path. The volume taken is kept in `em.swept` (µL) and, for
+// each whole particle's volume, `joins` names the drop (index into `drops`) that completed it: the
+// emit stage adds a particle to the drop there. Touches only `em`, draws no random numbers.
+void sweep_beads(FluidEmitter& em, const FaceMesh& mesh, std::span<const SkinDrop> drops, float particle_volume,
+                 std::vector<std::uint32_t>& joins);
 
 }  // namespace xf::emission
