@@ -148,7 +148,7 @@ out vec4 o_colour;
 
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
-const float TRAIL_HEIGHT = 6e-4;  // m: a running drop's trail at its thickest (a soaked vertex)
+const float TRAIL_HEIGHT = 5e-4;  // m: a running drop's trail at its thickest (a soaked vertex)
 const float WRINKLE_SPACING = 0.0045;  // metres between expression lines
 const float NOISE_CELLS = 32.0;        // lattice cells per repeat of u_noise
 // Lip vermilion over the skin's own colour: a thin epidermis over dense superficial capillaries
