@@ -49,9 +49,10 @@ std::map<std::uint32_t, EmitterDrive> emitter_drives(const World& world) {
   return drives;
 }
 
-// Droplets from the fluid's particles: on the skin a bead is a spherical cap, drawn as the sphere
-// of a hemisphere's volume; in free fall a sphere of the particle's volume. Fading particles shrink
-// (the impostors are opaque). Sweat particles are left out when sweat is shown as texture or off.
+// Droplets from the fluid's particles: on the skin a drop is a spherical cap (xf::beads::cap_of),
+// drawn as its sphere sunk into the skin so that only the cap stands above it (the skin hides the
+// rest); in free fall a sphere of the particle's volume. Fading particles shrink (the impostors are
+// opaque). Sweat particles are left out when sweat is shown as texture or off.
 void collect_droplets(const World& world, const RenderSettings& settings, render::FrameDesc& frame) {
   const FaceLibrary* library = world.try_resource<FaceLibrary>();
   if (!settings.draw_particles || !world.is_registered<Particle>() || !world.is_registered<Face>()) return;
@@ -59,6 +60,19 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
   const bool skip_sweat = settings.sweat == SweatStyle::texture || settings.sweat == SweatStyle::off;
   constexpr float water_density = 1000.0f;
   constexpr float pi = 3.14159265358979f;
+  const auto mesh_of = [&](const Face& face) -> const FaceMesh* {
+    if (library == nullptr || face.mesh >= library->meshes.size() || !library->meshes[face.mesh]) return nullptr;
+    const FaceMesh* mesh = library->meshes[face.mesh].get();
+    return face.positions.size() == mesh->rest_positions.size() ? mesh : nullptr;
+  };
+  // A cap of `volume` on `triangle` at `on_skin` (face space), as the world-space sphere to draw.
+  const auto push_cap = [&](const Face& face, const FaceMesh& mesh, std::uint32_t triangle, glm::vec3 on_skin,
+                            float volume) {
+    const beads::Cap cap = beads::cap_of(volume);
+    if (!(cap.sphere_radius > 2.0e-5f) || triangle >= mesh.triangles.size()) return;
+    const glm::vec3 centre = on_skin - surface::triangle_normal(mesh, face.positions, triangle) * cap.centre_below_skin;
+    frame.droplets.push_back({glm::vec3(face.face_to_world * glm::vec4(centre, 1.0f)), cap.sphere_radius});
+  };
   world.view<const Particle>().each([&](const Particle& p) {
     const Face* face = world.try_get<Face>(p.face);
     if (face == nullptr) return;
@@ -66,27 +80,29 @@ void collect_droplets(const World& world, const RenderSettings& settings, render
     if (skip_sweat && (em == nullptr || em->kind == FluidKind::sweat)) return;
     const float opacity = particle_opacity(p, em ? em->fade_out : 0.0f);
     if (!(opacity > 0.0f) || !(p.mass > 0.0f)) return;
-    const float volume = p.mass / water_density;
-    const bool on_skin = p.state != ParticleState::free_fall;
-    const float radius = std::cbrt((on_skin ? 1.5f : 0.75f) * volume / pi) * std::cbrt(opacity);
+    const float volume = p.mass / water_density * opacity;
+    const FaceMesh* mesh = mesh_of(*face);
+    if (p.state != ParticleState::free_fall && mesh != nullptr) {
+      push_cap(*face, *mesh, p.triangle, p.position, volume);
+      return;
+    }
+    const float radius = std::cbrt(0.75f * volume / pi);
     frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(p.position, 1.0f)), radius});
   });
-  // The sweat beads that have not run yet: caps on the skin, drawn as the sphere of that radius
-  // centred on the skin (its outer half is the cap).
+  // The sweat beads that have not run yet: caps on the skin at their pores.
   if (skip_sweat || !have_emitters || library == nullptr) return;
   const bool have_detail = world.is_registered<Detail>();
   world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
     if (em.kind != FluidKind::sweat || em.bead_volumes.size() != em.pore_triangles.size()) return;
     if (have_detail && is_far(world.try_get<Detail>(em.face))) return;  // drawn as the texture sweat
     const Face* face = world.try_get<Face>(em.face);
-    if (face == nullptr || face->mesh >= library->meshes.size() || !library->meshes[face->mesh]) return;
-    const FaceMesh& mesh = *library->meshes[face->mesh];
-    if (face->positions.size() != mesh.rest_positions.size()) return;
+    const FaceMesh* mesh = face != nullptr ? mesh_of(*face) : nullptr;
+    if (mesh == nullptr) return;
     for (std::size_t i = 0; i < em.bead_volumes.size(); ++i) {
-      const float radius = beads::cap_radius(em.bead_volumes[i]);
-      if (!(radius > 2.0e-5f) || em.pore_triangles[i] >= mesh.triangles.size()) continue;
-      const glm::vec3 on_skin = surface::point_on(mesh, face->positions, em.pore_triangles[i], em.pore_barycentrics[i]);
-      frame.droplets.push_back({glm::vec3(face->face_to_world * glm::vec4(on_skin, 1.0f)), radius});
+      if (!(em.bead_volumes[i] > 0.0f) || em.pore_triangles[i] >= mesh->triangles.size()) continue;
+      const glm::vec3 on_skin =
+          surface::point_on(*mesh, face->positions, em.pore_triangles[i], em.pore_barycentrics[i]);
+      push_cap(*face, *mesh, em.pore_triangles[i], on_skin, em.bead_volumes[i]);
     }
   });
 }

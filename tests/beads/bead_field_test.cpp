@@ -21,11 +21,19 @@ std::vector<glm::vec3> grid_pores(int side, float spacing) {
   return pores;
 }
 
-TEST(BeadField, CapRadiusIsAHemisphereOfTheVolume) {
-  EXPECT_NEAR(cap_radius(particle_volume), 7.816e-4f, 1e-6f);  // 1 µL: a 1.56 mm bead
+// A cap at the 70° contact angle: its sphere holds the volume above the skin, its footprint is the
+// sphere's radius × sin 70°, its centre lies radius × cos 70° below the skin.
+TEST(BeadField, ACapHoldsItsVolumeAtTheContactAngle) {
+  const Cap cap = cap_of(particle_volume);
+  const double r = cap.sphere_radius, h = r - cap.centre_below_skin;  // the cap's height
+  EXPECT_NEAR(3.14159265358979 * h * h * (3.0 * r - h) / 3.0, particle_volume, 1e-6 * particle_volume);
+  EXPECT_NEAR(cap.base_radius, r * 0.93969262, 1e-9);
+  EXPECT_NEAR(cap.centre_below_skin, r * 0.34202014, 1e-9);
+  EXPECT_NEAR(cap_radius(particle_volume), 9.211e-4f, 1e-6f);  // 1 µL: a footprint 1.84 mm across
   EXPECT_EQ(cap_radius(0.0f), 0.0f);
   EXPECT_EQ(cap_radius(-1.0f), 0.0f);
   EXPECT_EQ(cap_radius(std::numeric_limits<float>::quiet_NaN()), 0.0f);
+  EXPECT_EQ(cap_of(std::numeric_limits<float>::quiet_NaN()).sphere_radius, 0.0f);
 }
 
 TEST(BeadField, GlandsDifferButStayInTheirRange) {

@@ -7,10 +7,21 @@
 
 namespace xf::beads {
 
-float cap_radius(float volume_m3) {
-  if (!(volume_m3 > 0.0f)) return 0.0f;
-  return std::cbrt(1.5f * volume_m3 / 3.14159265358979f);  // V = (2/3) π r³
+namespace {
+constexpr float pi = 3.14159265358979f;
+// cos θ and sin θ of the contact angle, and V / R³ of its cap: (π / 3)(2 − 3 cos θ + cos³ θ).
+constexpr float contact_cos = contact_angle_cos;
+const float contact_sin = std::sqrt(1.0f - contact_cos * contact_cos);  // sqrt is correctly rounded everywhere
+constexpr float cap_volume_per_cube = pi / 3.0f * (2.0f - 3.0f * contact_cos + contact_cos * contact_cos * contact_cos);
+}  // namespace
+
+Cap cap_of(float volume_m3) {
+  if (!(volume_m3 > 0.0f)) return {};
+  const float sphere = std::cbrt(volume_m3 / cap_volume_per_cube);
+  return {sphere, sphere * contact_cos, sphere * contact_sin};
 }
+
+float cap_radius(float volume_m3) { return cap_of(volume_m3).base_radius; }
 
 float gland_weight(std::uint32_t pore) {
   // An integer hash (a murmur3-style finaliser) to u in [0, 1), then a heavy tail: most glands near
@@ -86,7 +97,8 @@ StepResult step(std::span<float> volumes, std::span<const std::array<std::uint32
     if (radius[i] < 0.0f) radius[i] = cap_radius(volumes[i]);
     return radius[i];
   };
-  constexpr float half_cap = (2.0f / 3.0f) * 3.14159265358979f * 0.125f * 0.99f;  // × d³: a d / 2 cap, less 1 %
+  // × d³: the volume of a cap whose footprint radius is d / 2, less 1 %.
+  const float half_cap = cap_volume_per_cube / (8.0f * contact_sin * contact_sin * contact_sin) * 0.99f;
   for (std::size_t k = 0; k < pairs.size() && k < distances.size(); ++k) {
     const auto [a, b] = pairs[k];
     if (a >= n || b >= n || volumes[a] <= 0.0f || volumes[b] <= 0.0f) continue;

@@ -13,8 +13,23 @@
 
 namespace xf::beads {
 
-// Radius (m) of a bead of `volume` (m³) sitting as a cap with a 90° contact angle (a hemisphere),
-// roughly what sweat makes on skin.
+// Sweat and tears sit on skin as spherical caps with this contact angle: water on skin measures
+// 60–100° by site and sebum (Elkhyat et al. 2004, "Influence of the hydrophobic and hydrophilic
+// characteristics of sliding and slipping surfaces"; Mavon et al. 1997: ~75° on the forehead).
+// Kept as its cosine, cos 70°, so no compiler's cos() can change a bit of the state.
+inline constexpr float contact_angle_cos = 0.34202014f;
+
+// The sphere a cap of some volume is part of: its radius, how far its centre lies below the skin
+// (the cap is the part above), and the radius of the cap's footprint on the skin.
+struct Cap {
+  float sphere_radius = 0.0f;
+  float centre_below_skin = 0.0f;
+  float base_radius = 0.0f;
+};
+// The cap of `volume` (m³) at that contact angle; all zero for a volume ≤ 0 or NaN.
+Cap cap_of(float volume_m3);
+
+// The footprint radius (m) of a bead of `volume` (m³): two beads touch when theirs sum past their distance.
 float cap_radius(float volume_m3);
 
 // Each pore's gland output (relative; 0.25 to 4.75), fixed per pore index: sweat glands differ,

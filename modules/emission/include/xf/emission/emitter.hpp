@@ -21,7 +21,7 @@ namespace xf::emission {
 
 inline constexpr float bead_reach = 0.003f;          // m: beads further apart at rest never touch
 inline constexpr float bead_evaporation_s = 300.0f;  // s, e-folding time of a bead drying on warm skin
-// Particles a bead is handed over as once it holds their volume: 3 µL, a bead 2.3 mm across, runs
+// Particles a bead is handed over as once it holds their volume: 3 µL, a bead 2.7 mm across, runs
 // at once as one drop (a single particle's pinning outweighs gravity; three together do not).
 inline constexpr std::uint32_t bead_run_particles = 3;
 
