@@ -520,8 +520,12 @@ void main() {
   vec4 behind = texture(u_scene, clamp(uv, vec2(0.0), vec2(1.0)));
   vec3 background = mix(u_bg_bottom, u_bg_top, clamp(uv.y, 0.0, 1.0));
   vec3 refracted = (behind.rgb + (1.0 - behind.a) * background) * vec3(0.95, 0.97, 1.0);
-  refracted *= mix(0.7, 1.0, nv * nv);  // the rim of a bead looks dark (light leaves sideways)
-  float fresnel = schlick(0.02, nv);
+  // A bead a pixel or less across shows, averaged over its pixel, the skin under it and its glint:
+  // its dark rim and the room in it shrink below a pixel with it, so they fade out (else sub-pixel
+  // beads alias into grey specks, freckles on the skin).
+  float resolved = smoothstep(0.5, 2.0, projected * u_viewport.y);
+  refracted *= mix(1.0, mix(0.7, 1.0, nv * nv), resolved);  // the rim of a bead looks dark (light leaves sideways)
+  float fresnel = schlick(0.02, nv) * resolved;
   vec3 colour = mix(refracted, environment(reflect(-v, n)), fresnel);
   for (int i = 0; i < 3; ++i) colour += u_light_radiance[i] * torrance_sparrow(n, v, u_light_dir[i], 0.12, 0.02);
   o_colour = vec4(colour, 1.0);
