@@ -206,8 +206,8 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   std::vector<glm::vec3> albedo(nv);
   for (std::size_t v = 0; v < nv; ++v) albedo[v] = default_material(paint.vertex_kinds[v]).albedo;
   const std::vector<float> zone = sweat_zone(mesh, paint, gpu.frame);
-  std::vector<glm::vec2> misc(nv);
-  for (std::size_t v = 0; v < nv; ++v) misc[v] = {paint.region[v], paint.curvature[v]};
+  std::vector<glm::vec3> misc(nv);
+  for (std::size_t v = 0; v < nv; ++v) misc[v] = {paint.region[v], paint.curvature[v], gpu.detail->wide()[v]};
 
   glGenVertexArrays(1, &gpu.vao);
   glBindVertexArray(gpu.vao);
@@ -225,7 +225,7 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   buffer(a_sweat_zone, zone.data(), nv * sizeof(float), 1, GL_STATIC_DRAW);
   buffer(a_paint, paint.layers.data(), nv * sizeof(glm::vec4), 4, GL_STATIC_DRAW);
   buffer(a_eye, paint.eye.data(), nv * sizeof(glm::vec4), 4, GL_STATIC_DRAW);
-  buffer(a_misc, misc.data(), nv * sizeof(glm::vec2), 2, GL_STATIC_DRAW);
+  buffer(a_misc, misc.data(), nv * sizeof(glm::vec3), 3, GL_STATIC_DRAW);
   buffer(a_wrinkle, gpu.detail->wrinkles().data(), nv * sizeof(glm::vec4), 4, GL_STREAM_DRAW);
   buffer(a_fold, gpu.detail->folds().data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
   if (!gpu.texture_sets.empty()) buffer(a_uv, mesh.uvs.data(), nv * sizeof(glm::vec2), 2, GL_STATIC_DRAW);

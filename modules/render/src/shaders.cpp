@@ -44,7 +44,7 @@ layout(location = 4) in vec3 a_rest;
 layout(location = 5) in float a_sweat_zone;
 layout(location = 6) in vec4 a_paint;    // brow density, lip vermilion, mouth cavity, lash opacity
 layout(location = 7) in vec4 a_eye;      // offset from the eye's axis (m), front, eye mode (face_paint.hpp)
-layout(location = 8) in vec2 a_misc;     // region index + 1, curvature (1/m)
+layout(location = 8) in vec3 a_misc;     // region index + 1, curvature (1/m), wide lines 0..1
 layout(location = 9) in vec4 a_wrinkle; // squeeze direction (rest space), line depth 0..1
 layout(location = 10) in float a_fold;   // fold occlusion (1 open .. 0 deep)
 #ifdef XF_TEXTURED
@@ -64,6 +64,7 @@ out float v_sweat_zone;
 out vec4 v_paint;
 out vec4 v_eye;
 flat out float v_region;
+out float v_wrinkle_wide;
 out float v_curvature;
 out vec4 v_wrinkle;
 out float v_fold;
@@ -79,6 +80,7 @@ void main() {
   v_eye = a_eye;
   v_region = a_misc.x;
   v_curvature = a_misc.y;
+  v_wrinkle_wide = a_misc.z;
   v_wrinkle = a_wrinkle;
   v_fold = a_fold;
 #ifdef XF_TEXTURED
@@ -98,6 +100,7 @@ in float v_sweat_zone;
 in vec4 v_paint;
 in vec4 v_eye;
 flat in float v_region;
+in float v_wrinkle_wide;
 in float v_curvature;
 in vec4 v_wrinkle;
 in float v_fold;
@@ -149,7 +152,16 @@ out vec4 o_colour;
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
 const float TRAIL_HEIGHT = 5e-4;  // m: a running drop's trail at its thickest (a soaked vertex)
-const float WRINKLE_SPACING = 0.0045;  // metres between expression lines
+const float WRINKLE_SPACING = 0.0045;       // metres between expression lines (the fine set)
+const float WRINKLE_SPACING_WIDE = 0.009;   // the forehead's lines
+const float GROOVE_SHARPNESS = 3.0;         // an expression line's valley: larger is narrower
+// The lines of one set at `phase` (per rest axis) weighted by `along`: xyz the slope of their
+// height field, w how deep in a valley the point is. Each line is a groove, a narrow valley between
+// broad flat crests: height −exp(−k (1 − cos φ)).
+vec4 wrinkle_lines(vec3 phase, vec3 along) {
+  vec3 groove = exp(-GROOVE_SHARPNESS * (1.0 - cos(phase)));
+  return vec4(along * (GROOVE_SHARPNESS * sin(phase) * groove), dot(along, groove));
+}
 const float NOISE_CELLS = 32.0;        // lattice cells per repeat of u_noise
 // Lip vermilion over the skin's own colour: a thin epidermis over dense superficial capillaries
 // (lips measure ~8-12 CIELAB a* redder and darker than the cheek).
@@ -251,22 +263,26 @@ void main() {
 
 #if defined(XF_SKIN)
   {
-    // Expression wrinkles: lines across the direction the skin is squeezed, a few mm apart. Each
-    // rest-space axis carries a fixed set of parallel lines, weighted by how much the squeeze points
-    // along it: the lines stay put on the skin however the direction field varies.
-    float strength = u_ids ? 0.0 : v_wrinkle.w * (1.0 - smoothstep(0.4 * WRINKLE_SPACING, WRINKLE_SPACING, footprint));
+    // Expression wrinkles: lines across the direction the skin is squeezed, in two sets (fine, and
+    // the forehead's wide one) cross-faded by region. Each rest-space axis carries a fixed set of
+    // parallel lines, weighted by how much the squeeze points along it: the lines stay put on the
+    // skin however the direction field varies.
+    float wide = clamp(v_wrinkle_wide, 0.0, 1.0);
+    float spacing = mix(WRINKLE_SPACING, WRINKLE_SPACING_WIDE, wide);
+    float strength = u_ids ? 0.0 : v_wrinkle.w * (1.0 - smoothstep(0.4 * spacing, spacing, footprint));
     if (strength > 0.0) {
       vec3 d = normalize(v_wrinkle.xyz);
-      // A slow wobble keeps the lines from looking ruled.
-      vec3 phase = 6.2831853 * v_rest / WRINKLE_SPACING + vec3(0.0, 1.7, 3.1) + 2.5 * vnoise(v_rest.xy / 0.012);
       vec3 along = d * d;  // weight of each axis' lines
-      vec3 slope = along * sin(phase);
-      float valley = dot(along, smoothstep(0.4, 1.0, -cos(phase)));
+      // A slow wobble keeps the lines from looking ruled.
+      vec3 wobble = vec3(0.0, 1.7, 3.1) + 2.5 * vnoise(v_rest.xy / 0.012);
+      vec4 fine = wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING + wobble, along);
+      vec4 broad = wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING_WIDE + wobble, along);
+      vec4 lines = mix(fine, broad, wide);
       // Real lines break and fade along their length: a slow noise sets each stretch's depth.
       float depth = strength * smoothstep(0.15, 0.65, vnoise(v_rest.xy / 0.006 + 7.3));
-      vec3 t = tangent_part(u_model_rotation * slope, n);
+      vec3 t = tangent_part(u_model_rotation * lines.xyz, n);
       n = normalize(n + t * (0.7 * depth));
-      occlusion *= 1.0 - 0.35 * depth * valley;
+      occlusion *= 1.0 - 0.35 * depth * lines.w;
     }
     // Pores: fine normal noise, faded out where a pixel covers more skin than a pore's size.
     float pores = u_ids ? 0.0 : 1.0 - smoothstep(0.00025, 0.0008, footprint);

@@ -25,6 +25,11 @@ float wrinkle_depth(std::string_view region) {
   if (has("lip") || has("chin") || has("jaw")) return 0.45f;
   return 0.4f;  // the surround: scalp, ears, neck
 }
+// How much of a region's lines are the wide set (wrinkle_spacing_wide) rather than the fine one:
+// the forehead's few long lines lie about a centimetre apart (3–5 over its height in surprise), the
+// frown's, the nose's and the crow's feet closer. A weight, not a spacing, so that where regions meet
+// the two sets cross-fade instead of the lines bunching up.
+float wrinkle_wide(std::string_view region) { return region.find("forehead") != std::string_view::npos ? 1.0f : 0.0f; }
 // The squeeze (tensor strength, see update) over which a line goes from nothing to its full depth.
 constexpr float squeeze_onset = 0.05f, squeeze_full = 0.25f;
 
@@ -66,9 +71,12 @@ SkinDetail::SkinDetail(const FaceMesh& mesh, const FacePaint& paint) {
   for (const auto& e : edges_) edge_count_[e[0]] += 1.0f, edge_count_[e[1]] += 1.0f;
   wrinkles_.assign(nv, glm::vec4(0.0f, 1.0f, 0.0f, 0.0f));
   depth_.assign(nv, wrinkle_depth(""));
+  wide_.assign(nv, wrinkle_wide(""));
   for (std::size_t v = 0; v < nv && v < paint.region.size(); ++v)
-    if (const auto r = static_cast<std::size_t>(paint.region[v]); r >= 1 && r <= mesh.regions.size())
+    if (const auto r = static_cast<std::size_t>(paint.region[v]); r >= 1 && r <= mesh.regions.size()) {
       depth_[v] = wrinkle_depth(mesh.regions[r - 1].name);
+      wide_[v] = wrinkle_wide(mesh.regions[r - 1].name);
+    }
   folds_.assign(nv, 1.0f);
   tensors_.assign(nv, {});
   smooth_a_.resize(nv);
