@@ -1,6 +1,7 @@
 # Render tests: need a display, so ctest runs them under xvfb-run (Mesa llvmpipe).
 xf_add_test(xf_render_tests
-  SOURCES render_test.cpp image_test.cpp sweat_test.cpp cli_test.cpp procedural_face.cpp render_helpers.cpp
+  SOURCES render_test.cpp image_test.cpp sweat_test.cpp cli_test.cpp skin_detail_test.cpp procedural_face.cpp
+          render_helpers.cpp
           ${PROJECT_SOURCE_DIR}/tests/systems/render/render_system_test.cpp
   DEPS xf::render xf::system_render
   LABELS render

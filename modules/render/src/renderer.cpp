@@ -32,6 +32,7 @@ enum Attribute : GLuint {
   a_wrinkle,
   a_fold,
   a_uv,  // TEXCOORD_0: uploaded only for heads that ship textures
+  a_film_slope,
   attribute_count
 };
 
@@ -221,6 +222,8 @@ GpuMesh make_gpu_mesh(const FaceMesh& mesh) {
   buffer(a_skin_albedo, albedo.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
   const std::vector<float> dry(nv, 0.0f);
   buffer(a_wetness, dry.data(), nv * sizeof(float), 1, GL_STREAM_DRAW);
+  const std::vector<glm::vec3> flat(nv, glm::vec3(0.0f));
+  buffer(a_film_slope, flat.data(), nv * sizeof(glm::vec3), 3, GL_STREAM_DRAW);
   buffer(a_rest, mesh.rest_positions.data(), nv * sizeof(glm::vec3), 3, GL_STATIC_DRAW);
   buffer(a_sweat_zone, zone.data(), nv * sizeof(float), 1, GL_STATIC_DRAW);
   buffer(a_paint, paint.layers.data(), nv * sizeof(glm::vec4), 4, GL_STATIC_DRAW);
@@ -362,9 +365,13 @@ void Renderer::Impl::draw_face(const FaceInstance& face, const glm::mat4& view_p
     if (face.wetness.empty()) {
       glDisableVertexAttribArray(a_wetness);
       glVertexAttrib1f(a_wetness, 0.0f);
+      glDisableVertexAttribArray(a_film_slope);
+      glVertexAttrib3f(a_film_slope, 0.0f, 0.0f, 0.0f);
     } else {
       glEnableVertexAttribArray(a_wetness);
       stream(gpu.vbo[a_wetness], face.wetness.data(), gpu.vertex_count * sizeof(float));
+      glEnableVertexAttribArray(a_film_slope);
+      stream(gpu.vbo[a_film_slope], gpu.detail->film_slope(face.wetness).data(), gpu.vertex_count * sizeof(glm::vec3));
     }
     gpu.detail->update(positions, normals);
     stream(gpu.vbo[a_wrinkle], gpu.detail->wrinkles().data(), gpu.vertex_count * sizeof(glm::vec4));

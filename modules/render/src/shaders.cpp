@@ -51,6 +51,8 @@ layout(location = 10) in float a_fold;   // fold occlusion (1 open .. 0 deep)
 layout(location = 11) in vec2 a_uv;
 out vec2 v_uv;
 #endif
+layout(location = 12) in vec3 a_film_slope;  // rest-space gradient of the wetness (1/m)
+out vec3 v_film_slope;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
@@ -81,6 +83,7 @@ void main() {
   v_region = a_misc.x;
   v_curvature = a_misc.y;
   v_wrinkle_wide = a_misc.z;
+  v_film_slope = a_film_slope;
   v_wrinkle = a_wrinkle;
   v_fold = a_fold;
 #ifdef XF_TEXTURED
@@ -101,6 +104,7 @@ in vec4 v_paint;
 in vec4 v_eye;
 flat in float v_region;
 in float v_wrinkle_wide;
+in vec3 v_film_slope;
 in float v_curvature;
 in vec4 v_wrinkle;
 in float v_fold;
@@ -151,7 +155,10 @@ out vec4 o_colour;
 
 const float WATER_F0 = 0.02;     // water, n = 1.33
 const float WATER_M = 0.10;      // a water film on skin is smooth, but the skin under it is not flat
-const float TRAIL_HEIGHT = 5e-4;  // m: a running drop's trail at its thickest (a soaked vertex)
+// m: a trail's film height at a soaked vertex, as an effective figure: a real film's edge rises
+// ~0.1 mm within a fraction of a mm; the per-vertex film spreads that edge over 3–6 mm, so the same
+// slope needs about 1.5 mm.
+const float TRAIL_HEIGHT = 1.5e-3;
 const float WRINKLE_SPACING = 0.0045;       // metres between expression lines (the fine set)
 const float WRINKLE_SPACING_WIDE = 0.009;   // the forehead's lines
 const float GROOVE_SHARPNESS = 3.0;         // an expression line's valley: larger is narrower
@@ -380,15 +387,12 @@ void main() {
   float film = u_kind == 0 ? clamp(v_wetness, 0.0, 1.0) : 0.0;  // the running drops' and tears' trails
 #ifdef XF_SKIN
   // A trail is a film thicker than the sheen: where it thins out at its edges the water's surface
-  // tilts, so the trail's borders catch the light (a bump from the film's height; Mikkelsen 2010,
-  // "Bump mapping unparametrized surfaces on the GPU").
+  // tilts, so the trail's borders catch the light. The film's height is smoothstep(0.05, 0.6, film)
+  // × TRAIL_HEIGHT; its slope, from the wetness's per-vertex gradient (smooth across triangles).
   if (film > 0.0) {
-    float height = smoothstep(0.05, 0.6, film) * TRAIL_HEIGHT;
-    vec3 dpdx = dFdx(v_world), dpdy = dFdy(v_world);
-    vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
-    float det = dot(dpdx, r1);
-    vec3 surface_gradient = sign(det) * (dFdx(height) * r1 + dFdy(height) * r2);
-    n_water = normalize(abs(det) * n - surface_gradient);
+    float s = clamp((film - 0.05) / 0.55, 0.0, 1.0);
+    vec3 slope = u_model_rotation * v_film_slope * (6.0 * s * (1.0 - s) / 0.55 * TRAIL_HEIGHT);
+    n_water = normalize(n - tangent_part(slope, n));
   }
   // Texture-based sweat: the bead normal map, masked to the sweat zone and pattern, then the
   // sliding drop decals with their wet trails. Only on skin.

@@ -149,6 +149,31 @@ void SkinDetail::update(std::span<const glm::vec3> positions, std::span<const gl
   }
 }
 
+const std::vector<glm::vec3>& SkinDetail::film_slope(std::span<const float> wetness) {
+  const std::size_t nv = weld_.size();
+  film_slope_.assign(nv, glm::vec3(0.0f));
+  if (wetness.size() != nv) return film_slope_;
+  // The wetness is linear over each rest triangle: its gradient there, from the corners' values
+  // through the rest edge matrix; then per vertex the area-weighted mean of its triangles'.
+  std::vector<float>& area = film_area_;
+  area.assign(nv, 0.0f);
+  for (const RestTriangle& t : triangles_) {
+    const float w0 = wetness[t.v[0]], d1 = wetness[t.v[1]] - w0, d2 = wetness[t.v[2]] - w0;
+    if (w0 == 0.0f && d1 == 0.0f && d2 == 0.0f) continue;  // dry
+    const float du = d1 * t.inverse_rest[0][0] + d2 * t.inverse_rest[0][1];
+    const float dw = d1 * t.inverse_rest[1][0] + d2 * t.inverse_rest[1][1];
+    const glm::vec3 g = (du * t.u + dw * t.w) * t.area;
+    if (!std::isfinite(g.x + g.y + g.z)) continue;
+    for (std::uint32_t corner : t.v) film_slope_[weld_[corner]] += g, area[weld_[corner]] += t.area;
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::uint32_t r = weld_[v];
+    if (r == v && area[v] > 0.0f) film_slope_[v] /= area[v];
+  }
+  for (std::size_t v = 0; v < nv; ++v) film_slope_[v] = film_slope_[weld_[v]];
+  return film_slope_;
+}
+
 std::vector<float> preintegrated_skin_table(int size) {
   // d'Eon & Luebke 2007 (GPU Gems 3, ch. 14): skin's diffusion profile as six Gaussians, variances
   // in mm², with RGB weights.

@@ -29,6 +29,9 @@ class SkinDetail {
   void update(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
   [[nodiscard]] const std::vector<glm::vec4>& wrinkles() const { return wrinkles_; }
   [[nodiscard]] const std::vector<float>& folds() const { return folds_; }
+  // Per vertex the rest-space gradient (1/m) of `wetness` (one value per vertex), smooth across
+  // triangles: the slope of a wet trail's film, which the shader tilts the water's surface by.
+  const std::vector<glm::vec3>& film_slope(std::span<const float> wetness);
   // Per vertex, fixed: 0 its lines are the fine set, 1 the forehead's wide one (wrinkle_wide).
   [[nodiscard]] const std::vector<float>& wide() const { return wide_; }
 
@@ -46,6 +49,8 @@ class SkinDetail {
   std::vector<glm::vec4> wrinkles_;
   std::vector<float> depth_;  // per vertex: how deep its region's lines may go (wrinkle_depth)
   std::vector<float> wide_;
+  std::vector<glm::vec3> film_slope_;
+  std::vector<float> film_area_;
   std::vector<float> folds_;
   std::vector<glm::vec3> smooth_a_, smooth_b_;
   std::vector<std::array<float, 7>> tensors_;  // symmetric 3x3 (6) + area
