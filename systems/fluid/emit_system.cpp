@@ -99,8 +99,11 @@ void emit_system(World& world) {
       const auto it = std::lower_bound(job_by_emitter.begin(), job_by_emitter.end(), p.emitter,
                                        [](const auto& entry, Entity e) { return entry.first < e; });
       if (it == job_by_emitter.end() || it->first != p.emitter) continue;
+      // A particle a game wrote NaN into passes none of it on to what joins it.
+      const glm::vec3 velocity =
+          std::isfinite(p.velocity.x + p.velocity.y + p.velocity.z) ? p.velocity : glm::vec3(0.0f);
       jobs[it->second].drops.push_back(
-          {p.triangle, p.barycentric, p.velocity, beads::cap_radius(p.mass / settings.rest_density)});
+          {p.triangle, p.barycentric, velocity, beads::cap_radius(p.mass / settings.rest_density)});
     }
   jobs::for_items(workers(world), jobs.size(), [&](std::size_t k, unsigned) {
     BeadJob& job = jobs[k];

@@ -12,6 +12,7 @@ constexpr float pi = 3.14159265358979f;
 // cos θ and sin θ of the contact angle, and V / R³ of its cap: (π / 3)(2 − 3 cos θ + cos³ θ).
 constexpr float contact_cos = contact_angle_cos;
 const float contact_sin = std::sqrt(1.0f - contact_cos * contact_cos);  // sqrt is correctly rounded everywhere
+constexpr float max_sweep_reach = 0.01f;                                // m (sweep)
 constexpr float cap_volume_per_cube = pi / 3.0f * (2.0f - 3.0f * contact_cos + contact_cos * contact_cos * contact_cos);
 }  // namespace
 
@@ -130,6 +131,9 @@ std::uint32_t sweep(std::span<float> volumes, std::span<const glm::vec3> pores, 
   if (n == 0 || drops.empty() || taken.size() < drops.size()) return 0;
   // The live beads binned on a grid over their rest x and y (z is checked exactly): cells as wide
   // as the longest reach, so a drop meets only the beads in its own and the eight cells around it.
+  // Reaches are capped at 1 cm (a bead that size holds 3 mL): absurd volumes from a game cost no
+  // more than a handful of cells each.
+  const auto reach_of = [](float radius) { return radius < max_sweep_reach ? radius : max_sweep_reach; };
   float max_bead = 0.0f, max_drop = 0.0f;
   glm::vec2 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
   for (std::size_t i = 0; i < n; ++i) {
@@ -139,11 +143,11 @@ std::uint32_t sweep(std::span<float> volumes, std::span<const glm::vec3> pores, 
     hi = glm::max(hi, glm::vec2(pores[i]));
   }
   for (const Drop& d : drops)
-    if (std::isfinite(d.radius)) max_drop = std::max(max_drop, d.radius);
+    if (std::isfinite(d.radius)) max_drop = std::max(max_drop, reach_of(d.radius));
   if (!(max_bead > 0.0f) || !(max_drop > 0.0f)) return 0;
   constexpr int max_cells_per_axis = 256;  // a sparse or huge field gets wider cells, never more memory
   const glm::vec2 extent = hi - lo;
-  float cell = cap_radius(max_bead) + max_drop;
+  float cell = reach_of(cap_radius(max_bead)) + max_drop;
   cell = std::max({cell, extent.x / max_cells_per_axis, extent.y / max_cells_per_axis});
   const int nx = std::clamp(static_cast<int>(extent.x / cell) + 1, 1, max_cells_per_axis);
   const int ny = std::clamp(static_cast<int>(extent.y / cell) + 1, 1, max_cells_per_axis);
@@ -183,7 +187,7 @@ std::uint32_t sweep(std::span<float> volumes, std::span<const glm::vec3> pores, 
         for (std::uint32_t j = start[c]; j < start[c + 1]; ++j) {
           const std::uint32_t i = order[j];
           if (!(volumes[i] > 0.0f)) continue;  // already swept by an earlier drop
-          const float reach = cap_radius(volumes[i]) + d.radius;
+          const float reach = reach_of(cap_radius(volumes[i])) + reach_of(d.radius);
           const glm::vec3 between = pores[i] - d.rest_position;
           if (!(glm::dot(between, between) < reach * reach)) continue;
           taken[k] += volumes[i];

@@ -110,13 +110,18 @@ void sweep_beads(FluidEmitter& em, const FaceMesh& mesh, std::span<const SkinDro
   }
   const std::vector<glm::vec3> pores = pore_positions(mesh, mesh.rest_positions, em);
   if (beads::sweep(em.bead_volumes, pores, at_rest, taken) == 0) return;
+  // At most max_joins_per_tick particles join a tick: a flood (a game's absurd volumes) joins over
+  // the following ticks instead of allocating without bound.
+  constexpr std::size_t max_joins_per_tick = 64;
   const double particle_ul = double(particle_volume) * 1e9;
+  if (!(particle_ul > 0.0)) return;
   double swept = em.swept;
   for (std::size_t k = 0; k < drops.size(); ++k) {
     swept += double(taken[k]) * 1e9;
-    for (; swept >= particle_ul; swept -= particle_ul) joins.push_back(static_cast<std::uint32_t>(k));
+    for (; swept >= particle_ul && joins.size() < max_joins_per_tick; swept -= particle_ul)
+      joins.push_back(static_cast<std::uint32_t>(k));
   }
-  em.swept = static_cast<float>(swept);
+  em.swept = std::isfinite(swept) ? static_cast<float>(std::min(swept, 1e30)) : 0.0f;
 }
 
 bool needs_sources(const FluidEmitter& em) {

@@ -609,6 +609,37 @@ TEST(FluidFace, BeadFieldGrowsHandsOverAndIsDeterministic) {
   EXPECT_EQ(c->world.hash_state(), a->world.hash_state());
 }
 
+// A bead field a game filled with absurd values (beads of infinite, huge or NaN volume, swept
+// volume to match, particles with NaN velocities): the drops' sweeping joins a bounded number of
+// particles a tick, within the caps, and nothing non-finite reaches the state.
+TEST(FluidFace, HostileBeadVolumesSweptByDropsStayBoundedAndFinite) {
+  REQUIRE_HEAD();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float bad : {inf, 1e30f, 1e-3f, std::nanf("")}) {
+    auto s = bead_scene(2);
+    s->tick(900);  // beads grown, drops on the skin
+    ASSERT_GT(s->world.storage<Particle>().size(), 3u);
+    s->world.view<FluidEmitter>().each([&](FluidEmitter& em) {
+      for (std::size_t i = 0; i < em.bead_volumes.size(); i += 3) em.bead_volumes[i] = bad;
+      em.swept = bad;
+    });
+    s->world.view<Particle>().each([&](Particle& p) { p.velocity.x = std::nanf(""); });
+    const std::size_t before = s->world.storage<Particle>().size();
+    s->tick();
+    EXPECT_LE(s->world.storage<Particle>().size(), before + 64 + 4 * 1800) << bad << ": joins and hand-overs bounded";
+    s->tick(30);
+    EXPECT_LE(s->world.storage<Particle>().size(), FluidSettings{}.max_particles_per_face) << bad;
+    s->world.view<const FluidEmitter>().each([&](const FluidEmitter& em) {
+      EXPECT_TRUE(std::isfinite(em.swept) && em.swept >= 0.0f) << bad;
+      for (float v : em.bead_volumes) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f) << bad;
+    });
+    for (const Particle* p : particles_of(s->world)) {
+      ASSERT_TRUE(std::isfinite(p->position.x + p->position.y + p->position.z)) << bad;
+      ASSERT_TRUE(std::isfinite(p->velocity.x + p->velocity.y + p->velocity.z)) << bad;
+    }
+  }
+}
+
 // Drops on the skin take up the beads they touch, and what they take joins them as particles: each
 // tick, the sweat in the beads, not yet a particle (`swept`) and emitted as particles grows by what
 // the pores secreted less what the beads evaporated. Volumes in µL.
