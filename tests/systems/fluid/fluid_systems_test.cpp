@@ -609,6 +609,18 @@ TEST(FluidFace, BeadFieldGrowsHandsOverAndIsDeterministic) {
   EXPECT_EQ(c->world.hash_state(), a->world.hash_state());
 }
 
+// The golden state hash of the bead scene after 15 s (900 ticks) on 2 threads: the bead field's
+// secretion, coalescence, hand-overs and the drops sweeping up beads, with the SPH and the surface
+// walk they feed. Like the two-face golden, a change meant to leave the results alone leaves it alone.
+TEST(FluidFace, BeadSceneMatchesTheGoldenHash) {
+  REQUIRE_HEAD();
+  constexpr std::uint64_t golden = 0x31ed7fb040ec85f6ULL;
+  auto s = bead_scene(2);
+  s->tick(900);
+  EXPECT_GT(s->world.storage<Particle>().size(), 5u);
+  EXPECT_EQ(s->world.hash_state(), golden) << std::hex << s->world.hash_state();
+}
+
 // A bead field a game filled with absurd values (beads of infinite, huge or NaN volume, swept
 // volume to match, particles with NaN velocities): the drops' sweeping joins a bounded number of
 // particles a tick, within the caps, and nothing non-finite reaches the state.
