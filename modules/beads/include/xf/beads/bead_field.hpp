@@ -1,9 +1,10 @@
 #pragma once
 // The sweat bead field: one bead per pore, each a volume of sweat sitting on the skin as a
 // spherical cap. Pores secrete at their own gland's rate; neighbouring beads that touch coalesce
-// into the larger one; a bead that outgrows one SPH particle's volume is handed over as a particle
-// (its volume leaves the field). Small beads (0.2–1.5 mm) stay here, where they cost a float each,
-// and the running drops are the SPH's. See docs/design.md, "Sweat beads".
+// into the larger one; a bead that outgrows the hand-over volume is handed over to the SPH as
+// particles (its volume leaves the field); drops on the skin sweep up the beads they touch. Small
+// beads (0.2–2.7 mm) stay here, where they cost a float each, and the running drops are the SPH's.
+// See docs/design.md, "Sweat beads".
 #include <array>
 #include <cstdint>
 #include <span>
