@@ -384,6 +384,8 @@ TEST_F(SweatLook, FullFearCoversTheForeheadInBeadsAndSheen) {
   ASSERT_GT(r.pixels, 10000u);
   EXPECT_GE(r.changed, 0.30) << "forehead pixels changed by the sweat";
   EXPECT_GE(r.covered, 0.08) << "forehead pixels covered by droplets";
+  std::printf("fear, 10 s, forehead camera: %.1f %% of forehead pixels changed, %.1f %% covered by droplets\n",
+              100.0 * r.changed, 100.0 * r.covered);
 }
 
 TEST_F(SweatLook, EachPatternKeepsItsBeadsInItsOwnRegions) {
@@ -531,6 +533,8 @@ TEST_F(SweatLook, By20SecondsAtLeastThreeDropsHaveRunTwoCentimetresDown) {
         std::none_of(drops.begin(), drops.end(), [&](glm::vec3 d) { return glm::distance(d, run.start) < 0.004f; }))
       drops.push_back(run.start);
   EXPECT_GE(drops.size(), 3u) << "drops that ran 2 cm down the skin, of " << runs.size() << " particles";
+  std::printf("fear, 0-20 s: %zu drops ran 2 cm or more down the skin (%zu particles seen)\n", drops.size(),
+              runs.size());
 }
 
 // Sadness and anger over 0–20 s, written as contact sheets to look at; the tears and the flush grow.
@@ -558,6 +562,7 @@ TEST_F(TearLook, FullSadnessStreaksTheCheekFromTheLidDown) {
   const RegionChange r = region_change(on, off, cheeks);
   ASSERT_GT(r.pixels, 10000u);
   EXPECT_GE(r.changed, 0.10) << "cheek pixels changed by the tears";
+  std::printf("sadness, 10 s, eye-and-cheek camera: %.1f %% of cheek pixels changed\n", 100.0 * r.changed);
   // A connected streak: changed pixels reachable from the lower lid reach the lower half of the cheek.
   const int w = on.frame.width, h = on.frame.height;
   std::vector<char> changed(static_cast<std::size_t>(w * h), 0), seen(changed.size(), 0);
@@ -596,6 +601,7 @@ TEST_F(TearLook, By20SecondsTearsFallFromTheFace) {
         w.view<const Particle>().each([&](const Particle& p) { falling += p.state == ParticleState::free_fall; });
       });
   EXPECT_GE(falling, 1u) << "drops off the jaw or chin";
+  std::printf("sadness, 0-20 s: %zu particle-ticks of tears falling from the face\n", falling);
 }
 
 // ---- The head's own textures (tests/data/heads/textured.gltf: a base-colour PNG, a normal PNG
