@@ -22,8 +22,10 @@ namespace game {
 float sweat_on_skin_ul(const xf::World& world, xf::Entity npc) {
   const xf::Entity emitter = world.get<xf::Character>(npc).sweat;
   float ul = 0.0f;
-  if (const auto* sweat = world.try_get<xf::FluidEmitter>(emitter))
+  if (const auto* sweat = world.try_get<xf::FluidEmitter>(emitter)) {
     for (float v : sweat->bead_volumes) ul += v * 1e9f;  // m³ → µL
+    ul += sweat->swept;                                  // µL the running drops took up, not yet a whole particle
+  }
   world.view<const xf::Particle>().each([&](const xf::Particle& p) {
     if (p.emitter == emitter) ul += p.mass * 1e6f;  // kg of water → µL (a µL weighs a mg)
   });
