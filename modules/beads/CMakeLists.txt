@@ -2,4 +2,4 @@
 # merge with their neighbours and, once a bead holds the hand-over volume, are handed to the SPH;
 # drops on the skin sweep up the beads they touch. Mass is conserved between the field and the
 # particles.
-xf_add_library(beads SOURCES src/bead_field.cpp DEPS glm::glm)
+xf_add_library(beads SOURCES src/bead_field.cpp DEPS xf::fluid glm::glm)

@@ -66,8 +66,9 @@ void emit_system(World& world) {
   // the worker threads; the loop below then only spawns their hand-overs, in emitter order, so the
   // world RNG is drawn in the same order as if each had been stepped in turn.
   std::vector<BeadJob> jobs;
-  std::vector<std::int32_t> job_of;  // per emitter in view order: its job, or -1
-  world.view<FluidEmitter>().each([&](FluidEmitter& em) {
+  std::vector<std::int32_t> job_of;                              // per emitter in view order: its job, or -1
+  std::vector<std::pair<Entity, std::uint32_t>> job_by_emitter;  // near fields' jobs, sorted by emitter below
+  world.view<FluidEmitter>().each([&](Entity emitter, FluidEmitter& em) {
     job_of.push_back(-1);
     const Face* face = world.try_get<Face>(em.face);
     if (face == nullptr || library == nullptr || face->mesh >= library->meshes.size() || face->positions.empty())
@@ -84,14 +85,10 @@ void emit_system(World& world) {
     next.far = far;
     next.due = far && full_update_due(world.try_get<Detail>(em.face), em.face, clock(world).tick);
     next.mesh = &library->get(face->mesh);
+    if (!far) job_by_emitter.emplace_back(emitter, static_cast<std::uint32_t>(jobs.size()));
     jobs.push_back(std::move(next));
   });
   // Each near field's own particles on the skin, in storage order: the drops that sweep its beads.
-  std::vector<std::pair<Entity, std::uint32_t>> job_by_emitter;  // sorted by emitter
-  world.view<FluidEmitter>().each([&, i = std::size_t{0}](Entity e, FluidEmitter&) mutable {
-    const std::int32_t job = job_of[i++];
-    if (job >= 0 && !jobs[static_cast<std::size_t>(job)].far) job_by_emitter.emplace_back(e, std::uint32_t(job));
-  });
   std::sort(job_by_emitter.begin(), job_by_emitter.end());
   if (!job_by_emitter.empty())
     for (const Particle& p : world.storage<Particle>().values()) {

@@ -1,8 +1,9 @@
 #include "xf/beads/bead_field.hpp"
 
+#include <xf/fluid/neighbour_grid.hpp>
+
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 namespace xf::beads {
@@ -129,72 +130,45 @@ std::uint32_t sweep(std::span<float> volumes, std::span<const glm::vec3> pores, 
   std::fill(taken.begin(), taken.end(), 0.0f);
   const std::size_t n = std::min(volumes.size(), pores.size());
   if (n == 0 || drops.empty() || taken.size() < drops.size()) return 0;
-  // The live beads binned on a grid over their rest x and y (z is checked exactly): cells as wide
-  // as the longest reach, so a drop meets only the beads in its own and the eight cells around it.
   // Reaches are capped at 1 cm (a bead that size holds 3 mL): absurd volumes from a game cost no
   // more than a handful of cells each.
   const auto reach_of = [](float radius) { return radius < max_sweep_reach ? radius : max_sweep_reach; };
+  const auto finite = [](const glm::vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
+  // The live beads on the SPH's neighbour grid (xf::fluid), cells as wide as the longest reach, so
+  // a drop meets only the beads in the 27 cells around its own.
+  thread_local std::vector<std::uint32_t> live;
+  live.clear();
   float max_bead = 0.0f, max_drop = 0.0f;
-  glm::vec2 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(volumes[i] > 0.0f) || !std::isfinite(pores[i].x) || !std::isfinite(pores[i].y)) continue;
-    max_bead = std::max(max_bead, volumes[i]);
-    lo = glm::min(lo, glm::vec2(pores[i]));
-    hi = glm::max(hi, glm::vec2(pores[i]));
-  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (volumes[i] > 0.0f && finite(pores[i])) live.push_back(i), max_bead = std::max(max_bead, volumes[i]);
   for (const Drop& d : drops)
     if (std::isfinite(d.radius)) max_drop = std::max(max_drop, reach_of(d.radius));
-  if (!(max_bead > 0.0f) || !(max_drop > 0.0f)) return 0;
-  constexpr int max_cells_per_axis = 256;  // a sparse or huge field gets wider cells, never more memory
-  const glm::vec2 extent = hi - lo;
-  float cell = reach_of(cap_radius(max_bead)) + max_drop;
-  cell = std::max({cell, extent.x / max_cells_per_axis, extent.y / max_cells_per_axis});
-  const int nx = std::clamp(static_cast<int>(extent.x / cell) + 1, 1, max_cells_per_axis);
-  const int ny = std::clamp(static_cast<int>(extent.y / cell) + 1, 1, max_cells_per_axis);
-  const auto cell_of = [&](float v, float origin, int count) {  // clamped as a float: a far drop never overflows int
-    return static_cast<int>(std::clamp((v - origin) / cell, 0.0f, static_cast<float>(count - 1)));
-  };
-  // Counting sort of the live beads by cell (stable: by pore index within a cell).
-  thread_local std::vector<std::uint32_t> start, order;
-  start.assign(static_cast<std::size_t>(nx) * ny + 1, 0u);
-  std::size_t live = 0;
-  const auto cell_index = [&](const glm::vec3& p) {
-    return static_cast<std::size_t>(cell_of(p.y, lo.y, ny)) * nx + cell_of(p.x, lo.x, nx);
-  };
-  const auto is_live = [&](std::size_t i) {
-    return volumes[i] > 0.0f && std::isfinite(pores[i].x) && std::isfinite(pores[i].y);
-  };
-  for (std::size_t i = 0; i < n; ++i)
-    if (is_live(i)) ++start[cell_index(pores[i]) + 1], ++live;
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  order.resize(live);
-  {
-    thread_local std::vector<std::uint32_t> fill;
-    fill.assign(start.begin(), start.end() - 1);
-    for (std::uint32_t i = 0; i < n; ++i)
-      if (is_live(i)) order[fill[cell_index(pores[i])]++] = i;
-  }
+  if (live.empty() || !(max_drop > 0.0f)) return 0;
+  thread_local fluid::NeighbourGrid grid;
+  const fluid::PointArrays points{&pores[0].x, &pores[0].y, &pores[0].z, sizeof(glm::vec3), live.data()};
+  grid.build(points, live.size(), reach_of(cap_radius(max_bead)) + max_drop);
   std::uint32_t swept = 0;
+  std::array<fluid::IndexRange, fluid::NeighbourGrid::max_ranges> ranges;
   for (std::size_t k = 0; k < drops.size(); ++k) {
     const Drop& d = drops[k];
-    if (!(d.radius > 0.0f) || !std::isfinite(d.rest_position.x) || !std::isfinite(d.rest_position.y) ||
-        !std::isfinite(d.rest_position.z))
-      continue;
-    const int cx = cell_of(d.rest_position.x, lo.x, nx), cy = cell_of(d.rest_position.y, lo.y, ny);
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y)
-      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, nx - 1); ++x) {
-        const std::size_t c = static_cast<std::size_t>(y) * nx + x;
-        for (std::uint32_t j = start[c]; j < start[c + 1]; ++j) {
-          const std::uint32_t i = order[j];
-          if (!(volumes[i] > 0.0f)) continue;  // already swept by an earlier drop
-          const float reach = reach_of(cap_radius(volumes[i])) + reach_of(d.radius);
-          const glm::vec3 between = pores[i] - d.rest_position;
-          if (!(glm::dot(between, between) < reach * reach)) continue;
-          taken[k] += volumes[i];
-          volumes[i] = 0.0f;
-          ++swept;
-        }
+    if (!(d.radius > 0.0f) || !finite(d.rest_position)) continue;
+    // Summed in double, where a drop's handful of beads add exactly: what it takes does not depend
+    // on the order the grid lists them in.
+    double took = 0.0;
+    const auto [cx, cy, cz] = grid.cell_of(d.rest_position.x, d.rest_position.y, d.rest_position.z);
+    const std::size_t count = grid.neighbour_ranges(cx, cy, cz, ranges);
+    for (std::size_t r = 0; r < count; ++r)
+      for (std::uint32_t slot = ranges[r].begin; slot < ranges[r].end; ++slot) {
+        const std::uint32_t i = live[grid.order()[slot]];
+        if (!(volumes[i] > 0.0f)) continue;  // already swept by an earlier drop
+        const float reach = reach_of(cap_radius(volumes[i])) + reach_of(d.radius);
+        const glm::vec3 between = pores[i] - d.rest_position;
+        if (!(glm::dot(between, between) < reach * reach)) continue;
+        took += volumes[i];
+        volumes[i] = 0.0f;
+        ++swept;
       }
+    taken[k] = static_cast<float>(took);
   }
   return swept;
 }

@@ -25,13 +25,12 @@ std::vector<surface::WeightedRegion> source_regions(const FluidEmitter& em) {
   return out;
 }
 
-// Where each pore of the emitter sits on `positions` (the rest pose or the current one).
-std::vector<glm::vec3> pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions,
-                                      const FluidEmitter& em) {
-  std::vector<glm::vec3> out(em.pore_triangles.size());
+// Where each pore of the emitter sits on `positions` (the rest pose or the current one), into `out`.
+void pore_positions(const FaceMesh& mesh, const std::vector<glm::vec3>& positions, const FluidEmitter& em,
+                    std::vector<glm::vec3>& out) {
+  out.resize(em.pore_triangles.size());
   for (std::size_t i = 0; i < out.size(); ++i)
     out[i] = surface::point_on(mesh, positions, em.pore_triangles[i], em.pore_barycentrics[i]);
-  return out;
 }
 
 float target_drive(const FluidEmitter& em, const Emotion* emotion) {
@@ -55,7 +54,8 @@ bool sample_sources(const FaceMesh& mesh, const std::vector<glm::vec3>& position
   em.bead_pairs.clear();
   em.bead_pair_distances.clear();
   if (bead_mode(em)) {
-    const std::vector<glm::vec3> rest = pore_positions(mesh, mesh.rest_positions, em);
+    std::vector<glm::vec3> rest;
+    pore_positions(mesh, mesh.rest_positions, em, rest);
     em.bead_volumes.assign(em.pore_triangles.size(), 0.0f);
     em.bead_pairs = beads::neighbour_pairs(rest, bead_reach);
     em.bead_pair_distances = beads::pair_distances(rest, em.bead_pairs);
@@ -108,7 +108,8 @@ void sweep_beads(FluidEmitter& em, const FaceMesh& mesh, std::span<const SkinDro
                 : glm::vec3(0.0f);
     at_rest[k].radius = on_mesh ? drops[k].radius : 0.0f;
   }
-  const std::vector<glm::vec3> pores = pore_positions(mesh, mesh.rest_positions, em);
+  thread_local std::vector<glm::vec3> pores;  // every tick with drops: kept, not reallocated
+  pore_positions(mesh, mesh.rest_positions, em, pores);
   if (beads::sweep(em.bead_volumes, pores, at_rest, taken) == 0) return;
   // At most max_joins_per_tick particles join a tick: a flood (a game's absurd volumes) joins over
   // the following ticks instead of allocating without bound.

@@ -282,9 +282,10 @@ void main() {
       vec3 along = d * d;  // weight of each axis' lines
       // A slow wobble keeps the lines from looking ruled.
       vec3 wobble = vec3(0.0, 1.7, 3.1) + 2.5 * vnoise(v_rest.xy / 0.012);
-      vec4 fine = wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING + wobble, along);
-      vec4 broad = wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING_WIDE + wobble, along);
-      vec4 lines = mix(fine, broad, wide);
+      // Only where the two sets cross-fade are both worked out.
+      vec4 lines = wide < 1.0 ? wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING + wobble, along) : vec4(0.0);
+      if (wide > 0.0)
+        lines = mix(lines, wrinkle_lines(6.2831853 * v_rest / WRINKLE_SPACING_WIDE + wobble, along), wide);
       // Real lines break and fade along their length: a slow noise sets each stretch's depth.
       float depth = strength * smoothstep(0.15, 0.65, vnoise(v_rest.xy / 0.006 + 7.3));
       vec3 t = tangent_part(u_model_rotation * lines.xyz, n);

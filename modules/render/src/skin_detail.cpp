@@ -25,7 +25,7 @@ float wrinkle_depth(std::string_view region) {
   if (has("lip") || has("chin") || has("jaw")) return 0.45f;
   return 0.4f;  // the surround: scalp, ears, neck
 }
-// How much of a region's lines are the wide set (wrinkle_spacing_wide) rather than the fine one:
+// How much of a region's lines are the wide set (the shader's WRINKLE_SPACING_WIDE) rather than the fine one:
 // the forehead's few long lines lie about a centimetre apart (3–5 over its height in surprise), the
 // frown's, the nose's and the crow's feet closer. A weight, not a spacing, so that where regions meet
 // the two sets cross-fade instead of the lines bunching up.

@@ -73,9 +73,10 @@ struct Drop {
 };
 
 // Beads a drop touches coalesce into it, as a running drop takes up the beads in its path and
-// leaves wet skin without beads behind it. A bead whose cap reaches a drop's (radii summing past
-// their rest distance) gives its whole volume to the first such drop in `drops`' order; `taken[k]`
-// (m³, zeroed first, sized as `drops`) is what drop k took. `pores` are the beads' rest positions.
+// leaves wet skin without beads behind it (found on xf::fluid's neighbour grid). A bead whose cap
+// reaches a drop's (radii summing past their rest distance) gives its whole volume to the first
+// such drop in `drops`' order; `taken[k]` (m³, zeroed first, sized as `drops`) is what drop k took.
+// `pores` are the beads' rest positions.
 // Returns the beads swept. Volume is conserved: the field's loss is the sum of `taken`.
 std::uint32_t sweep(std::span<float> volumes, std::span<const glm::vec3> pores, std::span<const Drop> drops,
                     std::span<float> taken);
